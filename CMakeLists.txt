@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(kurmet VERSION 0.1.0 LANGUAGES CXX)
+
+# kurmet: simulate, control and tune the KURMET series-elastic biped.
+# Module dependency direction (enforced by the targets below):
+#   plant <- control <- tuner <- server <- clients
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(KURMET_WERROR "Treat compiler warnings as errors" OFF)
+option(KURMET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(KURMET_BUILD_TESTS "Build the test suite" ON)
+
+add_library(kurmet_warnings INTERFACE)
+target_compile_options(kurmet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wold-style-cast -Wconversion -Wno-sign-conversion
+                       # GCC 12 reports false positives inside Eigen fixed-size expressions.
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+if(KURMET_WERROR)
+  target_compile_options(kurmet_warnings INTERFACE -Werror)
+endif()
+if(KURMET_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(plant)
+add_subdirectory(control)
+add_subdirectory(clients)
+
+if(KURMET_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,20 @@
+# plant: the KURMET robot as a hybrid ODE (depends on nothing else of ours).
+add_library(kurmet_plant
+  drop_test.cpp
+  ground_contact.cpp
+  hop_events.cpp
+  integrator.cpp
+  plant_config.cpp
+  plant_dynamics.cpp
+  plant_model.cpp
+  plant_sample.cpp
+  plant_simulator.cpp
+  rigid_body_inertia.cpp
+)
+target_include_directories(kurmet_plant PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(kurmet_plant PRIVATE KURMET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(kurmet_plant
+  PUBLIC Eigen3::Eigen
+  PRIVATE kurmet_warnings yaml-cpp
+          SUNDIALS::arkode_shared SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+          SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)

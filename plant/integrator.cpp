@@ -1,0 +1,370 @@
+#include "plant/integrator.hpp"
+
+#include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_erkstep.h>
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <Eigen/Cholesky>
+#include <cstring>
+#include <stdexcept>
+
+namespace kurmet::plant {
+namespace {
+
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+void ToState(N_Vector v, StateVector& y) { std::memcpy(y.data(), N_VGetArrayPointer(v), sizeof(double) * kNumStates); }
+void FromState(const StateVector& y, N_Vector v) { std::memcpy(N_VGetArrayPointer(v), y.data(), sizeof(double) * kNumStates); }
+
+void Check(int flag, const char* what) {
+  if (flag < 0) throw std::runtime_error(std::string(what) + " failed with flag " + std::to_string(flag));
+}
+
+/// The thesis' method (Sec. 2.4): explicit Euler at a fixed step, no event location; the
+/// discrete state is updated after every step.
+class ExplicitEuler final : public Integrator {
+ public:
+  ExplicitEuler(const IntegratorSettings& s, OdeSystem& system) : step_s_(s.fixed_step_s), system_(system) {
+    if (step_s_ <= 0) throw std::invalid_argument("explicit Euler needs fixed_step_s > 0");
+  }
+
+  AdvanceResult Advance(double t, StateVector& y, double t_stop) override {
+    StateVector ydot;
+    while (t < t_stop - 1e-15) {
+      const double h = std::min(step_s_, t_stop - t);
+      system_.Derivatives(y, ydot);
+      y += h * ydot;
+      t += h;
+      ++stats_.rhs_evaluations;
+      ++stats_.steps;
+      system_.AfterFixedSubstep(y);
+    }
+    AdvanceResult r;
+    r.t_s = t_stop;
+    return r;
+  }
+  IntegratorStats stats() const override { return stats_; }
+
+ private:
+  double step_s_;
+  OdeSystem& system_;
+  IntegratorStats stats_;
+};
+
+/// Common SUNDIALS plumbing: context, state vector, scratch for callbacks.
+class SundialsBase : public Integrator {
+ protected:
+  explicit SundialsBase(const IntegratorSettings& s, OdeSystem& system)
+      : settings_(s), system_(system) {
+    Check(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
+    y_ = N_VNew_Serial(kNumStates, context_);
+    N_VConst(0.0, y_);
+    roots_.resize(system.num_roots());
+  }
+  ~SundialsBase() override {
+    if (y_ != nullptr) N_VDestroy(y_);
+    if (context_ != nullptr) SUNContext_Free(&context_);
+  }
+
+  static int Rhs(realtype, N_Vector y, N_Vector ydot, void* user) {
+    auto* self = static_cast<SundialsBase*>(user);
+    ToState(y, self->scratch_y_);
+    self->system_.Derivatives(self->scratch_y_, self->scratch_ydot_);
+    if (!self->scratch_ydot_.allFinite()) return 1;  // recoverable: retry with a smaller step
+    FromState(self->scratch_ydot_, ydot);
+    ++self->stats_.rhs_evaluations;
+    return 0;
+  }
+
+  static int Roots(realtype, N_Vector y, realtype* g, void* user) {
+    auto* self = static_cast<SundialsBase*>(user);
+    ToState(y, self->scratch_y_);
+    self->system_.Roots(self->scratch_y_, g);
+    return 0;
+  }
+
+  AdvanceResult Finish(int flag, double t, StateVector& y) {
+    AdvanceResult r;
+    r.t_s = t;
+    ToState(y_, y);
+    if (flag == ARK_ROOT_RETURN || flag == CV_ROOT_RETURN) {
+      r.outcome = AdvanceResult::Outcome::kRoot;
+      r.root_direction.assign(roots_.begin(), roots_.end());
+      ++stats_.root_returns;
+    } else if (flag < 0) {
+      r.outcome = AdvanceResult::Outcome::kFailed;
+      r.error = settings_.name + ": integrator failed with flag " + std::to_string(flag);
+    }
+    return r;
+  }
+
+  IntegratorStats stats() const override { return stats_; }
+
+  IntegratorSettings settings_;
+  OdeSystem& system_;
+  SUNContext context_ = nullptr;
+  N_Vector y_ = nullptr;
+  std::vector<int> roots_;
+  StateVector scratch_y_ = StateVector::Zero();
+  StateVector scratch_ydot_ = StateVector::Zero();
+  IntegratorStats stats_;
+};
+
+class ErkIntegrator final : public SundialsBase {
+ public:
+  ErkIntegrator(const IntegratorSettings& s, OdeSystem& system) : SundialsBase(s, system) {
+    mem_ = ERKStepCreate(&SundialsBase::Rhs, 0.0, y_, context_);
+    if (mem_ == nullptr) throw std::runtime_error("ERKStepCreate failed");
+    Check(ERKStepSetUserData(mem_, this), "ERKStepSetUserData");
+    Check(ERKStepSStolerances(mem_, s.relative_tolerance, s.absolute_tolerance), "ERKStepSStolerances");
+    if (s.butcher_table >= 0) {
+      Check(ERKStepSetTableNum(mem_, static_cast<ARKODE_ERKTableID>(s.butcher_table)), "ERKStepSetTableNum");
+    }
+    if (s.fixed_step_s > 0) Check(ERKStepSetFixedStep(mem_, s.fixed_step_s), "ERKStepSetFixedStep");
+    Check(ERKStepSetMaxNumSteps(mem_, 1000000), "ERKStepSetMaxNumSteps");
+    if (s.locate_roots && !roots_.empty()) {
+      Check(ERKStepRootInit(mem_, static_cast<int>(roots_.size()), &SundialsBase::Roots), "ERKStepRootInit");
+      Check(ERKStepSetNoInactiveRootWarn(mem_), "ERKStepSetNoInactiveRootWarn");
+    }
+  }
+  ~ErkIntegrator() override { ERKStepFree(&mem_); }
+
+  AdvanceResult Advance(double t, StateVector& y, double t_stop) override {
+    FromState(y, y_);
+    // Reset drops the stored f(t) from before the input change but keeps the step size.
+    Check(ERKStepReset(mem_, t, y_), "ERKStepReset");
+    Check(ERKStepSetStopTime(mem_, t_stop), "ERKStepSetStopTime");
+    realtype t_reached = t;
+    const int flag = ERKStepEvolve(mem_, t_stop, y_, &t_reached, ARK_NORMAL);
+    if (flag == ARK_ROOT_RETURN) ERKStepGetRootInfo(mem_, roots_.data());
+    long steps = 0;
+    ERKStepGetNumSteps(mem_, &steps);
+    stats_.steps = steps;
+    return Finish(flag, t_reached, y);
+  }
+
+ private:
+  void* mem_ = nullptr;
+};
+
+/// IMEX: the contact dampers are the stiff part of this plant (a light shank on 250 N s/m
+/// per point gives real eigenvalues of several thousand per second while a foot sticks).
+/// They go into a linear implicit part frozen at each restart (tick or root):
+///   f_I(y) = [0; -M0^-1 C0 (v - v0); 0],  f_E = f - f_I,
+/// so f_E + f_I is exactly the plant at every evaluation. The Newton systems
+/// (I - gamma J_I) x = b reduce to (M0 + gamma C0) x_v = M0 b_v, solved with a 6x6 Cholesky
+/// by a matrix-embedded SUNLinearSolver.
+class ImexIntegrator final : public SundialsBase {
+ public:
+  ImexIntegrator(const IntegratorSettings& s, OdeSystem& system) : SundialsBase(s, system) {
+    mem_ = ARKStepCreate(&ImexIntegrator::Explicit, &ImexIntegrator::Implicit, 0.0, y_, context_);
+    if (mem_ == nullptr) throw std::runtime_error("ARKStepCreate failed");
+    Check(ARKStepSetUserData(mem_, this), "ARKStepSetUserData");
+    Check(ARKStepSStolerances(mem_, s.relative_tolerance, s.absolute_tolerance), "ARKStepSStolerances");
+    if (s.fixed_step_s > 0) Check(ARKStepSetFixedStep(mem_, s.fixed_step_s), "ARKStepSetFixedStep");
+    Check(ARKStepSetMaxNumSteps(mem_, 1000000), "ARKStepSetMaxNumSteps");
+    linear_solver_ = SUNLinSolNewEmpty(context_);
+    linear_solver_->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_MATRIX_EMBEDDED; };
+    linear_solver_->ops->solve = &ImexIntegrator::Solve;
+    linear_solver_->ops->free = [](SUNLinearSolver ls) {
+      ls->content = nullptr;
+      SUNLinSolFreeEmpty(ls);
+      return 0;
+    };
+    linear_solver_->content = this;
+    Check(ARKStepSetLinearSolver(mem_, linear_solver_, nullptr), "ARKStepSetLinearSolver");
+    Check(ARKStepSetLinear(mem_, 0), "ARKStepSetLinear");  // exact: one Newton iteration
+    Check(ARKStepSetDeduceImplicitRhs(mem_, SUNTRUE), "ARKStepSetDeduceImplicitRhs");
+    if (s.locate_roots && !roots_.empty()) {
+      Check(ARKStepRootInit(mem_, static_cast<int>(roots_.size()), &SundialsBase::Roots), "ARKStepRootInit");
+      Check(ARKStepSetNoInactiveRootWarn(mem_), "ARKStepSetNoInactiveRootWarn");
+    }
+  }
+  ~ImexIntegrator() override {
+    ARKStepFree(&mem_);
+    if (linear_solver_ != nullptr) SUNLinSolFree(linear_solver_);
+  }
+
+  AdvanceResult Advance(double t, StateVector& y, double t_stop) override {
+    // Freeze the stiff linear part at the restart state.
+    Matrix6d K;
+    system_.StiffLinearization(y, M0_, C0_, K);
+    v0_ = y.segment<6>(state_index::kJointRate);
+    damping_ = M0_.ldlt().solve(C0_);
+    factored_gamma_ = -1.0;
+    FromState(y, y_);
+    Check(ARKStepReset(mem_, t, y_), "ARKStepReset");
+    Check(ARKStepSetStopTime(mem_, t_stop), "ARKStepSetStopTime");
+    realtype t_reached = t;
+    const int flag = ARKStepEvolve(mem_, t_stop, y_, &t_reached, ARK_NORMAL);
+    if (flag == ARK_ROOT_RETURN) ARKStepGetRootInfo(mem_, roots_.data());
+    long steps = 0;
+    ARKStepGetNumSteps(mem_, &steps);
+    stats_.steps = steps;
+    return Finish(flag, t_reached, y);
+  }
+
+ private:
+  void ImplicitPart(const double* y, double* f) const {
+    std::memset(f, 0, sizeof(double) * kNumStates);
+    Eigen::Map<const Eigen::Matrix<double, 6, 1>> v(y + state_index::kJointRate);
+    Eigen::Map<Eigen::Matrix<double, 6, 1>> a(f + state_index::kJointRate);
+    a = -damping_ * (v - v0_);
+  }
+
+  static int Explicit(realtype t, N_Vector y, N_Vector ydot, void* user) {
+    auto* self = static_cast<ImexIntegrator*>(user);
+    const int flag = Rhs(t, y, ydot, user);
+    if (flag != 0) return flag;
+    double fi[kNumStates];
+    self->ImplicitPart(N_VGetArrayPointer(y), fi);
+    double* out = N_VGetArrayPointer(ydot);
+    for (int i = 0; i < kNumStates; ++i) out[i] -= fi[i];
+    return 0;
+  }
+
+  static int Implicit(realtype, N_Vector y, N_Vector ydot, void* user) {
+    static_cast<ImexIntegrator*>(user)->ImplicitPart(N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    return 0;
+  }
+
+  static int Solve(SUNLinearSolver ls, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+    auto* self = static_cast<ImexIntegrator*>(ls->content);
+    realtype tcur = 0, gamma = 0;
+    N_Vector zpred = nullptr, z = nullptr, fi = nullptr, sdata = nullptr;
+    void* user = nullptr;
+    if (ARKStepGetNonlinearSystemData(self->mem_, &tcur, &zpred, &z, &fi, &gamma, &sdata, &user) < 0) return -1;
+    if (gamma != self->factored_gamma_) {
+      self->system_matrix_.compute(self->M0_ + gamma * self->C0_);
+      self->factored_gamma_ = gamma;
+    }
+    const double* bb = N_VGetArrayPointer(b);
+    double* xx = N_VGetArrayPointer(x);
+    std::memcpy(xx, bb, sizeof(double) * kNumStates);
+    Eigen::Map<const Eigen::Matrix<double, 6, 1>> bv(bb + state_index::kJointRate);
+    Eigen::Map<Eigen::Matrix<double, 6, 1>> xv(xx + state_index::kJointRate);
+    xv = self->system_matrix_.solve(self->M0_ * bv);
+    return 0;
+  }
+
+  void* mem_ = nullptr;
+  SUNLinearSolver linear_solver_ = nullptr;
+  Matrix6d M0_ = Matrix6d::Identity(), C0_ = Matrix6d::Zero(), damping_ = Matrix6d::Zero();
+  Eigen::Matrix<double, 6, 1> v0_ = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::LLT<Matrix6d> system_matrix_;
+  double factored_gamma_ = -1.0;
+};
+
+/// CVODE BDF with a dense difference-quotient Jacobian. Inputs change at every tick, so the
+/// multistep history is rebuilt there (CVodeReInit), as SUNDIALS prescribes for
+/// discontinuities.
+class CvodeIntegrator final : public SundialsBase {
+ public:
+  CvodeIntegrator(const IntegratorSettings& s, OdeSystem& system) : SundialsBase(s, system) {
+    mem_ = CVodeCreate(CV_BDF, context_);
+    if (mem_ == nullptr) throw std::runtime_error("CVodeCreate failed");
+    Check(CVodeInit(mem_, &SundialsBase::Rhs, 0.0, y_), "CVodeInit");
+    Check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
+    Check(CVodeSStolerances(mem_, s.relative_tolerance, s.absolute_tolerance), "CVodeSStolerances");
+    matrix_ = SUNDenseMatrix(kNumStates, kNumStates, context_);
+    linear_solver_ = SUNLinSol_Dense(y_, matrix_, context_);
+    Check(CVodeSetLinearSolver(mem_, linear_solver_, matrix_), "CVodeSetLinearSolver");
+    Check(CVodeSetMaxOrd(mem_, s.max_order), "CVodeSetMaxOrd");
+    Check(CVodeSetMaxNumSteps(mem_, 1000000), "CVodeSetMaxNumSteps");
+    if (s.locate_roots && !roots_.empty()) {
+      Check(CVodeRootInit(mem_, static_cast<int>(roots_.size()), &SundialsBase::Roots), "CVodeRootInit");
+      Check(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
+    }
+  }
+  ~CvodeIntegrator() override {
+    CVodeFree(&mem_);
+    SUNLinSolFree(linear_solver_);
+    SUNMatDestroy(matrix_);
+  }
+
+  AdvanceResult Advance(double t, StateVector& y, double t_stop) override {
+    FromState(y, y_);
+    Check(CVodeReInit(mem_, t, y_), "CVodeReInit");
+    if (last_step_s_ > 0) CVodeSetInitStep(mem_, last_step_s_);
+    Check(CVodeSetStopTime(mem_, t_stop), "CVodeSetStopTime");
+    realtype t_reached = t;
+    const int flag = CVode(mem_, t_stop, y_, &t_reached, CV_NORMAL);
+    if (flag == CV_ROOT_RETURN) CVodeGetRootInfo(mem_, roots_.data());
+    long steps = 0;
+    CVodeGetNumSteps(mem_, &steps);
+    stats_.steps += steps;
+    CVodeGetLastStep(mem_, &last_step_s_);
+    return Finish(flag, t_reached, y);
+  }
+
+ private:
+  void* mem_ = nullptr;
+  SUNMatrix matrix_ = nullptr;
+  SUNLinearSolver linear_solver_ = nullptr;
+  realtype last_step_s_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Integrator> MakeIntegrator(const IntegratorSettings& s, OdeSystem& system) {
+  switch (s.method) {
+    case IntegratorMethod::kExplicitEuler: return std::make_unique<ExplicitEuler>(s, system);
+    case IntegratorMethod::kErk: return std::make_unique<ErkIntegrator>(s, system);
+    case IntegratorMethod::kArkImex: return std::make_unique<ImexIntegrator>(s, system);
+    case IntegratorMethod::kCvodeBdf: return std::make_unique<CvodeIntegrator>(s, system);
+  }
+  throw std::invalid_argument("unknown integrator method");
+}
+
+std::vector<std::string> IntegratorNames() {
+  return {"reference", "default", "erk-bs3-adaptive", "erk-rk4-fixed-0.25ms", "imex-ark324-fixed-1ms",
+          "imex-ark324-adaptive", "cvode-bdf", "euler-0.1ms"};
+}
+
+IntegratorSettings NamedIntegrator(const std::string& name) {
+  IntegratorSettings s;
+  s.name = name;
+  if (name == "reference") {
+    s.method = IntegratorMethod::kErk;
+    s.butcher_table = ARKODE_DORMAND_PRINCE_7_4_5;
+    s.relative_tolerance = 1e-10;
+    s.absolute_tolerance = 1e-12;
+  } else if (name == "erk-bs3-adaptive") {
+    s.method = IntegratorMethod::kErk;
+    s.butcher_table = ARKODE_BOGACKI_SHAMPINE_4_2_3;
+    s.relative_tolerance = 1e-5;
+    s.absolute_tolerance = 1e-7;
+  } else if (name == "erk-rk4-fixed-0.25ms") {
+    s.method = IntegratorMethod::kErk;
+    s.butcher_table = ARKODE_ZONNEVELD_5_3_4;
+    s.fixed_step_s = 0.25e-3;
+  } else if (name == "imex-ark324-fixed-1ms" || name == "default") {
+    s.method = IntegratorMethod::kArkImex;
+    s.fixed_step_s = 1e-3;
+  } else if (name == "imex-ark324-adaptive") {
+    s.method = IntegratorMethod::kArkImex;
+    s.relative_tolerance = 1e-5;
+    s.absolute_tolerance = 1e-7;
+  } else if (name == "cvode-bdf") {
+    s.method = IntegratorMethod::kCvodeBdf;
+    s.relative_tolerance = 1e-6;
+    s.absolute_tolerance = 1e-8;
+    s.max_order = 2;  // BDF orders > 2 are not A-stable; the contact modes are lightly damped
+  } else if (name == "euler-0.1ms") {
+    s.method = IntegratorMethod::kExplicitEuler;
+    s.fixed_step_s = 1e-4;
+    s.locate_roots = false;
+  } else {
+    std::string known;
+    for (const auto& n : IntegratorNames()) known += " " + n;
+    throw std::invalid_argument("unknown integrator '" + name + "'; known:" + known);
+  }
+  return s;
+}
+
+}  // namespace kurmet::plant

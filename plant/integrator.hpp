@@ -1,0 +1,81 @@
+// Integrators for the hybrid plant between control ticks.
+//
+// The host control runs at 1 kHz with inputs held constant between ticks, so every
+// integration starts afresh at a tick (or at a located root): Advance() resets the method at
+// (t, y), sets a hard stop time at the end of the interval, and returns early when a root
+// function changes sign. The caller then changes the discrete state and calls Advance()
+// again. See docs/ARCHITECTURE.md and docs/PERFORMANCE.md for how the default was chosen.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "plant/plant_state.hpp"
+
+namespace kurmet::plant {
+
+/// The continuous system an integrator advances; implemented by the plant simulator.
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+  virtual void Derivatives(const StateVector& y, StateVector& ydot) = 0;
+  virtual int num_roots() const = 0;
+  virtual void Roots(const StateVector& y, double* g) = 0;
+  /// Called after every internal step by fixed-step methods that do not locate roots
+  /// (the thesis' explicit Euler): the discrete state is updated there, as DynaMechs did.
+  virtual void AfterFixedSubstep(const StateVector& y) { (void)y; }
+  /// Linear implicit part for IMEX methods: fills the velocity-block damping C and
+  /// stiffness K (generalised coordinates) and the mass matrix M, linearised at y.
+  virtual void StiffLinearization(const StateVector& y, Eigen::Matrix<double, 6, 6>& M,
+                                  Eigen::Matrix<double, 6, 6>& C,
+                                  Eigen::Matrix<double, 6, 6>& K) = 0;
+};
+
+enum class IntegratorMethod {
+  kExplicitEuler,  // the thesis' method (Sec. 2.4): fixed step, no event location
+  kErk,            // ARKODE ERKStep, fixed or adaptive
+  kArkImex,        // ARKODE ARKStep, stiff contact terms implicit (linear, frozen per restart)
+  kCvodeBdf,       // CVODE BDF with a dense difference-quotient Jacobian
+};
+
+struct IntegratorSettings {
+  std::string name;
+  IntegratorMethod method = IntegratorMethod::kErk;
+  double fixed_step_s = 0;          // 0: adaptive with the tolerances below
+  double relative_tolerance = 1e-6;
+  double absolute_tolerance = 1e-8;
+  int butcher_table = -1;           // ARKODE table id; -1: the method's default
+  bool locate_roots = true;
+  int max_order = 5;                // CVODE
+};
+
+/// The named configurations: "reference" (tight adaptive DP5, for accuracy checks) and the
+/// ones the benchmark compares; "default" is the production choice.
+IntegratorSettings NamedIntegrator(const std::string& name);
+std::vector<std::string> IntegratorNames();
+
+struct AdvanceResult {
+  enum class Outcome { kReachedStop, kRoot, kFailed } outcome = Outcome::kReachedStop;
+  double t_s = 0;
+  std::vector<int> root_direction;  // per root: 0, +1 (g rising) or -1 (g falling)
+  std::string error;
+};
+
+struct IntegratorStats {
+  long rhs_evaluations = 0;
+  long steps = 0;
+  long root_returns = 0;
+};
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  /// Integrates y from t to t_stop (never past it), or to the first root.
+  virtual AdvanceResult Advance(double t, StateVector& y, double t_stop) = 0;
+  virtual IntegratorStats stats() const = 0;
+};
+
+std::unique_ptr<Integrator> MakeIntegrator(const IntegratorSettings& settings, OdeSystem& system);
+
+}  // namespace kurmet::plant

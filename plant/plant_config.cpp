@@ -1,0 +1,252 @@
+#include "plant/plant_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "plant/rigid_body_inertia.hpp"
+
+#ifndef KURMET_SOURCE_DIR
+#define KURMET_SOURCE_DIR "."
+#endif
+
+namespace kurmet::plant {
+namespace {
+
+std::string JoinLines(const std::vector<std::string>& lines) {
+  std::string out = "invalid plant configuration:";
+  for (const auto& l : lines) out += "\n  " + l;
+  return out;
+}
+
+std::string RangeText(const Range& r) {
+  std::ostringstream s;
+  s << "[" << r.min << ", " << r.max << "]";
+  return s.str();
+}
+
+/// Flattens nested YAML maps into dotted keys; sequences and scalars are leaves.
+void Flatten(const YAML::Node& node, const std::string& prefix,
+             std::map<std::string, YAML::Node>& out, std::vector<std::string>& problems) {
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      Flatten(kv.second, prefix.empty() ? key : prefix + "." + key, out, problems);
+    }
+    return;
+  }
+  if (prefix.empty()) {
+    problems.push_back("the document must be a YAML mapping of parameter groups");
+    return;
+  }
+  out[prefix] = node;
+}
+
+/// Reads each visited parameter from the flat key map and records what it used.
+class Reader {
+ public:
+  Reader(const std::map<std::string, YAML::Node>& values, std::vector<std::string>& problems)
+      : values_(values), problems_(problems) {}
+
+  void Scalar(const std::string& key, double& out, Range range, const char*) {
+    const YAML::Node* node = Find(key);
+    if (node == nullptr) return;
+    double v = 0;
+    if (!node->IsScalar() || !YAML::convert<double>::decode(*node, v)) {
+      problems_.push_back(key + ": expected a number, allowed range " + RangeText(range));
+      return;
+    }
+    CheckRange(key, v, range);
+    out = v;
+  }
+
+  void Integer(const std::string& key, int& out, Range range, const char*) {
+    const YAML::Node* node = Find(key);
+    if (node == nullptr) return;
+    int v = 0;
+    if (!node->IsScalar() || !YAML::convert<int>::decode(*node, v)) {
+      problems_.push_back(key + ": expected an integer, allowed range " + RangeText(range));
+      return;
+    }
+    CheckRange(key, v, range);
+    out = v;
+  }
+
+  void Vector(const std::string& key, Vec3Param& out, Range range, const char*) {
+    const YAML::Node* node = Find(key);
+    if (node == nullptr) return;
+    if (!node->IsSequence() || node->size() != 3) {
+      problems_.push_back(key + ": expected a sequence of 3 numbers [x, y, z], each in " +
+                          RangeText(range));
+      return;
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      double v = 0;
+      if (!(*node)[i].IsScalar() || !YAML::convert<double>::decode((*node)[i], v)) {
+        problems_.push_back(key + "[" + std::to_string(i) + "]: expected a number in " +
+                            RangeText(range));
+        return;
+      }
+      CheckRange(key + "[" + std::to_string(i) + "]", v, range);
+      out[i] = v;
+    }
+  }
+
+  const std::set<std::string>& used() const { return used_; }
+
+ private:
+  const YAML::Node* Find(const std::string& key) {
+    used_.insert(key);
+    const auto it = values_.find(key);
+    if (it == values_.end()) {
+      problems_.push_back(key + ": missing");
+      return nullptr;
+    }
+    return &it->second;
+  }
+
+  void CheckRange(const std::string& key, double v, Range range) {
+    if (!std::isfinite(v) || v < range.min || v > range.max) {
+      std::ostringstream s;
+      s << key << ": " << v << " is outside the allowed range " << RangeText(range);
+      problems_.push_back(s.str());
+    }
+  }
+
+  const std::map<std::string, YAML::Node>& values_;
+  std::vector<std::string>& problems_;
+  std::set<std::string> used_;
+};
+
+/// Collects the set of known keys without reading anything.
+struct KeyLister {
+  std::set<std::string> keys;
+  void Scalar(const std::string& k, double&, Range, const char*) { keys.insert(k); }
+  void Integer(const std::string& k, int&, Range, const char*) { keys.insert(k); }
+  void Vector(const std::string& k, Vec3Param&, Range, const char*) { keys.insert(k); }
+};
+
+void CheckLink(const std::string& name, double mass, const Vec3Param& com,
+               const InertiaParam& inertia, std::vector<std::string>& problems) {
+  const Eigen::Matrix3d about_com =
+      InertiaAboutCom(InertiaTensorAboutOrigin(inertia), mass, ToVector(com));
+  if (auto why = PhysicalInertiaProblem(about_com)) {
+    problems.push_back(name + ".inertia_kg_m2: " + *why +
+                       " (products of inertia are P_xy = integral of x*y dm, as in Table A.3)");
+  }
+}
+
+}  // namespace
+
+ConfigError::ConfigError(std::vector<std::string> problems)
+    : std::runtime_error(JoinLines(problems)), problems_(std::move(problems)) {}
+
+std::vector<std::string> CheckPlantParameters(const PlantParameters& p) {
+  std::vector<std::string> problems;
+  if (p.ground.kinetic_friction > p.ground.static_friction) {
+    problems.push_back("ground.kinetic_friction: must not exceed ground.static_friction (" +
+                       std::to_string(p.ground.static_friction) + ")");
+  }
+  if (p.amplifier.continuous_current_a > p.amplifier.peak_current_a) {
+    problems.push_back("amplifier.continuous_current_a: must not exceed amplifier.peak_current_a (" +
+                       std::to_string(p.amplifier.peak_current_a) + ")");
+  }
+  if (p.joint_limits.knee_min_rad >= p.joint_limits.knee_max_rad) {
+    problems.push_back("joint_limits.knee_min_rad: must be below joint_limits.knee_max_rad");
+  }
+  if (p.sensors.adc_min_v >= p.sensors.adc_max_v) {
+    problems.push_back("sensors.adc_min_v: must be below sensors.adc_max_v");
+  }
+  if (p.foot.radius_m >= p.legs.shank_length_m) {
+    problems.push_back("foot.radius_m: must be smaller than legs.shank_length_m (" +
+                       std::to_string(p.legs.shank_length_m) + ")");
+  }
+  if (p.foot.contact_points > 1 && p.foot.arc_half_angle_rad <= 0.0) {
+    problems.push_back("foot.arc_half_angle_rad: must be positive when foot.contact_points > 1");
+  }
+  const double ratio = p.integration.control_period_s / p.position_loop.servo_period_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 0.5) {
+    problems.push_back(
+        "integration.control_period_s: must be a whole multiple of position_loop.servo_period_s");
+  }
+  CheckLink("boom.boom2", p.boom.boom2.mass_kg, p.boom.boom2.com_m, p.boom.boom2.inertia_kg_m2,
+            problems);
+  CheckLink("torso", p.torso.link.mass_kg, p.torso.link.com_m, p.torso.link.inertia_kg_m2,
+            problems);
+  CheckLink("legs.thigh (right)", p.legs.thigh_mass_kg, p.legs.right_thigh_com_m,
+            p.legs.thigh_inertia_kg_m2, problems);
+  CheckLink("legs.thigh (left)", p.legs.thigh_mass_kg, p.legs.left_thigh_com_m,
+            p.legs.thigh_inertia_kg_m2, problems);
+  CheckLink("legs.shank", p.legs.shank.mass_kg, p.legs.shank.com_m, p.legs.shank.inertia_kg_m2,
+            problems);
+  return problems;
+}
+
+PlantParameters ParsePlantParameters(const std::string& yaml_text, const std::string& source_name,
+                                     const std::vector<std::string>& overrides) {
+  std::vector<std::string> problems;
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError({source_name + ": not valid YAML: " + e.what()});
+  }
+  std::map<std::string, YAML::Node> flat;
+  Flatten(root, "", flat, problems);
+
+  PlantParameters params;
+  KeyLister lister;
+  VisitParameters(params, lister);
+
+  for (const auto& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      problems.push_back("--plant-set " + o + ": expected dotted.key=value");
+      continue;
+    }
+    const std::string key = o.substr(0, eq);
+    if (!lister.keys.contains(key)) {
+      problems.push_back("--plant-set " + key + ": unknown key");
+      continue;
+    }
+    try {
+      flat[key] = YAML::Load(o.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      problems.push_back("--plant-set " + key + ": value is not valid YAML: " + e.what());
+    }
+  }
+
+  Reader reader(flat, problems);
+  VisitParameters(params, reader);
+  for (const auto& kv : flat) {
+    if (!reader.used().contains(kv.first)) problems.push_back(kv.first + ": unknown key");
+  }
+  if (problems.empty()) {
+    auto consistency = CheckPlantParameters(params);
+    problems.insert(problems.end(), consistency.begin(), consistency.end());
+  }
+  if (!problems.empty()) {
+    for (auto& p : problems) p = source_name + ": " + p;
+    throw ConfigError(std::move(problems));
+  }
+  return params;
+}
+
+PlantParameters LoadPlantParameters(const std::string& path,
+                                    const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError({path + ": cannot open the plant configuration"});
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParsePlantParameters(text.str(), path, overrides);
+}
+
+std::string DefaultPlantConfigPath() {
+  return std::string(KURMET_SOURCE_DIR) + "/configs/plant/kurmet.yaml";
+}
+
+}  // namespace kurmet::plant

@@ -1,0 +1,41 @@
+// Loading configs/plant/*.yaml into PlantParameters, with every problem reported at once.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "plant/plant_parameters.hpp"
+
+namespace kurmet::plant {
+
+/// Thrown when a plant configuration cannot be used. what() lists every problem, one per
+/// line, each naming the key and, where it applies, the allowed range.
+class ConfigError : public std::runtime_error {
+ public:
+  explicit ConfigError(std::vector<std::string> problems);
+  const std::vector<std::string>& problems() const { return problems_; }
+
+ private:
+  std::vector<std::string> problems_;
+};
+
+/// Parses YAML text (source_name is used in messages), applies overrides of the form
+/// "dotted.key=value" (value in YAML syntax, e.g. "legs.shank.com_m=[0.1,0,0]"), and
+/// validates: unknown keys, missing keys, wrong types, out-of-range values and physically
+/// inconsistent combinations are all errors.
+PlantParameters ParsePlantParameters(const std::string& yaml_text, const std::string& source_name,
+                                     const std::vector<std::string>& overrides = {});
+
+/// Reads the file at path and calls ParsePlantParameters.
+PlantParameters LoadPlantParameters(const std::string& path,
+                                    const std::vector<std::string>& overrides = {});
+
+/// The nominal configuration: configs/plant/kurmet.yaml of the source tree.
+std::string DefaultPlantConfigPath();
+
+/// Cross-parameter checks (friction ordering, current limits, valid inertia tensors, ...).
+/// Returns one message per problem; empty when the parameters are consistent.
+std::vector<std::string> CheckPlantParameters(const PlantParameters& parameters);
+
+}  // namespace kurmet::plant

@@ -1,0 +1,99 @@
+// Dynamics of the KURMET plant as functions of (model, hybrid state, input, state):
+// the flow (right-hand side), the guards (root functions) and the energy.
+//
+// The rigid-body tree is evaluated in world coordinates with spatial vectors about the
+// world origin (Featherstone, RBDA ch. 2): the composite-rigid-body algorithm gives the
+// mass matrix, recursive Newton-Euler the bias forces; a 6x6 LDLT solves for q''.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+
+#include "plant/ground_contact.hpp"
+#include "plant/plant_model.hpp"
+#include "plant/plant_state.hpp"
+#include "plant/usea.hpp"
+
+namespace kurmet::plant {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+inline constexpr int kMaxContactPoints = 62;
+
+/// Positions, orientations and velocities of the tree.
+struct Kinematics {
+  std::array<Eigen::Matrix3d, kNumJoints> R_W_body;   // body orientation in world
+  std::array<Eigen::Vector3d, kNumJoints> p_W_body;   // body frame origin in world
+  std::array<Vector6d, kNumJoints> axis_W;            // joint spatial axis (about W origin)
+  std::array<Vector6d, kNumJoints> velocity_W;        // body spatial velocity
+  std::array<Eigen::Vector3d, kMaxContactPoints> p_W_point;
+  std::array<Eigen::Vector3d, kMaxContactPoints> v_W_point;
+};
+
+/// Everything one evaluation of the plant computes; reused as a workspace.
+struct PlantEvaluation {
+  Kinematics kinematics;
+  std::array<double, kNumActuators> link_angle_rad{};  // theta_t = theta_h, theta_s = h + k
+  std::array<double, kNumActuators> link_rate_rad_s{};
+  std::array<UseaTorques, kNumActuators> usea{};
+  std::array<double, kNumActuators> armature_current_a{};
+  std::array<double, kNumActuators> gearbox_torque_nm{};  // motor side
+  std::array<double, kNumActuators> motor_acceleration_rad_s2{};
+  std::array<double, kNumJoints> joint_limit_torque_nm{};
+  std::array<ContactForce, kMaxContactPoints> contact{};
+  std::array<Eigen::Vector3d, kNumLegs> foot_force_W_n{};
+  Vector6d generalized_force = Vector6d::Zero();  // actuators, limits, damping (no contact)
+  Vector6d joint_acceleration = Vector6d::Zero();
+};
+
+/// Link angles of the four actuated links relative to the torso (Eq. 2.3-2.4).
+void LinkAngles(const StateVector& y, std::array<double, kNumActuators>& angle,
+                std::array<double, kNumActuators>& rate);
+
+/// Kinematics only (positions, velocities, contact points).
+void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& kin);
+
+/// Forces (no mass matrix): USEA, motors, limits, contact.
+void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
+                const StateVector& y, PlantEvaluation& eval);
+
+/// Full evaluation including accelerations.
+void EvaluatePlant(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
+                   const StateVector& y, PlantEvaluation& eval);
+
+/// y' = f(y) for the integrator; eval is scratch space.
+void CalcDerivatives(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
+                     const StateVector& y, PlantEvaluation& eval, StateVector& ydot);
+
+/// Root functions (model.num_roots of them): per contact point its height and its
+/// stick/slip guard, per USEA its hardstop gap, per leg joint its distance to each limit.
+void CalcRoots(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
+               const StateVector& y, PlantEvaluation& eval, double* g);
+
+/// Mass matrix M(q) and bias h(q, q') (gravity, Coriolis and external contact forces
+/// moved to the left side: M q'' + h = tau).
+void CalcBodyInertias(const PlantModel& model, const Kinematics& kin,
+                      std::array<Matrix6d, kNumJoints>& inertia_W);
+void CalcMassMatrix(const PlantModel& model, const Kinematics& kin,
+                    const std::array<Matrix6d, kNumJoints>& inertia_W, Matrix6d& M);
+Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
+                        const std::array<Matrix6d, kNumJoints>& inertia_W, const StateVector& y,
+                        const std::array<Vector6d, kNumJoints>& external_force_W);
+
+struct EnergyBreakdown {
+  double kinetic_j = 0;        // links and motors
+  double gravity_j = 0;        // relative to z = 0
+  double elastic_j = 0;        // USEA springs, hardstops, joint limits, ground springs
+  double total_j() const { return kinetic_j + gravity_j + elastic_j; }
+};
+EnergyBreakdown CalcEnergy(const PlantModel& model, const HybridState& hybrid,
+                           const StateVector& y, PlantEvaluation& eval);
+
+/// Torso height h and horizontal velocity v of App. C (Eq. C.1-C.2, with L + l/2 from the
+/// model; NOTES.md).
+double TorsoHeight(const PlantModel& model, double boom_elevation_rad);
+double TorsoHorizontalVelocity(const PlantModel& model, double boom_elevation_rad,
+                               double boom_yaw_rate_rad_s);
+
+}  // namespace kurmet::plant

@@ -1,0 +1,219 @@
+#include "plant/plant_simulator.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace kurmet::plant {
+namespace {
+
+// A sliding point whose slip velocity is below this keeps its slip direction at a tick.
+constexpr double kSlipDirectionMinSpeed_m_s = 1e-6;
+// More located roots than this inside one servo interval means the hybrid system chatters.
+constexpr int kMaxRootsPerInterval = 500;
+
+}  // namespace
+
+void CommitContactModes(const PlantModel& model, const StateVector& y, HybridState& hybrid,
+                        PlantEvaluation& eval) {
+  const PlantInput no_input;  // contact forces do not depend on the motor input
+  // Two passes reach a fixed point: air -> stick -> slip, or slip -> stick.
+  for (int pass = 0; pass < 3; ++pass) {
+    CalcForces(model, hybrid, no_input, y, eval);
+    bool changed = false;
+    for (int c = 0; c < model.num_contact_points; ++c) {
+      ContactPointState& s = hybrid.contact[c];
+      const Eigen::Vector3d& p = eval.kinematics.p_W_point[c];
+      const Eigen::Vector3d& v = eval.kinematics.v_W_point[c];
+      const ContactForce& f = eval.contact[c];
+      if (s.mode == ContactMode::kAir) {
+        if (p.z() < 0.0) {
+          s = Touchdown(p);
+          changed = true;
+        }
+      } else if (p.z() > 0.0) {
+        s = ContactPointState{};
+        changed = true;
+      } else if (s.mode == ContactMode::kStick && f.stick_margin_n < 0.0) {
+        s = BreakAway(f, v);
+        changed = true;
+      } else if (s.mode == ContactMode::kSlip && f.slip_speed_m_s < 0.0) {
+        s = Stick(model.parameters.ground, s, f, p);
+        changed = true;
+      }
+    }
+    if (!changed) return;
+  }
+}
+
+PlantSimulator::PlantSimulator(std::shared_ptr<const PlantModel> model,
+                               const IntegratorSettings& integrator,
+                               const StateVector& initial_state,
+                               const HybridState& initial_hybrid)
+    : model_(std::move(model)),
+      control_period_s_(model_->parameters.integration.control_period_s),
+      servo_samples_per_tick_(static_cast<int>(std::lround(
+          control_period_s_ / model_->parameters.position_loop.servo_period_s))),
+      y_(initial_state),
+      hybrid_(initial_hybrid) {
+  if (static_cast<int>(hybrid_.contact.size()) != model_->num_contact_points) {
+    hybrid_ = InitialHybridState(*model_);
+    hybrid_.joint_locked = initial_hybrid.joint_locked;
+  }
+  CommitContactModes(*model_, y_, hybrid_, eval_);
+  integrator_ = MakeIntegrator(integrator, *this);
+}
+
+PlantSimulator::~PlantSimulator() = default;
+
+void PlantSimulator::SetJointLocked(int joint, bool locked) {
+  hybrid_.joint_locked[joint] = locked;
+  if (locked) JointRate(y_, joint) = 0.0;
+}
+
+const PlantEvaluation& PlantSimulator::Evaluate() {
+  EvaluatePlant(*model_, hybrid_, input_, y_, eval_);
+  return eval_;
+}
+
+EnergyBreakdown PlantSimulator::Energy() { return CalcEnergy(*model_, hybrid_, y_, eval_); }
+
+SimulationStatus PlantSimulator::Tick(const std::array<double, kNumActuators>& setpoints) {
+  const auto& p = model_->parameters;
+  const double servo_period = p.position_loop.servo_period_s;
+  for (int k = 0; k < servo_samples_per_tick_; ++k) {
+    // The Galil samples the motor encoders and holds the current until the next sample.
+    for (int a = 0; a < kNumActuators; ++a) {
+      const double measured = QuantizeAngle(MotorAngle(y_, a), p.sensors.motor_encoder_counts_per_rev);
+      input_.commanded_current_a[a] =
+          ServoSample(p.position_loop, p.amplifier, servo_[a], setpoints[a], measured);
+    }
+    const double t_stop =
+        static_cast<double>(tick_) * control_period_s_ + (k + 1) * servo_period;
+    SimulationStatus status = Integrate(t_stop);
+    if (!status.ok) return status;
+  }
+  ++tick_;
+  t_s_ = time_s();
+  return SimulationStatus{true, t_s_, {}};
+}
+
+SimulationStatus PlantSimulator::TickWithCurrents(const std::array<double, kNumActuators>& currents) {
+  input_.commanded_current_a = currents;
+  SimulationStatus status = Integrate(static_cast<double>(tick_ + 1) * control_period_s_);
+  if (!status.ok) return status;
+  ++tick_;
+  t_s_ = time_s();
+  return status;
+}
+
+SimulationStatus PlantSimulator::Integrate(double t_stop) {
+  int roots = 0;
+  while (t_s_ < t_stop) {
+    AdvanceResult r = integrator_->Advance(t_s_, y_, t_stop);
+    if (r.outcome == AdvanceResult::Outcome::kFailed) {
+      return SimulationStatus{false, t_s_, r.error};
+    }
+    if (!y_.allFinite()) {
+      std::ostringstream s;
+      s << "non-finite plant state at t = " << r.t_s << " s";
+      return SimulationStatus{false, r.t_s, s.str()};
+    }
+    if (r.outcome == AdvanceResult::Outcome::kRoot) {
+      t_s_ = r.t_s;
+      ApplyRoots(r.root_direction);
+      if (++roots > kMaxRootsPerInterval) {
+        std::ostringstream s;
+        s << "more than " << kMaxRootsPerInterval << " contact events in one servo period at t = "
+          << t_s_ << " s (chattering hybrid state)";
+        return SimulationStatus{false, t_s_, s.str()};
+      }
+      continue;
+    }
+    t_s_ = t_stop;
+  }
+  // Discrete state is committed at the sample: consistency, and a sliding point's slip
+  // direction follows its velocity.
+  CommitContactModes(*model_, y_, hybrid_, eval_);
+  for (int c = 0; c < model_->num_contact_points; ++c) {
+    ContactPointState& s = hybrid_.contact[c];
+    if (s.mode != ContactMode::kSlip) continue;
+    const Eigen::Vector2d v = eval_.kinematics.v_W_point[c].head<2>();
+    if (v.norm() > kSlipDirectionMinSpeed_m_s) s.slip_direction = v.normalized();
+  }
+  return SimulationStatus{true, t_s_, {}};
+}
+
+void PlantSimulator::ApplyRoots(const std::vector<int>& direction) {
+  CalcForces(*model_, hybrid_, input_, y_, eval_);
+  for (int c = 0; c < model_->num_contact_points; ++c) {
+    ContactPointState& s = hybrid_.contact[c];
+    const Eigen::Vector3d& p = eval_.kinematics.p_W_point[c];
+    const int height = direction[2 * c];
+    const int guard = direction[2 * c + 1];
+    if (height < 0 && s.mode == ContactMode::kAir) {
+      s = Touchdown(p);
+    } else if (height > 0 && s.mode != ContactMode::kAir) {
+      s = ContactPointState{};
+    } else if (guard < 0 && s.mode == ContactMode::kStick) {
+      s = BreakAway(eval_.contact[c], eval_.kinematics.v_W_point[c]);
+    } else if (guard < 0 && s.mode == ContactMode::kSlip) {
+      s = Stick(model_->parameters.ground, s, eval_.contact[c], p);
+    }
+  }
+  // A point that touched down outside the friction cone slides at once, and so on.
+  CommitContactModes(*model_, y_, hybrid_, eval_);
+}
+
+void PlantSimulator::Derivatives(const StateVector& y, StateVector& ydot) {
+  CalcDerivatives(*model_, hybrid_, input_, y, eval_, ydot);
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (hybrid_.joint_locked[j]) ydot[state_index::kJointAngle + j] = 0.0;
+  }
+}
+
+void PlantSimulator::Roots(const StateVector& y, double* g) {
+  CalcRoots(*model_, hybrid_, input_, y, eval_, g);
+}
+
+void PlantSimulator::AfterFixedSubstep(const StateVector& y) {
+  CommitContactModes(*model_, y, hybrid_, eval_);
+}
+
+void PlantSimulator::StiffLinearization(const StateVector& y, Eigen::Matrix<double, 6, 6>& M,
+                                        Eigen::Matrix<double, 6, 6>& C,
+                                        Eigen::Matrix<double, 6, 6>& K) {
+  const auto& g = model_->parameters.ground;
+  CalcForces(*model_, hybrid_, input_, y, eval_);
+  const Kinematics& kin = eval_.kinematics;
+  std::array<Matrix6d, kNumJoints> inertia_W;
+  CalcBodyInertias(*model_, kin, inertia_W);
+  CalcMassMatrix(*model_, kin, inertia_W, M);
+  C.setZero();
+  K.setZero();
+  const int per_foot = model_->parameters.foot.contact_points;
+  for (int c = 0; c < model_->num_contact_points; ++c) {
+    const ContactPointState& s = hybrid_.contact[c];
+    if (s.mode == ContactMode::kAir || eval_.contact[c].normal_n <= 0.0) continue;
+    // Point Jacobian: joints from the base to this foot's shank.
+    const int knee = c < per_foot ? kRightKnee : kLeftKnee;
+    Eigen::Matrix<double, 3, 6> J = Eigen::Matrix<double, 3, 6>::Zero();
+    for (int j = knee; j >= 0; j = model_->parent[j]) {
+      const Vector6d& S = kin.axis_W[j];
+      J.col(j) = S.tail<3>() + S.head<3>().cross(kin.p_W_point[c]);
+    }
+    Eigen::Vector3d damping(0, 0, g.normal_damping_n_s_m);
+    if (s.mode == ContactMode::kStick) damping.head<2>().setConstant(g.tangential_damping_n_s_m);
+    C += J.transpose() * damping.asDiagonal() * J;
+  }
+  // Locked joints stay out of the implicit part, as they stay out of the dynamics.
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (!hybrid_.joint_locked[j]) continue;
+    C.row(j).setZero();
+    C.col(j).setZero();
+    M.row(j).setZero();
+    M.col(j).setZero();
+    M(j, j) = 1.0;
+  }
+}
+
+}  // namespace kurmet::plant

@@ -1,0 +1,89 @@
+// The sampled-data plant: the Galil servo loop and amplifiers sampled at their servo rate,
+// the continuous plant integrated between samples with roots located, and the discrete
+// contact state committed at ticks and roots only.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+
+#include "plant/integrator.hpp"
+#include "plant/plant_dynamics.hpp"
+#include "plant/plant_model.hpp"
+#include "plant/plant_state.hpp"
+#include "plant/servo.hpp"
+
+namespace kurmet::plant {
+
+/// Outcome of advancing the simulation, Drake SimulatorStatus-style.
+struct SimulationStatus {
+  bool ok = true;
+  double t_s = 0;
+  std::string message;
+};
+
+/// Brings the discrete contact state in line with the continuous state: touchdown below
+/// the ground, lift-off above it, break-away outside the static friction cone, sticking
+/// when a sliding point's slip velocity has reversed. Idempotent.
+void CommitContactModes(const PlantModel& model, const StateVector& y, HybridState& hybrid,
+                        PlantEvaluation& scratch);
+
+class PlantSimulator final : private OdeSystem {
+ public:
+  PlantSimulator(std::shared_ptr<const PlantModel> model, const IntegratorSettings& integrator,
+                 const StateVector& initial_state, const HybridState& initial_hybrid);
+  ~PlantSimulator() override;
+  PlantSimulator(const PlantSimulator&) = delete;
+  PlantSimulator& operator=(const PlantSimulator&) = delete;
+
+  /// One host tick: the servo loop tracks motor_setpoints_rad (motor side) and the plant
+  /// advances by the control period.
+  SimulationStatus Tick(const std::array<double, kNumActuators>& motor_setpoints_rad);
+
+  /// One host tick with the amplifier current commands given directly (servo bypassed);
+  /// for actuator-level tests and open-loop experiments.
+  SimulationStatus TickWithCurrents(const std::array<double, kNumActuators>& currents_a);
+
+  double time_s() const { return static_cast<double>(tick_) * control_period_s_; }
+  long tick_count() const { return tick_; }
+  const StateVector& state() const { return y_; }
+  const HybridState& hybrid() const { return hybrid_; }
+  const PlantInput& input() const { return input_; }
+  const PlantModel& model() const { return *model_; }
+  const std::array<ServoState, kNumActuators>& servo() const { return servo_; }
+  IntegratorStats integrator_stats() const { return integrator_->stats(); }
+
+  /// Evaluates forces and accelerations at the current state and input.
+  const PlantEvaluation& Evaluate();
+  EnergyBreakdown Energy();
+
+  /// Test fixtures: lock or release a joint (a locked joint keeps its angle, zero rate).
+  void SetJointLocked(int joint, bool locked);
+
+ private:
+  SimulationStatus Integrate(double t_stop);
+  void ApplyRoots(const std::vector<int>& direction);
+
+  // OdeSystem
+  void Derivatives(const StateVector& y, StateVector& ydot) override;
+  int num_roots() const override { return model_->num_roots; }
+  void Roots(const StateVector& y, double* g) override;
+  void AfterFixedSubstep(const StateVector& y) override;
+  void StiffLinearization(const StateVector& y, Eigen::Matrix<double, 6, 6>& M,
+                          Eigen::Matrix<double, 6, 6>& C,
+                          Eigen::Matrix<double, 6, 6>& K) override;
+
+  std::shared_ptr<const PlantModel> model_;
+  double control_period_s_;
+  int servo_samples_per_tick_;
+  long tick_ = 0;
+  double t_s_ = 0;
+  StateVector y_;
+  HybridState hybrid_;
+  PlantInput input_;
+  std::array<ServoState, kNumActuators> servo_{};
+  PlantEvaluation eval_;
+  std::unique_ptr<Integrator> integrator_;
+};
+
+}  // namespace kurmet::plant
