@@ -39,7 +39,7 @@ HeldPose MakeHeldPose(const PlantModel& model, double torso_height_m, double thi
   // Q_knee = tau_s (Eq. 2.1-2.2) must balance it.
   Kinematics kin;
   CalcKinematics(model, y, kin);
-  std::array<Matrix6d, kNumJoints> inertia;
+  std::array<SpatialInertia, kNumJoints> inertia;
   CalcBodyInertias(model, kin, inertia);
   std::array<Vector6d, kNumJoints> no_external;
   for (auto& f : no_external) f.setZero();

@@ -9,10 +9,11 @@ ContactForce CalcContactForce(const GroundParameters& g, const ContactPointState
   ContactForce f;
   if (s.mode == ContactMode::kAir) return f;
   const double penetration = -p.z();
-  // The normal spring-damper never pulls the foot down (it is clamped at zero).
-  const double normal =
-      penetration > 0.0 ? g.normal_stiffness_n_m * penetration - g.normal_damping_n_s_m * v.z()
-                        : 0.0;
+  // The normal spring-damper never pulls the foot down (it is clamped at zero). It acts
+  // from the located touchdown on, whatever the sign of the (round-off sized) penetration
+  // there: the linear damper's force jumps at impact, and that jump must fall on the restart
+  // at the root, not inside a later step.
+  const double normal = g.normal_stiffness_n_m * penetration - g.normal_damping_n_s_m * v.z();
   f.normal_n = normal > 0.0 ? normal : 0.0;
   f.potential_energy_j = penetration > 0.0
                              ? 0.5 * g.normal_stiffness_n_m * penetration * penetration

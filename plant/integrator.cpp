@@ -359,6 +359,17 @@ IntegratorSettings NamedIntegrator(const std::string& name) {
     s.method = IntegratorMethod::kExplicitEuler;
     s.fixed_step_s = 1e-4;
     s.locate_roots = false;
+  } else if (name.rfind("erk:", 0) == 0 || name.rfind("imex:", 0) == 0) {
+    // Experiment syntax: erk:<ARKODE table id>:<fixed step s, 0 = adaptive>[:<rtol>]
+    const bool erk = name[0] == 'e';
+    s.method = erk ? IntegratorMethod::kErk : IntegratorMethod::kArkImex;
+    const auto a = name.find(':'), b = name.find(':', a + 1), c = name.find(':', b + 1);
+    s.butcher_table = std::stoi(name.substr(a + 1, b - a - 1));
+    s.fixed_step_s = std::stod(name.substr(b + 1, c == std::string::npos ? std::string::npos : c - b - 1));
+    if (c != std::string::npos) {
+      s.relative_tolerance = std::stod(name.substr(c + 1));
+      s.absolute_tolerance = s.relative_tolerance * 1e-2;
+    }
   } else {
     std::string known;
     for (const auto& n : IntegratorNames()) known += " " + n;

@@ -1,6 +1,7 @@
 #include "plant/plant_dynamics.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <cmath>
 
 #include "plant/dc_motor.hpp"
@@ -20,17 +21,14 @@ Vector6d RevoluteAxis(const Vector3d& axis_W, const Vector3d& point_W) {
   return s;
 }
 
-/// Spatial inertia about the world origin of a body with orientation R and origin o.
-Matrix6d SpatialInertiaW(const BodyInertia& b, const Matrix3d& R, const Vector3d& o) {
-  Matrix6d I = Matrix6d::Zero();
-  if (b.mass_kg == 0.0) return I;
-  const Vector3d c = o + R * b.com_m;
-  const Matrix3d C = Skew(c);
-  I.topLeftCorner<3, 3>() = R * b.inertia_about_com_kg_m2 * R.transpose() + b.mass_kg * C * C.transpose();
-  I.topRightCorner<3, 3>() = b.mass_kg * C;
-  I.bottomLeftCorner<3, 3>() = b.mass_kg * C.transpose();
-  I.bottomRightCorner<3, 3>() = b.mass_kg * Matrix3d::Identity();
-  return I;
+/// R * Rz(angle) without forming Rz: only the first two columns mix.
+Matrix3d PostRotZ(const Matrix3d& R, double angle) {
+  const double c = std::cos(angle), sn = std::sin(angle);
+  Matrix3d out;
+  out.col(0) = c * R.col(0) + sn * R.col(1);
+  out.col(1) = -sn * R.col(0) + c * R.col(1);
+  out.col(2) = R.col(2);
+  return out;
 }
 
 /// Spatial motion cross product v x m.
@@ -92,12 +90,12 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const int h = kHipJoint[leg], k = kKneeJoint[leg];
     const Vector3d hip = pivot + R_WB.col(0) * model.hip_x_B_m[leg];
-    const Matrix3d R_thigh = R_W_zscrew * RotZ(y[h]);
+    const Matrix3d R_thigh = PostRotZ(R_W_zscrew, y[h]);
     const Vector3d knee = hip + R_thigh.col(0) * legs.thigh_length_m;
     kin.R_W_body[h] = R_thigh;
     kin.p_W_body[h] = hip;
     kin.axis_W[h] = RevoluteAxis(hip_axis, hip);
-    kin.R_W_body[k] = R_thigh * RotZ(y[k]);
+    kin.R_W_body[k] = PostRotZ(R_thigh, y[k]);
     kin.p_W_body[k] = knee;
     kin.axis_W[k] = RevoluteAxis(hip_axis, knee);
   }
@@ -114,7 +112,9 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
     const Matrix3d& R = kin.R_W_body[k];
     const Vector6d& v = kin.velocity_W[k];
     for (int i = 0; i < per_foot; ++i) {
-      const Vector3d p = kin.p_W_body[k] + R * model.foot_points_shank_m[i];
+      // Foot points lie in the shank x-y plane.
+      const Eigen::Vector3d& local = model.foot_points_shank_m[i];
+      const Vector3d p = kin.p_W_body[k] + local.x() * R.col(0) + local.y() * R.col(1);
       kin.p_W_point[leg * per_foot + i] = p;
       kin.v_W_point[leg * per_foot + i] = v.tail<3>() + v.head<3>().cross(p);
     }
@@ -180,17 +180,44 @@ void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantI
   }
 }
 
+SpatialInertia SpatialInertia::Of(const BodyInertia& b, const Matrix3d& R, const Vector3d& o) {
+  SpatialInertia I;
+  if (b.mass_kg == 0.0) return I;
+  const Vector3d c = o + R * b.com_m;
+  I.mass_kg = b.mass_kg;
+  I.first_moment_kg_m = b.mass_kg * c;
+  I.rotational_kg_m2 = R * b.inertia_about_com_kg_m2 * R.transpose() +
+                       b.mass_kg * (c.squaredNorm() * Matrix3d::Identity() - c * c.transpose());
+  return I;
+}
+
+Vector6d SpatialInertia::operator*(const Vector6d& v) const {
+  const auto w = v.head<3>();
+  const auto vo = v.tail<3>();
+  Vector6d f;
+  f.head<3>() = rotational_kg_m2 * w + first_moment_kg_m.cross(vo);
+  f.tail<3>() = mass_kg * vo - first_moment_kg_m.cross(w);
+  return f;
+}
+
+SpatialInertia& SpatialInertia::operator+=(const SpatialInertia& o) {
+  mass_kg += o.mass_kg;
+  first_moment_kg_m += o.first_moment_kg_m;
+  rotational_kg_m2 += o.rotational_kg_m2;
+  return *this;
+}
+
 void CalcBodyInertias(const PlantModel& model, const Kinematics& kin,
-                      std::array<Matrix6d, kNumJoints>& inertia_W) {
+                      std::array<SpatialInertia, kNumJoints>& inertia_W) {
   for (int j = 0; j < kNumJoints; ++j) {
-    inertia_W[j] = SpatialInertiaW(model.body[j], kin.R_W_body[j], kin.p_W_body[j]);
+    inertia_W[j] = SpatialInertia::Of(model.body[j], kin.R_W_body[j], kin.p_W_body[j]);
   }
 }
 
 void CalcMassMatrix(const PlantModel& model, const Kinematics& kin,
-                    const std::array<Matrix6d, kNumJoints>& inertia_W, Matrix6d& M) {
+                    const std::array<SpatialInertia, kNumJoints>& inertia_W, Matrix6d& M) {
   // Composite-rigid-body algorithm; joints on different legs do not couple (zero entries).
-  std::array<Matrix6d, kNumJoints> composite = inertia_W;
+  std::array<SpatialInertia, kNumJoints> composite = inertia_W;
   for (int j = kNumJoints - 1; j >= 0; --j) {
     if (model.parent[j] >= 0) composite[model.parent[j]] += composite[j];
   }
@@ -205,7 +232,8 @@ void CalcMassMatrix(const PlantModel& model, const Kinematics& kin,
 }
 
 Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
-                        const std::array<Matrix6d, kNumJoints>& inertia_W, const StateVector& y,
+                        const std::array<SpatialInertia, kNumJoints>& inertia_W,
+                        const StateVector& y,
                         const std::array<Vector6d, kNumJoints>& external_force_W) {
   // Recursive Newton-Euler with q'' = 0; gravity as a fictitious upward base acceleration.
   Vector6d base_acceleration;
@@ -217,7 +245,7 @@ Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
     const Vector6d& v = kin.velocity_W[j];
     acc[j] = (p < 0 ? base_acceleration : acc[p]) +
              CrossMotion(v, kin.axis_W[j] * y[state_index::kJointRate + j]);
-    const Matrix6d& I = inertia_W[j];
+    const SpatialInertia& I = inertia_W[j];
     f[j] = I * acc[j] + CrossForce(v, I * v) - external_force_W[j];
   }
   Vector6d h;
@@ -231,6 +259,11 @@ Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
 void EvaluatePlant(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
                    const StateVector& y, PlantEvaluation& eval) {
   CalcForces(model, hybrid, input, y, eval);
+  CalcAccelerations(model, hybrid, y, eval);
+}
+
+void CalcAccelerations(const PlantModel& model, const HybridState& hybrid, const StateVector& y,
+                       PlantEvaluation& eval) {
   const Kinematics& kin = eval.kinematics;
 
   // Contact forces act on the shanks: spatial force [p x F; F] about the world origin.
@@ -248,7 +281,7 @@ void EvaluatePlant(const PlantModel& model, const HybridState& hybrid, const Pla
     }
   }
 
-  std::array<Matrix6d, kNumJoints> inertia_W;
+  std::array<SpatialInertia, kNumJoints> inertia_W;
   CalcBodyInertias(model, kin, inertia_W);
   Matrix6d M;
   CalcMassMatrix(model, kin, inertia_W, M);
@@ -261,12 +294,17 @@ void EvaluatePlant(const PlantModel& model, const HybridState& hybrid, const Pla
     M(j, j) = 1.0;
     rhs[j] = 0.0;
   }
-  eval.joint_acceleration = M.ldlt().solve(rhs);
+  eval.joint_acceleration = M.llt().solve(rhs);
 }
 
 void CalcDerivatives(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
                      const StateVector& y, PlantEvaluation& eval, StateVector& ydot) {
   EvaluatePlant(model, hybrid, input, y, eval);
+  DerivativesFromEvaluation(y, eval, ydot);
+}
+
+void DerivativesFromEvaluation(const StateVector& y, const PlantEvaluation& eval,
+                               StateVector& ydot) {
   ydot.segment<kNumJoints>(state_index::kJointAngle) =
       y.segment<kNumJoints>(state_index::kJointRate);
   ydot.segment<kNumJoints>(state_index::kJointRate) = eval.joint_acceleration;
@@ -280,6 +318,11 @@ void CalcDerivatives(const PlantModel& model, const HybridState& hybrid, const P
 void CalcRoots(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
                const StateVector& y, PlantEvaluation& eval, double* g) {
   CalcForces(model, hybrid, input, y, eval);
+  RootsFromEvaluation(model, hybrid, y, eval, g);
+}
+
+void RootsFromEvaluation(const PlantModel& model, const HybridState& hybrid, const StateVector& y,
+                         const PlantEvaluation& eval, double* g) {
   int r = 0;
   for (int c = 0; c < model.num_contact_points; ++c) {
     g[r++] = eval.kinematics.p_W_point[c].z();
@@ -310,7 +353,7 @@ EnergyBreakdown CalcEnergy(const PlantModel& model, const HybridState& hybrid,
   for (int j = 0; j < kNumJoints; ++j) {
     const BodyInertia& b = model.body[j];
     if (b.mass_kg == 0.0) continue;
-    const Matrix6d I = SpatialInertiaW(b, kin.R_W_body[j], kin.p_W_body[j]);
+    const SpatialInertia I = SpatialInertia::Of(b, kin.R_W_body[j], kin.p_W_body[j]);
     e.kinetic_j += 0.5 * kin.velocity_W[j].dot(I * kin.velocity_W[j]);
     const Vector3d c = kin.p_W_body[j] + kin.R_W_body[j] * b.com_m;
     e.gravity_j += b.mass_kg * p.gravity_m_s2 * c.z();

@@ -62,6 +62,14 @@ void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantI
 void EvaluatePlant(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
                    const StateVector& y, PlantEvaluation& eval);
 
+/// Accelerations from the forces already in eval (CalcForces at the same y and hybrid).
+void CalcAccelerations(const PlantModel& model, const HybridState& hybrid, const StateVector& y,
+                       PlantEvaluation& eval);
+void DerivativesFromEvaluation(const StateVector& y, const PlantEvaluation& eval,
+                               StateVector& ydot);
+void RootsFromEvaluation(const PlantModel& model, const HybridState& hybrid, const StateVector& y,
+                         const PlantEvaluation& eval, double* g);
+
 /// y' = f(y) for the integrator; eval is scratch space.
 void CalcDerivatives(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
                      const StateVector& y, PlantEvaluation& eval, StateVector& ydot);
@@ -73,12 +81,25 @@ void CalcRoots(const PlantModel& model, const HybridState& hybrid, const PlantIn
 
 /// Mass matrix M(q) and bias h(q, q') (gravity, Coriolis and external contact forces
 /// moved to the left side: M q'' + h = tau).
+/// Spatial inertia about the world origin in compact form: mass m, first moment h = m c and
+/// rotational inertia about the origin; I * [w; v_O] = [I_O w + h x v_O; m v_O - h x w].
+struct SpatialInertia {
+  double mass_kg = 0;
+  Eigen::Vector3d first_moment_kg_m = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotational_kg_m2 = Eigen::Matrix3d::Zero();
+  static SpatialInertia Of(const BodyInertia& body, const Eigen::Matrix3d& R_W_body,
+                           const Eigen::Vector3d& p_W_body);
+  Vector6d operator*(const Vector6d& motion) const;
+  SpatialInertia& operator+=(const SpatialInertia& other);
+};
+
 void CalcBodyInertias(const PlantModel& model, const Kinematics& kin,
-                      std::array<Matrix6d, kNumJoints>& inertia_W);
+                      std::array<SpatialInertia, kNumJoints>& inertia_W);
 void CalcMassMatrix(const PlantModel& model, const Kinematics& kin,
-                    const std::array<Matrix6d, kNumJoints>& inertia_W, Matrix6d& M);
+                    const std::array<SpatialInertia, kNumJoints>& inertia_W, Matrix6d& M);
 Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
-                        const std::array<Matrix6d, kNumJoints>& inertia_W, const StateVector& y,
+                        const std::array<SpatialInertia, kNumJoints>& inertia_W,
+                        const StateVector& y,
                         const std::array<Vector6d, kNumJoints>& external_force_W);
 
 struct EnergyBreakdown {

@@ -13,12 +13,13 @@ constexpr int kMaxRootsPerInterval = 500;
 
 }  // namespace
 
-void CommitContactModes(const PlantModel& model, const StateVector& y, HybridState& hybrid,
-                        PlantEvaluation& eval) {
+bool CommitContactModes(const PlantModel& model, const StateVector& y, HybridState& hybrid,
+                        PlantEvaluation& eval, bool forces_current) {
   const PlantInput no_input;  // contact forces do not depend on the motor input
+  bool any_change = false;
   // Two passes reach a fixed point: air -> stick -> slip, or slip -> stick.
   for (int pass = 0; pass < 3; ++pass) {
-    CalcForces(model, hybrid, no_input, y, eval);
+    if (pass > 0 || !forces_current) CalcForces(model, hybrid, no_input, y, eval);
     bool changed = false;
     for (int c = 0; c < model.num_contact_points; ++c) {
       ContactPointState& s = hybrid.contact[c];
@@ -41,8 +42,10 @@ void CommitContactModes(const PlantModel& model, const StateVector& y, HybridSta
         changed = true;
       }
     }
-    if (!changed) return;
+    if (!changed) return any_change;
+    any_change = true;
   }
+  return any_change;
 }
 
 PlantSimulator::PlantSimulator(std::shared_ptr<const PlantModel> model,
@@ -59,7 +62,7 @@ PlantSimulator::PlantSimulator(std::shared_ptr<const PlantModel> model,
     hybrid_ = InitialHybridState(*model_);
     hybrid_.joint_locked = initial_hybrid.joint_locked;
   }
-  CommitContactModes(*model_, y_, hybrid_, eval_);
+  CommitContactModes(*model_, y_, hybrid_, eval_, false);
   integrator_ = MakeIntegrator(integrator, *this);
 }
 
@@ -68,14 +71,33 @@ PlantSimulator::~PlantSimulator() = default;
 void PlantSimulator::SetJointLocked(int joint, bool locked) {
   hybrid_.joint_locked[joint] = locked;
   if (locked) JointRate(y_, joint) = 0.0;
+  forces_valid_ = false;
+}
+
+void PlantSimulator::Forces(const StateVector& y) {
+  if (forces_valid_ && y == forces_y_) return;
+  CalcForces(*model_, hybrid_, input_, y, eval_);
+  forces_y_ = y;
+  forces_valid_ = true;
+}
+
+void PlantSimulator::Commit(const StateVector& y) {
+  Forces(y);
+  // CommitContactModes evaluates without input; the cache holds the full forces only if
+  // nothing changed, and the motor terms are recomputed on the next Forces() call anyway.
+  if (CommitContactModes(*model_, y, hybrid_, eval_, true)) forces_valid_ = false;
 }
 
 const PlantEvaluation& PlantSimulator::Evaluate() {
+  forces_valid_ = false;
   EvaluatePlant(*model_, hybrid_, input_, y_, eval_);
   return eval_;
 }
 
-EnergyBreakdown PlantSimulator::Energy() { return CalcEnergy(*model_, hybrid_, y_, eval_); }
+EnergyBreakdown PlantSimulator::Energy() {
+  forces_valid_ = false;
+  return CalcEnergy(*model_, hybrid_, y_, eval_);
+}
 
 SimulationStatus PlantSimulator::Tick(const std::array<double, kNumActuators>& setpoints) {
   const auto& p = model_->parameters;
@@ -87,6 +109,7 @@ SimulationStatus PlantSimulator::Tick(const std::array<double, kNumActuators>& s
       input_.commanded_current_a[a] =
           ServoSample(p.position_loop, p.amplifier, servo_[a], setpoints[a], measured);
     }
+    forces_valid_ = false;
     const double t_stop =
         static_cast<double>(tick_) * control_period_s_ + (k + 1) * servo_period;
     SimulationStatus status = Integrate(t_stop);
@@ -99,6 +122,7 @@ SimulationStatus PlantSimulator::Tick(const std::array<double, kNumActuators>& s
 
 SimulationStatus PlantSimulator::TickWithCurrents(const std::array<double, kNumActuators>& currents) {
   input_.commanded_current_a = currents;
+  forces_valid_ = false;
   SimulationStatus status = Integrate(static_cast<double>(tick_ + 1) * control_period_s_);
   if (!status.ok) return status;
   ++tick_;
@@ -133,18 +157,22 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
   }
   // Discrete state is committed at the sample: consistency, and a sliding point's slip
   // direction follows its velocity.
-  CommitContactModes(*model_, y_, hybrid_, eval_);
+  Commit(y_);
   for (int c = 0; c < model_->num_contact_points; ++c) {
     ContactPointState& s = hybrid_.contact[c];
     if (s.mode != ContactMode::kSlip) continue;
     const Eigen::Vector2d v = eval_.kinematics.v_W_point[c].head<2>();
-    if (v.norm() > kSlipDirectionMinSpeed_m_s) s.slip_direction = v.normalized();
+    if (v.norm() > kSlipDirectionMinSpeed_m_s) {
+      s.slip_direction = v.normalized();
+      forces_valid_ = false;
+    }
   }
   return SimulationStatus{true, t_s_, {}};
 }
 
 void PlantSimulator::ApplyRoots(const std::vector<int>& direction) {
-  CalcForces(*model_, hybrid_, input_, y_, eval_);
+  Forces(y_);
+  forces_valid_ = false;  // modes may change below
   for (int c = 0; c < model_->num_contact_points; ++c) {
     ContactPointState& s = hybrid_.contact[c];
     const Eigen::Vector3d& p = eval_.kinematics.p_W_point[c];
@@ -161,31 +189,33 @@ void PlantSimulator::ApplyRoots(const std::vector<int>& direction) {
     }
   }
   // A point that touched down outside the friction cone slides at once, and so on.
-  CommitContactModes(*model_, y_, hybrid_, eval_);
+  CommitContactModes(*model_, y_, hybrid_, eval_, false);
+  forces_valid_ = false;
 }
 
 void PlantSimulator::Derivatives(const StateVector& y, StateVector& ydot) {
-  CalcDerivatives(*model_, hybrid_, input_, y, eval_, ydot);
+  Forces(y);
+  CalcAccelerations(*model_, hybrid_, y, eval_);
+  DerivativesFromEvaluation(y, eval_, ydot);
   for (int j = 0; j < kNumJoints; ++j) {
     if (hybrid_.joint_locked[j]) ydot[state_index::kJointAngle + j] = 0.0;
   }
 }
 
 void PlantSimulator::Roots(const StateVector& y, double* g) {
-  CalcRoots(*model_, hybrid_, input_, y, eval_, g);
+  Forces(y);
+  RootsFromEvaluation(*model_, hybrid_, y, eval_, g);
 }
 
-void PlantSimulator::AfterFixedSubstep(const StateVector& y) {
-  CommitContactModes(*model_, y, hybrid_, eval_);
-}
+void PlantSimulator::AfterFixedSubstep(const StateVector& y) { Commit(y); }
 
 void PlantSimulator::StiffLinearization(const StateVector& y, Eigen::Matrix<double, 6, 6>& M,
                                         Eigen::Matrix<double, 6, 6>& C,
                                         Eigen::Matrix<double, 6, 6>& K) {
   const auto& g = model_->parameters.ground;
-  CalcForces(*model_, hybrid_, input_, y, eval_);
+  Forces(y);
   const Kinematics& kin = eval_.kinematics;
-  std::array<Matrix6d, kNumJoints> inertia_W;
+  std::array<SpatialInertia, kNumJoints> inertia_W;
   CalcBodyInertias(*model_, kin, inertia_W);
   CalcMassMatrix(*model_, kin, inertia_W, M);
   C.setZero();

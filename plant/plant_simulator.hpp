@@ -24,9 +24,10 @@ struct SimulationStatus {
 
 /// Brings the discrete contact state in line with the continuous state: touchdown below
 /// the ground, lift-off above it, break-away outside the static friction cone, sticking
-/// when a sliding point's slip velocity has reversed. Idempotent.
-void CommitContactModes(const PlantModel& model, const StateVector& y, HybridState& hybrid,
-                        PlantEvaluation& scratch);
+/// when a sliding point's slip velocity has reversed. Idempotent. forces_current says that
+/// scratch already holds CalcForces at (y, hybrid). Returns true if any mode changed.
+bool CommitContactModes(const PlantModel& model, const StateVector& y, HybridState& hybrid,
+                        PlantEvaluation& scratch, bool forces_current);
 
 class PlantSimulator final : private OdeSystem {
  public:
@@ -62,6 +63,9 @@ class PlantSimulator final : private OdeSystem {
 
  private:
   SimulationStatus Integrate(double t_stop);
+  // Forces at y, reused while neither y, the modes nor the input changed.
+  void Forces(const StateVector& y);
+  void Commit(const StateVector& y);
   void ApplyRoots(const std::vector<int>& direction);
 
   // OdeSystem
@@ -83,6 +87,8 @@ class PlantSimulator final : private OdeSystem {
   PlantInput input_;
   std::array<ServoState, kNumActuators> servo_{};
   PlantEvaluation eval_;
+  StateVector forces_y_ = StateVector::Zero();
+  bool forces_valid_ = false;
   std::unique_ptr<Integrator> integrator_;
 };
 
