@@ -10,6 +10,8 @@ add_library(kurmet_plant
   plant_sample.cpp
   plant_simulator.cpp
   rigid_body_inertia.cpp
+  sensors.cpp
+  simulated_robot.cpp
 )
 target_include_directories(kurmet_plant PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(kurmet_plant PRIVATE KURMET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

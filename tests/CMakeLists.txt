@@ -1,3 +1,6 @@
-# Tests: tests/<module>/ beside the behaviour they pin. Fast by default; long checks carry the
-# CTest label "long" (ctest -L long).
+# Tests live in tests/<module>/ beside the behaviour they pin. Fast by default; long checks
+# carry the CTest label "long" (run them with ctest -L long; CI runs both).
 include(GoogleTest)
+add_subdirectory(plant)
+add_subdirectory(control)
+add_subdirectory(clients)

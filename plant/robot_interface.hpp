@@ -1,0 +1,49 @@
+// The one interface every controller talks to: read the sensors, write motor setpoints,
+// once per control tick (1 kHz). Implemented by the simulated robot (plant/) and, later,
+// by the Galil DMC-4040 link; controllers never know which one runs.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace kurmet::plant {
+
+inline constexpr int kNumMotors = 4;  // right thigh, right shank, left thigh, left shank
+
+/// What the host receives from the Galil each tick, in the Galil's own units.
+struct SensorReadings {
+  double t_s = 0;
+  std::array<std::int64_t, kNumMotors> motor_counts{};  // motor encoders, motor side
+  std::int64_t boom_yaw_counts = 0;    // theta_B1
+  std::int64_t boom_pitch_counts = 0;  // theta_B2 (pi/2 when the boom is level)
+  std::int64_t torso_counts = 0;       // theta_torso (pinned)
+  std::array<std::int32_t, 4> joint_potentiometer_adc{};  // right hip, right knee, left hip, left knee
+  std::array<bool, 2> foot_contact{};                     // right, left foot switches
+};
+
+/// Motor position setpoints for the coming tick (motor side, rad): the Galil's contour.
+struct MotorCommand {
+  std::array<double, kNumMotors> motor_setpoint_rad{};
+};
+
+struct RobotStatus {
+  bool ok = true;
+  std::string message;  // why not ok
+};
+
+class RobotInterface {
+ public:
+  virtual ~RobotInterface() = default;
+  virtual std::string backend() const = 0;
+  virtual double control_period_s() const = 0;
+  /// Sensors at the current tick.
+  virtual SensorReadings Read() = 0;
+  /// Sends the setpoints and returns once the tick they apply to has elapsed.
+  virtual RobotStatus Write(const MotorCommand& command) = 0;
+  /// Safe stop: the motors hold the positions they have now, for every later tick, until
+  /// a new command is written.
+  virtual RobotStatus HoldMotors() = 0;
+};
+
+}  // namespace kurmet::plant

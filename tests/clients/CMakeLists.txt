@@ -1,0 +1,1 @@
+# tests/clients: see the files beside this one.

@@ -1,0 +1,1 @@
+# tests/control: see the files beside this one.

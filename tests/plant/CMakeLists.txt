@@ -1,0 +1,1 @@
+# tests/plant: see the files beside this one.
