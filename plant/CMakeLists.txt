@@ -20,3 +20,4 @@ target_link_libraries(kurmet_plant
   PRIVATE kurmet_warnings yaml-cpp
           SUNDIALS::arkode_shared SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
+add_subdirectory(bench)

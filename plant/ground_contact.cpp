@@ -4,10 +4,14 @@
 
 namespace kurmet::plant {
 
-ContactForce CalcContactForce(const GroundParameters& g, const ContactPointState& s,
-                              const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
-  ContactForce f;
-  if (s.mode == ContactMode::kAir) return f;
+void CalcContactForce(const GroundParameters& g, const ContactPointState& s,
+                      const Eigen::Vector3d& p, const Eigen::Vector3d& v, ContactForce& f) {
+  if (s.mode == ContactMode::kAir) {
+    f = ContactForce{};
+    return;
+  }
+  f.stick_margin_n = 1;
+  f.slip_speed_m_s = 1;
   const double penetration = -p.z();
   // The normal spring-damper never pulls the foot down (it is clamped at zero). It acts
   // from the located touchdown on, whatever the sign of the (round-off sized) penetration
@@ -29,7 +33,6 @@ ContactForce CalcContactForce(const GroundParameters& g, const ContactPointState
     f.slip_speed_m_s = v.head<2>().dot(s.slip_direction);
   }
   f.force_W_n << tangential, f.normal_n;
-  return f;
 }
 
 ContactPointState Touchdown(const Eigen::Vector3d& p) {

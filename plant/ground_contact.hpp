@@ -39,9 +39,19 @@ struct ContactForce {
   double potential_energy_j = 0;
 };
 
-/// Force on a contact point at world position p and velocity v in the given mode.
-ContactForce CalcContactForce(const GroundParameters& g, const ContactPointState& s,
-                              const Eigen::Vector3d& p_W_m, const Eigen::Vector3d& v_W_m_s);
+/// Force on a contact point at world position p and velocity v in the given mode, written
+/// into out (the hot path: no temporaries).
+void CalcContactForce(const GroundParameters& g, const ContactPointState& s,
+                      const Eigen::Vector3d& p_W_m, const Eigen::Vector3d& v_W_m_s,
+                      ContactForce& out);
+
+inline ContactForce CalcContactForce(const GroundParameters& g, const ContactPointState& s,
+                                     const Eigen::Vector3d& p_W_m,
+                                     const Eigen::Vector3d& v_W_m_s) {
+  ContactForce f;
+  CalcContactForce(g, s, p_W_m, v_W_m_s, f);
+  return f;
+}
 
 /// Mode changes. Each returns the new state of a point at (p, v) with force f computed in
 /// its previous mode.

@@ -122,7 +122,20 @@ class ErkIntegrator final : public SundialsBase {
     if (mem_ == nullptr) throw std::runtime_error("ERKStepCreate failed");
     Check(ERKStepSetUserData(mem_, this), "ERKStepSetUserData");
     Check(ERKStepSStolerances(mem_, s.relative_tolerance, s.absolute_tolerance), "ERKStepSStolerances");
-    if (s.butcher_table >= 0) {
+    if (s.lagrange_interpolant) {
+      Check(ERKStepSetInterpolantType(mem_, ARK_INTERP_LAGRANGE), "ERKStepSetInterpolantType");
+    }
+    if (s.classic_rk4) {
+      // Kutta's classic fourth-order tableau; ARKODE has no built-in 4-stage order-4 ERK.
+      const realtype c[4] = {0.0, 0.5, 0.5, 1.0};
+      const realtype A[16] = {0, 0, 0, 0, 0.5, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 1.0, 0};
+      const realtype b[4] = {1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6};
+      ARKodeButcherTable table = ARKodeButcherTable_Create(4, 4, 0, const_cast<realtype*>(c),
+                                                           const_cast<realtype*>(A),
+                                                           const_cast<realtype*>(b), nullptr);
+      Check(ERKStepSetTable(mem_, table), "ERKStepSetTable");
+      ARKodeButcherTable_Free(table);
+    } else if (s.butcher_table >= 0) {
       Check(ERKStepSetTableNum(mem_, static_cast<ARKODE_ERKTableID>(s.butcher_table)), "ERKStepSetTableNum");
     }
     if (s.fixed_step_s > 0) Check(ERKStepSetFixedStep(mem_, s.fixed_step_s), "ERKStepSetFixedStep");
@@ -322,8 +335,9 @@ std::unique_ptr<Integrator> MakeIntegrator(const IntegratorSettings& s, OdeSyste
 }
 
 std::vector<std::string> IntegratorNames() {
-  return {"reference", "default", "erk-bs3-adaptive", "erk-rk4-fixed-0.25ms", "imex-ark324-fixed-1ms",
-          "imex-ark324-adaptive", "cvode-bdf", "euler-0.1ms"};
+  return {"reference",          "erk-rk4-fixed-1ms", "erk-rk4-fixed-0.5ms",
+          "erk-zonneveld-fixed-0.25ms", "erk-bs3-adaptive", "imex-ark324-fixed-1ms",
+          "imex-ark324-adaptive", "cvode-bdf",         "euler-0.1ms"};
 }
 
 IntegratorSettings NamedIntegrator(const std::string& name) {
@@ -339,11 +353,11 @@ IntegratorSettings NamedIntegrator(const std::string& name) {
     s.butcher_table = ARKODE_BOGACKI_SHAMPINE_4_2_3;
     s.relative_tolerance = 1e-5;
     s.absolute_tolerance = 1e-7;
-  } else if (name == "erk-rk4-fixed-0.25ms") {
+  } else if (name == "erk-zonneveld-fixed-0.25ms") {
     s.method = IntegratorMethod::kErk;
     s.butcher_table = ARKODE_ZONNEVELD_5_3_4;
     s.fixed_step_s = 0.25e-3;
-  } else if (name == "imex-ark324-fixed-1ms" || name == "default") {
+  } else if (name == "imex-ark324-fixed-1ms") {
     s.method = IntegratorMethod::kArkImex;
     s.fixed_step_s = 1e-3;
   } else if (name == "imex-ark324-adaptive") {
@@ -359,6 +373,12 @@ IntegratorSettings NamedIntegrator(const std::string& name) {
     s.method = IntegratorMethod::kExplicitEuler;
     s.fixed_step_s = 1e-4;
     s.locate_roots = false;
+  } else if (name == "default" || name == "erk-rk4-fixed-1ms" || name == "erk-rk4-fixed-0.5ms") {
+    s.method = IntegratorMethod::kErk;
+    s.classic_rk4 = true;
+    s.lagrange_interpolant = true;
+    s.fixed_step_s = name == "erk-rk4-fixed-0.5ms" ? 0.5e-3 : 1e-3;
+    if (name == "default") s.name = "erk-rk4-fixed-1ms";
   } else if (name.rfind("erk:", 0) == 0 || name.rfind("imex:", 0) == 0) {
     // Experiment syntax: erk:<ARKODE table id>:<fixed step s, 0 = adaptive>[:<rtol>]
     const bool erk = name[0] == 'e';
@@ -366,6 +386,8 @@ IntegratorSettings NamedIntegrator(const std::string& name) {
     const auto a = name.find(':'), b = name.find(':', a + 1), c = name.find(':', b + 1);
     s.butcher_table = std::stoi(name.substr(a + 1, b - a - 1));
     s.fixed_step_s = std::stod(name.substr(b + 1, c == std::string::npos ? std::string::npos : c - b - 1));
+    s.lagrange_interpolant = s.butcher_table >= 100;  // experiment flag: table id + 100
+    if (s.butcher_table >= 100) s.butcher_table -= 100;
     if (c != std::string::npos) {
       s.relative_tolerance = std::stod(name.substr(c + 1));
       s.absolute_tolerance = s.relative_tolerance * 1e-2;

@@ -46,12 +46,16 @@ struct IntegratorSettings {
   double relative_tolerance = 1e-6;
   double absolute_tolerance = 1e-8;
   int butcher_table = -1;           // ARKODE table id; -1: the method's default
+  bool classic_rk4 = false;         // ERK: the classic 4-stage RK4 tableau (fixed step only)
+  bool lagrange_interpolant = false;  // ARKODE: Lagrange dense output (no extra RHS per step)
   bool locate_roots = true;
   int max_order = 5;                // CVODE
 };
 
 /// The named configurations: "reference" (tight adaptive DP5, for accuracy checks) and the
-/// ones the benchmark compares; "default" is the production choice.
+/// ones the benchmark compares; "default" is the production choice, chosen by measurement
+/// (docs/PERFORMANCE.md): classic RK4 at a fixed 1 ms step, one step per control tick, with
+/// roots located and ARKODE's Lagrange dense output (no extra right-hand side per step).
 IntegratorSettings NamedIntegrator(const std::string& name);
 std::vector<std::string> IntegratorNames();
 

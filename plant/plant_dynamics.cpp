@@ -71,60 +71,79 @@ void LinkAngles(const StateVector& y, std::array<double, kNumActuators>& angle,
   }
 }
 
-void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& kin) {
+void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& kin,
+                    const HybridState* hybrid) {
   const auto& legs = model.parameters.legs;
-  const Vector3d& pivot = model.pivot_W_m;
-  const Matrix3d R_WY = RotZ(y[kBoomYaw]);
-  const Matrix3d R_WB = R_WY * RotY(-y[kBoomElevation]);
+  kin.R_WB = RotZ(y[kBoomYaw]) * RotY(-y[kBoomElevation]);
+  const Matrix3d& R_WB = kin.R_WB;
 
-  kin.R_W_body[kBoomYaw] = R_WY;
-  kin.p_W_body[kBoomYaw] = pivot;
-  kin.axis_W[kBoomYaw] = RevoluteAxis(Vector3d::UnitZ(), pivot);
-  kin.R_W_body[kBoomElevation] = R_WB;
-  kin.p_W_body[kBoomElevation] = pivot;
-  // Positive elevation raises the boom end: a turn about -y of the yaw frame.
-  kin.axis_W[kBoomElevation] = RevoluteAxis(-R_WY.col(1), pivot);
+  // Boom joints turn about axes through the pivot (the origin of B): yaw about world z,
+  // elevation about -y of the yaw frame (= -y of B).
+  kin.R_B_body[kBoomYaw] = Matrix3d::Identity();
+  kin.p_B_body[kBoomYaw].setZero();
+  kin.axis_B[kBoomYaw] << R_WB.row(2).transpose(), 0, 0, 0;
+  kin.R_B_body[kBoomElevation] = Matrix3d::Identity();
+  kin.p_B_body[kBoomElevation].setZero();
+  kin.axis_B[kBoomElevation] << 0, -1, 0, 0, 0, 0;
 
-  const Vector3d hip_axis = R_WB.col(0);  // all leg joints turn about the boom direction
-  const Matrix3d R_W_zscrew = R_WB * model.R_B_zscrew;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const int h = kHipJoint[leg], k = kKneeJoint[leg];
-    const Vector3d hip = pivot + R_WB.col(0) * model.hip_x_B_m[leg];
-    const Matrix3d R_thigh = PostRotZ(R_W_zscrew, y[h]);
+    const Vector3d hip(model.hip_x_B_m[leg], 0, 0);
+    const Matrix3d R_thigh = PostRotZ(model.R_B_zscrew, y[h]);
     const Vector3d knee = hip + R_thigh.col(0) * legs.thigh_length_m;
-    kin.R_W_body[h] = R_thigh;
-    kin.p_W_body[h] = hip;
-    kin.axis_W[h] = RevoluteAxis(hip_axis, hip);
-    kin.R_W_body[k] = PostRotZ(R_thigh, y[k]);
-    kin.p_W_body[k] = knee;
-    kin.axis_W[k] = RevoluteAxis(hip_axis, knee);
+    kin.R_B_body[h] = R_thigh;
+    kin.p_B_body[h] = hip;
+    kin.axis_B[h] = RevoluteAxis(Vector3d::UnitX(), hip);
+    kin.R_B_body[k] = PostRotZ(R_thigh, y[k]);
+    kin.p_B_body[k] = knee;
+    kin.axis_B[k] = RevoluteAxis(Vector3d::UnitX(), knee);
   }
 
   for (int j = 0; j < kNumJoints; ++j) {
     const int p = model.parent[j];
-    kin.velocity_W[j] = (p < 0 ? Vector6d::Zero() : kin.velocity_W[p]) +
-                        kin.axis_W[j] * y[state_index::kJointRate + j];
+    kin.velocity_B[j] = (p < 0 ? Vector6d::Zero() : kin.velocity_B[p]) +
+                        kin.axis_B[j] * y[state_index::kJointRate + j];
   }
 
   const int per_foot = model.parameters.foot.contact_points;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const int k = kKneeJoint[leg];
-    const Matrix3d& R = kin.R_W_body[k];
-    const Vector6d& v = kin.velocity_W[k];
+    const Matrix3d& R = kin.R_B_body[k];
+    const Vector6d& v = kin.velocity_B[k];
     for (int i = 0; i < per_foot; ++i) {
+      const int c = leg * per_foot + i;
       // Foot points lie in the shank x-y plane.
       const Eigen::Vector3d& local = model.foot_points_shank_m[i];
-      const Vector3d p = kin.p_W_body[k] + local.x() * R.col(0) + local.y() * R.col(1);
-      kin.p_W_point[leg * per_foot + i] = p;
-      kin.v_W_point[leg * per_foot + i] = v.tail<3>() + v.head<3>().cross(p);
+      const Vector3d p = kin.p_B_body[k] + local.x() * R.col(0) + local.y() * R.col(1);
+      kin.p_B_point[c] = p;
+      kin.p_W_point[c] = model.pivot_W_m + R_WB * p;
+      if (hybrid == nullptr || hybrid->contact[c].mode != ContactMode::kAir) {
+        kin.v_W_point[c] = R_WB * (v.tail<3>() + v.head<3>().cross(p));
+      }
     }
   }
+}
+
+Vector6d SolveMassMatrix(const Matrix6d& M, const Vector6d& b) {
+  using Eigen::Matrix2d;
+  using Eigen::Vector2d;
+  const Matrix2d A = M.topLeftCorner<2, 2>();
+  const Eigen::Matrix<double, 2, 2> Br = M.block<2, 2>(0, 2), Bl = M.block<2, 2>(0, 4);
+  const Matrix2d Lr_inv = M.block<2, 2>(2, 2).inverse(), Ll_inv = M.block<2, 2>(4, 4).inverse();
+  const Vector2d br = b.segment<2>(2), bl = b.segment<2>(4);
+  const Matrix2d Br_Lr = Br * Lr_inv, Bl_Ll = Bl * Ll_inv;
+  const Matrix2d schur = A - Br_Lr * Br.transpose() - Bl_Ll * Bl.transpose();
+  Vector6d x;
+  x.head<2>() = schur.inverse() * (b.head<2>() - Br_Lr * br - Bl_Ll * bl);
+  x.segment<2>(2) = Lr_inv * (br - Br.transpose() * x.head<2>());
+  x.segment<2>(4) = Ll_inv * (bl - Bl.transpose() * x.head<2>());
+  return x;
 }
 
 void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
                 const StateVector& y, PlantEvaluation& eval) {
   const PlantParameters& p = model.parameters;
-  CalcKinematics(model, y, eval.kinematics);
+  CalcKinematics(model, y, eval.kinematics, &hybrid);
   LinkAngles(y, eval.link_angle_rad, eval.link_rate_rad_s);
 
   // Actuators: USEA torque on each link, motor current and gearbox reaction.
@@ -173,9 +192,15 @@ void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantI
     eval.foot_force_W_n[leg].setZero();
     for (int i = 0; i < per_foot; ++i) {
       const int c = leg * per_foot + i;
-      eval.contact[c] = CalcContactForce(p.ground, hybrid.contact[c], kin.p_W_point[c],
-                                         kin.v_W_point[c]);
-      eval.foot_force_W_n[leg] += eval.contact[c].force_W_n;
+      ContactForce& f = eval.contact[c];
+      if (hybrid.contact[c].mode == ContactMode::kAir) {
+        f.force_W_n.setZero();
+        f.normal_n = 0;
+        f.potential_energy_j = 0;
+        continue;
+      }
+      CalcContactForce(p.ground, hybrid.contact[c], kin.p_W_point[c], kin.v_W_point[c], f);
+      eval.foot_force_W_n[leg] += f.force_W_n;
     }
   }
 }
@@ -210,7 +235,7 @@ SpatialInertia& SpatialInertia::operator+=(const SpatialInertia& o) {
 void CalcBodyInertias(const PlantModel& model, const Kinematics& kin,
                       std::array<SpatialInertia, kNumJoints>& inertia_W) {
   for (int j = 0; j < kNumJoints; ++j) {
-    inertia_W[j] = SpatialInertia::Of(model.body[j], kin.R_W_body[j], kin.p_W_body[j]);
+    inertia_W[j] = SpatialInertia::Of(model.body[j], kin.R_B_body[j], kin.p_B_body[j]);
   }
 }
 
@@ -223,10 +248,10 @@ void CalcMassMatrix(const PlantModel& model, const Kinematics& kin,
   }
   M.setZero();
   for (int i = 0; i < kNumJoints; ++i) {
-    const Vector6d F = composite[i] * kin.axis_W[i];
-    M(i, i) = kin.axis_W[i].dot(F);
+    const Vector6d F = composite[i] * kin.axis_B[i];
+    M(i, i) = kin.axis_B[i].dot(F);
     for (int j = model.parent[i]; j >= 0; j = model.parent[j]) {
-      M(i, j) = M(j, i) = kin.axis_W[j].dot(F);
+      M(i, j) = M(j, i) = kin.axis_B[j].dot(F);
     }
   }
 }
@@ -235,22 +260,23 @@ Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
                         const std::array<SpatialInertia, kNumJoints>& inertia_W,
                         const StateVector& y,
                         const std::array<Vector6d, kNumJoints>& external_force_W) {
-  // Recursive Newton-Euler with q'' = 0; gravity as a fictitious upward base acceleration.
+  // Recursive Newton-Euler with q'' = 0; gravity as a fictitious upward acceleration of the
+  // base (world +z, expressed in B).
   Vector6d base_acceleration;
-  base_acceleration << 0, 0, 0, 0, 0, model.parameters.gravity_m_s2;
+  base_acceleration << 0, 0, 0, model.parameters.gravity_m_s2 * kin.R_WB.row(2).transpose();
   std::array<Vector6d, kNumJoints> f;
   std::array<Vector6d, kNumJoints> acc;
   for (int j = 0; j < kNumJoints; ++j) {
     const int p = model.parent[j];
-    const Vector6d& v = kin.velocity_W[j];
+    const Vector6d& v = kin.velocity_B[j];
     acc[j] = (p < 0 ? base_acceleration : acc[p]) +
-             CrossMotion(v, kin.axis_W[j] * y[state_index::kJointRate + j]);
+             CrossMotion(v, kin.axis_B[j] * y[state_index::kJointRate + j]);
     const SpatialInertia& I = inertia_W[j];
     f[j] = I * acc[j] + CrossForce(v, I * v) - external_force_W[j];
   }
   Vector6d h;
   for (int j = kNumJoints - 1; j >= 0; --j) {
-    h[j] = kin.axis_W[j].dot(f[j]);
+    h[j] = kin.axis_B[j].dot(f[j]);
     if (model.parent[j] >= 0) f[model.parent[j]] += f[j];
   }
   return h;
@@ -266,7 +292,7 @@ void CalcAccelerations(const PlantModel& model, const HybridState& hybrid, const
                        PlantEvaluation& eval) {
   const Kinematics& kin = eval.kinematics;
 
-  // Contact forces act on the shanks: spatial force [p x F; F] about the world origin.
+  // Contact forces act on the shanks: spatial force [p x F; F] about the pivot, in B.
   std::array<Vector6d, kNumJoints> external;
   for (auto& e : external) e.setZero();
   const int per_foot = model.parameters.foot.contact_points;
@@ -274,9 +300,9 @@ void CalcAccelerations(const PlantModel& model, const HybridState& hybrid, const
     Vector6d& e = external[kKneeJoint[leg]];
     for (int i = 0; i < per_foot; ++i) {
       const int c = leg * per_foot + i;
-      const Vector3d& F = eval.contact[c].force_W_n;
-      if (F.isZero(0.0)) continue;
-      e.head<3>() += kin.p_W_point[c].cross(F);
+      if (hybrid.contact[c].mode == ContactMode::kAir) continue;
+      const Vector3d F = kin.R_WB.transpose() * eval.contact[c].force_W_n;
+      e.head<3>() += kin.p_B_point[c].cross(F);
       e.tail<3>() += F;
     }
   }
@@ -294,7 +320,7 @@ void CalcAccelerations(const PlantModel& model, const HybridState& hybrid, const
     M(j, j) = 1.0;
     rhs[j] = 0.0;
   }
-  eval.joint_acceleration = M.llt().solve(rhs);
+  eval.joint_acceleration = SolveMassMatrix(M, rhs);
 }
 
 void CalcDerivatives(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
@@ -347,16 +373,18 @@ EnergyBreakdown CalcEnergy(const PlantModel& model, const HybridState& hybrid,
                            const StateVector& y, PlantEvaluation& eval) {
   PlantInput no_input;
   CalcForces(model, hybrid, no_input, y, eval);
+  CalcKinematics(model, y, eval.kinematics);  // all point velocities
   const Kinematics& kin = eval.kinematics;
   const PlantParameters& p = model.parameters;
   EnergyBreakdown e;
   for (int j = 0; j < kNumJoints; ++j) {
     const BodyInertia& b = model.body[j];
     if (b.mass_kg == 0.0) continue;
-    const SpatialInertia I = SpatialInertia::Of(b, kin.R_W_body[j], kin.p_W_body[j]);
-    e.kinetic_j += 0.5 * kin.velocity_W[j].dot(I * kin.velocity_W[j]);
-    const Vector3d c = kin.p_W_body[j] + kin.R_W_body[j] * b.com_m;
-    e.gravity_j += b.mass_kg * p.gravity_m_s2 * c.z();
+    const SpatialInertia I = SpatialInertia::Of(b, kin.R_B_body[j], kin.p_B_body[j]);
+    e.kinetic_j += 0.5 * kin.velocity_B[j].dot(I * kin.velocity_B[j]);
+    const Vector3d c_W =
+        model.pivot_W_m + kin.R_WB * (kin.p_B_body[j] + kin.R_B_body[j] * b.com_m);
+    e.gravity_j += b.mass_kg * p.gravity_m_s2 * c_W.z();
   }
   for (int a = 0; a < kNumActuators; ++a) {
     const double w = y[state_index::kMotorRate + a];

@@ -22,13 +22,21 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 inline constexpr int kMaxContactPoints = 62;
 
 /// Positions, orientations and velocities of the tree.
+///
+/// The dynamics is evaluated in the boom frame B with spatial vectors about the boom pivot:
+/// there the boom + torso inertia is constant, the hips lie on the x axis and every leg
+/// joint turns about x. The equations are those of world coordinates rotated and shifted by
+/// one fixed transform at the instant, which preserves every cross product, so nothing else
+/// changes. Contact points are also given in world coordinates for the ground model.
 struct Kinematics {
-  std::array<Eigen::Matrix3d, kNumJoints> R_W_body;   // body orientation in world
-  std::array<Eigen::Vector3d, kNumJoints> p_W_body;   // body frame origin in world
-  std::array<Vector6d, kNumJoints> axis_W;            // joint spatial axis (about W origin)
-  std::array<Vector6d, kNumJoints> velocity_W;        // body spatial velocity
+  Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();  // boom frame orientation in world
+  std::array<Eigen::Matrix3d, kNumJoints> R_B_body;    // body orientation in B
+  std::array<Eigen::Vector3d, kNumJoints> p_B_body;    // body frame origin in B (from pivot)
+  std::array<Vector6d, kNumJoints> axis_B;             // joint spatial axis (about the pivot)
+  std::array<Vector6d, kNumJoints> velocity_B;         // body spatial velocity
+  std::array<Eigen::Vector3d, kMaxContactPoints> p_B_point;
   std::array<Eigen::Vector3d, kMaxContactPoints> p_W_point;
-  std::array<Eigen::Vector3d, kMaxContactPoints> v_W_point;
+  std::array<Eigen::Vector3d, kMaxContactPoints> v_W_point;  // see CalcKinematics
 };
 
 /// Everything one evaluation of the plant computes; reused as a workspace.
@@ -51,8 +59,15 @@ struct PlantEvaluation {
 void LinkAngles(const StateVector& y, std::array<double, kNumActuators>& angle,
                 std::array<double, kNumActuators>& rate);
 
-/// Kinematics only (positions, velocities, contact points).
-void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& kin);
+/// Kinematics only (positions, velocities, contact points). With a hybrid state, contact
+/// point velocities are computed only for points on the ground (the others are left as
+/// they were); without one, for all points.
+void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& kin,
+                    const HybridState* hybrid = nullptr);
+
+/// Solves M x = b exploiting the tree's structure: the two legs couple only through the
+/// boom (2x2 blocks and a 2x2 Schur complement).
+Vector6d SolveMassMatrix(const Matrix6d& M, const Vector6d& b);
 
 /// Forces (no mass matrix): USEA, motors, limits, contact.
 void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,

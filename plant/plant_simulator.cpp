@@ -228,8 +228,8 @@ void PlantSimulator::StiffLinearization(const StateVector& y, Eigen::Matrix<doub
     const int knee = c < per_foot ? kRightKnee : kLeftKnee;
     Eigen::Matrix<double, 3, 6> J = Eigen::Matrix<double, 3, 6>::Zero();
     for (int j = knee; j >= 0; j = model_->parent[j]) {
-      const Vector6d& S = kin.axis_W[j];
-      J.col(j) = S.tail<3>() + S.head<3>().cross(kin.p_W_point[c]);
+      const Vector6d& S = kin.axis_B[j];
+      J.col(j) = kin.R_WB * (S.tail<3>() + S.head<3>().cross(kin.p_B_point[c]));
     }
     Eigen::Vector3d damping(0, 0, g.normal_damping_n_s_m);
     if (s.mode == ContactMode::kStick) damping.head<2>().setConstant(g.tangential_damping_n_s_m);

@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(kurmet_plant_benchmark rhs_benchmark.cpp)
+target_link_libraries(kurmet_plant_benchmark PRIVATE kurmet_plant kurmet_warnings benchmark::benchmark)
