@@ -379,19 +379,22 @@ IntegratorSettings NamedIntegrator(const std::string& name) {
     s.lagrange_interpolant = true;
     s.fixed_step_s = name == "erk-rk4-fixed-0.5ms" ? 0.5e-3 : 1e-3;
     if (name == "default") s.name = "erk-rk4-fixed-1ms";
-  } else if (name.rfind("erk:", 0) == 0 || name.rfind("imex:", 0) == 0) {
-    // Experiment syntax: erk:<ARKODE table id>:<fixed step s, 0 = adaptive>[:<rtol>]
-    const bool erk = name[0] == 'e';
-    s.method = erk ? IntegratorMethod::kErk : IntegratorMethod::kArkImex;
-    const auto a = name.find(':'), b = name.find(':', a + 1), c = name.find(':', b + 1);
-    s.butcher_table = std::stoi(name.substr(a + 1, b - a - 1));
-    s.fixed_step_s = std::stod(name.substr(b + 1, c == std::string::npos ? std::string::npos : c - b - 1));
-    s.lagrange_interpolant = s.butcher_table >= 100;  // experiment flag: table id + 100
-    if (s.butcher_table >= 100) s.butcher_table -= 100;
-    if (c != std::string::npos) {
-      s.relative_tolerance = std::stod(name.substr(c + 1));
-      s.absolute_tolerance = s.relative_tolerance * 1e-2;
+  } else if (name.rfind("erk:", 0) == 0) {
+    // Experiments: erk:<ARKODE ERK table id>:<fixed step s, 0 = adaptive>[:lagrange]
+    s.method = IntegratorMethod::kErk;
+    std::vector<std::string> parts;
+    for (std::size_t start = 0, end; start <= name.size(); start = end + 1) {
+      end = name.find(':', start);
+      if (end == std::string::npos) end = name.size();
+      parts.push_back(name.substr(start, end - start));
     }
+    if (parts.size() < 3 || parts.size() > 4 || (parts.size() == 4 && parts[3] != "lagrange")) {
+      throw std::invalid_argument("integrator '" + name +
+                                  "': expected erk:<table id>:<step s>[:lagrange]");
+    }
+    s.butcher_table = std::stoi(parts[1]);
+    s.fixed_step_s = std::stod(parts[2]);
+    s.lagrange_interpolant = parts.size() == 4;
   } else {
     std::string known;
     for (const auto& n : IntegratorNames()) known += " " + n;

@@ -31,22 +31,6 @@ Matrix3d PostRotZ(const Matrix3d& R, double angle) {
   return out;
 }
 
-/// Spatial motion cross product v x m.
-Vector6d CrossMotion(const Vector6d& v, const Vector6d& m) {
-  Vector6d r;
-  r.head<3>() = v.head<3>().cross(m.head<3>());
-  r.tail<3>() = v.head<3>().cross(m.tail<3>()) + v.tail<3>().cross(m.head<3>());
-  return r;
-}
-
-/// Spatial force cross product v x* f.
-Vector6d CrossForce(const Vector6d& v, const Vector6d& f) {
-  Vector6d r;
-  r.head<3>() = v.head<3>().cross(f.head<3>()) + v.tail<3>().cross(f.tail<3>());
-  r.tail<3>() = v.head<3>().cross(f.tail<3>());
-  return r;
-}
-
 constexpr std::array<int, kNumLegs> kHipJoint = {kRightHip, kLeftHip};
 constexpr std::array<int, kNumLegs> kKneeJoint = {kRightKnee, kLeftKnee};
 constexpr std::array<int, kNumLegs> kThighActuator = {kRightThigh, kLeftThigh};
@@ -105,20 +89,23 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
                         kin.axis_B[j] * y[state_index::kJointRate + j];
   }
 
+  // Foot points, in world: each shank's frame and velocity are moved to world once, then
+  // every point lies in the shank x-y plane.
   const int per_foot = model.parameters.foot.contact_points;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const int k = kKneeJoint[leg];
-    const Matrix3d& R = kin.R_B_body[k];
+    const Matrix3d R_W_shank = R_WB * kin.R_B_body[k];
+    const Vector3d o_W = model.pivot_W_m + R_WB * kin.p_B_body[k];
     const Vector6d& v = kin.velocity_B[k];
+    const Vector3d w_W = R_WB * v.head<3>();
+    const Vector3d v_o_W = R_WB * (v.tail<3>() + v.head<3>().cross(kin.p_B_body[k]));
     for (int i = 0; i < per_foot; ++i) {
       const int c = leg * per_foot + i;
-      // Foot points lie in the shank x-y plane.
       const Eigen::Vector3d& local = model.foot_points_shank_m[i];
-      const Vector3d p = kin.p_B_body[k] + local.x() * R.col(0) + local.y() * R.col(1);
-      kin.p_B_point[c] = p;
-      kin.p_W_point[c] = model.pivot_W_m + R_WB * p;
+      const Vector3d r = local.x() * R_W_shank.col(0) + local.y() * R_W_shank.col(1);
+      kin.p_W_point[c] = o_W + r;
       if (hybrid == nullptr || hybrid->contact[c].mode != ContactMode::kAir) {
-        kin.v_W_point[c] = R_WB * (v.tail<3>() + v.head<3>().cross(p));
+        kin.v_W_point[c] = v_o_W + w_W.cross(r);
       }
     }
   }
@@ -205,44 +192,19 @@ void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantI
   }
 }
 
-SpatialInertia SpatialInertia::Of(const BodyInertia& b, const Matrix3d& R, const Vector3d& o) {
-  SpatialInertia I;
-  if (b.mass_kg == 0.0) return I;
-  const Vector3d c = o + R * b.com_m;
-  I.mass_kg = b.mass_kg;
-  I.first_moment_kg_m = b.mass_kg * c;
-  I.rotational_kg_m2 = R * b.inertia_about_com_kg_m2 * R.transpose() +
-                       b.mass_kg * (c.squaredNorm() * Matrix3d::Identity() - c * c.transpose());
-  return I;
-}
-
-Vector6d SpatialInertia::operator*(const Vector6d& v) const {
-  const auto w = v.head<3>();
-  const auto vo = v.tail<3>();
-  Vector6d f;
-  f.head<3>() = rotational_kg_m2 * w + first_moment_kg_m.cross(vo);
-  f.tail<3>() = mass_kg * vo - first_moment_kg_m.cross(w);
-  return f;
-}
-
-SpatialInertia& SpatialInertia::operator+=(const SpatialInertia& o) {
-  mass_kg += o.mass_kg;
-  first_moment_kg_m += o.first_moment_kg_m;
-  rotational_kg_m2 += o.rotational_kg_m2;
-  return *this;
-}
-
 void CalcBodyInertias(const PlantModel& model, const Kinematics& kin,
-                      std::array<SpatialInertia, kNumJoints>& inertia_W) {
-  for (int j = 0; j < kNumJoints; ++j) {
-    inertia_W[j] = SpatialInertia::Of(model.body[j], kin.R_B_body[j], kin.p_B_body[j]);
+                      std::array<SpatialInertia, kNumJoints>& inertia_B) {
+  inertia_B[kBoomYaw] = SpatialInertia{};  // Boom1 is massless
+  inertia_B[kBoomElevation] = model.boom_inertia_B;
+  for (int j = kRightHip; j < kNumJoints; ++j) {
+    inertia_B[j] = SpatialInertia::Of(model.body[j], kin.R_B_body[j], kin.p_B_body[j]);
   }
 }
 
 void CalcMassMatrix(const PlantModel& model, const Kinematics& kin,
-                    const std::array<SpatialInertia, kNumJoints>& inertia_W, Matrix6d& M) {
+                    const std::array<SpatialInertia, kNumJoints>& inertia_B, Matrix6d& M) {
   // Composite-rigid-body algorithm; joints on different legs do not couple (zero entries).
-  std::array<SpatialInertia, kNumJoints> composite = inertia_W;
+  std::array<SpatialInertia, kNumJoints> composite = inertia_B;
   for (int j = kNumJoints - 1; j >= 0; --j) {
     if (model.parent[j] >= 0) composite[model.parent[j]] += composite[j];
   }
@@ -257,9 +219,9 @@ void CalcMassMatrix(const PlantModel& model, const Kinematics& kin,
 }
 
 Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
-                        const std::array<SpatialInertia, kNumJoints>& inertia_W,
+                        const std::array<SpatialInertia, kNumJoints>& inertia_B,
                         const StateVector& y,
-                        const std::array<Vector6d, kNumJoints>& external_force_W) {
+                        const std::array<Vector6d, kNumJoints>& external_force_B) {
   // Recursive Newton-Euler with q'' = 0; gravity as a fictitious upward acceleration of the
   // base (world +z, expressed in B).
   Vector6d base_acceleration;
@@ -271,8 +233,8 @@ Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
     const Vector6d& v = kin.velocity_B[j];
     acc[j] = (p < 0 ? base_acceleration : acc[p]) +
              CrossMotion(v, kin.axis_B[j] * y[state_index::kJointRate + j]);
-    const SpatialInertia& I = inertia_W[j];
-    f[j] = I * acc[j] + CrossForce(v, I * v) - external_force_W[j];
+    const SpatialInertia& I = inertia_B[j];
+    f[j] = I * acc[j] + CrossForce(v, I * v) - external_force_B[j];
   }
   Vector6d h;
   for (int j = kNumJoints - 1; j >= 0; --j) {
@@ -297,21 +259,30 @@ void CalcAccelerations(const PlantModel& model, const HybridState& hybrid, const
   for (auto& e : external) e.setZero();
   const int per_foot = model.parameters.foot.contact_points;
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    Vector6d& e = external[kKneeJoint[leg]];
+    // Sum the foot's forces and their moment about the knee in world, then move the
+    // resultant to B once.
+    const int k = kKneeJoint[leg];
+    const Vector3d knee_W = model.pivot_W_m + kin.R_WB * kin.p_B_body[k];
+    Vector3d moment_W = Vector3d::Zero();
+    bool loaded = false;
     for (int i = 0; i < per_foot; ++i) {
       const int c = leg * per_foot + i;
       if (hybrid.contact[c].mode == ContactMode::kAir) continue;
-      const Vector3d F = kin.R_WB.transpose() * eval.contact[c].force_W_n;
-      e.head<3>() += kin.p_B_point[c].cross(F);
-      e.tail<3>() += F;
+      moment_W += (kin.p_W_point[c] - knee_W).cross(eval.contact[c].force_W_n);
+      loaded = true;
     }
+    if (!loaded) continue;
+    const Vector3d F_B = kin.R_WB.transpose() * eval.foot_force_W_n[leg];
+    Vector6d& e = external[k];
+    e.head<3>() = kin.R_WB.transpose() * moment_W + kin.p_B_body[k].cross(F_B);
+    e.tail<3>() = F_B;
   }
 
-  std::array<SpatialInertia, kNumJoints> inertia_W;
-  CalcBodyInertias(model, kin, inertia_W);
+  std::array<SpatialInertia, kNumJoints> inertia_B;
+  CalcBodyInertias(model, kin, inertia_B);
   Matrix6d M;
-  CalcMassMatrix(model, kin, inertia_W, M);
-  Vector6d rhs = eval.generalized_force - CalcBiasForces(model, kin, inertia_W, y, external);
+  CalcMassMatrix(model, kin, inertia_B, M);
+  Vector6d rhs = eval.generalized_force - CalcBiasForces(model, kin, inertia_B, y, external);
   // Locked joints (fixtures) keep zero acceleration.
   for (int j = 0; j < kNumJoints; ++j) {
     if (!hybrid.joint_locked[j]) continue;

@@ -13,12 +13,11 @@
 #include "plant/ground_contact.hpp"
 #include "plant/plant_model.hpp"
 #include "plant/plant_state.hpp"
+#include "plant/spatial_algebra.hpp"
 #include "plant/usea.hpp"
 
 namespace kurmet::plant {
 
-using Vector6d = Eigen::Matrix<double, 6, 1>;
-using Matrix6d = Eigen::Matrix<double, 6, 6>;
 inline constexpr int kMaxContactPoints = 62;
 
 /// Positions, orientations and velocities of the tree.
@@ -34,7 +33,6 @@ struct Kinematics {
   std::array<Eigen::Vector3d, kNumJoints> p_B_body;    // body frame origin in B (from pivot)
   std::array<Vector6d, kNumJoints> axis_B;             // joint spatial axis (about the pivot)
   std::array<Vector6d, kNumJoints> velocity_B;         // body spatial velocity
-  std::array<Eigen::Vector3d, kMaxContactPoints> p_B_point;
   std::array<Eigen::Vector3d, kMaxContactPoints> p_W_point;
   std::array<Eigen::Vector3d, kMaxContactPoints> v_W_point;  // see CalcKinematics
 };
@@ -96,26 +94,14 @@ void CalcRoots(const PlantModel& model, const HybridState& hybrid, const PlantIn
 
 /// Mass matrix M(q) and bias h(q, q') (gravity, Coriolis and external contact forces
 /// moved to the left side: M q'' + h = tau).
-/// Spatial inertia about the world origin in compact form: mass m, first moment h = m c and
-/// rotational inertia about the origin; I * [w; v_O] = [I_O w + h x v_O; m v_O - h x w].
-struct SpatialInertia {
-  double mass_kg = 0;
-  Eigen::Vector3d first_moment_kg_m = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d rotational_kg_m2 = Eigen::Matrix3d::Zero();
-  static SpatialInertia Of(const BodyInertia& body, const Eigen::Matrix3d& R_W_body,
-                           const Eigen::Vector3d& p_W_body);
-  Vector6d operator*(const Vector6d& motion) const;
-  SpatialInertia& operator+=(const SpatialInertia& other);
-};
-
 void CalcBodyInertias(const PlantModel& model, const Kinematics& kin,
-                      std::array<SpatialInertia, kNumJoints>& inertia_W);
+                      std::array<SpatialInertia, kNumJoints>& inertia_B);
 void CalcMassMatrix(const PlantModel& model, const Kinematics& kin,
-                    const std::array<SpatialInertia, kNumJoints>& inertia_W, Matrix6d& M);
+                    const std::array<SpatialInertia, kNumJoints>& inertia_B, Matrix6d& M);
 Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
-                        const std::array<SpatialInertia, kNumJoints>& inertia_W,
+                        const std::array<SpatialInertia, kNumJoints>& inertia_B,
                         const StateVector& y,
-                        const std::array<Vector6d, kNumJoints>& external_force_W);
+                        const std::array<Vector6d, kNumJoints>& external_force_B);
 
 struct EnergyBreakdown {
   double kinetic_j = 0;        // links and motors

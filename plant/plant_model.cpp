@@ -71,6 +71,8 @@ PlantModel BuildPlantModel(const PlantParameters& p) {
                                     p.torso.link.com_m, p.torso.link.inertia_kg_m2);
   m.body[kBoomYaw] = BodyInertia{};  // Boom1 is massless (Table A.1)
   m.body[kBoomElevation] = Combine(boom, torso);
+  m.boom_inertia_B = SpatialInertia::Of(m.body[kBoomElevation], Eigen::Matrix3d::Identity(),
+                                        Eigen::Vector3d::Zero());
 
   // ZScrew: a fixed -pi turn about the hip axis so that zero link angles hang the legs
   // straight down (Table 2.1, Sec. 2.3.1).

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "plant/plant_parameters.hpp"
+#include "plant/spatial_algebra.hpp"
 
 namespace kurmet::plant {
 
@@ -29,13 +30,6 @@ inline constexpr int kNumLegs = 2;       // right (nearer the pivot), left
 enum Joint : int { kBoomYaw = 0, kBoomElevation, kRightHip, kRightKnee, kLeftHip, kLeftKnee };
 enum Actuator : int { kRightThigh = 0, kRightShank, kLeftThigh, kLeftShank };
 enum Leg : int { kRightLeg = 0, kLeftLeg };
-
-/// Mass properties of one rigid body in its own frame.
-struct BodyInertia {
-  double mass_kg = 0;
-  Eigen::Vector3d com_m = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d inertia_about_com_kg_m2 = Eigen::Matrix3d::Zero();
-};
 
 /// The USEA direction: +1 for a thigh (spring pulls the link positive, hardstop pushes it
 /// negative, Eq. 2.9), -1 for a shank (Eq. 2.10).
@@ -48,6 +42,7 @@ struct PlantModel {
   std::array<BodyInertia, kNumJoints> body;
   std::array<int, kNumJoints> parent = {-1, kBoomYaw, kBoomElevation, kRightHip, kBoomElevation,
                                         kLeftHip};
+  SpatialInertia boom_inertia_B;  // body[kBoomElevation] about the pivot, in B (constant)
   Eigen::Vector3d pivot_W_m = Eigen::Vector3d::Zero();  // boom pivot in world
   Eigen::Matrix3d R_B_zscrew = Eigen::Matrix3d::Identity();  // leg zero frame in B
   std::array<double, kNumLegs> hip_x_B_m{};  // hip positions along the boom axis

@@ -215,9 +215,9 @@ void PlantSimulator::StiffLinearization(const StateVector& y, Eigen::Matrix<doub
   const auto& g = model_->parameters.ground;
   Forces(y);
   const Kinematics& kin = eval_.kinematics;
-  std::array<SpatialInertia, kNumJoints> inertia_W;
-  CalcBodyInertias(*model_, kin, inertia_W);
-  CalcMassMatrix(*model_, kin, inertia_W, M);
+  std::array<SpatialInertia, kNumJoints> inertia_B;
+  CalcBodyInertias(*model_, kin, inertia_B);
+  CalcMassMatrix(*model_, kin, inertia_B, M);
   C.setZero();
   K.setZero();
   const int per_foot = model_->parameters.foot.contact_points;
@@ -229,7 +229,8 @@ void PlantSimulator::StiffLinearization(const StateVector& y, Eigen::Matrix<doub
     Eigen::Matrix<double, 3, 6> J = Eigen::Matrix<double, 3, 6>::Zero();
     for (int j = knee; j >= 0; j = model_->parent[j]) {
       const Vector6d& S = kin.axis_B[j];
-      J.col(j) = kin.R_WB * (S.tail<3>() + S.head<3>().cross(kin.p_B_point[c]));
+      const Eigen::Vector3d p_B = kin.R_WB.transpose() * (kin.p_W_point[c] - model_->pivot_W_m);
+      J.col(j) = kin.R_WB * (S.tail<3>() + S.head<3>().cross(p_B));
     }
     Eigen::Vector3d damping(0, 0, g.normal_damping_n_s_m);
     if (s.mode == ContactMode::kStick) damping.head<2>().setConstant(g.tangential_damping_n_s_m);
