@@ -1,1 +1,42 @@
-# tests/clients: see the files beside this one.
+# tests/clients: the command-line programs run as a user runs them (smoke tests).
+# The checks are Python (standard library only) run with Debian's interpreter: another
+# python3 may come first on PATH (pyenv, venvs), and later tests need Debian's python3-grpcio.
+find_program(KURMET_SYSTEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT KURMET_SYSTEM_PYTHON3)
+  find_program(KURMET_SYSTEM_PYTHON3 NAMES python3 REQUIRED)
+endif()
+
+set(check ${CMAKE_CURRENT_SOURCE_DIR}/check_kurmet_sim.py)
+set(sim $<TARGET_FILE:kurmet-sim>)
+
+function(kurmet_sim_test name label)
+  add_test(NAME clients.kurmet_sim.${name}
+           COMMAND ${KURMET_SYSTEM_PYTHON3} ${check} ${sim} ${ARGN}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  if(label STREQUAL "long")
+    set(timeout 900)
+  else()
+    set(timeout 300)
+  endif()
+  set_tests_properties(clients.kurmet_sim.${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout})
+endfunction()
+
+# kurmet-sim drop: the documented JSON shape, the readable table, the CSV trajectory.
+kurmet_sim_test(drop_json fast drop-json)
+kurmet_sim_test(drop_table fast drop-table)
+kurmet_sim_test(drop_csv fast drop-csv ${CMAKE_CURRENT_BINARY_DIR}/drop_trajectory.csv)
+
+# Bad input exits with code 2 and names the field at fault.
+kurmet_sim_test(drop_rejects_nan_height fast bad-input height -- drop --height nan)
+kurmet_sim_test(drop_rejects_negative_duration fast bad-input duration -- drop --duration -1)
+kurmet_sim_test(drop_rejects_unknown_plant_key fast
+                bad-input no.such.key -- drop --plant-set no.such.key=1)
+kurmet_sim_test(drop_rejects_non_numeric_plant_value fast
+                bad-input ground.static_friction -- drop --plant-set ground.static_friction=abc)
+kurmet_sim_test(drop_rejects_out_of_range_plant_value fast
+                bad-input ground.kinetic_friction -- drop --plant-set ground.kinetic_friction=-0.5)
+kurmet_sim_test(drop_rejects_unknown_integrator fast bad-input integrator -- drop --integrator rk99)
+kurmet_sim_test(bench_rejects_unknown_scenario fast bad-input scenario -- bench --scenario jump)
+
+# kurmet-sim bench: measures (a few seconds: the reference and baseline runs included).
+kurmet_sim_test(bench_json long bench-json)

@@ -1,1 +1,9 @@
-# tests/control: see the files beside this one.
+# tests/control: the motion building blocks of control/ (App. B spline, scripted hop).
+# Every test here is fast (the scripted hop simulates ~1 s of plant in well under a second).
+add_executable(kurmet_control_tests cubic_spline_test.cpp scripted_hop_test.cpp)
+target_link_libraries(kurmet_control_tests PRIVATE kurmet_control kurmet_plant kurmet_warnings
+                      GTest::gtest_main)
+gtest_discover_tests(kurmet_control_tests
+  TEST_PREFIX "control."
+  PROPERTIES LABELS fast TIMEOUT 300
+  DISCOVERY_TIMEOUT 60)
