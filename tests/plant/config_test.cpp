@@ -1,0 +1,277 @@
+// Plant configuration: the nominal file loads, and every class of bad input is a ConfigError
+// whose message names the key and, where it applies, the allowed range.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "plant/plant_config.hpp"
+#include "plant/plant_model.hpp"
+#include "plant/plant_parameters.hpp"
+
+namespace kurmet::plant {
+namespace {
+
+std::string NominalText() {
+  std::ifstream in(DefaultPlantConfigPath());
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Replaces the first occurrence of `from` (which must exist) by `to`.
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << "test set-up: '" << from << "' not in the nominal file";
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  return text;
+}
+
+/// The allowed range the parameter table gives a key (independent of the loader's messages).
+struct RangeFinder {
+  std::string key;
+  std::optional<Range> found;
+  void Scalar(const std::string& k, double&, Range r, const char*) { Take(k, r); }
+  void Integer(const std::string& k, int&, Range r, const char*) { Take(k, r); }
+  void Vector(const std::string& k, Vec3Param&, Range r, const char*) { Take(k, r); }
+  void Take(const std::string& k, Range r) {
+    if (k == key) found = r;
+  }
+};
+
+Range RangeOf(const std::string& key) {
+  PlantParameters p;
+  RangeFinder f{key, std::nullopt};
+  VisitParameters(p, f);
+  EXPECT_TRUE(f.found.has_value()) << key;
+  return f.found.value_or(Range{0, 0});
+}
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+/// Parses and returns the problems (empty if it loaded).
+std::vector<std::string> Problems(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    ParsePlantParameters(text, "test.yaml", overrides);
+  } catch (const ConfigError& e) {
+    return e.problems();
+  }
+  return {};
+}
+
+/// The single problem message expected from one bad input.
+std::string OnlyProblem(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  const auto problems = Problems(text, overrides);
+  EXPECT_EQ(problems.size(), 1u);
+  std::string all;
+  for (const auto& p : problems) all += p + "\n";
+  return all;
+}
+
+void ExpectNamesKeyAndRange(const std::string& message, const std::string& key) {
+  const Range r = RangeOf(key);
+  EXPECT_NE(message.find(key), std::string::npos) << message;
+  EXPECT_NE(message.find("[" + Num(r.min) + ", " + Num(r.max) + "]"), std::string::npos)
+      << "range [" << Num(r.min) << ", " << Num(r.max) << "] not in: " << message;
+}
+
+TEST(PlantConfig, NominalFileLoadsWithThesisValues) {
+  const PlantParameters p = LoadPlantParameters(DefaultPlantConfigPath());
+  // A few values straight from the thesis tables, to be sure the file is the one we think.
+  EXPECT_EQ(p.usea.spring_stiffness_nm_rad, 30.0);     // Table A.7
+  EXPECT_EQ(p.gearbox.ratio, 126.0);                   // Table A.5
+  EXPECT_EQ(p.ground.normal_stiffness_n_m, 17500.0);   // Table A.10
+  EXPECT_EQ(p.boom.pivot_to_torso_frame_m, 2.08);      // NOTES.md: L = 2.08 m
+  EXPECT_EQ(p.legs.thigh_inertia_kg_m2.xz, -2.10e-4);  // NOTES.md typo fix
+  EXPECT_TRUE(CheckPlantParameters(p).empty());
+  EXPECT_NO_THROW(BuildPlantModel(p));
+}
+
+TEST(PlantConfig, OverrideIsApplied) {
+  const PlantParameters p =
+      LoadPlantParameters(DefaultPlantConfigPath(), {"ground.kinetic_friction=0.2", "legs.shank.com_m=[0.1, 0, 0]"});
+  EXPECT_EQ(p.ground.kinetic_friction, 0.2);
+  EXPECT_EQ(p.legs.shank.com_m[0], 0.1);
+}
+
+TEST(PlantConfig, MissingFileIsAConfigError) {
+  try {
+    LoadPlantParameters("/nonexistent/kurmet.yaml");
+    FAIL() << "no exception";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/kurmet.yaml"), std::string::npos);
+  }
+}
+
+TEST(PlantConfig, UnknownKeyInFile) {
+  const std::string text =
+      Replace(NominalText(), "  kinetic_friction: 0.3", "  kinetic_friction: 0.3\n  friction_model: 2");
+  const std::string m = OnlyProblem(text);
+  EXPECT_NE(m.find("ground.friction_model"), std::string::npos) << m;
+  EXPECT_NE(m.find("unknown key"), std::string::npos) << m;
+}
+
+TEST(PlantConfig, MissingKey) {
+  const std::string text = Replace(NominalText(), "  kinetic_friction: 0.3", "");
+  const std::string m = OnlyProblem(text);
+  EXPECT_NE(m.find("ground.kinetic_friction"), std::string::npos) << m;
+  EXPECT_NE(m.find("missing"), std::string::npos) << m;
+}
+
+TEST(PlantConfig, WrongTypeScalar) {
+  const std::string m = OnlyProblem(NominalText(), {"motor.inertia_kg_m2=heavy"});
+  ExpectNamesKeyAndRange(m, "motor.inertia_kg_m2");
+  EXPECT_NE(m.find("expected a number"), std::string::npos) << m;
+}
+
+TEST(PlantConfig, WrongTypeInteger) {
+  const std::string m = OnlyProblem(NominalText(), {"foot.contact_points=2.5"});
+  ExpectNamesKeyAndRange(m, "foot.contact_points");
+  EXPECT_NE(m.find("integer"), std::string::npos) << m;
+}
+
+TEST(PlantConfig, WrongTypeVector) {
+  const std::string m = OnlyProblem(NominalText(), {"legs.shank.com_m=[0.1, 0]"});
+  ExpectNamesKeyAndRange(m, "legs.shank.com_m");
+}
+
+TEST(PlantConfig, WrongTypeMapInsteadOfNumberInFile) {
+  const std::string text = Replace(NominalText(), "gravity_m_s2: 9.81", "gravity_m_s2: {x: 9.81}");
+  const auto problems = Problems(text);
+  ASSERT_FALSE(problems.empty());
+  std::string all;
+  for (const auto& p : problems) all += p + "\n";
+  // The map flattens into an unknown key; the real key is then missing. Both must be named.
+  EXPECT_NE(all.find("gravity_m_s2"), std::string::npos) << all;
+}
+
+TEST(PlantConfig, OutOfRangeValue) {
+  const std::string m = OnlyProblem(NominalText(), {"usea.spring_stiffness_nm_rad=-5"});
+  ExpectNamesKeyAndRange(m, "usea.spring_stiffness_nm_rad");
+  EXPECT_NE(m.find("-5"), std::string::npos) << m;
+}
+
+TEST(PlantConfig, OutOfRangeVectorComponent) {
+  const std::string m = OnlyProblem(NominalText(), {"legs.shank.com_m=[0.1, 7, 0]"});
+  ExpectNamesKeyAndRange(m, "legs.shank.com_m");
+}
+
+TEST(PlantConfig, OutOfRangeInteger) {
+  const std::string m = OnlyProblem(NominalText(), {"foot.contact_points=40"});
+  ExpectNamesKeyAndRange(m, "foot.contact_points");
+}
+
+TEST(PlantConfig, NanValue) {
+  const std::string m = OnlyProblem(NominalText(), {"gravity_m_s2=.nan"});
+  ExpectNamesKeyAndRange(m, "gravity_m_s2");
+}
+
+TEST(PlantConfig, NanValueInFile) {
+  const std::string text = Replace(NominalText(), "voltage_v: 48.0", "voltage_v: .nan");
+  const std::string m = OnlyProblem(text);
+  ExpectNamesKeyAndRange(m, "supply.voltage_v");
+}
+
+TEST(PlantConfig, InfiniteValue) {
+  const std::string m = OnlyProblem(NominalText(), {"ground.normal_stiffness_n_m=.inf"});
+  ExpectNamesKeyAndRange(m, "ground.normal_stiffness_n_m");
+}
+
+TEST(PlantConfig, BadOverrideSyntax) {
+  for (const std::string bad : {"gravity_m_s2", "=9.81"}) {
+    const std::string m = OnlyProblem(NominalText(), {bad});
+    EXPECT_NE(m.find(bad), std::string::npos) << m;
+    EXPECT_NE(m.find("dotted.key=value"), std::string::npos) << m;
+  }
+}
+
+TEST(PlantConfig, BadOverrideValueYaml) {
+  const std::string m = OnlyProblem(NominalText(), {"gravity_m_s2=[1, 2"});
+  EXPECT_NE(m.find("gravity_m_s2"), std::string::npos) << m;
+}
+
+TEST(PlantConfig, UnknownOverrideKey) {
+  const std::string m = OnlyProblem(NominalText(), {"ground.mu=0.3"});
+  EXPECT_NE(m.find("ground.mu"), std::string::npos) << m;
+  EXPECT_NE(m.find("unknown key"), std::string::npos) << m;
+}
+
+TEST(PlantConfig, KineticAboveStaticFriction) {
+  const std::string m = OnlyProblem(NominalText(), {"ground.kinetic_friction=0.5"});
+  EXPECT_NE(m.find("ground.kinetic_friction"), std::string::npos) << m;
+  EXPECT_NE(m.find("ground.static_friction"), std::string::npos) << m;
+}
+
+TEST(PlantConfig, ContinuousAbovePeakCurrent) {
+  const std::string m = OnlyProblem(NominalText(), {"amplifier.continuous_current_a=25"});
+  EXPECT_NE(m.find("amplifier.continuous_current_a"), std::string::npos) << m;
+  EXPECT_NE(m.find("amplifier.peak_current_a"), std::string::npos) << m;
+}
+
+TEST(PlantConfig, InertiaProductWithWrongSign) {
+  // Table A.3 torso P_xz = +0.159: with the sign flipped, the tensor about the COM
+  // (parallel-axis shift by m c_x c_z = 0.142 kg m^2) has a negative principal moment, so it
+  // also violates the triangle inequality; the loader must refuse it and name the key.
+  const std::string m = OnlyProblem(NominalText(), {"torso.inertia_kg_m2.xz=-0.159"});
+  EXPECT_NE(m.find("torso.inertia_kg_m2"), std::string::npos) << m;
+  EXPECT_NE(m.find("centre of mass"), std::string::npos) << m;
+}
+
+TEST(PlantConfig, InertiaViolatingTriangleInequality) {
+  // Shank about its COM: yy = zz = 0.0116 - 0.63 * 0.0964^2 = 5.74e-3, xx = 2.38e-4. Raising
+  // zz to 0.0125 gives zz_com = 6.64e-3 > xx + yy = 5.98e-3: positive definite, not physical.
+  const std::string m = OnlyProblem(NominalText(), {"legs.shank.inertia_kg_m2.zz=0.0125"});
+  EXPECT_NE(m.find("legs.shank.inertia_kg_m2"), std::string::npos) << m;
+  EXPECT_NE(m.find("triangle inequality"), std::string::npos) << m;
+}
+
+TEST(PlantConfig, ThighInertiaProblemNamesTheConfigKey) {
+  // Thigh about its COM: zz_com = 0.0127 - 0.81 * 0.0784^2 = 7.72e-3, xx + yy = 8.09e-3;
+  // zz = 0.014 gives zz_com = 9.02e-3: triangle inequality violated. The message must name the
+  // key the user has to fix, legs.thigh_inertia_kg_m2.
+  const auto problems = Problems(NominalText(), {"legs.thigh_inertia_kg_m2.zz=0.014"});
+  ASSERT_FALSE(problems.empty());
+  for (const auto& m : problems) {
+    EXPECT_NE(m.find("legs.thigh_inertia_kg_m2"), std::string::npos) << m;
+  }
+}
+
+TEST(PlantConfig, AllProblemsReportedAtOnce) {
+  std::string text = Replace(NominalText(), "  kinetic_friction: 0.3", "  friction_model: 2");
+  const std::vector<std::string> overrides = {"motor.inertia_kg_m2=heavy",
+                                              "usea.spring_stiffness_nm_rad=-5",
+                                              "gravity_m_s2=.nan", "ground.mu=1", "nonsense"};
+  try {
+    ParsePlantParameters(text, "test.yaml", overrides);
+    FAIL() << "no exception";
+  } catch (const ConfigError& e) {
+    const std::vector<std::string> expected = {"ground.friction_model",  "ground.kinetic_friction",
+                                               "motor.inertia_kg_m2",    "usea.spring_stiffness_nm_rad",
+                                               "gravity_m_s2",           "ground.mu",
+                                               "nonsense"};
+    EXPECT_EQ(e.problems().size(), expected.size());
+    const std::string what = e.what();
+    for (const auto& key : expected) {
+      EXPECT_NE(what.find(key), std::string::npos) << key << " not in:\n" << what;
+    }
+    // One problem per line of what().
+    EXPECT_EQ(static_cast<std::size_t>(std::count(what.begin(), what.end(), '\n')),
+              e.problems().size());
+  }
+}
+
+TEST(PlantConfig, ModelLoaderRejectsBadOverrides) {
+  EXPECT_THROW(LoadPlantModel(DefaultPlantConfigPath(), {"ground.mu=1"}), ConfigError);
+}
+
+}  // namespace
+}  // namespace kurmet::plant

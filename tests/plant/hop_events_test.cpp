@@ -1,0 +1,79 @@
+// Touchdown, lift-off and top-of-flight detection from tick samples (Sec. 3.1).
+#include "plant/hop_events.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace kurmet::plant {
+namespace {
+
+// The detector interpolates the apex with a parabola: exact for constant acceleration, so
+// only round-off remains (heights O(1 m), times O(1 s)).
+constexpr double kApexTol = 1e-12;
+
+struct Sample {
+  double t, h, v;
+  bool loaded;
+};
+
+std::vector<HopEvent> Detect(const std::vector<Sample>& samples) {
+  HopEventDetector d;
+  std::vector<HopEvent> events;
+  for (const auto& s : samples) {
+    HopEvent e;
+    if (d.Update(s.t, s.h, s.v, s.loaded, &e)) events.push_back(e);
+  }
+  return events;
+}
+
+TEST(HopEvents, ApexOfABallisticFlightIsExact) {
+  // h(t) = h0 + v0 t - g t^2 / 2 sampled at 1 kHz; apex at t = v0/g, h0 + v0^2/(2g), which
+  // falls between two ticks.
+  const double h0 = 0.5, v0 = 1.2345, g = 9.81, dt = 1e-3;
+  std::vector<Sample> s;
+  for (int k = 0; k <= 400; ++k) {
+    const double t = k * dt;
+    s.push_back({t, h0 + v0 * t - 0.5 * g * t * t, v0 - g * t, false});
+  }
+  const auto events = Detect(s);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].kind, HopEvent::Kind::kTof);
+  EXPECT_NEAR(events[0].t_s, v0 / g, kApexTol);
+  EXPECT_NEAR(events[0].torso_height_m, h0 + v0 * v0 / (2 * g), kApexTol);
+}
+
+TEST(HopEvents, TouchdownAndLiftoffAtTheFirstTickOfTheNewPhase) {
+  std::vector<Sample> s;
+  for (int k = 0; k < 10; ++k) s.push_back({k * 1e-3, 0.6 - k * 1e-3, -1.0, false});
+  for (int k = 10; k < 20; ++k) s.push_back({k * 1e-3, 0.5, 0.0, true});
+  for (int k = 20; k < 25; ++k) s.push_back({k * 1e-3, 0.5 + (k - 20) * 1e-3, 1.0, false});
+  const auto events = Detect(s);
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].kind, HopEvent::Kind::kTouchdown);
+  EXPECT_DOUBLE_EQ(events[0].t_s, 10e-3);
+  EXPECT_EQ(events[1].kind, HopEvent::Kind::kLiftoff);
+  EXPECT_DOUBLE_EQ(events[1].t_s, 20e-3);
+  EXPECT_DOUBLE_EQ(events[1].torso_height_m, 0.5);
+}
+
+TEST(HopEvents, NoTofWhileLoadedOrFalling) {
+  std::vector<Sample> s;
+  // Stance with the height going over a maximum: not a flight apex.
+  for (int k = 0; k < 20; ++k) s.push_back({k * 1e-3, 0.5, 0.01 * (10 - k), true});
+  const auto events = Detect(s);
+  for (const auto& e : events) EXPECT_NE(e.kind, HopEvent::Kind::kTof);
+  // A drop released at rest never had a rising phase: no TOF either.
+  std::vector<Sample> drop;
+  for (int k = 0; k < 20; ++k) drop.push_back({k * 1e-3, 0.6 - 0.5 * 9.81 * k * k * 1e-6, -9.81 * k * 1e-3, false});
+  EXPECT_TRUE(Detect(drop).empty());
+}
+
+TEST(HopEvents, KindNames) {
+  EXPECT_EQ(EventKindName(HopEvent::Kind::kTouchdown), "touchdown");
+  EXPECT_EQ(EventKindName(HopEvent::Kind::kLiftoff), "liftoff");
+  EXPECT_EQ(EventKindName(HopEvent::Kind::kTof), "tof");
+}
+
+}  // namespace
+}  // namespace kurmet::plant
