@@ -25,6 +25,7 @@ endfunction()
 kurmet_sim_test(drop_json fast drop-json)
 kurmet_sim_test(drop_table fast drop-table)
 kurmet_sim_test(drop_csv fast drop-csv ${CMAKE_CURRENT_BINARY_DIR}/drop_trajectory.csv)
+kurmet_sim_test(drop_pose_sweep fast drop-sweep)
 
 # Bad input exits with code 2 and names the field at fault.
 kurmet_sim_test(drop_rejects_nan_height fast bad-input height -- drop --height nan)

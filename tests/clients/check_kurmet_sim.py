@@ -6,6 +6,7 @@ Checks:
   drop-json                  drop --json --duration 1.5 prints the documented JSON shape
   drop-table                 drop prints the readable event table
   drop-csv FILE              drop --csv FILE writes one row per ms with a header carrying units
+  drop-sweep                 drop succeeds from a sweep of leg poses (thigh -20..-5 deg)
   bad-input FIELD -- ARGS    kurmet-sim ARGS exits with code 2 and names FIELD on stderr
   bench-json                 bench ... --json prints the runs array
 
@@ -120,6 +121,25 @@ def check_drop_csv(binary, path):
     print(f"drop --csv: {len(data)} rows x {len(header)} columns")
 
 
+def check_drop_sweep(binary):
+    # Symmetric poses like the hop controller's touchdown pose (Table 3.2: 0.26 rad = 14.9 deg),
+    # every 0.5 deg: the simulation must not fail (e.g. a chattering hybrid state) in any.
+    failures = []
+    poses = [5.0 + 0.5 * i for i in range(31)]
+    for deg in poses:
+        args = ["drop", "--thigh-deg", f"{-deg:g}", "--shank-deg", f"{deg:g}", "--json"]
+        proc = run(binary, args, expect_code=None)
+        if proc.returncode != 0:
+            failures.append(f"kurmet-sim {' '.join(args)}: exit {proc.returncode}: "
+                            f"{proc.stderr.strip()}")
+            continue
+        doc = parse_json(proc.stdout, "drop --json output")
+        if not doc["events"] or doc["events"][0]["kind"] != "touchdown":
+            failures.append(f"kurmet-sim {' '.join(args)}: no touchdown")
+    require(not failures, f"{len(failures)} of {len(poses)} poses failed:\n" + "\n".join(failures))
+    print(f"drop: all {len(poses)} poses ran")
+
+
 def check_bad_input(binary, field, args):
     proc = run(binary, args, expect_code=2)
     require(field in proc.stderr,
@@ -164,6 +184,8 @@ def main(argv):
             check_drop_table(binary)
         elif check == "drop-csv" and len(rest) == 1:
             check_drop_csv(binary, rest[0])
+        elif check == "drop-sweep":
+            check_drop_sweep(binary)
         elif check == "bad-input" and len(rest) >= 3 and rest[1] == "--":
             check_bad_input(binary, rest[0], rest[2:])
         elif check == "bench-json":
