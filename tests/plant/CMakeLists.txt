@@ -2,7 +2,9 @@
 #
 # kurmet_plant_tests (label "fast"): every element and every physics check that runs in a few
 # seconds at most; the whole executable runs well under 2 minutes on 2 cores (Release).
-# kurmet_plant_long_tests (label "long"): checks that need more than ~10 s each.
+# kurmet_plant_long_tests (label "long"): longer runs, finer refinement ladders and wider
+# sweeps of the same physics (several need more than 10 s each; ~40 s in all).
+# Test names carry the prefix "plant." (ctest -R '^plant\.' -L fast).
 
 set(KURMET_PLANT_FAST_TESTS
   actuator_dynamics_test.cpp
@@ -11,6 +13,7 @@ set(KURMET_PLANT_FAST_TESTS
   conservation_test.cpp
   dc_motor_test.cpp
   drop_convergence_test.cpp
+  drop_setup_test.cpp
   gearbox_test.cpp
   ground_contact_test.cpp
   hop_events_test.cpp
@@ -24,4 +27,10 @@ set(KURMET_PLANT_FAST_TESTS
 
 add_executable(kurmet_plant_tests ${KURMET_PLANT_FAST_TESTS})
 target_link_libraries(kurmet_plant_tests PRIVATE kurmet_plant kurmet_warnings GTest::gtest_main)
-gtest_discover_tests(kurmet_plant_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(kurmet_plant_tests TEST_PREFIX "plant." PROPERTIES LABELS fast
+                     DISCOVERY_TIMEOUT 60)
+
+add_executable(kurmet_plant_long_tests long_physics_test.cpp)
+target_link_libraries(kurmet_plant_long_tests PRIVATE kurmet_plant kurmet_warnings GTest::gtest_main)
+gtest_discover_tests(kurmet_plant_long_tests TEST_PREFIX "plant." PROPERTIES LABELS long
+                     DISCOVERY_TIMEOUT 60)

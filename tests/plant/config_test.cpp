@@ -269,6 +269,18 @@ TEST(PlantConfig, AllProblemsReportedAtOnce) {
   }
 }
 
+TEST(PlantConfig, InconsistenciesAreReportedWithTheOtherProblems) {
+  // Each value here is valid on its own, so the cross-checks can run: a user who misspells a
+  // key and orders the friction coefficients wrongly should learn both at once.
+  const std::string text =
+      Replace(NominalText(), "  kinetic_friction: 0.3", "  kinetic_friction: 0.5\n  friction_model: 2");
+  const auto problems = Problems(text);
+  std::string all;
+  for (const auto& p : problems) all += p + "\n";
+  EXPECT_NE(all.find("ground.friction_model"), std::string::npos) << all;
+  EXPECT_NE(all.find("must not exceed ground.static_friction"), std::string::npos) << all;
+}
+
 TEST(PlantConfig, ModelLoaderRejectsBadOverrides) {
   EXPECT_THROW(LoadPlantModel(DefaultPlantConfigPath(), {"ground.mu=1"}), ConfigError);
 }

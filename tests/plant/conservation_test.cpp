@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "plant/drop_test.hpp"
 #include "plant/plant_simulator.hpp"
@@ -112,6 +114,42 @@ TEST(EnergyConservation, WholeRobotWithFreeMotorsSpringsAndStops) {
   // Scale: the energy exchanged by the torso falling its 6 cm to the ground.
   const double scale = 15.0 * model->parameters.gravity_m_s2 * 0.06;
   EXPECT_LT(r.max_drift_j, kEnergyDriftRel * scale) << "drift " << r.max_drift_j << " J";
+}
+
+/// Largest energy gain over one tick of the unpowered robot dropped onto the ground.
+double MaxEnergyGainPerTick(const std::vector<std::string>& overrides, int ticks) {
+  const auto model = LoadModel(overrides);
+  const HeldPose pose = MakeHeldPose(*model, 0.56, -10.0 * std::numbers::pi / 180.0,
+                                     10.0 * std::numbers::pi / 180.0);
+  PlantSimulator sim(model, NamedIntegrator("reference"), pose.state, InitialHybridState(*model));
+  double previous = sim.Energy().total_j(), max_gain = -1e9;
+  for (int k = 0; k < ticks; ++k) {
+    if (!sim.TickWithCurrents({0, 0, 0, 0}).ok) return NAN;
+    const double e = sim.Energy().total_j();
+    max_gain = std::max(max_gain, e - previous);
+    previous = e;
+  }
+  return max_gain;
+}
+
+// Passivity: with zero motor current nothing supplies energy, so E(t) never rises by more than
+// the reference integrator's energy error over one tick (well below 1e-6 J in the
+// conservative runs above).
+constexpr double kPassivityTol_J = 1e-5;
+
+TEST(Passivity, UnpoweredRobotNeverGainsEnergy) {
+  // Nominal model (all the thesis' dissipation), the legs folding onto the ground.
+  const double gain = MaxEnergyGainPerTick({}, 1500);
+  ASSERT_FALSE(std::isnan(gain));
+  EXPECT_LT(gain, kPassivityTol_J) << "the unpowered robot gained " << gain << " J in one tick";
+}
+
+TEST(Passivity, UnpoweredRobotNeverGainsEnergyWithoutKineticFriction) {
+  // The same with mu_k = 0 (sticking still possible, mu_s nominal): every other dissipative
+  // element (ground, hardstop and joint-limit dampers, gearbox, motor) is passive.
+  const double gain = MaxEnergyGainPerTick({"ground.kinetic_friction=0"}, 1500);
+  ASSERT_FALSE(std::isnan(gain));
+  EXPECT_LT(gain, kPassivityTol_J) << "the unpowered robot gained " << gain << " J in one tick";
 }
 
 /// Angular momentum about the world vertical through the pivot: p_yaw = dT/d(yaw rate), from

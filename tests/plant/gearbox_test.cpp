@@ -78,6 +78,24 @@ TEST_F(GearboxTest, ContinuousInLoadTorqueThroughZero) {
   }
 }
 
+TEST_F(GearboxTest, NeverDeliversMorePowerThanItReceives) {
+  // The motor puts tau_m w into the gearbox; the gearbox puts tau_L w / n into the USEA.
+  // Losses (tau_L w / n)(tau_m n / tau_L - 1) must be >= 0 at every speed, in the band too.
+  double worst = 0, worst_w = 0;
+  for (double tau : {-20.0, -1.0, 1.0, 20.0}) {
+    for (double w = -5.0 * band(); w <= 5.0 * band(); w += 1e-3 * band()) {
+      const double loss = GearboxInputTorque(g, tau, w) * w - tau * w / g.ratio;
+      if (loss < worst) {
+        worst = loss;
+        worst_w = w;
+      }
+    }
+  }
+  // Round-off of products of O(20 / 126 * 5) numbers.
+  EXPECT_GE(worst, -1e-15) << "the gearbox generates " << -worst << " W at motor speed " << worst_w
+                           << " rad/s";
+}
+
 TEST_F(GearboxTest, AtRestTheBlendIsHalfway) {
   EXPECT_DOUBLE_EQ(ForwardDriveFraction(g, 5.0, 0.0), 0.5);
   EXPECT_NEAR(GearboxInputTorque(g, 5.0, 0.0),
