@@ -53,14 +53,8 @@ ContactPointState BreakAway(const ContactForce& f, const Eigen::Vector3d& v) {
   return s;
 }
 
-ContactPointState Stick(const GroundParameters& g, const ContactPointState& sliding,
-                        const ContactForce& f, const Eigen::Vector3d& p) {
-  ContactPointState s;
-  s.mode = ContactMode::kStick;
-  // Anchor behind the point so that the spring carries the kinetic friction force.
-  s.anchor_m = p.head<2>() - (g.kinetic_friction * f.normal_n / g.tangential_stiffness_n_m) *
-                                 sliding.slip_direction;
-  return s;
+ContactPointState Stick(const Eigen::Vector3d& p) {
+  return Touchdown(p);  // anchored where it stands, the tangential spring relaxed
 }
 
 }  // namespace kurmet::plant

@@ -5,14 +5,22 @@
 // tangential force stays inside the static friction cone (mu_s F_n) the point sticks.
 //
 // Sliding: the thesis' simulator reset a sliding point's anchor to directly above the point
-// (footnote, Sec. 2.5.2), which drops the tangential spring force to zero at every slip, so
-// the friction actually transmitted depends on the step size and is neither mu_k F_n nor
-// mu_s F_n. Here a sliding point instead feels exactly the Coulomb force mu_k F_n against its
-// slip direction. When its slip velocity along that direction reaches zero (a located root)
-// it sticks again, with the anchor placed where the tangential spring carries the same
-// mu_k F_n: the friction force is continuous at slip -> stick and jumps from mu_s F_n to
-// mu_k F_n only at break-away, as Coulomb's law says. Mode changes happen only at roots or
-// at control ticks, never inside the right-hand side.
+// at every integration step while it slid (footnote, Sec. 2.5.2), so the tangential spring
+// force collapsed to zero each step and the friction actually transmitted depended on the
+// step size: neither mu_k F_n nor mu_s F_n. Here a sliding point feels exactly the Coulomb
+// force mu_k F_n against its slip direction, whatever the step. Break-away (|F_t| reaching
+// mu_s F_n) and the end of sliding (the slip velocity along the slip direction reaching zero)
+// are located roots; at the end of sliding the point sticks with its anchor where it stands,
+// so the tangential spring starts relaxed and no energy is created. (Anchoring it behind the
+// point, pre-stretched to carry mu_k F_n, would keep the force continuous but create
+// (mu_k F_n)^2 / (2 K_t) of spring energy at every stick: the passivity test rejects that.)
+// Mode changes happen only at roots or at control ticks, never inside the right-hand side.
+//
+// Contact hysteresis: a point touches down at z = 0 but leaves contact only once it is
+// liftoff_clearance_m above the ground (its normal force is already zero above z = 0). A
+// point grazing the ground as the foot rolls would otherwise cross z = 0 hundreds of times
+// in a millisecond, each crossing a located root (a Zeno-like chatter); with the clearance it
+// simply stays a contact point carrying no force.
 #pragma once
 
 #include <Eigen/Core>
@@ -53,11 +61,10 @@ inline ContactForce CalcContactForce(const GroundParameters& g, const ContactPoi
   return f;
 }
 
-/// Mode changes. Each returns the new state of a point at (p, v) with force f computed in
-/// its previous mode.
+/// Mode changes: the new state of a point at p (velocity v, force f computed in its
+/// previous mode).
 ContactPointState Touchdown(const Eigen::Vector3d& p_W_m);
 ContactPointState BreakAway(const ContactForce& f, const Eigen::Vector3d& v_W_m_s);
-ContactPointState Stick(const GroundParameters& g, const ContactPointState& sliding,
-                        const ContactForce& f, const Eigen::Vector3d& p_W_m);
+ContactPointState Stick(const Eigen::Vector3d& p_W_m);
 
 }  // namespace kurmet::plant

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <initializer_list>
 #include <map>
 #include <set>
 #include <sstream>
@@ -58,6 +60,7 @@ class Reader {
     double v = 0;
     if (!node->IsScalar() || !YAML::convert<double>::decode(*node, v)) {
       problems_.push_back(key + ": expected a number, allowed range " + RangeText(range));
+      bad_.insert(key);
       return;
     }
     CheckRange(key, v, range);
@@ -70,6 +73,7 @@ class Reader {
     int v = 0;
     if (!node->IsScalar() || !YAML::convert<int>::decode(*node, v)) {
       problems_.push_back(key + ": expected an integer, allowed range " + RangeText(range));
+      bad_.insert(key);
       return;
     }
     CheckRange(key, v, range);
@@ -82,6 +86,7 @@ class Reader {
     if (!node->IsSequence() || node->size() != 3) {
       problems_.push_back(key + ": expected a sequence of 3 numbers [x, y, z], each in " +
                           RangeText(range));
+      bad_.insert(key);
       return;
     }
     for (std::size_t i = 0; i < 3; ++i) {
@@ -89,6 +94,7 @@ class Reader {
       if (!(*node)[i].IsScalar() || !YAML::convert<double>::decode((*node)[i], v)) {
         problems_.push_back(key + "[" + std::to_string(i) + "]: expected a number in " +
                             RangeText(range));
+        bad_.insert(key);
         return;
       }
       CheckRange(key + "[" + std::to_string(i) + "]", v, range);
@@ -97,6 +103,8 @@ class Reader {
   }
 
   const std::set<std::string>& used() const { return used_; }
+  /// Keys that are missing or could not be read as valid values.
+  const std::set<std::string>& bad() const { return bad_; }
 
  private:
   const YAML::Node* Find(const std::string& key) {
@@ -104,6 +112,7 @@ class Reader {
     const auto it = values_.find(key);
     if (it == values_.end()) {
       problems_.push_back(key + ": missing");
+      bad_.insert(key);
       return nullptr;
     }
     return &it->second;
@@ -111,6 +120,7 @@ class Reader {
 
   void CheckRange(const std::string& key, double v, Range range) {
     if (!std::isfinite(v) || v < range.min || v > range.max) {
+      bad_.insert(key.substr(0, key.find('[')));
       std::ostringstream s;
       s << key << ": " << v << " is outside the allowed range " << RangeText(range);
       problems_.push_back(s.str());
@@ -120,6 +130,7 @@ class Reader {
   const std::map<std::string, YAML::Node>& values_;
   std::vector<std::string>& problems_;
   std::set<std::string> used_;
+  std::set<std::string> bad_;
 };
 
 /// Collects the set of known keys without reading anything.
@@ -130,12 +141,14 @@ struct KeyLister {
   void Vector(const std::string& k, Vec3Param&, Range, const char*) { keys.insert(k); }
 };
 
-void CheckLink(const std::string& name, double mass, const Vec3Param& com,
-               const InertiaParam& inertia, std::vector<std::string>& problems) {
+/// inertia_key and com_key are the config keys the tensor and the centre of mass come from.
+void CheckLink(const std::string& inertia_key, const std::string& com_key, double mass,
+               const Vec3Param& com, const InertiaParam& inertia,
+               std::vector<std::string>& problems) {
   const Eigen::Matrix3d about_com =
       InertiaAboutCom(InertiaTensorAboutOrigin(inertia), mass, ToVector(com));
   if (auto why = PhysicalInertiaProblem(about_com)) {
-    problems.push_back(name + ".inertia_kg_m2: " + *why +
+    problems.push_back(inertia_key + ": with " + com_key + ", the " + *why +
                        " (products of inertia are P_xy = integral of x*y dm, as in Table A.3)");
   }
 }
@@ -146,43 +159,78 @@ ConfigError::ConfigError(std::vector<std::string> problems)
     : std::runtime_error(JoinLines(problems)), problems_(std::move(problems)) {}
 
 std::vector<std::string> CheckPlantParameters(const PlantParameters& p) {
+  return CheckPlantParameters(p, [](std::initializer_list<const char*>) { return true; });
+}
+
+std::vector<std::string> CheckPlantParameters(
+    const PlantParameters& p,
+    const std::function<bool(std::initializer_list<const char*>)>& usable) {
   std::vector<std::string> problems;
-  if (p.ground.kinetic_friction > p.ground.static_friction) {
+  if (usable({"ground.kinetic_friction", "ground.static_friction"}) &&
+      p.ground.kinetic_friction > p.ground.static_friction) {
     problems.push_back("ground.kinetic_friction: must not exceed ground.static_friction (" +
                        std::to_string(p.ground.static_friction) + ")");
   }
-  if (p.amplifier.continuous_current_a > p.amplifier.peak_current_a) {
-    problems.push_back("amplifier.continuous_current_a: must not exceed amplifier.peak_current_a (" +
-                       std::to_string(p.amplifier.peak_current_a) + ")");
+  if (usable({"amplifier.continuous_current_a", "amplifier.peak_current_a"}) &&
+      p.amplifier.continuous_current_a > p.amplifier.peak_current_a) {
+    problems.push_back(
+        "amplifier.continuous_current_a: must not exceed amplifier.peak_current_a (" +
+        std::to_string(p.amplifier.peak_current_a) + ")");
   }
-  if (p.joint_limits.knee_min_rad >= p.joint_limits.knee_max_rad) {
+  if (usable({"joint_limits.knee_min_rad", "joint_limits.knee_max_rad"}) &&
+      p.joint_limits.knee_min_rad >= p.joint_limits.knee_max_rad) {
     problems.push_back("joint_limits.knee_min_rad: must be below joint_limits.knee_max_rad");
   }
-  if (p.sensors.adc_min_v >= p.sensors.adc_max_v) {
+  if (usable({"sensors.adc_min_v", "sensors.adc_max_v"}) &&
+      p.sensors.adc_min_v >= p.sensors.adc_max_v) {
     problems.push_back("sensors.adc_min_v: must be below sensors.adc_max_v");
   }
-  if (p.foot.radius_m >= p.legs.shank_length_m) {
+  if (usable({"foot.radius_m", "legs.shank_length_m"}) &&
+      p.foot.radius_m >= p.legs.shank_length_m) {
     problems.push_back("foot.radius_m: must be smaller than legs.shank_length_m (" +
                        std::to_string(p.legs.shank_length_m) + ")");
   }
-  if (p.foot.contact_points > 1 && p.foot.arc_half_angle_rad <= 0.0) {
+  if (usable({"foot.contact_points", "foot.arc_half_angle_rad"}) && p.foot.contact_points > 1 &&
+      p.foot.arc_half_angle_rad <= 0.0) {
     problems.push_back("foot.arc_half_angle_rad: must be positive when foot.contact_points > 1");
   }
   const double ratio = p.integration.control_period_s / p.position_loop.servo_period_s;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 0.5) {
+  if (usable({"integration.control_period_s", "position_loop.servo_period_s"}) &&
+      (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 0.5)) {
     problems.push_back(
         "integration.control_period_s: must be a whole multiple of position_loop.servo_period_s");
   }
-  CheckLink("boom.boom2", p.boom.boom2.mass_kg, p.boom.boom2.com_m, p.boom.boom2.inertia_kg_m2,
-            problems);
-  CheckLink("torso", p.torso.link.mass_kg, p.torso.link.com_m, p.torso.link.inertia_kg_m2,
-            problems);
-  CheckLink("legs.thigh (right)", p.legs.thigh_mass_kg, p.legs.right_thigh_com_m,
-            p.legs.thigh_inertia_kg_m2, problems);
-  CheckLink("legs.thigh (left)", p.legs.thigh_mass_kg, p.legs.left_thigh_com_m,
-            p.legs.thigh_inertia_kg_m2, problems);
-  CheckLink("legs.shank", p.legs.shank.mass_kg, p.legs.shank.com_m, p.legs.shank.inertia_kg_m2,
-            problems);
+  // An inertia check needs the link's mass, centre of mass and all six inertia entries.
+  auto link_usable = [&](const std::string& mass, const std::string& com,
+                         const std::string& inertia) {
+    for (const char* e : {".xx", ".yy", ".zz", ".xy", ".xz", ".yz"}) {
+      if (!usable({(inertia + e).c_str()})) return false;
+    }
+    return usable({mass.c_str(), com.c_str()});
+  };
+  struct Link {
+    const char *inertia, *mass, *com;
+    double mass_kg;
+    const Vec3Param& com_m;
+    const InertiaParam& inertia_kg_m2;
+  };
+  const Link links[] = {
+      {"boom.boom2.inertia_kg_m2", "boom.boom2.mass_kg", "boom.boom2.com_m", p.boom.boom2.mass_kg,
+       p.boom.boom2.com_m, p.boom.boom2.inertia_kg_m2},
+      {"torso.inertia_kg_m2", "torso.mass_kg", "torso.com_m", p.torso.link.mass_kg,
+       p.torso.link.com_m, p.torso.link.inertia_kg_m2},
+      {"legs.thigh_inertia_kg_m2", "legs.thigh_mass_kg", "legs.right_thigh_com_m",
+       p.legs.thigh_mass_kg, p.legs.right_thigh_com_m, p.legs.thigh_inertia_kg_m2},
+      {"legs.thigh_inertia_kg_m2", "legs.thigh_mass_kg", "legs.left_thigh_com_m",
+       p.legs.thigh_mass_kg, p.legs.left_thigh_com_m, p.legs.thigh_inertia_kg_m2},
+      {"legs.shank.inertia_kg_m2", "legs.shank.mass_kg", "legs.shank.com_m", p.legs.shank.mass_kg,
+       p.legs.shank.com_m, p.legs.shank.inertia_kg_m2},
+  };
+  for (const Link& l : links) {
+    if (link_usable(l.mass, l.com, l.inertia)) {
+      CheckLink(l.inertia, l.com, l.mass_kg, l.com_m, l.inertia_kg_m2, problems);
+    }
+  }
   return problems;
 }
 
@@ -225,10 +273,16 @@ PlantParameters ParsePlantParameters(const std::string& yaml_text, const std::st
   for (const auto& kv : flat) {
     if (!reader.used().contains(kv.first)) problems.push_back(kv.first + ": unknown key");
   }
-  if (problems.empty()) {
-    auto consistency = CheckPlantParameters(params);
-    problems.insert(problems.end(), consistency.begin(), consistency.end());
-  }
+  // Cross-checks run on every combination whose keys were all read validly, so they are
+  // reported together with the other problems.
+  const auto& bad = reader.bad();
+  auto consistency = CheckPlantParameters(params, [&](std::initializer_list<const char*> keys) {
+    for (const char* k : keys) {
+      if (bad.contains(k)) return false;
+    }
+    return true;
+  });
+  problems.insert(problems.end(), consistency.begin(), consistency.end());
   if (!problems.empty()) {
     for (auto& p : problems) p = source_name + ": " + p;
     throw ConfigError(std::move(problems));

@@ -1,6 +1,8 @@
 // Loading configs/plant/*.yaml into PlantParameters, with every problem reported at once.
 #pragma once
 
+#include <functional>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -37,5 +39,11 @@ std::string DefaultPlantConfigPath();
 /// Cross-parameter checks (friction ordering, current limits, valid inertia tensors, ...).
 /// Returns one message per problem; empty when the parameters are consistent.
 std::vector<std::string> CheckPlantParameters(const PlantParameters& parameters);
+
+/// The same, skipping every check that involves a key for which usable(keys) is false
+/// (used by the loader for keys that are missing or invalid).
+std::vector<std::string> CheckPlantParameters(
+    const PlantParameters& parameters,
+    const std::function<bool(std::initializer_list<const char*>)>& usable);
 
 }  // namespace kurmet::plant

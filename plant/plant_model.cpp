@@ -46,7 +46,9 @@ BodyInertia Combine(const BodyInertia& a, const BodyInertia& b) {
   BodyInertia c;
   c.mass_kg = a.mass_kg + b.mass_kg;
   c.com_m = (a.mass_kg * a.com_m + b.mass_kg * b.com_m) / c.mass_kg;
-  auto shift = [&](const BodyInertia& x) {
+  // The explicit return type matters: an Eigen expression returned by value would refer to
+  // the lambda's local d after it has gone.
+  auto shift = [&](const BodyInertia& x) -> Eigen::Matrix3d {
     const Eigen::Vector3d d = x.com_m - c.com_m;
     return x.inertia_about_com_kg_m2 +
            x.mass_kg * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());

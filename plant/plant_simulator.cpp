@@ -1,5 +1,6 @@
 #include "plant/plant_simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -31,14 +32,14 @@ bool CommitContactModes(const PlantModel& model, const StateVector& y, HybridSta
           s = Touchdown(p);
           changed = true;
         }
-      } else if (p.z() > 0.0) {
+      } else if (p.z() > model.parameters.ground.liftoff_clearance_m) {
         s = ContactPointState{};
         changed = true;
       } else if (s.mode == ContactMode::kStick && f.stick_margin_n < 0.0) {
         s = BreakAway(f, v);
         changed = true;
       } else if (s.mode == ContactMode::kSlip && f.slip_speed_m_s < 0.0) {
-        s = Stick(model.parameters.ground, s, f, p);
+        s = Stick(p);
         changed = true;
       }
     }
@@ -130,8 +131,29 @@ SimulationStatus PlantSimulator::TickWithCurrents(const std::array<double, kNumA
   return status;
 }
 
+namespace {
+
+/// Names root function r (see CalcRoots) for messages.
+std::string RootName(const PlantModel& model, int r) {
+  const int per_foot = model.parameters.foot.contact_points;
+  std::ostringstream s;
+  if (r < 2 * model.num_contact_points) {
+    const int c = r / 2;
+    s << (c < per_foot ? "right" : "left") << " foot point " << c % per_foot
+      << (r % 2 == 0 ? " height" : " stick/slip guard");
+  } else if (r < 2 * model.num_contact_points + kNumActuators) {
+    s << "USEA hardstop " << r - 2 * model.num_contact_points;
+  } else {
+    s << "joint limit " << r - 2 * model.num_contact_points - kNumActuators;
+  }
+  return s.str();
+}
+
+}  // namespace
+
 SimulationStatus PlantSimulator::Integrate(double t_stop) {
   int roots = 0;
+  std::vector<int> fired(model_->num_roots, 0);
   while (t_s_ < t_stop) {
     AdvanceResult r = integrator_->Advance(t_s_, y_, t_stop);
     if (r.outcome == AdvanceResult::Outcome::kFailed) {
@@ -145,10 +167,13 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
     if (r.outcome == AdvanceResult::Outcome::kRoot) {
       t_s_ = r.t_s;
       ApplyRoots(r.root_direction);
+      for (int i = 0; i < model_->num_roots; ++i) fired[i] += r.root_direction[i] != 0;
       if (++roots > kMaxRootsPerInterval) {
+        const int worst = static_cast<int>(std::max_element(fired.begin(), fired.end()) - fired.begin());
         std::ostringstream s;
         s << "more than " << kMaxRootsPerInterval << " contact events in one servo period at t = "
-          << t_s_ << " s (chattering hybrid state)";
+          << t_s_ << " s (chattering hybrid state; most often: " << RootName(*model_, worst)
+          << ", " << fired[worst] << " times)";
         return SimulationStatus{false, t_s_, s.str()};
       }
       continue;
@@ -185,7 +210,7 @@ void PlantSimulator::ApplyRoots(const std::vector<int>& direction) {
     } else if (guard < 0 && s.mode == ContactMode::kStick) {
       s = BreakAway(eval_.contact[c], eval_.kinematics.v_W_point[c]);
     } else if (guard < 0 && s.mode == ContactMode::kSlip) {
-      s = Stick(model_->parameters.ground, s, eval_.contact[c], p);
+      s = Stick(p);
     }
   }
   // A point that touched down outside the friction cone slides at once, and so on.

@@ -27,7 +27,11 @@ inline double AmplifierCurrentLimit(const AmplifierParameters& a, const ServoSta
   const double capacity = (a.peak_current_a * a.peak_current_a -
                            a.continuous_current_a * a.continuous_current_a) *
                           a.peak_duration_s;
-  return s.amplifier_heat_a2s < capacity ? a.peak_current_a : a.continuous_current_a;
+  // A relative margin so that summing the heat sample by sample, with its round-off, allows
+  // exactly peak_duration_s / servo period samples at the peak.
+  constexpr double kRoundOffMargin = 1e-9;
+  return s.amplifier_heat_a2s < capacity * (1.0 - kRoundOffMargin) ? a.peak_current_a
+                                                                    : a.continuous_current_a;
 }
 
 /// One servo sample: commanded current from the setpoint and the measured motor angle

@@ -93,12 +93,17 @@ TEST(DropConvergence, FrictionlessDropConvergesUnderStepRefinement) {
 }
 
 TEST(DropConvergence, NominalDropTofHeight) {
-  // Sec. 2.5.2's drop with Table A.10's friction: the production integrator within 0.5 mm,
-  // explicit Euler at the thesis' 0.1 ms and at 0.05 ms within the friction scatter.
+  // Sec. 2.5.2's drop with Table A.10's friction: the production integrator within 0.5 mm;
+  // explicit Euler at the thesis' 0.1 ms and at 0.05 ms within its own truncation error (as
+  // measured on the frictionless drop, where it converges cleanly) plus the friction scatter.
   const TofErrors e = DropTofErrors(LoadModel());
+  const TofErrors smooth =
+      DropTofErrors(LoadModel({"ground.static_friction=0", "ground.kinetic_friction=0"}));
   EXPECT_LT(e.default_1ms, kDefaultTofTol_m) << "default " << e.default_1ms << " m";
-  EXPECT_LT(e.euler_100us, kFrictionScatter_m) << "euler 0.1 ms " << e.euler_100us << " m";
-  EXPECT_LT(e.euler_50us, kFrictionScatter_m) << "euler 0.05 ms " << e.euler_50us << " m";
+  EXPECT_LT(e.euler_100us, smooth.euler_100us + kFrictionScatter_m)
+      << "euler 0.1 ms " << e.euler_100us << " m (frictionless " << smooth.euler_100us << " m)";
+  EXPECT_LT(e.euler_50us, smooth.euler_50us + kFrictionScatter_m)
+      << "euler 0.05 ms " << e.euler_50us << " m (frictionless " << smooth.euler_50us << " m)";
 }
 
 TEST(DropConvergence, TofHeightIsPredictable) {

@@ -10,11 +10,11 @@
 namespace kurmet::plant {
 namespace {
 
-// "Far from the band": this many bands away, the algebraic sigmoid's tail 1 - s = 1/(4x^2)
-// is 2.5e-9.
+// "Far from the band": this many bands away, the algebraic sigmoid's tail 1 - u = 1/(2x^2)
+// is 5e-9.
 constexpr double kFarBands = 1e4;
-// Relative tolerance against the thesis values there: the tail (2.5e-9) times
-// |1/eta_f - eta_b| / min(1/eta_f, eta_b) < 2, plus round-off.
+// Relative tolerance against the thesis values there: the tail (5e-9) times
+// max(1/eta_f - 1, 1 - eta_b) / min(1/eta_f, eta_b) < 1, plus round-off.
 constexpr double kFarRelTol = 1e-8;
 
 class GearboxTest : public ::testing::Test {
@@ -29,7 +29,7 @@ TEST_F(GearboxTest, ForwardDriveFarFromTheBandUsesEtaF) {
     const double tau = sign * 12.5, w = sign * kFarBands * band();
     const double expected = tau / (g.forward_efficiency * g.ratio);  // Eq. 2.14, eta = eta_f
     EXPECT_NEAR(GearboxInputTorque(g, tau, w), expected, kFarRelTol * std::abs(expected));
-    EXPECT_NEAR(ForwardDriveFraction(g, tau, w), 1.0, kFarRelTol);
+    EXPECT_NEAR(GearboxTorqueRatio(g, tau, w), 1.0 / g.forward_efficiency, kFarRelTol);
   }
 }
 
@@ -39,7 +39,7 @@ TEST_F(GearboxTest, BackwardDriveFarFromTheBandUsesOneOverEtaB) {
     const double tau = sign * 12.5, w = -sign * kFarBands * band();
     const double expected = tau * g.backward_efficiency / g.ratio;
     EXPECT_NEAR(GearboxInputTorque(g, tau, w), expected, kFarRelTol * std::abs(expected));
-    EXPECT_NEAR(ForwardDriveFraction(g, tau, w), 0.0, kFarRelTol);
+    EXPECT_NEAR(GearboxTorqueRatio(g, tau, w), g.backward_efficiency, kFarRelTol);
   }
 }
 
@@ -50,11 +50,12 @@ TEST_F(GearboxTest, ThesisValuesAreTheNominalOnes) {
 }
 
 TEST_F(GearboxTest, ContinuousInMotorRateAcrossTheBand) {
-  // The blend's slope ds/dw is at most 1 / (2 band), so between samples dw apart the torque
-  // may change by at most |tau| / n * |1/eta_f - eta_b| * dw / (2 band) (plus round-off).
+  // The blend's slope du/dw is at most 1 / band, so between samples dw apart the torque may
+  // change by at most |tau| / n * max(1/eta_f - 1, 1 - eta_b) * dw / band (plus round-off).
   const double tau = 20.0, dw = 1e-4 * band();
-  const double lipschitz = tau / g.ratio * std::abs(1.0 / g.forward_efficiency - g.backward_efficiency) /
-                           (2.0 * band());
+  const double lipschitz = tau / g.ratio *
+                           std::max(1.0 / g.forward_efficiency - 1.0, 1.0 - g.backward_efficiency) /
+                           band();
   double previous = GearboxInputTorque(g, tau, -5.0 * band());
   double max_step = 0.0;
   for (double w = -5.0 * band() + dw; w <= 5.0 * band(); w += dw) {
@@ -96,10 +97,9 @@ TEST_F(GearboxTest, NeverDeliversMorePowerThanItReceives) {
                            << " rad/s";
 }
 
-TEST_F(GearboxTest, AtRestTheBlendIsHalfway) {
-  EXPECT_DOUBLE_EQ(ForwardDriveFraction(g, 5.0, 0.0), 0.5);
-  EXPECT_NEAR(GearboxInputTorque(g, 5.0, 0.0),
-              5.0 / g.ratio * (0.5 / g.forward_efficiency + 0.5 * g.backward_efficiency), 1e-15);
+TEST_F(GearboxTest, AtRestTheGearIsLossless) {
+  EXPECT_DOUBLE_EQ(GearboxTorqueRatio(g, 5.0, 0.0), 1.0);
+  EXPECT_NEAR(GearboxInputTorque(g, 5.0, 0.0), 5.0 / g.ratio, 1e-15);
 }
 
 TEST_F(GearboxTest, LosslessGearboxIsJustTheRatio) {

@@ -89,7 +89,7 @@ TEST_F(GroundContactTest, BreakAwaySlidesAgainstTheHeldFriction) {
   EXPECT_NEAR(after.force_W_n.head<2>().norm(), g.kinetic_friction * after.normal_n, kForceTol_n);
 }
 
-TEST_F(GroundContactTest, StickPlacesTheAnchorSoTheForceIsContinuous) {
+TEST_F(GroundContactTest, StickAnchorsWhereThePointStandsAndStoresNoEnergy) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0), depth(1e-4, 4e-3);
   for (int i = 0; i < 200; ++i) {
@@ -100,11 +100,15 @@ TEST_F(GroundContactTest, StickPlacesTheAnchorSoTheForceIsContinuous) {
     // At the stick root the slip velocity is zero; the normal velocity is whatever it is.
     const Eigen::Vector3d v(0, 0, 0.05 * u(rng));
     const ContactForce before = CalcContactForce(g, slip, p, v);
-    const ContactPointState stick = Stick(g, slip, before, p);
+    const ContactPointState stick = Stick(p);
     EXPECT_EQ(stick.mode, ContactMode::kStick);
+    EXPECT_NEAR((stick.anchor_m - p.head<2>()).norm(), 0.0, 1e-15);
     const ContactForce after = CalcContactForce(g, stick, p, v);
-    EXPECT_NEAR((after.force_W_n - before.force_W_n).norm(), 0.0, kForceTol_n);
-    // mu_k < mu_s: a point that just stuck is inside the static cone.
+    // The normal force is unchanged; the tangential spring starts relaxed, so its elastic
+    // energy is only the normal spring's: sticking creates no energy.
+    EXPECT_NEAR(after.normal_n, before.normal_n, kForceTol_n);
+    EXPECT_NEAR(after.force_W_n.head<2>().norm(), 0.0, kForceTol_n);
+    EXPECT_NEAR(after.potential_energy_j, before.potential_energy_j, 1e-12);
     EXPECT_GE(after.stick_margin_n, -kForceTol_n);
   }
 }
