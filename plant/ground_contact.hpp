@@ -15,12 +15,7 @@
 // point, pre-stretched to carry mu_k F_n, would keep the force continuous but create
 // (mu_k F_n)^2 / (2 K_t) of spring energy at every stick: the passivity test rejects that.)
 // Mode changes happen only at roots or at control ticks, never inside the right-hand side.
-//
-// Contact hysteresis: a point touches down at z = 0 but leaves contact only once it is
-// liftoff_clearance_m above the ground (its normal force is already zero above z = 0). A
-// point grazing the ground as the foot rolls would otherwise cross z = 0 hundreds of times
-// in a millisecond, each crossing a located root (a Zeno-like chatter); with the clearance it
-// simply stays a contact point carrying no force.
+
 #pragma once
 
 #include <Eigen/Core>

@@ -321,11 +321,8 @@ void CalcRoots(const PlantModel& model, const HybridState& hybrid, const PlantIn
 void RootsFromEvaluation(const PlantModel& model, const HybridState& hybrid, const StateVector& y,
                          const PlantEvaluation& eval, double* g) {
   int r = 0;
-  const double clearance = model.parameters.ground.liftoff_clearance_m;
   for (int c = 0; c < model.num_contact_points; ++c) {
-    // Touchdown at z = 0; lift-off at the clearance above it (ground_contact.hpp).
-    const double z = eval.kinematics.p_W_point[c].z();
-    g[r++] = hybrid.contact[c].mode == ContactMode::kAir ? z : z - clearance;
+    g[r++] = eval.kinematics.p_W_point[c].z();
     switch (hybrid.contact[c].mode) {
       case ContactMode::kAir: g[r++] = 1.0; break;
       case ContactMode::kStick: g[r++] = eval.contact[c].stick_margin_n; break;

@@ -106,7 +106,6 @@ struct GroundParameters {
   double tangential_damping_n_s_m = 0;   // B_g,t
   double static_friction = 0;            // μ_s
   double kinetic_friction = 0;           // μ_k
-  double liftoff_clearance_m = 0;        // contact hysteresis (choice): see ground_contact.hpp
 };
 
 struct FootParameters {
@@ -254,7 +253,6 @@ void VisitParameters(PlantParameters& p, Visitor& v) {
            "A.10");
   v.Scalar("ground.static_friction", Gr.static_friction, Range{0.0, 20.0}, "A.10");
   v.Scalar("ground.kinetic_friction", Gr.kinetic_friction, Range{0.0, 20.0}, "A.10");
-  v.Scalar("ground.liftoff_clearance_m", Gr.liftoff_clearance_m, Range{0.0, 1e-3}, "choice");
 
   auto& F = p.foot;
   v.Scalar("foot.radius_m", F.radius_m, Range{0.0, 0.2}, "choice");

@@ -11,6 +11,10 @@ namespace {
 constexpr double kSlipDirectionMinSpeed_m_s = 1e-6;
 // More located roots than this inside one servo interval means the hybrid system chatters.
 constexpr int kMaxRootsPerInterval = 500;
+// Zeno guard: a point whose height crosses zero this often inside one servo interval (it
+// grazes the ground as the foot rolls, carrying no force either way) has its height root
+// masked until the interval ends; its mode is then committed at the tick like any other.
+constexpr int kMaxHeightCrossingsPerInterval = 8;
 
 }  // namespace
 
@@ -18,6 +22,9 @@ bool CommitContactModes(const PlantModel& model, const StateVector& y, HybridSta
                         PlantEvaluation& eval, bool forces_current) {
   const PlantInput no_input;  // contact forces do not depend on the motor input
   bool any_change = false;
+  // On frictionless ground the static cone is a line: nothing can stick (a margin of exactly
+  // zero at zero force would otherwise hold a point until the next check).
+  const bool frictionless = model.parameters.ground.static_friction == 0.0;
   // Two passes reach a fixed point: air -> stick -> slip, or slip -> stick.
   for (int pass = 0; pass < 3; ++pass) {
     if (pass > 0 || !forces_current) CalcForces(model, hybrid, no_input, y, eval);
@@ -32,13 +39,13 @@ bool CommitContactModes(const PlantModel& model, const StateVector& y, HybridSta
           s = Touchdown(p);
           changed = true;
         }
-      } else if (p.z() > model.parameters.ground.liftoff_clearance_m) {
+      } else if (p.z() > 0.0) {
         s = ContactPointState{};
         changed = true;
-      } else if (s.mode == ContactMode::kStick && f.stick_margin_n < 0.0) {
+      } else if (s.mode == ContactMode::kStick && (f.stick_margin_n < 0.0 || frictionless)) {
         s = BreakAway(f, v);
         changed = true;
-      } else if (s.mode == ContactMode::kSlip && f.slip_speed_m_s < 0.0) {
+      } else if (s.mode == ContactMode::kSlip && f.slip_speed_m_s < 0.0 && !frictionless) {
         s = Stick(p);
         changed = true;
       }
@@ -64,6 +71,7 @@ PlantSimulator::PlantSimulator(std::shared_ptr<const PlantModel> model,
     hybrid_.joint_locked = initial_hybrid.joint_locked;
   }
   CommitContactModes(*model_, y_, hybrid_, eval_, false);
+  height_root_masked_.assign(model_->num_contact_points, false);
   integrator_ = MakeIntegrator(integrator, *this);
 }
 
@@ -154,6 +162,7 @@ std::string RootName(const PlantModel& model, int r) {
 SimulationStatus PlantSimulator::Integrate(double t_stop) {
   int roots = 0;
   std::vector<int> fired(model_->num_roots, 0);
+  height_root_masked_.assign(model_->num_contact_points, false);
   while (t_s_ < t_stop) {
     AdvanceResult r = integrator_->Advance(t_s_, y_, t_stop);
     if (r.outcome == AdvanceResult::Outcome::kFailed) {
@@ -168,6 +177,9 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
       t_s_ = r.t_s;
       ApplyRoots(r.root_direction);
       for (int i = 0; i < model_->num_roots; ++i) fired[i] += r.root_direction[i] != 0;
+      for (int c = 0; c < model_->num_contact_points; ++c) {
+        if (fired[2 * c] >= kMaxHeightCrossingsPerInterval) height_root_masked_[c] = true;
+      }
       if (++roots > kMaxRootsPerInterval) {
         const int worst = static_cast<int>(std::max_element(fired.begin(), fired.end()) - fired.begin());
         std::ostringstream s;
@@ -209,7 +221,8 @@ void PlantSimulator::ApplyRoots(const std::vector<int>& direction) {
       s = ContactPointState{};
     } else if (guard < 0 && s.mode == ContactMode::kStick) {
       s = BreakAway(eval_.contact[c], eval_.kinematics.v_W_point[c]);
-    } else if (guard < 0 && s.mode == ContactMode::kSlip) {
+    } else if (guard < 0 && s.mode == ContactMode::kSlip &&
+               model_->parameters.ground.static_friction > 0.0) {
       s = Stick(p);
     }
   }
@@ -230,6 +243,9 @@ void PlantSimulator::Derivatives(const StateVector& y, StateVector& ydot) {
 void PlantSimulator::Roots(const StateVector& y, double* g) {
   Forces(y);
   RootsFromEvaluation(*model_, hybrid_, y, eval_, g);
+  for (int c = 0; c < model_->num_contact_points; ++c) {
+    if (height_root_masked_[c]) g[2 * c] = 1.0;  // Zeno guard: no crossings until the tick
+  }
 }
 
 void PlantSimulator::AfterFixedSubstep(const StateVector& y) { Commit(y); }

@@ -89,6 +89,7 @@ class PlantSimulator final : private OdeSystem {
   PlantEvaluation eval_;
   StateVector forces_y_ = StateVector::Zero();
   bool forces_valid_ = false;
+  std::vector<bool> height_root_masked_;  // Zeno guard, per contact point, per servo interval
   std::unique_ptr<Integrator> integrator_;
 };
 

@@ -108,7 +108,6 @@ ground:                                 # Table A.10, per contact point
   tangential_damping_n_s_m: 250.0
   static_friction: 0.4
   kinetic_friction: 0.3
-  liftoff_clearance_m: 1.0e-5           # choice: a point leaves contact 10 um above the ground
 
 foot:
   radius_m: 0.028                       # choice: not in the thesis (NOTES.md); DynaMechs model
