@@ -38,8 +38,11 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
+add_subdirectory(proto)
 add_subdirectory(plant)
 add_subdirectory(control)
+add_subdirectory(tuner)
+add_subdirectory(server)
 add_subdirectory(clients)
 
 if(KURMET_BUILD_TESTS)
