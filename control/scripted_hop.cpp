@@ -16,13 +16,13 @@ ScriptedHopResult RunScriptedHop(std::shared_ptr<const plant::PlantModel> model,
                                  const ScriptedHopSettings& s,
                                  const plant::IntegratorSettings& integrator,
                                  const std::function<void(const plant::PlantSample&)>& on_sample) {
-  const plant::HeldPose pose = plant::MakeHeldPose(*model, s.drop_torso_height_m,
-                                                   -s.touchdown_deflection_rad,
-                                                   s.touchdown_deflection_rad);
+  const plant::HeldPose pose = plant::MakeHeldPose(
+      *model, s.drop_torso_height_m, -s.touchdown_deflection_rad, s.touchdown_deflection_rad);
   plant::PlantSimulator sim(model, integrator, pose.state, plant::InitialHybridState(*model));
-  std::array<CubicSpline, kNumActuators> motor = {
-      CubicSpline::Hold(pose.motor_setpoints_rad[0]), CubicSpline::Hold(pose.motor_setpoints_rad[1]),
-      CubicSpline::Hold(pose.motor_setpoints_rad[2]), CubicSpline::Hold(pose.motor_setpoints_rad[3])};
+  std::array<CubicSpline, kNumActuators> motor = {CubicSpline::Hold(pose.motor_setpoints_rad[0]),
+                                                  CubicSpline::Hold(pose.motor_setpoints_rad[1]),
+                                                  CubicSpline::Hold(pose.motor_setpoints_rad[2]),
+                                                  CubicSpline::Hold(pose.motor_setpoints_rad[3])};
 
   enum class Phase { kFalling, kHold, kThrust, kFlight, kDone } phase = Phase::kFalling;
   double phase_start_s = 0;

@@ -19,9 +19,9 @@ struct ScriptedHopSettings {
   double thrust_time_s = 0.150;            // Table 3.2 T_thr
   double thigh_thrust_motor_rad = 60.0;    // fixed thrust angles, motor side
   double shank_thrust_motor_rad = 60.0;
-  double return_time_s = 0.200;            // back to the touchdown pose after lift-off
+  double return_time_s = 0.200;  // back to the touchdown pose after lift-off
   double max_duration_s = 3.0;
-  double after_tof_s = 0.050;              // keep simulating this long past the hop's TOF
+  double after_tof_s = 0.050;  // keep simulating this long past the hop's TOF
 };
 
 struct ScriptedHopResult {
@@ -32,9 +32,9 @@ struct ScriptedHopResult {
   plant::IntegratorStats integrator_stats;
 };
 
-ScriptedHopResult RunScriptedHop(std::shared_ptr<const plant::PlantModel> model,
-                                 const ScriptedHopSettings& settings,
-                                 const plant::IntegratorSettings& integrator,
-                                 const std::function<void(const plant::PlantSample&)>& on_sample = {});
+ScriptedHopResult RunScriptedHop(
+    std::shared_ptr<const plant::PlantModel> model, const ScriptedHopSettings& settings,
+    const plant::IntegratorSettings& integrator,
+    const std::function<void(const plant::PlantSample&)>& on_sample = {});
 
 }  // namespace kurmet::control

@@ -37,13 +37,7 @@ HeldPose MakeHeldPose(const PlantModel& model, double torso_height_m, double thi
   }
   // Gravity on the legs in this pose, with the boom held: Q_hip = tau_t + tau_s and
   // Q_knee = tau_s (Eq. 2.1-2.2) must balance it.
-  Kinematics kin;
-  CalcKinematics(model, y, kin);
-  std::array<SpatialInertia, kNumJoints> inertia;
-  CalcBodyInertias(model, kin, inertia);
-  std::array<Vector6d, kNumJoints> no_external;
-  for (auto& f : no_external) f.setZero();
-  const Vector6d gravity = CalcBiasForces(model, kin, inertia, y, no_external);
+  const Vector6d gravity = CalcBiasForces(model, y);  // rates are zero: the gravity load
   std::array<double, kNumActuators> link_torque{};
   link_torque[kRightShank] = gravity[kRightKnee];
   link_torque[kRightThigh] = gravity[kRightHip] - gravity[kRightKnee];
@@ -74,7 +68,7 @@ std::vector<std::string> CheckDropSettings(const PlantModel& model, const DropSe
   const double knee_max = s.thigh_deg + lim.knee_max_rad / kDegToRad;
   if (std::isfinite(s.thigh_deg) && !(s.shank_deg >= knee_min && s.shank_deg <= knee_max)) {
     problems.push_back(OutOfRange("shank_deg", s.shank_deg, knee_min, knee_max,
-                             "deg (knee joint limits for this thigh angle)"));
+                                  "deg (knee joint limits for this thigh angle)"));
   }
   if (!(s.duration_s > 0.0 && s.duration_s <= kMaxDropDuration_s)) {
     problems.push_back(OutOfRange("duration_s", s.duration_s, 0.001, kMaxDropDuration_s, "s"));
@@ -91,12 +85,13 @@ std::vector<std::string> CheckDropSettings(const PlantModel& model, const DropSe
     Kinematics kin;
     CalcKinematics(model, pose.state, kin);
     double lowest = 1e9;
-    for (int c = 0; c < model.num_contact_points; ++c) lowest = std::min(lowest, kin.p_W_point[c].z());
+    for (int c = 0; c < model.num_contact_points; ++c)
+      lowest = std::min(lowest, kin.p_W_point[c].z());
     if (lowest <= 0.0) {
       std::ostringstream m;
       m << "torso_height_m: " << s.torso_height_m << " m puts the feet " << -lowest
-        << " m into the ground; allowed range (" << s.torso_height_m - lowest << ", "
-        << max_height << "] m for these leg angles";
+        << " m into the ground; allowed range (" << s.torso_height_m - lowest << ", " << max_height
+        << "] m for these leg angles";
       problems.push_back(m.str());
     }
   }
@@ -115,8 +110,8 @@ DropResult RunDrop(std::shared_ptr<const PlantModel> model, const DropSettings& 
   for (long k = 0;; ++k) {
     const TorsoObservation o = ObserveTorso(sim);
     HopEvent event;
-    if (detector.Update(o.t_s, o.torso_height_m, o.torso_vertical_velocity_m_s,
-                        o.feet_on_ground, &event)) {
+    if (detector.Update(o.t_s, o.torso_height_m, o.torso_vertical_velocity_m_s, o.feet_on_ground,
+                        &event)) {
       result.events.push_back(event);
     }
     if (on_sample) on_sample(SamplePlant(sim));

@@ -19,9 +19,8 @@ void CalcContactForce(const GroundParameters& g, const ContactPointState& s,
   // at the root, not inside a later step.
   const double normal = g.normal_stiffness_n_m * penetration - g.normal_damping_n_s_m * v.z();
   f.normal_n = normal > 0.0 ? normal : 0.0;
-  f.potential_energy_j = penetration > 0.0
-                             ? 0.5 * g.normal_stiffness_n_m * penetration * penetration
-                             : 0.0;
+  f.potential_energy_j =
+      penetration > 0.0 ? 0.5 * g.normal_stiffness_n_m * penetration * penetration : 0.0;
   Eigen::Vector2d tangential;
   if (s.mode == ContactMode::kStick) {
     const Eigen::Vector2d stretch = p.head<2>() - s.anchor_m;

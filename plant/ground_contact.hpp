@@ -30,15 +30,15 @@ enum class ContactMode : std::uint8_t { kAir, kStick, kSlip };
 
 struct ContactPointState {
   ContactMode mode = ContactMode::kAir;
-  Eigen::Vector2d anchor_m = Eigen::Vector2d::Zero();        // ground point (x, y), sticking
+  Eigen::Vector2d anchor_m = Eigen::Vector2d::Zero();         // ground point (x, y), sticking
   Eigen::Vector2d slip_direction = Eigen::Vector2d::UnitX();  // unit, sliding
 };
 
 struct ContactForce {
   Eigen::Vector3d force_W_n = Eigen::Vector3d::Zero();  // on the foot, world frame
   double normal_n = 0;
-  double stick_margin_n = 1;    // mu_s F_n - |F_t| while sticking (slip root)
-  double slip_speed_m_s = 1;    // velocity along the slip direction while sliding (stick root)
+  double stick_margin_n = 1;  // mu_s F_n - |F_t| while sticking (slip root)
+  double slip_speed_m_s = 1;  // velocity along the slip direction while sliding (stick root)
   double potential_energy_j = 0;
 };
 
@@ -49,8 +49,7 @@ void CalcContactForce(const GroundParameters& g, const ContactPointState& s,
                       ContactForce& out);
 
 inline ContactForce CalcContactForce(const GroundParameters& g, const ContactPointState& s,
-                                     const Eigen::Vector3d& p_W_m,
-                                     const Eigen::Vector3d& v_W_m_s) {
+                                     const Eigen::Vector3d& p_W_m, const Eigen::Vector3d& v_W_m_s) {
   ContactForce f;
   CalcContactForce(g, s, p_W_m, v_W_m_s, f);
   return f;

@@ -4,9 +4,12 @@ namespace kurmet::plant {
 
 std::string EventKindName(HopEvent::Kind kind) {
   switch (kind) {
-    case HopEvent::Kind::kTouchdown: return "touchdown";
-    case HopEvent::Kind::kLiftoff: return "liftoff";
-    case HopEvent::Kind::kTof: return "tof";
+    case HopEvent::Kind::kTouchdown:
+      return "touchdown";
+    case HopEvent::Kind::kLiftoff:
+      return "liftoff";
+    case HopEvent::Kind::kTof:
+      return "tof";
   }
   return "unknown";
 }

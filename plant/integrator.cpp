@@ -18,18 +18,24 @@ namespace {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
-void ToState(N_Vector v, StateVector& y) { std::memcpy(y.data(), N_VGetArrayPointer(v), sizeof(double) * kNumStates); }
-void FromState(const StateVector& y, N_Vector v) { std::memcpy(N_VGetArrayPointer(v), y.data(), sizeof(double) * kNumStates); }
+void ToState(N_Vector v, StateVector& y) {
+  std::memcpy(y.data(), N_VGetArrayPointer(v), sizeof(double) * kNumStates);
+}
+void FromState(const StateVector& y, N_Vector v) {
+  std::memcpy(N_VGetArrayPointer(v), y.data(), sizeof(double) * kNumStates);
+}
 
 void Check(int flag, const char* what) {
-  if (flag < 0) throw std::runtime_error(std::string(what) + " failed with flag " + std::to_string(flag));
+  if (flag < 0)
+    throw std::runtime_error(std::string(what) + " failed with flag " + std::to_string(flag));
 }
 
 /// The thesis' method (Sec. 2.4): explicit Euler at a fixed step, no event location; the
 /// discrete state is updated after every step.
 class ExplicitEuler final : public Integrator {
  public:
-  ExplicitEuler(const IntegratorSettings& s, OdeSystem& system) : step_s_(s.fixed_step_s), system_(system) {
+  ExplicitEuler(const IntegratorSettings& s, OdeSystem& system)
+      : step_s_(s.fixed_step_s), system_(system) {
     if (step_s_ <= 0) throw std::invalid_argument("explicit Euler needs fixed_step_s > 0");
   }
 
@@ -121,7 +127,8 @@ class ErkIntegrator final : public SundialsBase {
     mem_ = ERKStepCreate(&SundialsBase::Rhs, 0.0, y_, context_);
     if (mem_ == nullptr) throw std::runtime_error("ERKStepCreate failed");
     Check(ERKStepSetUserData(mem_, this), "ERKStepSetUserData");
-    Check(ERKStepSStolerances(mem_, s.relative_tolerance, s.absolute_tolerance), "ERKStepSStolerances");
+    Check(ERKStepSStolerances(mem_, s.relative_tolerance, s.absolute_tolerance),
+          "ERKStepSStolerances");
     if (s.lagrange_interpolant) {
       Check(ERKStepSetInterpolantType(mem_, ARK_INTERP_LAGRANGE), "ERKStepSetInterpolantType");
     }
@@ -130,18 +137,20 @@ class ErkIntegrator final : public SundialsBase {
       const realtype c[4] = {0.0, 0.5, 0.5, 1.0};
       const realtype A[16] = {0, 0, 0, 0, 0.5, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 1.0, 0};
       const realtype b[4] = {1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6};
-      ARKodeButcherTable table = ARKodeButcherTable_Create(4, 4, 0, const_cast<realtype*>(c),
-                                                           const_cast<realtype*>(A),
-                                                           const_cast<realtype*>(b), nullptr);
+      ARKodeButcherTable table =
+          ARKodeButcherTable_Create(4, 4, 0, const_cast<realtype*>(c), const_cast<realtype*>(A),
+                                    const_cast<realtype*>(b), nullptr);
       Check(ERKStepSetTable(mem_, table), "ERKStepSetTable");
       ARKodeButcherTable_Free(table);
     } else if (s.butcher_table >= 0) {
-      Check(ERKStepSetTableNum(mem_, static_cast<ARKODE_ERKTableID>(s.butcher_table)), "ERKStepSetTableNum");
+      Check(ERKStepSetTableNum(mem_, static_cast<ARKODE_ERKTableID>(s.butcher_table)),
+            "ERKStepSetTableNum");
     }
     if (s.fixed_step_s > 0) Check(ERKStepSetFixedStep(mem_, s.fixed_step_s), "ERKStepSetFixedStep");
     Check(ERKStepSetMaxNumSteps(mem_, 1000000), "ERKStepSetMaxNumSteps");
     if (s.locate_roots && !roots_.empty()) {
-      Check(ERKStepRootInit(mem_, static_cast<int>(roots_.size()), &SundialsBase::Roots), "ERKStepRootInit");
+      Check(ERKStepRootInit(mem_, static_cast<int>(roots_.size()), &SundialsBase::Roots),
+            "ERKStepRootInit");
       Check(ERKStepSetNoInactiveRootWarn(mem_), "ERKStepSetNoInactiveRootWarn");
     }
   }
@@ -178,7 +187,8 @@ class ImexIntegrator final : public SundialsBase {
     mem_ = ARKStepCreate(&ImexIntegrator::Explicit, &ImexIntegrator::Implicit, 0.0, y_, context_);
     if (mem_ == nullptr) throw std::runtime_error("ARKStepCreate failed");
     Check(ARKStepSetUserData(mem_, this), "ARKStepSetUserData");
-    Check(ARKStepSStolerances(mem_, s.relative_tolerance, s.absolute_tolerance), "ARKStepSStolerances");
+    Check(ARKStepSStolerances(mem_, s.relative_tolerance, s.absolute_tolerance),
+          "ARKStepSStolerances");
     if (s.fixed_step_s > 0) Check(ARKStepSetFixedStep(mem_, s.fixed_step_s), "ARKStepSetFixedStep");
     Check(ARKStepSetMaxNumSteps(mem_, 1000000), "ARKStepSetMaxNumSteps");
     linear_solver_ = SUNLinSolNewEmpty(context_);
@@ -194,7 +204,8 @@ class ImexIntegrator final : public SundialsBase {
     Check(ARKStepSetLinear(mem_, 0), "ARKStepSetLinear");  // exact: one Newton iteration
     Check(ARKStepSetDeduceImplicitRhs(mem_, SUNTRUE), "ARKStepSetDeduceImplicitRhs");
     if (s.locate_roots && !roots_.empty()) {
-      Check(ARKStepRootInit(mem_, static_cast<int>(roots_.size()), &SundialsBase::Roots), "ARKStepRootInit");
+      Check(ARKStepRootInit(mem_, static_cast<int>(roots_.size()), &SundialsBase::Roots),
+            "ARKStepRootInit");
       Check(ARKStepSetNoInactiveRootWarn(mem_), "ARKStepSetNoInactiveRootWarn");
     }
   }
@@ -242,7 +253,8 @@ class ImexIntegrator final : public SundialsBase {
   }
 
   static int Implicit(realtype, N_Vector y, N_Vector ydot, void* user) {
-    static_cast<ImexIntegrator*>(user)->ImplicitPart(N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    static_cast<ImexIntegrator*>(user)->ImplicitPart(N_VGetArrayPointer(y),
+                                                     N_VGetArrayPointer(ydot));
     return 0;
   }
 
@@ -251,7 +263,9 @@ class ImexIntegrator final : public SundialsBase {
     realtype tcur = 0, gamma = 0;
     N_Vector zpred = nullptr, z = nullptr, fi = nullptr, sdata = nullptr;
     void* user = nullptr;
-    if (ARKStepGetNonlinearSystemData(self->mem_, &tcur, &zpred, &z, &fi, &gamma, &sdata, &user) < 0) return -1;
+    if (ARKStepGetNonlinearSystemData(self->mem_, &tcur, &zpred, &z, &fi, &gamma, &sdata, &user) <
+        0)
+      return -1;
     if (gamma != self->factored_gamma_) {
       self->system_matrix_.compute(self->M0_ + gamma * self->C0_);
       self->factored_gamma_ = gamma;
@@ -290,7 +304,8 @@ class CvodeIntegrator final : public SundialsBase {
     Check(CVodeSetMaxOrd(mem_, s.max_order), "CVodeSetMaxOrd");
     Check(CVodeSetMaxNumSteps(mem_, 1000000), "CVodeSetMaxNumSteps");
     if (s.locate_roots && !roots_.empty()) {
-      Check(CVodeRootInit(mem_, static_cast<int>(roots_.size()), &SundialsBase::Roots), "CVodeRootInit");
+      Check(CVodeRootInit(mem_, static_cast<int>(roots_.size()), &SundialsBase::Roots),
+            "CVodeRootInit");
       Check(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
     }
   }
@@ -326,18 +341,28 @@ class CvodeIntegrator final : public SundialsBase {
 
 std::unique_ptr<Integrator> MakeIntegrator(const IntegratorSettings& s, OdeSystem& system) {
   switch (s.method) {
-    case IntegratorMethod::kExplicitEuler: return std::make_unique<ExplicitEuler>(s, system);
-    case IntegratorMethod::kErk: return std::make_unique<ErkIntegrator>(s, system);
-    case IntegratorMethod::kArkImex: return std::make_unique<ImexIntegrator>(s, system);
-    case IntegratorMethod::kCvodeBdf: return std::make_unique<CvodeIntegrator>(s, system);
+    case IntegratorMethod::kExplicitEuler:
+      return std::make_unique<ExplicitEuler>(s, system);
+    case IntegratorMethod::kErk:
+      return std::make_unique<ErkIntegrator>(s, system);
+    case IntegratorMethod::kArkImex:
+      return std::make_unique<ImexIntegrator>(s, system);
+    case IntegratorMethod::kCvodeBdf:
+      return std::make_unique<CvodeIntegrator>(s, system);
   }
   throw std::invalid_argument("unknown integrator method");
 }
 
 std::vector<std::string> IntegratorNames() {
-  return {"reference",          "erk-rk4-fixed-1ms", "erk-rk4-fixed-0.5ms",
-          "erk-zonneveld-fixed-0.25ms", "erk-bs3-adaptive", "imex-ark324-fixed-1ms",
-          "imex-ark324-adaptive", "cvode-bdf",         "euler-0.1ms"};
+  return {"reference",
+          "erk-rk4-fixed-1ms",
+          "erk-rk4-fixed-0.5ms",
+          "erk-zonneveld-fixed-0.25ms",
+          "erk-bs3-adaptive",
+          "imex-ark324-fixed-1ms",
+          "imex-ark324-adaptive",
+          "cvode-bdf",
+          "euler-0.1ms"};
 }
 
 IntegratorSettings NamedIntegrator(const std::string& name) {

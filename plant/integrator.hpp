@@ -42,14 +42,14 @@ enum class IntegratorMethod {
 struct IntegratorSettings {
   std::string name;
   IntegratorMethod method = IntegratorMethod::kErk;
-  double fixed_step_s = 0;          // 0: adaptive with the tolerances below
+  double fixed_step_s = 0;  // 0: adaptive with the tolerances below
   double relative_tolerance = 1e-6;
   double absolute_tolerance = 1e-8;
-  int butcher_table = -1;           // ARKODE table id; -1: the method's default
-  bool classic_rk4 = false;         // ERK: the classic 4-stage RK4 tableau (fixed step only)
+  int butcher_table = -1;             // ARKODE table id; -1: the method's default
+  bool classic_rk4 = false;           // ERK: the classic 4-stage RK4 tableau (fixed step only)
   bool lagrange_interpolant = false;  // ARKODE: Lagrange dense output (no extra RHS per step)
   bool locate_roots = true;
-  int max_order = 5;                // CVODE
+  int max_order = 5;  // CVODE
 };
 
 /// The named configurations: "reference" (tight adaptive DP5, for accuracy checks) and the

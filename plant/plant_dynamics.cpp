@@ -137,9 +137,9 @@ void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantI
   for (int a = 0; a < kNumActuators; ++a) {
     const double motor_angle = y[state_index::kMotorAngle + a];
     const double motor_rate = y[state_index::kMotorRate + a];
-    eval.usea[a] = CalcUseaTorques(p.usea, p.gearbox.ratio, kUseaDirection[a],
-                                   eval.link_angle_rad[a], eval.link_rate_rad_s[a], motor_angle,
-                                   motor_rate);
+    eval.usea[a] =
+        CalcUseaTorques(p.usea, p.gearbox.ratio, kUseaDirection[a], eval.link_angle_rad[a],
+                        eval.link_rate_rad_s[a], motor_angle, motor_rate);
     eval.armature_current_a[a] =
         ArmatureCurrent(p.motor, p.supply, input.commanded_current_a[a], motor_rate);
     eval.gearbox_torque_nm[a] =
@@ -153,16 +153,15 @@ void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantI
   Vector6d& Q = eval.generalized_force;
   Q.setZero();
   Q[kBoomYaw] = -p.boom.yaw_damping_nm_s_rad * y[state_index::kJointRate + kBoomYaw];
-  Q[kBoomElevation] =
-      -p.boom.pitch_damping_nm_s_rad * y[state_index::kJointRate + kBoomElevation];
+  Q[kBoomElevation] = -p.boom.pitch_damping_nm_s_rad * y[state_index::kJointRate + kBoomElevation];
   const auto& lim = p.joint_limits;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const int h = kHipJoint[leg], k = kKneeJoint[leg];
     const double tau_t = eval.usea[kThighActuator[leg]].link_torque_nm;
     const double tau_s = eval.usea[kShankActuator[leg]].link_torque_nm;
     const auto hip_limit =
-        CalcJointLimitTorque(y[h], y[state_index::kJointRate + h], lim.hip_min_rad,
-                             lim.hip_max_rad, lim.stiffness_nm_rad, lim.damping_nm_s_rad2);
+        CalcJointLimitTorque(y[h], y[state_index::kJointRate + h], lim.hip_min_rad, lim.hip_max_rad,
+                             lim.stiffness_nm_rad, lim.damping_nm_s_rad2);
     const auto knee_limit =
         CalcJointLimitTorque(y[k], y[state_index::kJointRate + k], lim.knee_min_rad,
                              lim.knee_max_rad, lim.stiffness_nm_rad, lim.damping_nm_s_rad2);
@@ -242,6 +241,16 @@ Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
     if (model.parent[j] >= 0) f[model.parent[j]] += f[j];
   }
   return h;
+}
+
+Vector6d CalcBiasForces(const PlantModel& model, const StateVector& y) {
+  Kinematics kin;
+  CalcKinematics(model, y, kin);
+  std::array<SpatialInertia, kNumJoints> inertia;
+  CalcBodyInertias(model, kin, inertia);
+  std::array<Vector6d, kNumJoints> no_external;
+  for (auto& f : no_external) f.setZero();
+  return CalcBiasForces(model, kin, inertia, y, no_external);
 }
 
 void EvaluatePlant(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
@@ -324,9 +333,15 @@ void RootsFromEvaluation(const PlantModel& model, const HybridState& hybrid, con
   for (int c = 0; c < model.num_contact_points; ++c) {
     g[r++] = eval.kinematics.p_W_point[c].z();
     switch (hybrid.contact[c].mode) {
-      case ContactMode::kAir: g[r++] = 1.0; break;
-      case ContactMode::kStick: g[r++] = eval.contact[c].stick_margin_n; break;
-      case ContactMode::kSlip: g[r++] = eval.contact[c].slip_speed_m_s; break;
+      case ContactMode::kAir:
+        g[r++] = 1.0;
+        break;
+      case ContactMode::kStick:
+        g[r++] = eval.contact[c].stick_margin_n;
+        break;
+      case ContactMode::kSlip:
+        g[r++] = eval.contact[c].slip_speed_m_s;
+        break;
     }
   }
   for (int a = 0; a < kNumActuators; ++a) g[r++] = eval.usea[a].hardstop_gap_rad;
@@ -340,8 +355,8 @@ void RootsFromEvaluation(const PlantModel& model, const HybridState& hybrid, con
   }
 }
 
-EnergyBreakdown CalcEnergy(const PlantModel& model, const HybridState& hybrid,
-                           const StateVector& y, PlantEvaluation& eval) {
+EnergyBreakdown CalcEnergy(const PlantModel& model, const HybridState& hybrid, const StateVector& y,
+                           PlantEvaluation& eval) {
   PlantInput no_input;
   CalcForces(model, hybrid, no_input, y, eval);
   CalcKinematics(model, y, eval.kinematics);  // all point velocities
@@ -353,8 +368,7 @@ EnergyBreakdown CalcEnergy(const PlantModel& model, const HybridState& hybrid,
     if (b.mass_kg == 0.0) continue;
     const SpatialInertia I = SpatialInertia::Of(b, kin.R_B_body[j], kin.p_B_body[j]);
     e.kinetic_j += 0.5 * kin.velocity_B[j].dot(I * kin.velocity_B[j]);
-    const Vector3d c_W =
-        model.pivot_W_m + kin.R_WB * (kin.p_B_body[j] + kin.R_B_body[j] * b.com_m);
+    const Vector3d c_W = model.pivot_W_m + kin.R_WB * (kin.p_B_body[j] + kin.R_B_body[j] * b.com_m);
     e.gravity_j += b.mass_kg * p.gravity_m_s2 * c_W.z();
   }
   for (int a = 0; a < kNumActuators; ++a) {
@@ -365,12 +379,12 @@ EnergyBreakdown CalcEnergy(const PlantModel& model, const HybridState& hybrid,
   const auto& lim = p.joint_limits;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const int h = kHipJoint[leg], k = kKneeJoint[leg];
-    e.elastic_j += CalcJointLimitTorque(y[h], 0, lim.hip_min_rad, lim.hip_max_rad,
-                                        lim.stiffness_nm_rad, 0)
-                       .potential_energy_j;
-    e.elastic_j += CalcJointLimitTorque(y[k], 0, lim.knee_min_rad, lim.knee_max_rad,
-                                        lim.stiffness_nm_rad, 0)
-                       .potential_energy_j;
+    e.elastic_j +=
+        CalcJointLimitTorque(y[h], 0, lim.hip_min_rad, lim.hip_max_rad, lim.stiffness_nm_rad, 0)
+            .potential_energy_j;
+    e.elastic_j +=
+        CalcJointLimitTorque(y[k], 0, lim.knee_min_rad, lim.knee_max_rad, lim.stiffness_nm_rad, 0)
+            .potential_energy_j;
   }
   for (int c = 0; c < model.num_contact_points; ++c) {
     e.elastic_j += eval.contact[c].potential_energy_j;

@@ -103,14 +103,18 @@ Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
                         const StateVector& y,
                         const std::array<Vector6d, kNumJoints>& external_force_B);
 
+/// The bias forces of the free tree at state y (gravity and Coriolis, no contact): the
+/// generalised forces that hold it when q'' = 0. At zero rates, the gravity load.
+Vector6d CalcBiasForces(const PlantModel& model, const StateVector& y);
+
 struct EnergyBreakdown {
-  double kinetic_j = 0;        // links and motors
-  double gravity_j = 0;        // relative to z = 0
-  double elastic_j = 0;        // USEA springs, hardstops, joint limits, ground springs
+  double kinetic_j = 0;  // links and motors
+  double gravity_j = 0;  // relative to z = 0
+  double elastic_j = 0;  // USEA springs, hardstops, joint limits, ground springs
   double total_j() const { return kinetic_j + gravity_j + elastic_j; }
 };
-EnergyBreakdown CalcEnergy(const PlantModel& model, const HybridState& hybrid,
-                           const StateVector& y, PlantEvaluation& eval);
+EnergyBreakdown CalcEnergy(const PlantModel& model, const HybridState& hybrid, const StateVector& y,
+                           PlantEvaluation& eval);
 
 /// Torso height h and horizontal velocity v of App. C (Eq. C.1-C.2, with L + l/2 from the
 /// model; NOTES.md).

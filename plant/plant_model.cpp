@@ -87,12 +87,12 @@ PlantModel BuildPlantModel(const PlantParameters& p) {
   // Leg links are expressed in their own (D-H) frames.
   const Eigen::Matrix3d I3 = Eigen::Matrix3d::Identity();
   const Eigen::Vector3d o = Eigen::Vector3d::Zero();
-  m.body[kRightHip] = Express(I3, o, p.legs.thigh_mass_kg, p.legs.right_thigh_com_m,
-                              p.legs.thigh_inertia_kg_m2);
-  m.body[kLeftHip] = Express(I3, o, p.legs.thigh_mass_kg, p.legs.left_thigh_com_m,
-                             p.legs.thigh_inertia_kg_m2);
-  m.body[kRightKnee] = Express(I3, o, p.legs.shank.mass_kg, p.legs.shank.com_m,
-                               p.legs.shank.inertia_kg_m2);
+  m.body[kRightHip] =
+      Express(I3, o, p.legs.thigh_mass_kg, p.legs.right_thigh_com_m, p.legs.thigh_inertia_kg_m2);
+  m.body[kLeftHip] =
+      Express(I3, o, p.legs.thigh_mass_kg, p.legs.left_thigh_com_m, p.legs.thigh_inertia_kg_m2);
+  m.body[kRightKnee] =
+      Express(I3, o, p.legs.shank.mass_kg, p.legs.shank.com_m, p.legs.shank.inertia_kg_m2);
   m.body[kLeftKnee] = m.body[kRightKnee];
 
   // Hemispherical foot: contact points evenly on the arc in the shank x-y plane (Sec. 2.3.4),

@@ -40,13 +40,13 @@ struct PlantModel {
 
   // Rigid-body tree. body[j] is the body moved by joint j; body[kBoomYaw] is massless.
   std::array<BodyInertia, kNumJoints> body;
-  std::array<int, kNumJoints> parent = {-1, kBoomYaw, kBoomElevation, kRightHip, kBoomElevation,
-                                        kLeftHip};
+  std::array<int, kNumJoints> parent = {-1,        kBoomYaw,       kBoomElevation,
+                                        kRightHip, kBoomElevation, kLeftHip};
   SpatialInertia boom_inertia_B;  // body[kBoomElevation] about the pivot, in B (constant)
-  Eigen::Vector3d pivot_W_m = Eigen::Vector3d::Zero();  // boom pivot in world
+  Eigen::Vector3d pivot_W_m = Eigen::Vector3d::Zero();       // boom pivot in world
   Eigen::Matrix3d R_B_zscrew = Eigen::Matrix3d::Identity();  // leg zero frame in B
-  std::array<double, kNumLegs> hip_x_B_m{};  // hip positions along the boom axis
-  double torso_centre_radius_m = 0;          // App. C: L + l/2
+  std::array<double, kNumLegs> hip_x_B_m{};                  // hip positions along the boom axis
+  double torso_centre_radius_m = 0;                          // App. C: L + l/2
 
   // Foot: sphere centre along the shank x axis and the contact points in the shank frame.
   double foot_centre_x_m = 0;

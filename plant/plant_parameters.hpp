@@ -24,7 +24,7 @@ struct InertiaParam {
 
 struct LinkParameters {
   double mass_kg = 0;
-  Vec3Param com_m{};        // centre of mass in the link frame (Table A.2)
+  Vec3Param com_m{};           // centre of mass in the link frame (Table A.2)
   InertiaParam inertia_kg_m2;  // about the link frame origin (Table A.3)
 };
 
@@ -37,15 +37,15 @@ struct BoomParameters {
 };
 
 struct TorsoParameters {
-  LinkParameters link;            // Tables A.1-A.3 "Torso"
-  double width_m = 0;             // Sec. 2.2.1 leg separation / App. C l
-  double locked_pitch_rad = 0;    // θ_torso held by the pin (Sec. 2.2.1)
+  LinkParameters link;          // Tables A.1-A.3 "Torso"
+  double width_m = 0;           // Sec. 2.2.1 leg separation / App. C l
+  double locked_pitch_rad = 0;  // θ_torso held by the pin (Sec. 2.2.1)
 };
 
 struct LegParameters {
-  double zscrew_offset_m = 0;     // Table 2.1 ZScrew d
-  double hip_offset_m = 0;        // Table 2.1 thigh d = ∓0.09 from the ZScrew
-  double thigh_length_m = 0;      // Sec. 2.2.1, 0.25 m (Table 2.1 prints it as d, see docs)
+  double zscrew_offset_m = 0;  // Table 2.1 ZScrew d
+  double hip_offset_m = 0;     // Table 2.1 thigh d = ∓0.09 from the ZScrew
+  double thigh_length_m = 0;   // Sec. 2.2.1, 0.25 m (Table 2.1 prints it as d, see docs)
   double thigh_mass_kg = 0;
   Vec3Param right_thigh_com_m{};
   Vec3Param left_thigh_com_m{};
@@ -62,25 +62,25 @@ struct JointLimitParameters {
 };
 
 struct UseaParameters {
-  double spring_stiffness_nm_rad = 0;            // K_s, Table A.7
-  double pretension_torque_nm = 0;               // τ_p, Table A.7
-  double hardstop_stiffness_nm_rad = 0;          // K_c, Table A.7
-  double hardstop_damping_nm_s_rad2 = 0;         // λ_c, Table A.7
+  double spring_stiffness_nm_rad = 0;     // K_s, Table A.7
+  double pretension_torque_nm = 0;        // τ_p, Table A.7
+  double hardstop_stiffness_nm_rad = 0;   // K_c, Table A.7
+  double hardstop_damping_nm_s_rad2 = 0;  // λ_c, Table A.7
 };
 
 struct MotorParameters {
-  double torque_constant_nm_a = 0;        // k_τm, Table A.4
-  double back_emf_constant_v_s_rad = 0;   // k_b, Table A.4
-  double winding_resistance_ohm = 0;      // R, Table A.4
-  double inertia_kg_m2 = 0;               // J_m rotor + gearbox, motor side, Table A.4
-  double damping_nm_s_rad = 0;            // B_m, Table A.4 (Eq. A.2)
+  double torque_constant_nm_a = 0;       // k_τm, Table A.4
+  double back_emf_constant_v_s_rad = 0;  // k_b, Table A.4
+  double winding_resistance_ohm = 0;     // R, Table A.4
+  double inertia_kg_m2 = 0;              // J_m rotor + gearbox, motor side, Table A.4
+  double damping_nm_s_rad = 0;           // B_m, Table A.4 (Eq. A.2)
 };
 
 struct GearboxParameters {
-  double ratio = 0;                          // n_m, Table A.5
-  double forward_efficiency = 0;             // η_f, Table A.5
-  double backward_efficiency = 0;            // η_b, Table A.5 / Sec. 2.5.1
-  double efficiency_band_motor_rad_s = 0;    // smoothing of Eq. 2.21 (NOTES.md), motor side
+  double ratio = 0;                        // n_m, Table A.5
+  double forward_efficiency = 0;           // η_f, Table A.5
+  double backward_efficiency = 0;          // η_b, Table A.5 / Sec. 2.5.1
+  double efficiency_band_motor_rad_s = 0;  // smoothing of Eq. 2.21 (NOTES.md), motor side
 };
 
 struct AmplifierParameters {
@@ -94,39 +94,39 @@ struct SupplyParameters {
 };
 
 struct PositionLoopParameters {
-  double servo_period_s = 0;                // Galil sample time (App. B: 10^3 Hz)
-  double proportional_gain_a_rad = 0;       // commanded current per motor-side rad of error
-  double derivative_gain_a_s_rad = 0;       // on the backward difference of the error
+  double servo_period_s = 0;           // Galil sample time (App. B: 10^3 Hz)
+  double proportional_gain_a_rad = 0;  // commanded current per motor-side rad of error
+  double derivative_gain_a_s_rad = 0;  // on the backward difference of the error
 };
 
 struct GroundParameters {
-  double normal_stiffness_n_m = 0;       // K_g,n per contact point, Table A.10
-  double tangential_stiffness_n_m = 0;   // K_g,t
-  double normal_damping_n_s_m = 0;       // B_g,n
-  double tangential_damping_n_s_m = 0;   // B_g,t
-  double static_friction = 0;            // μ_s
-  double kinetic_friction = 0;           // μ_k
+  double normal_stiffness_n_m = 0;      // K_g,n per contact point, Table A.10
+  double tangential_stiffness_n_m = 0;  // K_g,t
+  double normal_damping_n_s_m = 0;      // B_g,n
+  double tangential_damping_n_s_m = 0;  // B_g,t
+  double static_friction = 0;           // μ_s
+  double kinetic_friction = 0;          // μ_k
 };
 
 struct FootParameters {
-  double radius_m = 0;         // hemispherical foot radius: not in the thesis (NOTES.md)
-  int contact_points = 0;      // points evenly spread on the arc (Sec. 2.3.4)
+  double radius_m = 0;            // hemispherical foot radius: not in the thesis (NOTES.md)
+  int contact_points = 0;         // points evenly spread on the arc (Sec. 2.3.4)
   double arc_half_angle_rad = 0;  // arc spans ±this about the shank axis
 };
 
 struct SensorParameters {
   double motor_encoder_counts_per_rev = 0;
-  double boom_encoder_counts_per_rev = 0;   // boom yaw and pitch
+  double boom_encoder_counts_per_rev = 0;  // boom yaw and pitch
   double torso_encoder_counts_per_rev = 0;
-  double potentiometer_v_per_rad = 0;       // hip / knee potentiometers
-  double potentiometer_offset_v = 0;        // output at 0 rad
-  int adc_bits = 0;                         // Galil analog inputs (Sec. 2.2.2: 12 bit)
+  double potentiometer_v_per_rad = 0;  // hip / knee potentiometers
+  double potentiometer_offset_v = 0;   // output at 0 rad
+  int adc_bits = 0;                    // Galil analog inputs (Sec. 2.2.2: 12 bit)
   double adc_min_v = 0, adc_max_v = 0;
-  double contact_switch_threshold_n = 0;    // foot switch closes above this normal force
+  double contact_switch_threshold_n = 0;  // foot switch closes above this normal force
 };
 
 struct IntegrationParameters {
-  double control_period_s = 0;   // host tick (Sec. 2.2.2: 1 ms)
+  double control_period_s = 0;  // host tick (Sec. 2.2.2: 1 ms)
 };
 
 /// Everything configs/plant/kurmet.yaml holds.
@@ -176,8 +176,7 @@ void VisitParameters(PlantParameters& p, Visitor& v) {
            "Table 2.1");
   link("boom.boom2", p.boom.boom2, "Tables A.1-A.3");
   v.Scalar("boom.yaw_damping_nm_s_rad", p.boom.yaw_damping_nm_s_rad, Range{0.0, 1e3}, "choice");
-  v.Scalar("boom.pitch_damping_nm_s_rad", p.boom.pitch_damping_nm_s_rad, Range{0.0, 1e3},
-           "choice");
+  v.Scalar("boom.pitch_damping_nm_s_rad", p.boom.pitch_damping_nm_s_rad, Range{0.0, 1e3}, "choice");
 
   link("torso", p.torso.link, "Tables A.1-A.3");
   v.Scalar("torso.width_m", p.torso.width_m, Range{0.0, 1.0}, "Sec. 2.2.1");
@@ -211,15 +210,12 @@ void VisitParameters(PlantParameters& p, Visitor& v) {
   auto& U = p.usea;
   v.Scalar("usea.spring_stiffness_nm_rad", U.spring_stiffness_nm_rad, Range{0.1, 1e4}, "A.7");
   v.Scalar("usea.pretension_torque_nm", U.pretension_torque_nm, Range{0.0, 100.0}, "A.7");
-  v.Scalar("usea.hardstop_stiffness_nm_rad", U.hardstop_stiffness_nm_rad, Range{0.1, 1e6},
-           "A.7");
-  v.Scalar("usea.hardstop_damping_nm_s_rad2", U.hardstop_damping_nm_s_rad2, Range{0.0, 1e6},
-           "A.7");
+  v.Scalar("usea.hardstop_stiffness_nm_rad", U.hardstop_stiffness_nm_rad, Range{0.1, 1e6}, "A.7");
+  v.Scalar("usea.hardstop_damping_nm_s_rad2", U.hardstop_damping_nm_s_rad2, Range{0.0, 1e6}, "A.7");
 
   auto& M = p.motor;
   v.Scalar("motor.torque_constant_nm_a", M.torque_constant_nm_a, Range{1e-4, 10.0}, "A.4");
-  v.Scalar("motor.back_emf_constant_v_s_rad", M.back_emf_constant_v_s_rad, Range{0.0, 10.0},
-           "A.4");
+  v.Scalar("motor.back_emf_constant_v_s_rad", M.back_emf_constant_v_s_rad, Range{0.0, 10.0}, "A.4");
   v.Scalar("motor.winding_resistance_ohm", M.winding_resistance_ohm, Range{1e-3, 1e3}, "A.4");
   v.Scalar("motor.inertia_kg_m2", M.inertia_kg_m2, Range{1e-9, 1.0}, "A.4");
   v.Scalar("motor.damping_nm_s_rad", M.damping_nm_s_rad, Range{0.0, 1.0}, "A.4");
@@ -228,8 +224,8 @@ void VisitParameters(PlantParameters& p, Visitor& v) {
   v.Scalar("gearbox.ratio", G.ratio, Range{1.0, 1e4}, "A.5");
   v.Scalar("gearbox.forward_efficiency", G.forward_efficiency, Range{0.05, 1.0}, "A.5");
   v.Scalar("gearbox.backward_efficiency", G.backward_efficiency, Range{0.05, 1.0}, "A.5");
-  v.Scalar("gearbox.efficiency_band_motor_rad_s", G.efficiency_band_motor_rad_s,
-           Range{1e-6, 1e3}, "choice");
+  v.Scalar("gearbox.efficiency_band_motor_rad_s", G.efficiency_band_motor_rad_s, Range{1e-6, 1e3},
+           "choice");
 
   auto& A = p.amplifier;
   v.Scalar("amplifier.peak_current_a", A.peak_current_a, Range{0.1, 1000.0}, "A.8");
@@ -246,11 +242,9 @@ void VisitParameters(PlantParameters& p, Visitor& v) {
 
   auto& Gr = p.ground;
   v.Scalar("ground.normal_stiffness_n_m", Gr.normal_stiffness_n_m, Range{1.0, 1e8}, "A.10");
-  v.Scalar("ground.tangential_stiffness_n_m", Gr.tangential_stiffness_n_m, Range{1.0, 1e8},
-           "A.10");
+  v.Scalar("ground.tangential_stiffness_n_m", Gr.tangential_stiffness_n_m, Range{1.0, 1e8}, "A.10");
   v.Scalar("ground.normal_damping_n_s_m", Gr.normal_damping_n_s_m, Range{0.0, 1e6}, "A.10");
-  v.Scalar("ground.tangential_damping_n_s_m", Gr.tangential_damping_n_s_m, Range{0.0, 1e6},
-           "A.10");
+  v.Scalar("ground.tangential_damping_n_s_m", Gr.tangential_damping_n_s_m, Range{0.0, 1e6}, "A.10");
   v.Scalar("ground.static_friction", Gr.static_friction, Range{0.0, 20.0}, "A.10");
   v.Scalar("ground.kinetic_friction", Gr.kinetic_friction, Range{0.0, 20.0}, "A.10");
 
@@ -261,12 +255,12 @@ void VisitParameters(PlantParameters& p, Visitor& v) {
            "choice");
 
   auto& S = p.sensors;
-  v.Scalar("sensors.motor_encoder_counts_per_rev", S.motor_encoder_counts_per_rev,
-           Range{1.0, 1e9}, "choice");
-  v.Scalar("sensors.boom_encoder_counts_per_rev", S.boom_encoder_counts_per_rev,
-           Range{1.0, 1e9}, "choice");
-  v.Scalar("sensors.torso_encoder_counts_per_rev", S.torso_encoder_counts_per_rev,
-           Range{1.0, 1e9}, "choice");
+  v.Scalar("sensors.motor_encoder_counts_per_rev", S.motor_encoder_counts_per_rev, Range{1.0, 1e9},
+           "choice");
+  v.Scalar("sensors.boom_encoder_counts_per_rev", S.boom_encoder_counts_per_rev, Range{1.0, 1e9},
+           "choice");
+  v.Scalar("sensors.torso_encoder_counts_per_rev", S.torso_encoder_counts_per_rev, Range{1.0, 1e9},
+           "choice");
   v.Scalar("sensors.potentiometer_v_per_rad", S.potentiometer_v_per_rad, Range{1e-3, 100.0},
            "choice");
   v.Scalar("sensors.potentiometer_offset_v", S.potentiometer_offset_v, Range{-100.0, 100.0},

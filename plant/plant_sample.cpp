@@ -20,8 +20,8 @@ TorsoObservation ObserveTorso(const PlantSimulator& sim) {
   o.torso_height_m = TorsoHeight(m, y[kBoomElevation]);
   o.torso_vertical_velocity_m_s = m.torso_centre_radius_m * std::cos(y[kBoomElevation]) *
                                   y[state_index::kJointRate + kBoomElevation];
-  o.feet_on_ground = FootOnGround(m, sim.hybrid(), kRightLeg) ||
-                     FootOnGround(m, sim.hybrid(), kLeftLeg);
+  o.feet_on_ground =
+      FootOnGround(m, sim.hybrid(), kRightLeg) || FootOnGround(m, sim.hybrid(), kLeftLeg);
   return o;
 }
 

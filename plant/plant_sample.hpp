@@ -16,11 +16,11 @@ struct PlantSample {
   double torso_horizontal_velocity_m_s = 0;
   double boom_yaw_rad = 0;
   double boom_elevation_rad = 0;
-  std::array<double, 4> joint_angle_rad{};       // right hip, right knee, left hip, left knee
+  std::array<double, 4> joint_angle_rad{};  // right hip, right knee, left hip, left knee
   std::array<double, kNumActuators> motor_angle_rad{};  // motor side
   std::array<double, kNumActuators> motor_setpoint_current_a{};
   std::array<double, kNumActuators> armature_current_a{};
-  std::array<double, kNumActuators> usea_torque_nm{};   // link side
+  std::array<double, kNumActuators> usea_torque_nm{};  // link side
   std::array<Eigen::Vector3d, kNumLegs> foot_force_W_n{};
   std::array<bool, kNumLegs> foot_loaded{};
   double mechanical_energy_j = 0;

@@ -58,12 +58,11 @@ bool CommitContactModes(const PlantModel& model, const StateVector& y, HybridSta
 
 PlantSimulator::PlantSimulator(std::shared_ptr<const PlantModel> model,
                                const IntegratorSettings& integrator,
-                               const StateVector& initial_state,
-                               const HybridState& initial_hybrid)
+                               const StateVector& initial_state, const HybridState& initial_hybrid)
     : model_(std::move(model)),
       control_period_s_(model_->parameters.integration.control_period_s),
-      servo_samples_per_tick_(static_cast<int>(std::lround(
-          control_period_s_ / model_->parameters.position_loop.servo_period_s))),
+      servo_samples_per_tick_(static_cast<int>(
+          std::lround(control_period_s_ / model_->parameters.position_loop.servo_period_s))),
       y_(initial_state),
       hybrid_(initial_hybrid) {
   if (static_cast<int>(hybrid_.contact.size()) != model_->num_contact_points) {
@@ -114,13 +113,13 @@ SimulationStatus PlantSimulator::Tick(const std::array<double, kNumActuators>& s
   for (int k = 0; k < servo_samples_per_tick_; ++k) {
     // The Galil samples the motor encoders and holds the current until the next sample.
     for (int a = 0; a < kNumActuators; ++a) {
-      const double measured = QuantizeAngle(MotorAngle(y_, a), p.sensors.motor_encoder_counts_per_rev);
+      const double measured =
+          QuantizeAngle(MotorAngle(y_, a), p.sensors.motor_encoder_counts_per_rev);
       input_.commanded_current_a[a] =
           ServoSample(p.position_loop, p.amplifier, servo_[a], setpoints[a], measured);
     }
     forces_valid_ = false;
-    const double t_stop =
-        static_cast<double>(tick_) * control_period_s_ + (k + 1) * servo_period;
+    const double t_stop = static_cast<double>(tick_) * control_period_s_ + (k + 1) * servo_period;
     SimulationStatus status = Integrate(t_stop);
     if (!status.ok) return status;
   }
@@ -129,7 +128,8 @@ SimulationStatus PlantSimulator::Tick(const std::array<double, kNumActuators>& s
   return SimulationStatus{true, t_s_, {}};
 }
 
-SimulationStatus PlantSimulator::TickWithCurrents(const std::array<double, kNumActuators>& currents) {
+SimulationStatus PlantSimulator::TickWithCurrents(
+    const std::array<double, kNumActuators>& currents) {
   input_.commanded_current_a = currents;
   forces_valid_ = false;
   SimulationStatus status = Integrate(static_cast<double>(tick_ + 1) * control_period_s_);
@@ -181,11 +181,13 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
         if (fired[2 * c] >= kMaxHeightCrossingsPerInterval) height_root_masked_[c] = true;
       }
       if (++roots > kMaxRootsPerInterval) {
-        const int worst = static_cast<int>(std::max_element(fired.begin(), fired.end()) - fired.begin());
+        const int worst =
+            static_cast<int>(std::max_element(fired.begin(), fired.end()) - fired.begin());
         std::ostringstream s;
-        s << "more than " << kMaxRootsPerInterval << " contact events in one servo period at t = "
-          << t_s_ << " s (chattering hybrid state; most often: " << RootName(*model_, worst)
-          << ", " << fired[worst] << " times)";
+        s << "more than " << kMaxRootsPerInterval
+          << " contact events in one servo period at t = " << t_s_
+          << " s (chattering hybrid state; most often: " << RootName(*model_, worst) << ", "
+          << fired[worst] << " times)";
         return SimulationStatus{false, t_s_, s.str()};
       }
       continue;
@@ -248,7 +250,9 @@ void PlantSimulator::Roots(const StateVector& y, double* g) {
   }
 }
 
-void PlantSimulator::AfterFixedSubstep(const StateVector& y) { Commit(y); }
+void PlantSimulator::AfterFixedSubstep(const StateVector& y) {
+  Commit(y);
+}
 
 void PlantSimulator::StiffLinearization(const StateVector& y, Eigen::Matrix<double, 6, 6>& M,
                                         Eigen::Matrix<double, 6, 6>& C,

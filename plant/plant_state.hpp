@@ -22,15 +22,23 @@ inline constexpr int kMotorAngle = 2 * kNumJoints;
 inline constexpr int kMotorRate = 2 * kNumJoints + kNumActuators;
 }  // namespace state_index
 
-inline double& JointAngle(StateVector& y, int j) { return y[state_index::kJointAngle + j]; }
-inline double& JointRate(StateVector& y, int j) { return y[state_index::kJointRate + j]; }
-inline double& MotorAngle(StateVector& y, int a) { return y[state_index::kMotorAngle + a]; }
-inline double& MotorRate(StateVector& y, int a) { return y[state_index::kMotorRate + a]; }
+inline double& JointAngle(StateVector& y, int j) {
+  return y[state_index::kJointAngle + j];
+}
+inline double& JointRate(StateVector& y, int j) {
+  return y[state_index::kJointRate + j];
+}
+inline double& MotorAngle(StateVector& y, int a) {
+  return y[state_index::kMotorAngle + a];
+}
+inline double& MotorRate(StateVector& y, int a) {
+  return y[state_index::kMotorRate + a];
+}
 
 /// Discrete state: contact modes and anchors, and the test fixtures that lock joints
 /// (the drop-test holder, "legs locked" physics checks).
 struct HybridState {
-  std::vector<ContactPointState> contact;   // right foot points, then left foot points
+  std::vector<ContactPointState> contact;  // right foot points, then left foot points
   std::array<bool, kNumJoints> joint_locked{};
 };
 

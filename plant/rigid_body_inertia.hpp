@@ -9,7 +9,9 @@
 
 namespace kurmet::plant {
 
-inline Eigen::Vector3d ToVector(const Vec3Param& v) { return {v[0], v[1], v[2]}; }
+inline Eigen::Vector3d ToVector(const Vec3Param& v) {
+  return {v[0], v[1], v[2]};
+}
 
 /// The inertia tensor about the frame origin. Table A.3 lists products of inertia
 /// P_xy = ∫xy dm; the tensor's off-diagonal entries are their negatives.
@@ -24,8 +26,8 @@ inline Eigen::Matrix3d InertiaTensorAboutOrigin(const InertiaParam& i) {
 /// Parallel-axis theorem: the tensor about the centre of mass c from the one about the origin.
 inline Eigen::Matrix3d InertiaAboutCom(const Eigen::Matrix3d& about_origin, double mass_kg,
                                        const Eigen::Vector3d& com_m) {
-  return about_origin - mass_kg * (com_m.squaredNorm() * Eigen::Matrix3d::Identity() -
-                                   com_m * com_m.transpose());
+  return about_origin -
+         mass_kg * (com_m.squaredNorm() * Eigen::Matrix3d::Identity() - com_m * com_m.transpose());
 }
 
 /// Why a tensor about the centre of mass is not a physical rigid body, if it is not:

@@ -15,11 +15,12 @@ inline constexpr int kNumMotors = 4;  // right thigh, right shank, left thigh, l
 struct SensorReadings {
   double t_s = 0;
   std::array<std::int64_t, kNumMotors> motor_counts{};  // motor encoders, motor side
-  std::int64_t boom_yaw_counts = 0;    // theta_B1
-  std::int64_t boom_pitch_counts = 0;  // theta_B2 (pi/2 when the boom is level)
-  std::int64_t torso_counts = 0;       // theta_torso (pinned)
-  std::array<std::int32_t, 4> joint_potentiometer_adc{};  // right hip, right knee, left hip, left knee
-  std::array<bool, 2> foot_contact{};                     // right, left foot switches
+  std::int64_t boom_yaw_counts = 0;                     // theta_B1
+  std::int64_t boom_pitch_counts = 0;                   // theta_B2 (pi/2 when the boom is level)
+  std::int64_t torso_counts = 0;                        // theta_torso (pinned)
+  std::array<std::int32_t, 4>
+      joint_potentiometer_adc{};       // right hip, right knee, left hip, left knee
+  std::array<bool, 2> foot_contact{};  // right, left foot switches
 };
 
 /// Motor position setpoints for the coming tick (motor side, rad): the Galil's contour.

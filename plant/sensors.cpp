@@ -34,12 +34,14 @@ SensorReadings EncodeSensors(const PlantModel& model, double t_s, const StateVec
   SensorReadings r;
   r.t_s = t_s;
   for (int a = 0; a < kNumMotors; ++a) {
-    r.motor_counts[a] = AngleToCounts(y[state_index::kMotorAngle + a], s.motor_encoder_counts_per_rev);
+    r.motor_counts[a] =
+        AngleToCounts(y[state_index::kMotorAngle + a], s.motor_encoder_counts_per_rev);
   }
   r.boom_yaw_counts = AngleToCounts(y[kBoomYaw], s.boom_encoder_counts_per_rev);
   r.boom_pitch_counts =
       AngleToCounts(y[kBoomElevation] + 0.5 * std::numbers::pi, s.boom_encoder_counts_per_rev);
-  r.torso_counts = AngleToCounts(model.parameters.torso.locked_pitch_rad, s.torso_encoder_counts_per_rev);
+  r.torso_counts =
+      AngleToCounts(model.parameters.torso.locked_pitch_rad, s.torso_encoder_counts_per_rev);
   for (int j = 0; j < 4; ++j) {
     r.joint_potentiometer_adc[j] =
         ToAdc(s, s.potentiometer_offset_v + s.potentiometer_v_per_rad * y[kRightHip + j]);
@@ -60,8 +62,8 @@ DecodedSensors DecodeSensors(const PlantModel& model, const SensorReadings& r) {
   d.boom_pitch_rad = CountsToAngle(r.boom_pitch_counts, s.boom_encoder_counts_per_rev);
   d.torso_pitch_rad = CountsToAngle(r.torso_counts, s.torso_encoder_counts_per_rev);
   for (int j = 0; j < 4; ++j) {
-    d.joint_angle_rad[j] =
-        (FromAdc(s, r.joint_potentiometer_adc[j]) - s.potentiometer_offset_v) / s.potentiometer_v_per_rad;
+    d.joint_angle_rad[j] = (FromAdc(s, r.joint_potentiometer_adc[j]) - s.potentiometer_offset_v) /
+                           s.potentiometer_v_per_rad;
   }
   d.foot_contact = r.foot_contact;
   // Eq. C.1: h = s + (L + l/2) sin(theta_B2 - pi/2).

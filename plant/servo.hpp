@@ -24,14 +24,14 @@ struct ServoState {
 };
 
 inline double AmplifierCurrentLimit(const AmplifierParameters& a, const ServoState& s) {
-  const double capacity = (a.peak_current_a * a.peak_current_a -
-                           a.continuous_current_a * a.continuous_current_a) *
-                          a.peak_duration_s;
+  const double capacity =
+      (a.peak_current_a * a.peak_current_a - a.continuous_current_a * a.continuous_current_a) *
+      a.peak_duration_s;
   // A relative margin so that summing the heat sample by sample, with its round-off, allows
   // exactly peak_duration_s / servo period samples at the peak.
   constexpr double kRoundOffMargin = 1e-9;
   return s.amplifier_heat_a2s < capacity * (1.0 - kRoundOffMargin) ? a.peak_current_a
-                                                                    : a.continuous_current_a;
+                                                                   : a.continuous_current_a;
 }
 
 /// One servo sample: commanded current from the setpoint and the measured motor angle
@@ -45,12 +45,12 @@ inline double ServoSample(const PositionLoopParameters& loop, const AmplifierPar
   s.previous_error_rad = error;
   s.has_previous_error = true;
   const double limit = AmplifierCurrentLimit(amp, s);
-  const double current = std::clamp(
-      loop.proportional_gain_a_rad * error + loop.derivative_gain_a_s_rad * error_rate, -limit,
-      limit);
+  const double current =
+      std::clamp(loop.proportional_gain_a_rad * error + loop.derivative_gain_a_s_rad * error_rate,
+                 -limit, limit);
   const double i_cont = amp.continuous_current_a;
-  s.amplifier_heat_a2s =
-      std::max(0.0, s.amplifier_heat_a2s + (current * current - i_cont * i_cont) * loop.servo_period_s);
+  s.amplifier_heat_a2s = std::max(
+      0.0, s.amplifier_heat_a2s + (current * current - i_cont * i_cont) * loop.servo_period_s);
   return current;
 }
 

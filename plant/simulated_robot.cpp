@@ -41,9 +41,9 @@ RobotStatus SimulatedRobot::Write(const MotorCommand& command) {
 
 RobotStatus SimulatedRobot::HoldMotors() {
   for (int a = 0; a < kNumMotors; ++a) {
-    held_.motor_setpoint_rad[a] = QuantizeAngle(
-        simulator_.state()[state_index::kMotorAngle + a],
-        simulator_.model().parameters.sensors.motor_encoder_counts_per_rev);
+    held_.motor_setpoint_rad[a] =
+        QuantizeAngle(simulator_.state()[state_index::kMotorAngle + a],
+                      simulator_.model().parameters.sensors.motor_encoder_counts_per_rev);
   }
   if (fault_) return RobotStatus{false, fault_message_};
   return RobotStatus{};

@@ -35,8 +35,9 @@ struct SpatialInertia {
     const Eigen::Vector3d c = o + R * b.com_m;
     I.mass_kg = b.mass_kg;
     I.first_moment_kg_m = b.mass_kg * c;
-    I.rotational_kg_m2 = R * b.inertia_about_com_kg_m2 * R.transpose() +
-                         b.mass_kg * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+    I.rotational_kg_m2 =
+        R * b.inertia_about_com_kg_m2 * R.transpose() +
+        b.mass_kg * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
     return I;
   }
 

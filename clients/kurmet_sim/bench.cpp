@@ -130,11 +130,13 @@ int RunBench(const BenchOptions& o) {
   for (const auto& scenario : o.scenarios) {
     const ScenarioRun reference = RunScenario(scenario, model, plant::NamedIntegrator("reference"));
     if (!reference.ok) {
-      std::cerr << "kurmet-sim bench: reference run of " << scenario << " failed: " << reference.error << "\n";
+      std::cerr << "kurmet-sim bench: reference run of " << scenario
+                << " failed: " << reference.error << "\n";
       return kExitError;
     }
     std::vector<std::string> methods = o.integrators;
-    if (std::find(methods.begin(), methods.end(), kBaseline) == methods.end()) methods.push_back(kBaseline);
+    if (std::find(methods.begin(), methods.end(), kBaseline) == methods.end())
+      methods.push_back(kBaseline);
     for (const auto& method : methods) {
       all.push_back(Measure(scenario, method, model, reference.tof_height_m, o.min_seconds));
       if (!o.json) {
@@ -153,19 +155,25 @@ int RunBench(const BenchOptions& o) {
     nlohmann::json j;
     j["runs"] = nlohmann::json::array();
     for (const auto& m : all) {
-      nlohmann::json r = {{"scenario", m.scenario}, {"method", m.method},
-                          {"rtf", m.rtf},           {"baseline", m.baseline},
+      nlohmann::json r = {{"scenario", m.scenario},
+                          {"method", m.method},
+                          {"rtf", m.rtf},
+                          {"baseline", m.baseline},
                           {"ratio_to_baseline", m.rtf / baseline_rtf(m.scenario)},
-                          {"rhs_per_tick", m.rhs_per_tick}, {"ok", m.ok}};
-      r["tof_height_error_m"] = std::isfinite(m.tof_error_m) ? nlohmann::json(m.tof_error_m) : nlohmann::json();
-      r["tof_height_m"] = std::isfinite(m.tof_height_m) ? nlohmann::json(m.tof_height_m) : nlohmann::json();
+                          {"rhs_per_tick", m.rhs_per_tick},
+                          {"ok", m.ok}};
+      r["tof_height_error_m"] =
+          std::isfinite(m.tof_error_m) ? nlohmann::json(m.tof_error_m) : nlohmann::json();
+      r["tof_height_m"] =
+          std::isfinite(m.tof_height_m) ? nlohmann::json(m.tof_height_m) : nlohmann::json();
       if (!m.ok) r["error"] = m.error;
       j["runs"].push_back(r);
     }
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
-  std::cout << "scenario  method                    RTF   x baseline  RHS/tick  TOF height (m)  TOF error (mm)\n";
+  std::cout << "scenario  method                    RTF   x baseline  RHS/tick  TOF height (m)  "
+               "TOF error (mm)\n";
   for (const auto& m : all) {
     std::cout << std::left << std::setw(10) << m.scenario << std::setw(24) << m.method << std::right
               << std::fixed << std::setprecision(1) << std::setw(8) << m.rtf << std::setw(11)

@@ -49,9 +49,10 @@ int RunDropCommand(const DropOptions& o) {
     csv << std::setprecision(10);
     plant::WriteCsvHeader(csv);
   }
-  const plant::DropResult r = plant::RunDrop(model, o.settings, integrator, [&](const plant::PlantSample& s) {
-    if (csv.is_open()) plant::WriteCsvRow(csv, s);
-  });
+  const plant::DropResult r =
+      plant::RunDrop(model, o.settings, integrator, [&](const plant::PlantSample& s) {
+        if (csv.is_open()) plant::WriteCsvRow(csv, s);
+      });
   if (!r.status.ok) {
     std::cerr << "kurmet-sim drop: simulation failed: " << r.status.message << "\n";
     return sim_cli::kExitError;
@@ -60,7 +61,8 @@ int RunDropCommand(const DropOptions& o) {
     nlohmann::json j;
     j["events"] = nlohmann::json::array();
     for (const auto& e : r.events) {
-      j["events"].push_back({{"kind", plant::EventKindName(e.kind)}, {"t_s", e.t_s},
+      j["events"].push_back({{"kind", plant::EventKindName(e.kind)},
+                             {"t_s", e.t_s},
                              {"torso_height_m", e.torso_height_m}});
     }
     j["settled_torso_height_m"] = r.settled_torso_height_m;
@@ -69,16 +71,18 @@ int RunDropCommand(const DropOptions& o) {
     return sim_cli::kExitOk;
   }
   std::cout << std::fixed << std::setprecision(3) << "drop test: torso held at "
-            << o.settings.torso_height_m << " m, thigh " << std::setprecision(1) << o.settings.thigh_deg
-            << " deg, shank " << o.settings.shank_deg << " deg, motors holding; " << std::setprecision(3)
-            << o.settings.duration_s << " s with integrator '" << integrator.name << "'\n\n";
+            << o.settings.torso_height_m << " m, thigh " << std::setprecision(1)
+            << o.settings.thigh_deg << " deg, shank " << o.settings.shank_deg
+            << " deg, motors holding; " << std::setprecision(3) << o.settings.duration_s
+            << " s with integrator '" << integrator.name << "'\n\n";
   std::cout << "  event        t (s)   torso height (m)\n";
   for (const auto& e : r.events) {
     std::cout << "  " << std::left << std::setw(10) << plant::EventKindName(e.kind) << std::right
               << std::setw(8) << std::setprecision(4) << e.t_s << std::setw(13) << e.torso_height_m
               << "\n";
   }
-  std::cout << "\nsettled torso height: " << std::setprecision(4) << r.settled_torso_height_m << " m\n";
+  std::cout << "\nsettled torso height: " << std::setprecision(4) << r.settled_torso_height_m
+            << " m\n";
   if (csv.is_open()) std::cout << "trajectory written to " << o.csv_path << "\n";
   return sim_cli::kExitOk;
 }
@@ -90,14 +94,21 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   DropOptions drop;
-  CLI::App* drop_cmd = app.add_subcommand("drop", "Drop test of Sec. 2.5.2: torso held, legs posed, released at t = 0");
+  CLI::App* drop_cmd = app.add_subcommand(
+      "drop", "Drop test of Sec. 2.5.2: torso held, legs posed, released at t = 0");
   drop.plant.Add(*drop_cmd);
-  drop_cmd->add_option("--height", drop.settings.torso_height_m, "Torso height at release (m)")->capture_default_str();
-  drop_cmd->add_option("--thigh-deg", drop.settings.thigh_deg, "Thigh link angle (deg)")->capture_default_str();
-  drop_cmd->add_option("--shank-deg", drop.settings.shank_deg, "Shank link angle (deg)")->capture_default_str();
-  drop_cmd->add_option("--duration", drop.settings.duration_s, "Simulated time (s)")->capture_default_str();
-  drop_cmd->add_option("--integrator", drop.integrator, "Integrator configuration (see bench)")->capture_default_str();
-  drop_cmd->add_option("--csv", drop.csv_path, "Write the trajectory (one row per ms) to this file");
+  drop_cmd->add_option("--height", drop.settings.torso_height_m, "Torso height at release (m)")
+      ->capture_default_str();
+  drop_cmd->add_option("--thigh-deg", drop.settings.thigh_deg, "Thigh link angle (deg)")
+      ->capture_default_str();
+  drop_cmd->add_option("--shank-deg", drop.settings.shank_deg, "Shank link angle (deg)")
+      ->capture_default_str();
+  drop_cmd->add_option("--duration", drop.settings.duration_s, "Simulated time (s)")
+      ->capture_default_str();
+  drop_cmd->add_option("--integrator", drop.integrator, "Integrator configuration (see bench)")
+      ->capture_default_str();
+  drop_cmd->add_option("--csv", drop.csv_path,
+                       "Write the trajectory (one row per ms) to this file");
   drop_cmd->add_flag("--json", drop.json, "Machine-readable output");
 
   sim_cli::BenchOptions bench;

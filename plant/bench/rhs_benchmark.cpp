@@ -21,7 +21,8 @@ struct Fixture {
 
 void BM_DerivativesStance(benchmark::State& state) {
   Fixture f;
-  PlantSimulator sim(f.model, NamedIntegrator("default"), f.pose.state, InitialHybridState(*f.model));
+  PlantSimulator sim(f.model, NamedIntegrator("default"), f.pose.state,
+                     InitialHybridState(*f.model));
   for (int k = 0; k < 200; ++k) sim.Tick(f.pose.motor_setpoints_rad);
   PlantEvaluation eval;
   StateVector ydot;
@@ -35,7 +36,8 @@ BENCHMARK(BM_DerivativesStance);
 
 void BM_ForcesStance(benchmark::State& state) {
   Fixture f;
-  PlantSimulator sim(f.model, NamedIntegrator("default"), f.pose.state, InitialHybridState(*f.model));
+  PlantSimulator sim(f.model, NamedIntegrator("default"), f.pose.state,
+                     InitialHybridState(*f.model));
   for (int k = 0; k < 200; ++k) sim.Tick(f.pose.motor_setpoints_rad);
   PlantEvaluation eval;
   const StateVector y = sim.state();
@@ -58,12 +60,14 @@ BENCHMARK(BM_KinematicsOnly);
 
 void BM_TickFlight(benchmark::State& state) {
   Fixture f;
-  PlantSimulator sim(f.model, NamedIntegrator("default"), f.pose.state, InitialHybridState(*f.model));
+  PlantSimulator sim(f.model, NamedIntegrator("default"), f.pose.state,
+                     InitialHybridState(*f.model));
   for (auto _ : state) {
     if (sim.time_s() > 0.1) {
       state.PauseTiming();
       sim.~PlantSimulator();
-      new (&sim) PlantSimulator(f.model, NamedIntegrator("default"), f.pose.state, InitialHybridState(*f.model));
+      new (&sim) PlantSimulator(f.model, NamedIntegrator("default"), f.pose.state,
+                                InitialHybridState(*f.model));
       state.ResumeTiming();
     }
     sim.Tick(f.pose.motor_setpoints_rad);

@@ -46,7 +46,8 @@ struct Extension {
 Extension RightShankExtension(const PlantModel& m, const StateVector& y) {
   const double n = m.parameters.gearbox.ratio, d = -1.0;
   const double link = y[kRightHip] + y[kRightKnee];
-  const double link_rate = y[state_index::kJointRate + kRightHip] + y[state_index::kJointRate + kRightKnee];
+  const double link_rate =
+      y[state_index::kJointRate + kRightHip] + y[state_index::kJointRate + kRightKnee];
   return {d * (y[state_index::kMotorAngle + kRightShank] / n - link),
           d * (y[state_index::kMotorRate + kRightShank] / n - link_rate)};
 }
@@ -56,9 +57,9 @@ TEST(ActuatorDynamics, UseaHardstopBounceOfTheShank) {
   // Link (I_L, about the knee) and motor (n^2 J_m at the link) are two bodies on the USEA;
   // their relative coordinate u obeys I_r u'' = -K_s u outside the hardstop and
   // I_r u'' = -((K_s + K_c) u - K_c theta_p) while u < theta_p (engaged).
-  const auto model = LoadModel({"gravity_m_s2=0", "gearbox.forward_efficiency=1",
-                                "gearbox.backward_efficiency=1", "motor.damping_nm_s_rad=0",
-                                "usea.hardstop_damping_nm_s_rad2=0"});
+  const auto model =
+      LoadModel({"gravity_m_s2=0", "gearbox.forward_efficiency=1", "gearbox.backward_efficiency=1",
+                 "motor.damping_nm_s_rad=0", "usea.hardstop_damping_nm_s_rad2=0"});
   const auto& p = model->parameters;
   const double n = p.gearbox.ratio;
   const double Ks = p.usea.spring_stiffness_nm_rad, Kc = p.usea.hardstop_stiffness_nm_rad;
@@ -78,7 +79,7 @@ TEST(ActuatorDynamics, UseaHardstopBounceOfTheShank) {
   ASSERT_GT(expected_duration, std::numbers::pi / w_c);
 
   StateVector y = RestState(*model, 0.0, 0.2, {0.0, 0.5, 0.0, 0.5});
-  const double link = 0.5;  // theta_s = hip + knee
+  const double link = 0.5;                       // theta_s = hip + knee
   MotorAngle(y, kRightShank) = n * (link - u0);  // u = -(theta_m / n - theta_s)
   MotorRate(y, kRightShank) = n * v0;            // u' = -theta_m' / n = -v0
   PlantSimulator sim(model, NamedIntegrator("reference"), y, AllLockedBut(*model, {kRightKnee}));
@@ -102,7 +103,8 @@ TEST(ActuatorDynamics, UseaHardstopBounceOfTheShank) {
   // Elastic: the relative speed just after separation, back in the spring region, follows
   // from the spring-region energy at the tick after separation.
   const double u_now = e.u;
-  const double expected_rate = std::sqrt(v_impact * v_impact - Ks / I_r * (u_now * u_now - theta_p * theta_p));
+  const double expected_rate =
+      std::sqrt(v_impact * v_impact - Ks / I_r * (u_now * u_now - theta_p * theta_p));
   EXPECT_NEAR(rebound, expected_rate, kReboundRelTol * v_impact);
 }
 
@@ -111,10 +113,11 @@ TEST(ActuatorDynamics, KneeJointLimitBounceLastsHalfAPeriod) {
   // undamped stop: contact lasts pi sqrt(I_L / K_lim). The USEA is made negligible (K_s = K_c
   // = 0.1 N m/rad, no pretension): its 0.2 N m/rad against the stop's stiffness shifts the half
   // period by at most 1e-4.
-  const auto model = LoadModel({"gravity_m_s2=0", "joint_limits.damping_nm_s_rad2=0",
-                                "usea.spring_stiffness_nm_rad=0.1", "usea.hardstop_stiffness_nm_rad=0.1",
-                                "usea.pretension_torque_nm=0", "usea.hardstop_damping_nm_s_rad2=0",
-                                "gearbox.forward_efficiency=1", "gearbox.backward_efficiency=1"});
+  const auto model =
+      LoadModel({"gravity_m_s2=0", "joint_limits.damping_nm_s_rad2=0",
+                 "usea.spring_stiffness_nm_rad=0.1", "usea.hardstop_stiffness_nm_rad=0.1",
+                 "usea.pretension_torque_nm=0", "usea.hardstop_damping_nm_s_rad2=0",
+                 "gearbox.forward_efficiency=1", "gearbox.backward_efficiency=1"});
   constexpr double kWeakUseaRelTol = 2e-4;  // (K_s + K_c) / K_lim = 2e-4 bounds the shift
   const auto& p = model->parameters;
   const double n = p.gearbox.ratio;
@@ -135,7 +138,8 @@ TEST(ActuatorDynamics, KneeJointLimitBounceLastsHalfAPeriod) {
     const double t0 = sim.time_s(), x0 = sim.state()[kRightKnee],
                  v0 = sim.state()[state_index::kJointRate + kRightKnee];
     ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok);
-    const double x1 = sim.state()[kRightKnee], v1 = sim.state()[state_index::kJointRate + kRightKnee];
+    const double x1 = sim.state()[kRightKnee],
+                 v1 = sim.state()[state_index::kJointRate + kRightKnee];
     if (x0 >= 0.0 && x1 < 0.0) t_in = HermiteZeroCrossing(t0, dt, x0, v0, x1, v1);
     if (!std::isnan(t_in) && x0 < 0.0 && x1 >= 0.0) {
       t_out = HermiteZeroCrossing(t0, dt, x0, v0, x1, v1);
@@ -151,16 +155,16 @@ TEST(ActuatorDynamics, MotorSpinUpAtTheVoltageLimit) {
   // Link locked, USEA made negligible: with the command far above what the supply can drive,
   // i_a = (V - k_b w) / R and J w' = k (V - k w) / R - B w (Eq. 2.18), so
   // w(t) = w_nl (1 - exp(-t / tau)), tau = J / (B + k^2 / R), w_nl = k V / (R B + k^2).
-  const auto model = LoadModel({"usea.spring_stiffness_nm_rad=0.1", "usea.hardstop_stiffness_nm_rad=0.1",
-                                "usea.pretension_torque_nm=0", "gearbox.forward_efficiency=1",
-                                "gearbox.backward_efficiency=1"});
+  const auto model = LoadModel({"usea.spring_stiffness_nm_rad=0.1",
+                                "usea.hardstop_stiffness_nm_rad=0.1", "usea.pretension_torque_nm=0",
+                                "gearbox.forward_efficiency=1", "gearbox.backward_efficiency=1"});
   const auto& p = model->parameters;
   const auto& m = p.motor;
   const double k = m.torque_constant_nm_a, R = m.winding_resistance_ohm, V = p.supply.voltage_v;
   ASSERT_EQ(m.back_emf_constant_v_s_rad, k);  // k_b = k_tau in SI units (Table A.4)
   const double tau = m.inertia_kg_m2 / (m.damping_nm_s_rad + k * k / R);
   const double w_nl = k * V / (R * m.damping_nm_s_rad + k * k);
-  EXPECT_NEAR(tau, 2.4e-3, 0.05e-3);   // physics.md: 2.40 ms
+  EXPECT_NEAR(tau, 2.4e-3, 0.05e-3);       // physics.md: 2.40 ms
   EXPECT_NEAR(w_nl, V / k, 0.01 * V / k);  // ~ V / k: B_m is tiny next to k^2 / R
 
   StateVector y = RestState(*model, 0.0, 0.2);
@@ -171,7 +175,8 @@ TEST(ActuatorDynamics, MotorSpinUpAtTheVoltageLimit) {
   // Bound on the weak spring's effect: its load at the largest extension reached, relative to
   // the drive torque k V / R, times w_nl.
   const double max_extension = 0.001 + w_nl * ticks * 1e-3 / n;
-  const double spring_tol = 2.0 * p.usea.spring_stiffness_nm_rad * max_extension / n / (k * V / R) * w_nl;
+  const double spring_tol =
+      2.0 * p.usea.spring_stiffness_nm_rad * max_extension / n / (k * V / R) * w_nl;
   for (int i = 1; i <= ticks; ++i) {
     ASSERT_TRUE(sim.TickWithCurrents({1e4, 0, 0, 0}).ok);
     const double t = sim.time_s();
@@ -201,15 +206,17 @@ TEST(ActuatorDynamics, StallTorqueIsLimitedByTheAmplifierCurrent) {
   const PlantEvaluation& e = sim.Evaluate();
   EXPECT_EQ(e.armature_current_a[kRightThigh], p.amplifier.peak_current_a);
   const double w = sim.state()[state_index::kMotorRate + kRightThigh];
-  EXPECT_LT(p.amplifier.peak_current_a, (p.supply.voltage_v - p.motor.back_emf_constant_v_s_rad * w) /
-                                            p.motor.winding_resistance_ohm);
+  EXPECT_LT(p.amplifier.peak_current_a,
+            (p.supply.voltage_v - p.motor.back_emf_constant_v_s_rad * w) /
+                p.motor.winding_resistance_ohm);
   // Motor torque balance (Eq. 2.13): J w' + B w + tau_gear = k i.
   EXPECT_NEAR(p.motor.inertia_kg_m2 * e.motor_acceleration_rad_s2[kRightThigh] +
                   p.motor.damping_nm_s_rad * w + e.gearbox_torque_nm[kRightThigh],
               p.motor.torque_constant_nm_a * p.amplifier.peak_current_a, 1e-12);
   const long peak_ticks = std::lround(p.amplifier.peak_duration_s / p.integration.control_period_s);
   while (sim.tick_count() < peak_ticks + 5) ASSERT_TRUE(sim.Tick(set).ok);
-  EXPECT_EQ(std::abs(sim.input().commanded_current_a[kRightThigh]), p.amplifier.continuous_current_a);
+  EXPECT_EQ(std::abs(sim.input().commanded_current_a[kRightThigh]),
+            p.amplifier.continuous_current_a);
 }
 
 /// Right thigh motor with its link locked, lossless gearbox, in the USEA spring region: a linear

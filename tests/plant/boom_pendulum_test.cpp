@@ -35,9 +35,11 @@ TEST(BoomPendulum, AngularAccelerationIsGravityMomentOverPitchInertia) {
   const auto& p = model->parameters;
   const test::HandRigid robot = HandLockedRobot(p);
   for (double e : {0.1, 0.2, 0.3}) {  // feet clear of the ground
-    PlantSimulator sim = MakeLockedLegSimulator(model, RestState(*model, 0.0, e), "reference", true);
+    PlantSimulator sim =
+        MakeLockedLegSimulator(model, RestState(*model, 0.0, e), "reference", true);
     const double x_com = HandWorld(p, e, robot.com_B).x();
-    const double expected = -robot.mass_kg * p.gravity_m_s2 * x_com / robot.inertia_about_pivot_B(1, 1);
+    const double expected =
+        -robot.mass_kg * p.gravity_m_s2 * x_com / robot.inertia_about_pivot_B(1, 1);
     EXPECT_NEAR(sim.Evaluate().joint_acceleration[kBoomElevation], expected,
                 kAccelRelTol * std::abs(expected))
         << "elevation " << e;
@@ -50,8 +52,10 @@ TEST(BoomPendulum, EffectiveGravityAtTheTorsoIsBelowG) {
   const auto model = LoadModel();
   const auto& p = model->parameters;
   const test::HandRigid robot = HandLockedRobot(p);
-  PlantSimulator sim = MakeLockedLegSimulator(model, RestState(*model, 0.0, 0.0), "reference", true);
-  const double g_eff = -sim.Evaluate().joint_acceleration[kBoomElevation] * model->torso_centre_radius_m;
+  PlantSimulator sim =
+      MakeLockedLegSimulator(model, RestState(*model, 0.0, 0.0), "reference", true);
+  const double g_eff =
+      -sim.Evaluate().joint_acceleration[kBoomElevation] * model->torso_centre_radius_m;
   EXPECT_NEAR(g_eff,
               model->torso_centre_radius_m * robot.mass_kg * p.gravity_m_s2 * robot.com_B.x() /
                   robot.inertia_about_pivot_B(1, 1),
@@ -68,8 +72,8 @@ TEST(BoomPendulum, ApexMatchesTheExactEnergyIntegral) {
   const double X = robot.com_B.x(), Z = robot.com_B.z();
   const double gM = p.gravity_m_s2 * robot.mass_kg;
 
-  const double e0 = 0.1;                                         // feet 0.21 m up
-  const double rate0 = 1.5 / model->torso_centre_radius_m;       // torso rising at 1.5 m/s
+  const double e0 = 0.1;                                    // feet 0.21 m up
+  const double rate0 = 1.5 / model->torso_centre_radius_m;  // torso rising at 1.5 m/s
   // 1/2 I rate^2 + g M (X sin e + Z cos e) = const  =>  X sin e_a + Z cos e_a = K.
   const double K = X * std::sin(e0) + Z * std::cos(e0) + 0.5 * I * rate0 * rate0 / gM;
   const double expected_apex = std::asin(K / std::hypot(X, Z)) - std::atan2(Z, X);

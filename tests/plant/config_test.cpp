@@ -59,7 +59,8 @@ std::string Num(double v) {
 }
 
 /// Parses and returns the problems (empty if it loaded).
-std::vector<std::string> Problems(const std::string& text, const std::vector<std::string>& overrides = {}) {
+std::vector<std::string> Problems(const std::string& text,
+                                  const std::vector<std::string>& overrides = {}) {
   try {
     ParsePlantParameters(text, "test.yaml", overrides);
   } catch (const ConfigError& e) {
@@ -97,8 +98,8 @@ TEST(PlantConfig, NominalFileLoadsWithThesisValues) {
 }
 
 TEST(PlantConfig, OverrideIsApplied) {
-  const PlantParameters p =
-      LoadPlantParameters(DefaultPlantConfigPath(), {"ground.kinetic_friction=0.2", "legs.shank.com_m=[0.1, 0, 0]"});
+  const PlantParameters p = LoadPlantParameters(
+      DefaultPlantConfigPath(), {"ground.kinetic_friction=0.2", "legs.shank.com_m=[0.1, 0, 0]"});
   EXPECT_EQ(p.ground.kinetic_friction, 0.2);
   EXPECT_EQ(p.legs.shank.com_m[0], 0.1);
 }
@@ -113,8 +114,8 @@ TEST(PlantConfig, MissingFileIsAConfigError) {
 }
 
 TEST(PlantConfig, UnknownKeyInFile) {
-  const std::string text =
-      Replace(NominalText(), "  kinetic_friction: 0.3", "  kinetic_friction: 0.3\n  friction_model: 2");
+  const std::string text = Replace(NominalText(), "  kinetic_friction: 0.3",
+                                   "  kinetic_friction: 0.3\n  friction_model: 2");
   const std::string m = OnlyProblem(text);
   EXPECT_NE(m.find("ground.friction_model"), std::string::npos) << m;
   EXPECT_NE(m.find("unknown key"), std::string::npos) << m;
@@ -254,9 +255,12 @@ TEST(PlantConfig, AllProblemsReportedAtOnce) {
     ParsePlantParameters(text, "test.yaml", overrides);
     FAIL() << "no exception";
   } catch (const ConfigError& e) {
-    const std::vector<std::string> expected = {"ground.friction_model",  "ground.kinetic_friction",
-                                               "motor.inertia_kg_m2",    "usea.spring_stiffness_nm_rad",
-                                               "gravity_m_s2",           "ground.mu",
+    const std::vector<std::string> expected = {"ground.friction_model",
+                                               "ground.kinetic_friction",
+                                               "motor.inertia_kg_m2",
+                                               "usea.spring_stiffness_nm_rad",
+                                               "gravity_m_s2",
+                                               "ground.mu",
                                                "nonsense"};
     EXPECT_EQ(e.problems().size(), expected.size());
     const std::string what = e.what();
@@ -272,8 +276,8 @@ TEST(PlantConfig, AllProblemsReportedAtOnce) {
 TEST(PlantConfig, InconsistenciesAreReportedWithTheOtherProblems) {
   // Each value here is valid on its own, so the cross-checks can run: a user who misspells a
   // key and orders the friction coefficients wrongly should learn both at once.
-  const std::string text =
-      Replace(NominalText(), "  kinetic_friction: 0.3", "  kinetic_friction: 0.5\n  friction_model: 2");
+  const std::string text = Replace(NominalText(), "  kinetic_friction: 0.3",
+                                   "  kinetic_friction: 0.5\n  friction_model: 2");
   const auto problems = Problems(text);
   std::string all;
   for (const auto& p : problems) all += p + "\n";

@@ -17,14 +17,11 @@ namespace {
 
 using test::HandLockedRobot;
 using test::HandWorld;
+using test::kEnergyDriftRel;
 using test::LoadModel;
 using test::NoDissipation;
 using test::RestState;
 
-// Energy drift bound at the reference tolerance (rtol 1e-10), relative to the energy the drop
-// exchanges: accumulated local errors of ~1e-10 per step over ~1e4 steps and the located
-// contact events stay well below 1e-6.
-constexpr double kEnergyDriftRel = 1e-6;
 // Tightening rtol from 1e-7 to 1e-10 must cut the drift at least this much (it is ~ tol).
 constexpr double kDriftShrinkFactor = 10.0;
 // Angular momentum about the yaw axis, relative: ten times the reference rtol (1e-10) over
@@ -88,7 +85,8 @@ TEST(EnergyConservation, LockedLegsBouncingOnUndampedGround) {
   ASSERT_TRUE(r.ok);
   EXPECT_GE(r.contact_phases, 4) << "set-up: the robot should bounce repeatedly";
   const double scale = LockedDropEnergy(e0);
-  EXPECT_LT(r.max_drift_j, kEnergyDriftRel * scale) << "drift " << r.max_drift_j << " J of " << scale;
+  EXPECT_LT(r.max_drift_j, kEnergyDriftRel * scale)
+      << "drift " << r.max_drift_j << " J of " << scale;
 }
 
 TEST(EnergyConservation, DriftShrinksWithTheTolerance) {
@@ -105,8 +103,8 @@ TEST(EnergyConservation, WholeRobotWithFreeMotorsSpringsAndStops) {
   // Every joint free, motors unpowered: the legs fold under gravity against the USEA springs,
   // pretensioned hardstops and joint limits, and the feet land on the ground springs.
   const auto model = LoadModel(NoDissipation());
-  const HeldPose pose = MakeHeldPose(*model, 0.56, -10.0 * std::numbers::pi / 180.0,
-                                     10.0 * std::numbers::pi / 180.0);
+  const HeldPose pose =
+      MakeHeldPose(*model, 0.56, -10.0 * std::numbers::pi / 180.0, 10.0 * std::numbers::pi / 180.0);
   PlantSimulator sim(model, NamedIntegrator("reference"), pose.state, InitialHybridState(*model));
   const DriftResult r = RunAndMeasureDrift(sim, 700);
   ASSERT_TRUE(r.ok);
@@ -119,8 +117,8 @@ TEST(EnergyConservation, WholeRobotWithFreeMotorsSpringsAndStops) {
 /// Largest energy gain over one tick of the unpowered robot dropped onto the ground.
 double MaxEnergyGainPerTick(const std::vector<std::string>& overrides, int ticks) {
   const auto model = LoadModel(overrides);
-  const HeldPose pose = MakeHeldPose(*model, 0.56, -10.0 * std::numbers::pi / 180.0,
-                                     10.0 * std::numbers::pi / 180.0);
+  const HeldPose pose =
+      MakeHeldPose(*model, 0.56, -10.0 * std::numbers::pi / 180.0, 10.0 * std::numbers::pi / 180.0);
   PlantSimulator sim(model, NamedIntegrator("reference"), pose.state, InitialHybridState(*model));
   double previous = sim.Energy().total_j(), max_gain = -1e9;
   for (int k = 0; k < ticks; ++k) {
@@ -190,7 +188,8 @@ TEST(AngularMomentum, YawMomentumConservedInFlightWhileTheLegsSwing) {
     max_rate = std::max(max_rate, rate);
     max_hip_swing = std::max(max_hip_swing, std::abs(sim.state()[kRightHip]));
   }
-  for (const auto& c : sim.hybrid().contact) ASSERT_EQ(c.mode, ContactMode::kAir) << "not in flight";
+  for (const auto& c : sim.hybrid().contact)
+    ASSERT_EQ(c.mode, ContactMode::kAir) << "not in flight";
   EXPECT_GT(max_hip_swing, 0.1) << "set-up: the legs should really move";
   EXPECT_GT(max_rate - min_rate, 1e-3) << "set-up: the yaw rate should change with the pose";
   EXPECT_LT(max_drift, kMomentumDriftRel * std::abs(L0)) << "L0 " << L0 << " drift " << max_drift;

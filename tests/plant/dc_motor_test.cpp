@@ -39,12 +39,14 @@ TEST_F(DcMotorTest, CurrentFollowsTheCommandInsideTheVoltageLimit) {
 TEST_F(DcMotorTest, VoltageLimitClampsTheCurrent) {
   for (double w : {0.0, 300.0, 1500.0, -800.0}) {
     const double max_a = (s.voltage_v - m.back_emf_constant_v_s_rad * w) / m.winding_resistance_ohm;
-    const double min_a = (-s.voltage_v - m.back_emf_constant_v_s_rad * w) / m.winding_resistance_ohm;
+    const double min_a =
+        (-s.voltage_v - m.back_emf_constant_v_s_rad * w) / m.winding_resistance_ohm;
     EXPECT_NEAR(ArmatureCurrent(m, s, 1e4, w), max_a, kCurrentTol_a);   // Eq. 2.16
     EXPECT_NEAR(ArmatureCurrent(m, s, -1e4, w), min_a, kCurrentTol_a);  // Eq. 2.17
   }
   // At standstill the supply alone could drive V/R = 124 A: far above the amplifier's 20 A.
-  EXPECT_NEAR(ArmatureCurrent(m, s, 1e4, 0.0), s.voltage_v / m.winding_resistance_ohm, kCurrentTol_a);
+  EXPECT_NEAR(ArmatureCurrent(m, s, 1e4, 0.0), s.voltage_v / m.winding_resistance_ohm,
+              kCurrentTol_a);
   // Above the no-load speed V/k_b the back-EMF exceeds the supply: even a zero command brakes.
   const double w_fast = 1.2 * s.voltage_v / m.back_emf_constant_v_s_rad;
   EXPECT_LT(ArmatureCurrent(m, s, 0.0, w_fast), 0.0);
@@ -52,7 +54,8 @@ TEST_F(DcMotorTest, VoltageLimitClampsTheCurrent) {
 
 TEST_F(DcMotorTest, AccelerationIsEquation213) {
   const double i = 7.0, w = 250.0, tau_g = 0.05;
-  const double expected = (m.torque_constant_nm_a * i - m.damping_nm_s_rad * w - tau_g) / m.inertia_kg_m2;
+  const double expected =
+      (m.torque_constant_nm_a * i - m.damping_nm_s_rad * w - tau_g) / m.inertia_kg_m2;
   EXPECT_NEAR(MotorAcceleration(m, i, w, tau_g), expected, kAccelRelTol * std::abs(expected));
 }
 

@@ -13,14 +13,12 @@
 namespace kurmet::plant {
 namespace {
 
+using test::kFirstOrderRatioMax;
+using test::kFirstOrderRatioMin;
 using test::LoadModel;
 
 // Accuracy required of the production integrator: TOF height within 0.5 mm of the reference.
 constexpr double kDefaultTofTol_m = 0.5e-3;
-// Explicit Euler without event location is first order: halving the step halves the error,
-// up to the O(h^2) terms and the touchdown / lift-off located only to within a step.
-constexpr double kFirstOrderRatioMin = 0.4;
-constexpr double kFirstOrderRatioMax = 0.6;
 // With friction the stance amplifies small differences (stick/slip of the sliding feet):
 // the TOF height scatters by up to ~0.1 mm under perturbations of 1e-6 of the state (see
 // TofHeightIsPredictable), so convergence of a first-order method cannot be seen below that.
@@ -63,10 +61,12 @@ TofErrors DropTofErrors(const std::shared_ptr<const PlantModel>& model) {
   const DropResult e1 = Drop(model, Euler(1e-4));
   const DropResult e05 = Drop(model, Euler(0.5e-4));
   const DropResult def = Drop(model, NamedIntegrator("default"));
-  for (const DropResult* r : {&ref, &e1, &e05, &def}) EXPECT_TRUE(r->status.ok) << r->status.message;
+  for (const DropResult* r : {&ref, &e1, &e05, &def})
+    EXPECT_TRUE(r->status.ok) << r->status.message;
   const auto tof_ref = FirstTof(ref), tof_e1 = FirstTof(e1), tof_e05 = FirstTof(e05),
              tof_def = FirstTof(def);
-  EXPECT_TRUE(tof_ref && tof_e1 && tof_e05 && tof_def) << "set-up: the drop should bounce into a flight";
+  EXPECT_TRUE(tof_ref && tof_e1 && tof_e05 && tof_def)
+      << "set-up: the drop should bounce into a flight";
   if (!(tof_ref && tof_e1 && tof_e05 && tof_def)) return {NAN, NAN, NAN};
   // The bounce rises above the touchdown height (a real flight phase), and every method sees
   // the same touchdown, lift-off, TOF sequence.
@@ -74,7 +74,8 @@ TofErrors DropTofErrors(const std::shared_ptr<const PlantModel>& model) {
   EXPECT_GT(tof_ref->torso_height_m, ref.events.front().torso_height_m);
   for (const DropResult* r : {&e1, &e05, &def}) {
     EXPECT_GE(r->events.size(), 3u);
-    for (std::size_t i = 0; i < 3 && i < r->events.size(); ++i) EXPECT_EQ(r->events[i].kind, ref.events[i].kind) << i;
+    for (std::size_t i = 0; i < 3 && i < r->events.size(); ++i)
+      EXPECT_EQ(r->events[i].kind, ref.events[i].kind) << i;
   }
   return {std::abs(tof_e1->torso_height_m - tof_ref->torso_height_m),
           std::abs(tof_e05->torso_height_m - tof_ref->torso_height_m),
@@ -84,7 +85,8 @@ TofErrors DropTofErrors(const std::shared_ptr<const PlantModel>& model) {
 TEST(DropConvergence, FrictionlessDropConvergesUnderStepRefinement) {
   // Without friction the drop is a smooth function of the initial state, so the errors show
   // the methods' orders.
-  const TofErrors e = DropTofErrors(LoadModel({"ground.static_friction=0", "ground.kinetic_friction=0"}));
+  const TofErrors e =
+      DropTofErrors(LoadModel({"ground.static_friction=0", "ground.kinetic_friction=0"}));
   EXPECT_GT(e.euler_50us / e.euler_100us, kFirstOrderRatioMin)
       << "euler 0.1 ms " << e.euler_100us << " m, 0.05 ms " << e.euler_50us << " m";
   EXPECT_LT(e.euler_50us / e.euler_100us, kFirstOrderRatioMax)
@@ -113,7 +115,8 @@ TEST(DropConvergence, TofHeightIsPredictable) {
   for (double dh : {1e-7, 1e-6, 3e-6, 1e-5}) {
     const auto other = FirstTof(Drop(model, NamedIntegrator("default"), 0.60 + dh));
     ASSERT_TRUE(other);
-    EXPECT_LT(std::abs(other->torso_height_m - base->torso_height_m), kPredictabilityTol_m) << "dh " << dh;
+    EXPECT_LT(std::abs(other->torso_height_m - base->torso_height_m), kPredictabilityTol_m)
+        << "dh " << dh;
   }
 }
 
@@ -137,7 +140,8 @@ TEST(Determinism, IdenticalDropsGiveBitIdenticalEvents) {
 
 TEST(Determinism, InterleavedSimulatorsDoNotShareState) {
   const auto model = LoadModel();
-  const HeldPose pose = MakeHeldPose(*model, 0.6, -10 * std::numbers::pi / 180, 10 * std::numbers::pi / 180);
+  const HeldPose pose =
+      MakeHeldPose(*model, 0.6, -10 * std::numbers::pi / 180, 10 * std::numbers::pi / 180);
   PlantSimulator a(model, NamedIntegrator("default"), pose.state, InitialHybridState(*model));
   PlantSimulator b(model, NamedIntegrator("default"), pose.state, InitialHybridState(*model));
   PlantSimulator solo(model, NamedIntegrator("default"), pose.state, InitialHybridState(*model));

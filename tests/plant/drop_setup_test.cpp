@@ -94,7 +94,8 @@ TEST(DropSetup, HeldPoseIsStaticWhileTheHolderHoldsTheBoom) {
   double max_dev = 0;
   for (int k = 0; k < 300; ++k) {
     ASSERT_TRUE(sim.Tick(pose.motor_setpoints_rad).ok);
-    for (int j = kRightHip; j <= kLeftKnee; ++j) max_dev = std::max(max_dev, std::abs(sim.state()[j] - pose.state[j]));
+    for (int j = kRightHip; j <= kLeftKnee; ++j)
+      max_dev = std::max(max_dev, std::abs(sim.state()[j] - pose.state[j]));
   }
   EXPECT_LT(max_dev, bound) << "legs drifted " << max_dev << " rad";
   // The servo currents are what holds gravity: non-zero, well inside the amplifier limit.

@@ -52,7 +52,8 @@ TEST_F(GroundContactTest, StickingPointFeelsTheAnchorSpringDamper) {
   const Eigen::Vector3d p(1.001, 1.9995, -0.002), v(0.01, -0.02, -0.1);
   const ContactForce f = CalcContactForce(g, s, p, v);
   const Eigen::Vector2d stretch(0.001, -0.0005);
-  const Eigen::Vector2d ft = -g.tangential_stiffness_n_m * stretch - g.tangential_damping_n_s_m * v.head<2>();
+  const Eigen::Vector2d ft =
+      -g.tangential_stiffness_n_m * stretch - g.tangential_damping_n_s_m * v.head<2>();
   const double fn = g.normal_stiffness_n_m * 0.002 + g.normal_damping_n_s_m * 0.1;
   EXPECT_NEAR(f.normal_n, fn, kForceTol_n);
   EXPECT_NEAR((f.force_W_n.head<2>() - ft).norm(), 0.0, kForceTol_n);

@@ -65,7 +65,8 @@ TEST(HopEvents, NoTofWhileLoadedOrFalling) {
   for (const auto& e : events) EXPECT_NE(e.kind, HopEvent::Kind::kTof);
   // A drop released at rest never had a rising phase: no TOF either.
   std::vector<Sample> drop;
-  for (int k = 0; k < 20; ++k) drop.push_back({k * 1e-3, 0.6 - 0.5 * 9.81 * k * k * 1e-6, -9.81 * k * 1e-3, false});
+  for (int k = 0; k < 20; ++k)
+    drop.push_back({k * 1e-3, 0.6 - 0.5 * 9.81 * k * k * 1e-6, -9.81 * k * 1e-3, false});
   EXPECT_TRUE(Detect(drop).empty());
 }
 

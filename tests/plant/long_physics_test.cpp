@@ -16,15 +16,13 @@ namespace {
 
 using test::HandLockedRobot;
 using test::HandWorld;
+using test::kEnergyDriftRel;
+using test::kFirstOrderRatioMax;
+using test::kFirstOrderRatioMin;
 using test::LoadModel;
 using test::NoDissipation;
 using test::RestState;
 
-// As in conservation_test.cpp: drift relative to the energy the drop exchanges.
-constexpr double kEnergyDriftRel = 1e-6;
-// Explicit Euler is first order: each halving of the step halves the error.
-constexpr double kFirstOrderRatioMin = 0.4;
-constexpr double kFirstOrderRatioMax = 0.6;
 // physics.md T10: perturbations of the drop height up to 10 um change the TOF by << 1 mm.
 constexpr double kPredictabilityTol_m = 0.1e-3;
 // Accuracy we accept from the production integrator; the gearbox smoothing must stay below.
@@ -60,8 +58,8 @@ TEST(LongEnergyConservation, LockedLegsBounceForThirtySeconds) {
   for (int j = kRightHip; j <= kLeftKnee; ++j) h.joint_locked[j] = true;
   PlantSimulator sim(model, NamedIntegrator("reference"), RestState(*model, 0.0, e0), h);
   const test::HandRigid r = HandLockedRobot(p);
-  const double scale = r.mass_kg * p.gravity_m_s2 *
-                       (HandWorld(p, e0, r.com_B).z() - HandWorld(p, 0.0, r.com_B).z());
+  const double scale =
+      r.mass_kg * p.gravity_m_s2 * (HandWorld(p, e0, r.com_B).z() - HandWorld(p, 0.0, r.com_B).z());
   const double E0 = sim.Energy().total_j();
   double drift_10s = 0, drift = 0;
   for (int k = 0; k < 30000; ++k) {
@@ -77,7 +75,8 @@ TEST(LongEnergyConservation, LockedLegsBounceForThirtySeconds) {
 
 TEST(LongEnergyConservation, WholeRobotForTenSeconds) {
   const auto model = LoadModel(NoDissipation());
-  const HeldPose pose = MakeHeldPose(*model, 0.56, -10 * std::numbers::pi / 180, 10 * std::numbers::pi / 180);
+  const HeldPose pose =
+      MakeHeldPose(*model, 0.56, -10 * std::numbers::pi / 180, 10 * std::numbers::pi / 180);
   PlantSimulator sim(model, NamedIntegrator("reference"), pose.state, InitialHybridState(*model));
   const double E0 = sim.Energy().total_j();
   double drift = 0;
@@ -86,7 +85,8 @@ TEST(LongEnergyConservation, WholeRobotForTenSeconds) {
     drift = std::max(drift, std::abs(sim.Energy().total_j() - E0));
   }
   const double scale = 15.0 * model->parameters.gravity_m_s2 * 0.06;
-  EXPECT_LT(drift, 10.0 * kEnergyDriftRel * scale) << drift << " J";  // 10x the run of the fast test
+  EXPECT_LT(drift, 10.0 * kEnergyDriftRel * scale)
+      << drift << " J";  // 10x the run of the fast test
 }
 
 TEST(LongConvergence, EulerLadderOnTheFrictionlessDrop) {
@@ -150,7 +150,8 @@ TEST(LongGearbox, SmoothingBandSweepConvergesToTheSwitch) {
     ASSERT_TRUE(h) << f;
     tof.push_back(*h);
   }
-  for (std::size_t i = 0; i < tof.size(); ++i) EXPECT_NEAR(tof[i], tof.back(), kBandEffectTol_m) << i;
+  for (std::size_t i = 0; i < tof.size(); ++i)
+    EXPECT_NEAR(tof[i], tof.back(), kBandEffectTol_m) << i;
   // Successive differences shrink (a converging sequence).
   EXPECT_LT(std::abs(tof[4] - tof[3]), std::abs(tof[1] - tof[0]));
 }

@@ -24,7 +24,8 @@ inline std::shared_ptr<const PlantModel> LoadModel(const std::vector<std::string
 }
 
 /// Appends b to a.
-inline std::vector<std::string> Join(std::vector<std::string> a, const std::vector<std::string>& b) {
+inline std::vector<std::string> Join(std::vector<std::string> a,
+                                     const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
   return a;
 }
@@ -36,12 +37,21 @@ inline std::vector<std::string> Join(std::vector<std::string> a, const std::vect
 /// touches down and then slides with mu_k F_n = 0. (Zeroing that damper too would leave the
 /// trial force exactly zero at touchdown, so the point would stick until the next tick and
 /// drop its anchor spring's energy there.)
+// Energy drift bound at the reference tolerance (rtol 1e-10), relative to the energy the drop
+// exchanges: accumulated local errors of ~1e-10 per step over ~1e4 steps and the located
+// contact events stay well below 1e-6.
+constexpr double kEnergyDriftRel = 1e-6;
+// Explicit Euler without event location is first order: halving the step halves the error,
+// up to the O(h^2) terms and the touchdown / lift-off located only to within a step.
+constexpr double kFirstOrderRatioMin = 0.4;
+constexpr double kFirstOrderRatioMax = 0.6;
+
 inline std::vector<std::string> NoDissipation() {
-  return {"ground.normal_damping_n_s_m=0",      "ground.static_friction=0",
-          "ground.kinetic_friction=0",          "usea.hardstop_damping_nm_s_rad2=0",
-          "joint_limits.damping_nm_s_rad2=0",   "gearbox.forward_efficiency=1",
-          "gearbox.backward_efficiency=1",      "motor.damping_nm_s_rad=0",
-          "motor.back_emf_constant_v_s_rad=0",  "boom.yaw_damping_nm_s_rad=0",
+  return {"ground.normal_damping_n_s_m=0",     "ground.static_friction=0",
+          "ground.kinetic_friction=0",         "usea.hardstop_damping_nm_s_rad2=0",
+          "joint_limits.damping_nm_s_rad2=0",  "gearbox.forward_efficiency=1",
+          "gearbox.backward_efficiency=1",     "motor.damping_nm_s_rad=0",
+          "motor.back_emf_constant_v_s_rad=0", "boom.yaw_damping_nm_s_rad=0",
           "boom.pitch_damping_nm_s_rad=0"};
 }
 
@@ -67,8 +77,8 @@ inline StateVector RestState(const PlantModel& m, double yaw_rad, double elevati
   for (int j = 0; j < 4; ++j) y[kRightHip + j] = leg_joints[j];
   const double e = HandUnloadedExtension(m.parameters.usea);
   const double n = m.parameters.gearbox.ratio;
-  const std::array<double, kNumActuators> link = {
-      leg_joints[0], leg_joints[0] + leg_joints[1], leg_joints[2], leg_joints[2] + leg_joints[3]};
+  const std::array<double, kNumActuators> link = {leg_joints[0], leg_joints[0] + leg_joints[1],
+                                                  leg_joints[2], leg_joints[2] + leg_joints[3]};
   for (int a = 0; a < kNumActuators; ++a) {
     y[state_index::kMotorAngle + a] = n * (link[a] + HandDirection(a) * e);
   }
@@ -142,8 +152,8 @@ inline std::array<HandBody, 6> HandBodiesLegsStraight(const PlantParameters& p) 
     b[2 + 2 * leg] = HandLink(R_leg, hip, p.legs.thigh_mass_kg,
                               leg == 0 ? p.legs.right_thigh_com_m : p.legs.left_thigh_com_m,
                               p.legs.thigh_inertia_kg_m2);
-    b[3 + 2 * leg] = HandLink(R_leg, knee, p.legs.shank.mass_kg, p.legs.shank.com_m,
-                              p.legs.shank.inertia_kg_m2);
+    b[3 + 2 * leg] =
+        HandLink(R_leg, knee, p.legs.shank.mass_kg, p.legs.shank.com_m, p.legs.shank.inertia_kg_m2);
   }
   return b;
 }
@@ -209,8 +219,8 @@ inline double HandPitchTorque(const PlantParameters& p, double elevation_rad) {
 /// The elevation where HandPitchTorque vanishes, by bisection between level (feet just on the
 /// ground, ground carries nothing) and a pose deep in the ground.
 inline double HandStaticElevation(const PlantParameters& p) {
-  double hi = 0.0;     // torque < 0 here: nothing carries the weight
-  double lo = -0.05;   // feet 10 cm into the ground: torque > 0
+  double hi = 0.0;    // torque < 0 here: nothing carries the weight
+  double lo = -0.05;  // feet 10 cm into the ground: torque > 0
   for (int i = 0; i < 200; ++i) {
     const double mid = 0.5 * (lo + hi);
     (HandPitchTorque(p, mid) > 0.0 ? lo : hi) = mid;
@@ -220,7 +230,8 @@ inline double HandStaticElevation(const PlantParameters& p) {
 
 /// Where x(t) crosses zero inside [t0, t0 + dt], from the values and slopes at both ends
 /// (cubic Hermite interpolation, error O(dt^4 x^(4))); the crossing must be bracketed.
-inline double HermiteZeroCrossing(double t0, double dt, double x0, double v0, double x1, double v1) {
+inline double HermiteZeroCrossing(double t0, double dt, double x0, double v0, double x1,
+                                  double v1) {
   double s = x0 / (x0 - x1);  // linear estimate, in [0, 1]
   for (int it = 0; it < 30; ++it) {
     const double h00 = 2 * s * s * s - 3 * s * s + 1, h10 = s * s * s - 2 * s * s + s,

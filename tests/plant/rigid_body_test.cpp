@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
-#include <algorithm>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <random>
 
 #include "plant/plant_dynamics.hpp"
@@ -14,8 +14,8 @@
 namespace kurmet::plant {
 namespace {
 
-using test::HandBody;
 using test::HandBodiesLegsStraight;
+using test::HandBody;
 using test::HandLockedRobot;
 using test::HandShift;
 using test::LoadModel;
@@ -39,13 +39,7 @@ Matrix6d MassMatrix(const PlantModel& m, const StateVector& y) {
 }
 
 Vector6d Bias(const PlantModel& m, const StateVector& y) {
-  Kinematics kin;
-  CalcKinematics(m, y, kin);
-  std::array<SpatialInertia, kNumJoints> inertia;
-  CalcBodyInertias(m, kin, inertia);
-  std::array<Vector6d, kNumJoints> none;
-  for (auto& f : none) f.setZero();
-  return CalcBiasForces(m, kin, inertia, y, none);
+  return CalcBiasForces(m, y);
 }
 
 EnergyBreakdown Energy(const PlantModel& m, const StateVector& y) {
@@ -86,12 +80,16 @@ TEST(RigidBody, BoomAndTorsoCombinedFromTablesA1ToA3) {
 TEST(RigidBody, LegLinksInTheirOwnFrames) {
   const auto model = LoadModel();
   const auto& p = model->parameters;
-  const auto about_com = [](double m, const Vec3Param& c, const InertiaParam& i) -> Eigen::Matrix3d {
+  const auto about_com = [](double m, const Vec3Param& c,
+                            const InertiaParam& i) -> Eigen::Matrix3d {
     return test::HandTensor(i) - HandShift(m, Eigen::Vector3d(c[0], c[1], c[2]));
   };
-  const Eigen::Matrix3d thigh_r = about_com(p.legs.thigh_mass_kg, p.legs.right_thigh_com_m, p.legs.thigh_inertia_kg_m2);
-  const Eigen::Matrix3d thigh_l = about_com(p.legs.thigh_mass_kg, p.legs.left_thigh_com_m, p.legs.thigh_inertia_kg_m2);
-  const Eigen::Matrix3d shank = about_com(p.legs.shank.mass_kg, p.legs.shank.com_m, p.legs.shank.inertia_kg_m2);
+  const Eigen::Matrix3d thigh_r =
+      about_com(p.legs.thigh_mass_kg, p.legs.right_thigh_com_m, p.legs.thigh_inertia_kg_m2);
+  const Eigen::Matrix3d thigh_l =
+      about_com(p.legs.thigh_mass_kg, p.legs.left_thigh_com_m, p.legs.thigh_inertia_kg_m2);
+  const Eigen::Matrix3d shank =
+      about_com(p.legs.shank.mass_kg, p.legs.shank.com_m, p.legs.shank.inertia_kg_m2);
   EXPECT_LT((model->body[kRightHip].inertia_about_com_kg_m2 - thigh_r).norm(), 1e-15);
   EXPECT_LT((model->body[kLeftHip].inertia_about_com_kg_m2 - thigh_l).norm(), 1e-15);
   EXPECT_LT((model->body[kRightKnee].inertia_about_com_kg_m2 - shank).norm(), 1e-15);
@@ -99,7 +97,8 @@ TEST(RigidBody, LegLinksInTheirOwnFrames) {
   EXPECT_NEAR(model->body[kRightHip].com_m.x(), 0.0784, 1e-15);
   EXPECT_NEAR(model->body[kLeftHip].com_m.z(), 0.0015, 1e-15);
   // Total biped mass, Table A.1: 14.98 kg.
-  EXPECT_NEAR(p.torso.link.mass_kg + 2 * (p.legs.thigh_mass_kg + p.legs.shank.mass_kg), 14.98, 1e-12);
+  EXPECT_NEAR(p.torso.link.mass_kg + 2 * (p.legs.thigh_mass_kg + p.legs.shank.mass_kg), 14.98,
+              1e-12);
 }
 
 TEST(RigidBody, GeometryOfHipsAndTorsoCentre) {
@@ -114,10 +113,13 @@ TEST(RigidBody, GeometryOfHipsAndTorsoCentre) {
   const int per_foot = model->parameters.foot.contact_points;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     double lowest = 1e9;
-    for (int i = 0; i < per_foot; ++i) lowest = std::min(lowest, kin.p_W_point[leg * per_foot + i].z());
+    for (int i = 0; i < per_foot; ++i)
+      lowest = std::min(lowest, kin.p_W_point[leg * per_foot + i].z());
     EXPECT_NEAR(lowest, 0.0, 1e-12) << leg;
     // Hip on the boom axis at its radius (B frame, from the pivot).
-    EXPECT_LT((kin.p_B_body[kRightHip + 2 * leg] - Eigen::Vector3d(model->hip_x_B_m[leg], 0, 0)).norm(), 1e-12);
+    EXPECT_LT(
+        (kin.p_B_body[kRightHip + 2 * leg] - Eigen::Vector3d(model->hip_x_B_m[leg], 0, 0)).norm(),
+        1e-12);
   }
   // A positive hip angle swings the foot forward (+y of B, +y of the world at yaw 0).
   Kinematics swing;
@@ -142,11 +144,11 @@ TEST(RigidBody, MassMatrixAtTheZeroPoseMatchesAHandComputation) {
   // Joint axes and points at q = 0 (B = W): yaw about +z, elevation about -y (raises the
   // boom end), leg joints about +x at the hips and knees.
   const std::array<Eigen::Vector3d, 6> axis = {Z, -Y, X, X, X, X};
-  const std::array<Eigen::Vector3d, 6> point = {O, O, hip_r * X, hip_r * X - Lt * Z, hip_l * X,
-                                                hip_l * X - Lt * Z};
+  const std::array<Eigen::Vector3d, 6> point = {
+      O, O, hip_r * X, hip_r * X - Lt * Z, hip_l * X, hip_l * X - Lt * Z};
   // Bodies moved by each joint (indices into hand[]).
-  const std::array<std::vector<int>, 6> moved = {std::vector<int>{0, 1, 2, 3, 4, 5}, {0, 1, 2, 3, 4, 5},
-                                                 {2, 3}, {3}, {4, 5}, {5}};
+  const std::array<std::vector<int>, 6> moved = {
+      std::vector<int>{0, 1, 2, 3, 4, 5}, {0, 1, 2, 3, 4, 5}, {2, 3}, {3}, {4, 5}, {5}};
   Matrix6d expected = Matrix6d::Zero();
   for (int i = 0; i < 6; ++i) {
     for (int j = 0; j < 6; ++j) {
@@ -155,7 +157,8 @@ TEST(RigidBody, MassMatrixAtTheZeroPoseMatchesAHandComputation) {
         const HandBody& body = hand[b];
         const Eigen::Vector3d vi = axis[i].cross(body.com_B - point[i]);
         const Eigen::Vector3d vj = axis[j].cross(body.com_B - point[j]);
-        expected(i, j) += axis[i].dot(body.inertia_about_com_B * axis[j]) + body.mass_kg * vi.dot(vj);
+        expected(i, j) +=
+            axis[i].dot(body.inertia_about_com_B * axis[j]) + body.mass_kg * vi.dot(vj);
       }
     }
   }
@@ -295,7 +298,8 @@ TEST(RigidBody, ContactForceEntersAsJacobianTranspose) {
   }
   const Vector6d lhs = MassMatrix(*model, y) * (e1.joint_acceleration - e0.joint_acceleration);
   const Vector6d rhs = J.transpose() * F;
-  for (int k = 0; k < kNumJoints; ++k) EXPECT_NEAR(lhs[k], rhs[k], 1e-6 * std::max(1.0, rhs.norm())) << k;
+  for (int k = 0; k < kNumJoints; ++k)
+    EXPECT_NEAR(lhs[k], rhs[k], 1e-6 * std::max(1.0, rhs.norm())) << k;
 }
 
 TEST(RigidBody, ParallelActuationEquations21And22) {

@@ -69,7 +69,8 @@ TEST_F(SensorsTest, PotentiometersThroughTheAdcWithinOneLsb) {
 }
 
 TEST_F(SensorsTest, TorsoHeightIsAppendixC) {
-  // Eq. C.1 with s = 0.5 m, L = 2.08 m (NOTES.md), l = 0.18 m: h = s + (L + l/2) sin(theta_B2 - pi/2).
+  // Eq. C.1 with s = 0.5 m, L = 2.08 m (NOTES.md), l = 0.18 m: h = s + (L + l/2) sin(theta_B2 -
+  // pi/2).
   const auto& p = model->parameters;
   const double radius = p.boom.pivot_to_torso_frame_m + 0.5 * p.torso.width_m;
   EXPECT_NEAR(radius, 2.17, 1e-12);
@@ -130,7 +131,8 @@ TEST_F(SensorsTest, SimulatedRobotRefusesNonFiniteSetpoints) {
   EXPECT_FALSE(st.message.empty());
   // Holding: the next command is still accepted.
   MotorCommand hold;
-  for (int a = 0; a < kNumMotors; ++a) hold.motor_setpoint_rad[a] = robot.simulator().state()[state_index::kMotorAngle + a];
+  for (int a = 0; a < kNumMotors; ++a)
+    hold.motor_setpoint_rad[a] = robot.simulator().state()[state_index::kMotorAngle + a];
   EXPECT_TRUE(robot.Write(hold).ok);
 }
 

@@ -24,7 +24,8 @@ class ServoTest : public ::testing::Test {
 TEST_F(ServoTest, FirstSampleIsProportionalOnly) {
   ServoState s;
   const double e = 0.3;
-  EXPECT_NEAR(ServoSample(loop, amp, s, 1.0 + e, 1.0), loop.proportional_gain_a_rad * e, kCurrentTol_a);
+  EXPECT_NEAR(ServoSample(loop, amp, s, 1.0 + e, 1.0), loop.proportional_gain_a_rad * e,
+              kCurrentTol_a);
   EXPECT_TRUE(s.has_previous_error);
 }
 

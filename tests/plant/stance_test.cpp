@@ -47,7 +47,9 @@ HybridState LegsAndYawLocked(const PlantModel& model, bool lock_yaw) {
   return h;
 }
 
-double Elevation(const PlantSimulator& s) { return s.state()[kBoomElevation]; }
+double Elevation(const PlantSimulator& s) {
+  return s.state()[kBoomElevation];
+}
 double ElevationRate(const PlantSimulator& s) {
   return s.state()[state_index::kJointRate + kBoomElevation];
 }
@@ -148,7 +150,8 @@ TEST(Stance, NaturalFrequencyOnSinglePointFeet) {
                                 "ground.static_friction=0", "ground.kinetic_friction=0"});
   const StanceLinearisation l = Linearise(model->parameters);
   // physics.md T4: ~ k (r1^2 + r2^2) with r = 2.08, 2.26 m, plus the small gravity term.
-  const double k_points = model->parameters.ground.normal_stiffness_n_m * (2.08 * 2.08 + 2.26 * 2.26);
+  const double k_points =
+      model->parameters.ground.normal_stiffness_n_m * (2.08 * 2.08 + 2.26 * 2.26);
   EXPECT_NEAR(l.stiffness, k_points, 0.01 * k_points);
   const double expected_period = 2.0 * std::numbers::pi * std::sqrt(l.inertia / l.stiffness);
 
@@ -165,8 +168,8 @@ TEST(Stance, NaturalFrequencyOnSinglePointFeet) {
 }
 
 TEST(Stance, DampingRatioOnSinglePointFeet) {
-  const auto model = LoadModel({"foot.contact_points=1", "ground.static_friction=0",
-                                "ground.kinetic_friction=0"});
+  const auto model =
+      LoadModel({"foot.contact_points=1", "ground.static_friction=0", "ground.kinetic_friction=0"});
   const StanceLinearisation l = Linearise(model->parameters);
   const double zeta = l.damping / (2.0 * std::sqrt(l.stiffness * l.inertia));
   // physics.md T4 estimates 0.134 with 100 N s/m; Table A.10's 250 N s/m gives ~0.33.
@@ -184,7 +187,8 @@ TEST(Stance, DampingRatioOnSinglePointFeet) {
   EXPECT_NEAR(period, expected_period, kPeriodRelTol * expected_period);
   // Logarithmic decrement between successive peaks: 2 pi zeta / sqrt(1 - zeta^2).
   const double delta = std::log(o.peaks_rad[0] / o.peaks_rad[1]);
-  const double measured_zeta = delta / std::sqrt(4 * std::numbers::pi * std::numbers::pi + delta * delta);
+  const double measured_zeta =
+      delta / std::sqrt(4 * std::numbers::pi * std::numbers::pi + delta * delta);
   EXPECT_NEAR(measured_zeta, zeta, kDampingRatioRelTol * zeta);
 }
 

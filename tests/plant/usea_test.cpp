@@ -112,8 +112,9 @@ TEST_F(UseaTest, HardstopEngagesAtThePretensionDeflection) {
 TEST_F(UseaTest, UnloadedRestExtensionCarriesNoTorque) {
   const double e = UnloadedUseaExtension(u);
   // K_s e = K_c (theta_p - e): e = K_c theta_p / (K_s + K_c) = 300 * 0.0667 / 330.
-  EXPECT_NEAR(e, u.hardstop_stiffness_nm_rad * theta_p() /
-                     (u.spring_stiffness_nm_rad + u.hardstop_stiffness_nm_rad),
+  EXPECT_NEAR(e,
+              u.hardstop_stiffness_nm_rad * theta_p() /
+                  (u.spring_stiffness_nm_rad + u.hardstop_stiffness_nm_rad),
               kAngleTol_rad);
   for (double d : {+1.0, -1.0}) {
     const UseaTorques t = At(d, e, 0.0);
