@@ -216,8 +216,7 @@ class ImexIntegrator final : public SundialsBase {
 
   AdvanceResult Advance(double t, StateVector& y, double t_stop) override {
     // Freeze the stiff linear part at the restart state.
-    Matrix6d K;
-    system_.StiffLinearization(y, M0_, C0_, K);
+    system_.StiffLinearization(y, M0_, C0_);
     v0_ = y.segment<6>(state_index::kJointRate);
     damping_ = M0_.ldlt().solve(C0_);
     factored_gamma_ = -1.0;

@@ -25,11 +25,10 @@ class OdeSystem {
   /// Called after every internal step by fixed-step methods that do not locate roots
   /// (the thesis' explicit Euler): the discrete state is updated there, as DynaMechs did.
   virtual void AfterFixedSubstep(const StateVector& y) { (void)y; }
-  /// Linear implicit part for IMEX methods: fills the velocity-block damping C and
-  /// stiffness K (generalised coordinates) and the mass matrix M, linearised at y.
+  /// Linear implicit part for IMEX methods: the mass matrix M and the contact damping C
+  /// (generalised coordinates), linearised at y.
   virtual void StiffLinearization(const StateVector& y, Eigen::Matrix<double, 6, 6>& M,
-                                  Eigen::Matrix<double, 6, 6>& C,
-                                  Eigen::Matrix<double, 6, 6>& K) = 0;
+                                  Eigen::Matrix<double, 6, 6>& C) = 0;
 };
 
 enum class IntegratorMethod {

@@ -255,8 +255,7 @@ void PlantSimulator::AfterFixedSubstep(const StateVector& y) {
 }
 
 void PlantSimulator::StiffLinearization(const StateVector& y, Eigen::Matrix<double, 6, 6>& M,
-                                        Eigen::Matrix<double, 6, 6>& C,
-                                        Eigen::Matrix<double, 6, 6>& K) {
+                                        Eigen::Matrix<double, 6, 6>& C) {
   const auto& g = model_->parameters.ground;
   Forces(y);
   const Kinematics& kin = eval_.kinematics;
@@ -264,7 +263,6 @@ void PlantSimulator::StiffLinearization(const StateVector& y, Eigen::Matrix<doub
   CalcBodyInertias(*model_, kin, inertia_B);
   CalcMassMatrix(*model_, kin, inertia_B, M);
   C.setZero();
-  K.setZero();
   const int per_foot = model_->parameters.foot.contact_points;
   for (int c = 0; c < model_->num_contact_points; ++c) {
     const ContactPointState& s = hybrid_.contact[c];

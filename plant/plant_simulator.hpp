@@ -74,7 +74,7 @@ class PlantSimulator final : private OdeSystem {
   void Roots(const StateVector& y, double* g) override;
   void AfterFixedSubstep(const StateVector& y) override;
   void StiffLinearization(const StateVector& y, Eigen::Matrix<double, 6, 6>& M,
-                          Eigen::Matrix<double, 6, 6>& C, Eigen::Matrix<double, 6, 6>& K) override;
+                          Eigen::Matrix<double, 6, 6>& C) override;
 
   std::shared_ptr<const PlantModel> model_;
   double control_period_s_;
