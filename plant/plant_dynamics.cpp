@@ -321,12 +321,6 @@ void DerivativesFromEvaluation(const StateVector& y, const PlantEvaluation& eval
   }
 }
 
-void CalcRoots(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
-               const StateVector& y, PlantEvaluation& eval, double* g) {
-  CalcForces(model, hybrid, input, y, eval);
-  RootsFromEvaluation(model, hybrid, y, eval, g);
-}
-
 void RootsFromEvaluation(const PlantModel& model, const HybridState& hybrid, const StateVector& y,
                          const PlantEvaluation& eval, double* g) {
   int r = 0;

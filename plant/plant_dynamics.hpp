@@ -80,17 +80,16 @@ void CalcAccelerations(const PlantModel& model, const HybridState& hybrid, const
                        PlantEvaluation& eval);
 void DerivativesFromEvaluation(const StateVector& y, const PlantEvaluation& eval,
                                StateVector& ydot);
-void RootsFromEvaluation(const PlantModel& model, const HybridState& hybrid, const StateVector& y,
-                         const PlantEvaluation& eval, double* g);
 
 /// y' = f(y) for the integrator; eval is scratch space.
 void CalcDerivatives(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
                      const StateVector& y, PlantEvaluation& eval, StateVector& ydot);
 
-/// Root functions (model.num_roots of them): per contact point its height and its
-/// stick/slip guard, per USEA its hardstop gap, per leg joint its distance to each limit.
-void CalcRoots(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
-               const StateVector& y, PlantEvaluation& eval, double* g);
+/// Root functions (model.num_roots of them) from the forces already in eval (CalcForces at
+/// the same y and hybrid): per contact point its height and its stick/slip guard, per USEA
+/// its hardstop gap, per leg joint its distance to each limit.
+void RootsFromEvaluation(const PlantModel& model, const HybridState& hybrid, const StateVector& y,
+                         const PlantEvaluation& eval, double* g);
 
 /// Mass matrix M(q) and bias h(q, q') (gravity, Coriolis and external contact forces
 /// moved to the left side: M q'' + h = tau).

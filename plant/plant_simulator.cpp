@@ -141,7 +141,7 @@ SimulationStatus PlantSimulator::TickWithCurrents(
 
 namespace {
 
-/// Names root function r (see CalcRoots) for messages.
+/// Names root function r (see RootsFromEvaluation) for messages.
 std::string RootName(const PlantModel& model, int r) {
   const int per_foot = model.parameters.foot.contact_points;
   std::ostringstream s;

@@ -42,8 +42,9 @@ class RobotInterface {
   virtual SensorReadings Read() = 0;
   /// Sends the setpoints and returns once the tick they apply to has elapsed.
   virtual RobotStatus Write(const MotorCommand& command) = 0;
-  /// Safe stop: the motors hold the positions they have now, for every later tick, until
-  /// a new command is written.
+  /// Safe stop, one tick of it: like Write(), but the setpoints are the motor positions
+  /// measured at the first HoldMotors() since the last accepted Write(), so repeated calls
+  /// keep the motors where they stopped. A Write() of a valid command resumes motion.
   virtual RobotStatus HoldMotors() = 0;
 };
 

@@ -7,13 +7,6 @@
 
 namespace kurmet::plant {
 
-inline Eigen::Matrix3d RotX(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Eigen::Matrix3d r;
-  r << 1, 0, 0, 0, c, -s, 0, s, c;
-  return r;
-}
-
 inline Eigen::Matrix3d RotY(double a) {
   const double c = std::cos(a), s = std::sin(a);
   Eigen::Matrix3d r;

@@ -1,5 +1,7 @@
 #include "plant/simulated_robot.hpp"
 
+#include <cmath>
+
 #include "plant/sensors.hpp"
 
 namespace kurmet::plant {
@@ -7,9 +9,7 @@ namespace kurmet::plant {
 SimulatedRobot::SimulatedRobot(std::shared_ptr<const PlantModel> model,
                                const IntegratorSettings& integrator,
                                const StateVector& initial_state, const HybridState& initial_hybrid)
-    : simulator_(std::move(model), integrator, initial_state, initial_hybrid) {
-  HoldMotors();
-}
+    : simulator_(std::move(model), integrator, initial_state, initial_hybrid) {}
 
 double SimulatedRobot::control_period_s() const {
   return simulator_.model().parameters.integration.control_period_s;
@@ -20,14 +20,8 @@ SensorReadings SimulatedRobot::Read() {
   return EncodeSensors(simulator_.model(), simulator_.time_s(), simulator_.state(), eval);
 }
 
-RobotStatus SimulatedRobot::Write(const MotorCommand& command) {
+RobotStatus SimulatedRobot::Tick(const MotorCommand& command) {
   if (fault_) return RobotStatus{false, fault_message_};
-  for (double setpoint : command.motor_setpoint_rad) {
-    if (!std::isfinite(setpoint)) {
-      HoldMotors();
-      return RobotStatus{false, "motor setpoint is not a finite number; motors holding"};
-    }
-  }
   const SimulationStatus s = simulator_.Tick(command.motor_setpoint_rad);
   if (!s.ok) {
     // A failed simulation is a faulted robot: it stays stopped.
@@ -35,18 +29,32 @@ RobotStatus SimulatedRobot::Write(const MotorCommand& command) {
     fault_message_ = s.message;
     return RobotStatus{false, s.message};
   }
-  held_ = command;
   return RobotStatus{};
 }
 
-RobotStatus SimulatedRobot::HoldMotors() {
-  for (int a = 0; a < kNumMotors; ++a) {
-    held_.motor_setpoint_rad[a] =
-        QuantizeAngle(simulator_.state()[state_index::kMotorAngle + a],
-                      simulator_.model().parameters.sensors.motor_encoder_counts_per_rev);
+RobotStatus SimulatedRobot::Write(const MotorCommand& command) {
+  for (double setpoint : command.motor_setpoint_rad) {
+    if (!std::isfinite(setpoint)) {
+      // Never drive towards a bad setpoint: this tick holds the motors instead.
+      const RobotStatus held = HoldMotors();
+      return RobotStatus{
+          false, held.ok ? "motor setpoint is not a finite number; motors holding" : held.message};
+    }
   }
-  if (fault_) return RobotStatus{false, fault_message_};
-  return RobotStatus{};
+  holding_ = false;
+  return Tick(command);
+}
+
+RobotStatus SimulatedRobot::HoldMotors() {
+  if (!holding_) {
+    for (int a = 0; a < kNumMotors; ++a) {
+      held_.motor_setpoint_rad[a] =
+          QuantizeAngle(simulator_.state()[state_index::kMotorAngle + a],
+                        simulator_.model().parameters.sensors.motor_encoder_counts_per_rev);
+    }
+    holding_ = true;
+  }
+  return Tick(held_);
 }
 
 }  // namespace kurmet::plant

@@ -24,8 +24,11 @@ class SimulatedRobot final : public RobotInterface {
   PlantSimulator& simulator() { return simulator_; }
 
  private:
+  RobotStatus Tick(const MotorCommand& command);
+
   PlantSimulator simulator_;
-  MotorCommand held_;
+  MotorCommand held_;  // the holding setpoints while holding_
+  bool holding_ = false;
   bool fault_ = false;
   std::string fault_message_;
 };

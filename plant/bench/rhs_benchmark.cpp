@@ -17,13 +17,17 @@ struct Fixture {
   HeldPose pose = MakeHeldPose(*model, 0.60, -0.1745, 0.1745);
 };
 
-// A state in stance: run a drop until some contact points are on the ground.
+// A simulator in stance: 200 ms into the nominal drop, both feet on the ground.
+struct StanceFixture : Fixture {
+  PlantSimulator sim{model, NamedIntegrator("default"), pose.state, InitialHybridState(*model)};
+  StanceFixture() {
+    for (int k = 0; k < 200; ++k) sim.Tick(pose.motor_setpoints_rad);
+  }
+};
 
 void BM_DerivativesStance(benchmark::State& state) {
-  Fixture f;
-  PlantSimulator sim(f.model, NamedIntegrator("default"), f.pose.state,
-                     InitialHybridState(*f.model));
-  for (int k = 0; k < 200; ++k) sim.Tick(f.pose.motor_setpoints_rad);
+  StanceFixture f;
+  const PlantSimulator& sim = f.sim;
   PlantEvaluation eval;
   StateVector ydot;
   const StateVector y = sim.state();
@@ -35,10 +39,8 @@ void BM_DerivativesStance(benchmark::State& state) {
 BENCHMARK(BM_DerivativesStance);
 
 void BM_ForcesStance(benchmark::State& state) {
-  Fixture f;
-  PlantSimulator sim(f.model, NamedIntegrator("default"), f.pose.state,
-                     InitialHybridState(*f.model));
-  for (int k = 0; k < 200; ++k) sim.Tick(f.pose.motor_setpoints_rad);
+  StanceFixture f;
+  const PlantSimulator& sim = f.sim;
   PlantEvaluation eval;
   const StateVector y = sim.state();
   for (auto _ : state) {
@@ -110,7 +112,7 @@ void BM_BodyInertias(benchmark::State& state) {
 }
 BENCHMARK(BM_BodyInertias);
 
-void BM_Llt6(benchmark::State& state) {
+void BM_SolveMassMatrix(benchmark::State& state) {
   Fixture f;
   Kinematics kin;
   CalcKinematics(*f.model, f.pose.state, kin);
@@ -120,9 +122,9 @@ void BM_Llt6(benchmark::State& state) {
   CalcMassMatrix(*f.model, kin, inertia, M);
   Vector6d b = Vector6d::Ones();
   for (auto _ : state) {
-    Vector6d x = M.llt().solve(b);
+    Vector6d x = SolveMassMatrix(M, b);
     benchmark::DoNotOptimize(x);
   }
 }
-BENCHMARK(BM_Llt6);
+BENCHMARK(BM_SolveMassMatrix);
 }  // namespace

@@ -126,14 +126,34 @@ TEST_F(SensorsTest, SimulatedRobotRefusesNonFiniteSetpoints) {
                        InitialHybridState(*model));
   MotorCommand bad;
   bad.motor_setpoint_rad[kRightShank] = std::nan("");
+  const double t0 = robot.simulator().time_s();
   const RobotStatus st = robot.Write(bad);
   EXPECT_FALSE(st.ok);
   EXPECT_FALSE(st.message.empty());
+  // The refused tick still ran, with the motors holding instead of driving.
+  EXPECT_DOUBLE_EQ(robot.simulator().time_s(), t0 + robot.control_period_s());
   // Holding: the next command is still accepted.
   MotorCommand hold;
   for (int a = 0; a < kNumMotors; ++a)
     hold.motor_setpoint_rad[a] = robot.simulator().state()[state_index::kMotorAngle + a];
   EXPECT_TRUE(robot.Write(hold).ok);
+}
+
+TEST_F(SensorsTest, HoldMotorsKeepsTheMotorsWhereTheyStopped) {
+  SimulatedRobot robot(model, NamedIntegrator("default"), RestState(*model, 0.0, 0.1),
+                       InitialHybridState(*model));
+  std::array<double, kNumMotors> start{};
+  for (int a = 0; a < kNumMotors; ++a)
+    start[a] = robot.simulator().state()[state_index::kMotorAngle + a];
+  // Half a second of holding in flight: the PD keeps each motor within a few encoder counts
+  // of where it was (the legs' weight loads them through the USEA springs).
+  const double tolerance_rad =
+      10 * 2 * std::numbers::pi / model->parameters.sensors.motor_encoder_counts_per_rev;
+  for (int k = 0; k < 500; ++k) ASSERT_TRUE(robot.HoldMotors().ok);
+  for (int a = 0; a < kNumMotors; ++a) {
+    EXPECT_NEAR(robot.simulator().state()[state_index::kMotorAngle + a], start[a], tolerance_rad)
+        << a;
+  }
 }
 
 }  // namespace
