@@ -10,6 +10,7 @@ add_library(kurmet_plant
   plant_sample.cpp
   plant_simulator.cpp
   rigid_body_inertia.cpp
+  root_locator.cpp
   sensors.cpp
   simulated_robot.cpp
 )

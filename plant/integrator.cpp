@@ -1,5 +1,7 @@
 #include "plant/integrator.hpp"
 
+#include "plant/root_locator.hpp"
+
 #include <arkode/arkode_arkstep.h>
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
@@ -10,6 +12,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
@@ -17,6 +20,9 @@ namespace kurmet::plant {
 namespace {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+constexpr int kStopTimeReached = ARK_TSTOP_RETURN;
+static_assert(ARK_TSTOP_RETURN == CV_TSTOP_RETURN);
 
 void ToState(N_Vector v, StateVector& y) {
   std::memcpy(y.data(), N_VGetArrayPointer(v), sizeof(double) * kNumStates);
@@ -62,20 +68,79 @@ class ExplicitEuler final : public Integrator {
   IntegratorStats stats_;
 };
 
-/// Common SUNDIALS plumbing: context, state vector, scratch for callbacks.
+/// Common SUNDIALS plumbing: context, state vector, scratch for callbacks, and the advance
+/// loop. Roots are located here rather than by the packages' own root finders: after every
+/// internal step the guards are compared with those at the step's start and a sign change
+/// is located on the step's dense output (plant/root_locator.hpp). One locator serves every
+/// method, and it skips the per-step bookkeeping that made SUNDIALS' root finding a third
+/// of the default integrator's cost (docs/PERFORMANCE.md).
 class SundialsBase : public Integrator {
+ public:
+  AdvanceResult Advance(double t, StateVector& y, double t_stop) override {
+    FromState(y, y_);
+    Restart(t, t_stop);
+    if (!settings_.locate_roots || g_start_.empty()) {
+      realtype t_reached = t;
+      const int flag = Evolve(t_stop, t_reached, /*one_step=*/false);
+      return Finish(flag, t_reached, y);
+    }
+    system_.Roots(y, g_start_.data());
+    double t_previous = t;
+    for (;;) {
+      realtype t_reached = t_previous;
+      const int flag = Evolve(t_stop, t_reached, /*one_step=*/true);
+      if (flag < 0) return Finish(flag, t_reached, y);
+      ToState(y_, scratch_y_);
+      system_.Roots(scratch_y_, g_end_.data());
+      const RootLocation root = LocateFirstRoot(
+          t_previous, g_start_, t_reached, g_end_,
+          [this](double t_guard, double* g) {
+            Check(DenseOutput(t_guard, y_), "dense output");
+            ToState(y_, scratch_y_);
+            system_.Roots(scratch_y_, g);
+          },
+          settings_.root_time_tolerance_s);
+      stats_.guard_evaluations += root.guard_evaluations;
+      if (root.found) {
+        Check(DenseOutput(root.t_s, y_), "dense output");
+        ++stats_.root_returns;
+        AdvanceResult r = Finish(0, root.t_s, y);
+        r.outcome = AdvanceResult::Outcome::kRoot;
+        r.root_direction = root.direction;
+        return r;
+      }
+      if (flag == kStopTimeReached || t_reached >= t_stop) return Finish(flag, t_stop, y);
+      g_start_.swap(g_end_);
+      t_previous = t_reached;
+    }
+  }
+
+  IntegratorStats stats() const override { return stats_; }
+
  protected:
   explicit SundialsBase(const IntegratorSettings& s, OdeSystem& system)
       : settings_(s), system_(system) {
     Check(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
     y_ = N_VNew_Serial(kNumStates, context_);
+    // Fused vector operations: a Runge-Kutta stage is one loop instead of a chain of
+    // N_VLinearSum calls (they are off by default; the integrators clone y_ with them on).
+    Check(N_VEnableFusedOps_Serial(y_, SUNTRUE), "N_VEnableFusedOps_Serial");
     N_VConst(0.0, y_);
-    roots_.resize(system.num_roots());
+    g_start_.resize(system.num_roots());
+    g_end_.resize(system.num_roots());
   }
   ~SundialsBase() override {
     if (y_ != nullptr) N_VDestroy(y_);
     if (context_ != nullptr) SUNContext_Free(&context_);
   }
+
+  /// Restarts the method at (t, y_) with a hard stop at t_stop: inputs are constant only
+  /// until the next sample, and the discrete state may have changed.
+  virtual void Restart(double t, double t_stop) = 0;
+  /// Advances y_ by one internal step (one_step) or up to t_stop; returns the package flag.
+  virtual int Evolve(double t_stop, realtype& t_reached, bool one_step) = 0;
+  /// The dense output of the last step at t, into out.
+  virtual int DenseOutput(double t, N_Vector out) = 0;
 
   static int Rhs(realtype, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<SundialsBase*>(user);
@@ -87,35 +152,22 @@ class SundialsBase : public Integrator {
     return 0;
   }
 
-  static int Roots(realtype, N_Vector y, realtype* g, void* user) {
-    auto* self = static_cast<SundialsBase*>(user);
-    ToState(y, self->scratch_y_);
-    self->system_.Roots(self->scratch_y_, g);
-    return 0;
-  }
-
   AdvanceResult Finish(int flag, double t, StateVector& y) {
     AdvanceResult r;
     r.t_s = t;
     ToState(y_, y);
-    if (flag == ARK_ROOT_RETURN || flag == CV_ROOT_RETURN) {
-      r.outcome = AdvanceResult::Outcome::kRoot;
-      r.root_direction.assign(roots_.begin(), roots_.end());
-      ++stats_.root_returns;
-    } else if (flag < 0) {
+    if (flag < 0) {
       r.outcome = AdvanceResult::Outcome::kFailed;
       r.error = settings_.name + ": integrator failed with flag " + std::to_string(flag);
     }
     return r;
   }
 
-  IntegratorStats stats() const override { return stats_; }
-
   IntegratorSettings settings_;
   OdeSystem& system_;
   SUNContext context_ = nullptr;
   N_Vector y_ = nullptr;
-  std::vector<int> roots_;
+  std::vector<double> g_start_, g_end_;
   StateVector scratch_y_ = StateVector::Zero();
   StateVector scratch_ydot_ = StateVector::Zero();
   IntegratorStats stats_;
@@ -148,27 +200,23 @@ class ErkIntegrator final : public SundialsBase {
     }
     if (s.fixed_step_s > 0) Check(ERKStepSetFixedStep(mem_, s.fixed_step_s), "ERKStepSetFixedStep");
     Check(ERKStepSetMaxNumSteps(mem_, 1000000), "ERKStepSetMaxNumSteps");
-    if (s.locate_roots && !roots_.empty()) {
-      Check(ERKStepRootInit(mem_, static_cast<int>(roots_.size()), &SundialsBase::Roots),
-            "ERKStepRootInit");
-      Check(ERKStepSetNoInactiveRootWarn(mem_), "ERKStepSetNoInactiveRootWarn");
-    }
   }
   ~ErkIntegrator() override { ERKStepFree(&mem_); }
 
-  AdvanceResult Advance(double t, StateVector& y, double t_stop) override {
-    FromState(y, y_);
+  void Restart(double t, double t_stop) override {
     // Reset drops the stored f(t) from before the input change but keeps the step size.
     Check(ERKStepReset(mem_, t, y_), "ERKStepReset");
     Check(ERKStepSetStopTime(mem_, t_stop), "ERKStepSetStopTime");
-    realtype t_reached = t;
-    const int flag = ERKStepEvolve(mem_, t_stop, y_, &t_reached, ARK_NORMAL);
-    if (flag == ARK_ROOT_RETURN) ERKStepGetRootInfo(mem_, roots_.data());
+  }
+  int Evolve(double t_stop, realtype& t_reached, bool one_step) override {
+    const int flag =
+        ERKStepEvolve(mem_, t_stop, y_, &t_reached, one_step ? ARK_ONE_STEP : ARK_NORMAL);
     long steps = 0;
     ERKStepGetNumSteps(mem_, &steps);
     stats_.steps = steps;
-    return Finish(flag, t_reached, y);
+    return flag;
   }
+  int DenseOutput(double t, N_Vector out) override { return ERKStepGetDky(mem_, t, 0, out); }
 
  private:
   void* mem_ = nullptr;
@@ -203,34 +251,31 @@ class ImexIntegrator final : public SundialsBase {
     Check(ARKStepSetLinearSolver(mem_, linear_solver_, nullptr), "ARKStepSetLinearSolver");
     Check(ARKStepSetLinear(mem_, 0), "ARKStepSetLinear");  // exact: one Newton iteration
     Check(ARKStepSetDeduceImplicitRhs(mem_, SUNTRUE), "ARKStepSetDeduceImplicitRhs");
-    if (s.locate_roots && !roots_.empty()) {
-      Check(ARKStepRootInit(mem_, static_cast<int>(roots_.size()), &SundialsBase::Roots),
-            "ARKStepRootInit");
-      Check(ARKStepSetNoInactiveRootWarn(mem_), "ARKStepSetNoInactiveRootWarn");
-    }
   }
   ~ImexIntegrator() override {
     ARKStepFree(&mem_);
     if (linear_solver_ != nullptr) SUNLinSolFree(linear_solver_);
   }
 
-  AdvanceResult Advance(double t, StateVector& y, double t_stop) override {
+  void Restart(double t, double t_stop) override {
     // Freeze the stiff linear part at the restart state.
-    system_.StiffLinearization(y, M0_, C0_);
-    v0_ = y.segment<6>(state_index::kJointRate);
+    ToState(y_, scratch_y_);
+    system_.StiffLinearization(scratch_y_, M0_, C0_);
+    v0_ = scratch_y_.segment<6>(state_index::kJointRate);
     damping_ = M0_.ldlt().solve(C0_);
     factored_gamma_ = -1.0;
-    FromState(y, y_);
     Check(ARKStepReset(mem_, t, y_), "ARKStepReset");
     Check(ARKStepSetStopTime(mem_, t_stop), "ARKStepSetStopTime");
-    realtype t_reached = t;
-    const int flag = ARKStepEvolve(mem_, t_stop, y_, &t_reached, ARK_NORMAL);
-    if (flag == ARK_ROOT_RETURN) ARKStepGetRootInfo(mem_, roots_.data());
+  }
+  int Evolve(double t_stop, realtype& t_reached, bool one_step) override {
+    const int flag =
+        ARKStepEvolve(mem_, t_stop, y_, &t_reached, one_step ? ARK_ONE_STEP : ARK_NORMAL);
     long steps = 0;
     ARKStepGetNumSteps(mem_, &steps);
     stats_.steps = steps;
-    return Finish(flag, t_reached, y);
+    return flag;
   }
+  int DenseOutput(double t, N_Vector out) override { return ARKStepGetDky(mem_, t, 0, out); }
 
  private:
   void ImplicitPart(const double* y, double* f) const {
@@ -302,11 +347,6 @@ class CvodeIntegrator final : public SundialsBase {
     Check(CVodeSetLinearSolver(mem_, linear_solver_, matrix_), "CVodeSetLinearSolver");
     Check(CVodeSetMaxOrd(mem_, s.max_order), "CVodeSetMaxOrd");
     Check(CVodeSetMaxNumSteps(mem_, 1000000), "CVodeSetMaxNumSteps");
-    if (s.locate_roots && !roots_.empty()) {
-      Check(CVodeRootInit(mem_, static_cast<int>(roots_.size()), &SundialsBase::Roots),
-            "CVodeRootInit");
-      Check(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
-    }
   }
   ~CvodeIntegrator() override {
     CVodeFree(&mem_);
@@ -314,26 +354,28 @@ class CvodeIntegrator final : public SundialsBase {
     SUNMatDestroy(matrix_);
   }
 
-  AdvanceResult Advance(double t, StateVector& y, double t_stop) override {
-    FromState(y, y_);
+  void Restart(double t, double t_stop) override {
     Check(CVodeReInit(mem_, t, y_), "CVodeReInit");
     if (last_step_s_ > 0) CVodeSetInitStep(mem_, last_step_s_);
     Check(CVodeSetStopTime(mem_, t_stop), "CVodeSetStopTime");
-    realtype t_reached = t;
-    const int flag = CVode(mem_, t_stop, y_, &t_reached, CV_NORMAL);
-    if (flag == CV_ROOT_RETURN) CVodeGetRootInfo(mem_, roots_.data());
-    long steps = 0;
-    CVodeGetNumSteps(mem_, &steps);
-    stats_.steps += steps;
-    CVodeGetLastStep(mem_, &last_step_s_);
-    return Finish(flag, t_reached, y);
+    steps_before_ = stats_.steps;
   }
+  int Evolve(double t_stop, realtype& t_reached, bool one_step) override {
+    const int flag = CVode(mem_, t_stop, y_, &t_reached, one_step ? CV_ONE_STEP : CV_NORMAL);
+    long steps = 0;
+    CVodeGetNumSteps(mem_, &steps);  // since the last ReInit
+    stats_.steps = steps_before_ + steps;
+    CVodeGetLastStep(mem_, &last_step_s_);
+    return flag;
+  }
+  int DenseOutput(double t, N_Vector out) override { return CVodeGetDky(mem_, t, 0, out); }
 
  private:
   void* mem_ = nullptr;
   SUNMatrix matrix_ = nullptr;
   SUNLinearSolver linear_solver_ = nullptr;
   realtype last_step_s_ = 0;
+  long steps_before_ = 0;
 };
 
 }  // namespace
@@ -400,7 +442,10 @@ IntegratorSettings NamedIntegrator(const std::string& name) {
   } else if (name == "default" || name == "erk-rk4-fixed-1ms" || name == "erk-rk4-fixed-0.5ms") {
     s.method = IntegratorMethod::kErk;
     s.classic_rk4 = true;
-    s.lagrange_interpolant = true;
+    // ARKODE's default cubic Hermite dense output: the located roots lie on a cubic through
+    // both step ends and their slopes. (The Lagrange interpolant is only linear over the
+    // single step since a restart; with it the located states, the number of contact events
+    // and the TOF moved with the root tolerance. docs/PERFORMANCE.md.)
     s.fixed_step_s = name == "erk-rk4-fixed-0.5ms" ? 0.5e-3 : 1e-3;
     if (name == "default") s.name = "erk-rk4-fixed-1ms";
   } else if (name.rfind("erk:", 0) == 0) {

@@ -46,15 +46,17 @@ struct IntegratorSettings {
   double absolute_tolerance = 1e-8;
   int butcher_table = -1;             // ARKODE table id; -1: the method's default
   bool classic_rk4 = false;           // ERK: the classic 4-stage RK4 tableau (fixed step only)
-  bool lagrange_interpolant = false;  // ARKODE: Lagrange dense output (no extra RHS per step)
+  bool lagrange_interpolant = false;  // ARKODE: Lagrange dense output instead of Hermite
   bool locate_roots = true;
+  // Roots of the guards are located to this time (plant/root_locator.hpp).
+  double root_time_tolerance_s = 1e-10;
   int max_order = 5;  // CVODE
 };
 
 /// The named configurations: "reference" (tight adaptive DP5, for accuracy checks) and the
 /// ones the benchmark compares; "default" is the production choice, chosen by measurement
 /// (docs/PERFORMANCE.md): classic RK4 at a fixed 1 ms step, one step per control tick, with
-/// roots located and ARKODE's Lagrange dense output (no extra right-hand side per step).
+/// roots located on ARKODE's cubic Hermite dense output.
 IntegratorSettings NamedIntegrator(const std::string& name);
 std::vector<std::string> IntegratorNames();
 
@@ -69,6 +71,7 @@ struct IntegratorStats {
   long rhs_evaluations = 0;
   long steps = 0;
   long root_returns = 0;
+  long guard_evaluations = 0;  // guard evaluations spent locating roots
 };
 
 class Integrator {

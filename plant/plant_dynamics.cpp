@@ -140,13 +140,10 @@ void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantI
     eval.usea[a] =
         CalcUseaTorques(p.usea, p.gearbox.ratio, kUseaDirection[a], eval.link_angle_rad[a],
                         eval.link_rate_rad_s[a], motor_angle, motor_rate);
-    eval.armature_current_a[a] =
-        ArmatureCurrent(p.motor, p.supply, input.commanded_current_a[a], motor_rate);
     eval.gearbox_torque_nm[a] =
         GearboxInputTorque(p.gearbox, eval.usea[a].link_torque_nm, motor_rate);
-    eval.motor_acceleration_rad_s2[a] = MotorAcceleration(p.motor, eval.armature_current_a[a],
-                                                          motor_rate, eval.gearbox_torque_nm[a]);
   }
+  CalcMotorTerms(model, input, y, eval);
 
   // Generalised forces. Parallel actuation (Eq. 2.1-2.2): both actuators act relative to
   // the torso, so the hip coordinate feels thigh + shank torque, the knee the shank torque.
@@ -188,6 +185,18 @@ void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantI
       CalcContactForce(p.ground, hybrid.contact[c], kin.p_W_point[c], kin.v_W_point[c], f);
       eval.foot_force_W_n[leg] += f.force_W_n;
     }
+  }
+}
+
+void CalcMotorTerms(const PlantModel& model, const PlantInput& input, const StateVector& y,
+                    PlantEvaluation& eval) {
+  const PlantParameters& p = model.parameters;
+  for (int a = 0; a < kNumActuators; ++a) {
+    const double motor_rate = y[state_index::kMotorRate + a];
+    eval.armature_current_a[a] =
+        ArmatureCurrent(p.motor, p.supply, input.commanded_current_a[a], motor_rate);
+    eval.motor_acceleration_rad_s2[a] = MotorAcceleration(p.motor, eval.armature_current_a[a],
+                                                          motor_rate, eval.gearbox_torque_nm[a]);
   }
 }
 

@@ -71,6 +71,12 @@ Vector6d SolveMassMatrix(const Matrix6d& M, const Vector6d& b);
 void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
                 const StateVector& y, PlantEvaluation& eval);
 
+/// The input-dependent part of CalcForces: armature currents and motor accelerations, from
+/// the gearbox torques already in eval. Everything else CalcForces computes does not depend
+/// on the input, so a new amplifier command needs only this.
+void CalcMotorTerms(const PlantModel& model, const PlantInput& input, const StateVector& y,
+                    PlantEvaluation& eval);
+
 /// Full evaluation including accelerations.
 void EvaluatePlant(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
                    const StateVector& y, PlantEvaluation& eval);

@@ -83,10 +83,15 @@ void PlantSimulator::SetJointLocked(int joint, bool locked) {
 }
 
 void PlantSimulator::Forces(const StateVector& y) {
-  if (forces_valid_ && y == forces_y_) return;
+  if (forces_valid_ && y == forces_y_) {
+    if (!motor_terms_valid_) CalcMotorTerms(*model_, input_, y, eval_);
+    motor_terms_valid_ = true;
+    return;
+  }
   CalcForces(*model_, hybrid_, input_, y, eval_);
   forces_y_ = y;
   forces_valid_ = true;
+  motor_terms_valid_ = true;
 }
 
 void PlantSimulator::Commit(const StateVector& y) {
@@ -118,7 +123,7 @@ SimulationStatus PlantSimulator::Tick(const std::array<double, kNumActuators>& s
       input_.commanded_current_a[a] =
           ServoSample(p.position_loop, p.amplifier, servo_[a], setpoints[a], measured);
     }
-    forces_valid_ = false;
+    motor_terms_valid_ = false;  // the new command changes only the motor terms
     const double t_stop = static_cast<double>(tick_) * control_period_s_ + (k + 1) * servo_period;
     SimulationStatus status = Integrate(t_stop);
     if (!status.ok) return status;
@@ -131,7 +136,7 @@ SimulationStatus PlantSimulator::Tick(const std::array<double, kNumActuators>& s
 SimulationStatus PlantSimulator::TickWithCurrents(
     const std::array<double, kNumActuators>& currents) {
   input_.commanded_current_a = currents;
-  forces_valid_ = false;
+  motor_terms_valid_ = false;
   SimulationStatus status = Integrate(static_cast<double>(tick_ + 1) * control_period_s_);
   if (!status.ok) return status;
   ++tick_;

@@ -63,7 +63,8 @@ class PlantSimulator final : private OdeSystem {
 
  private:
   SimulationStatus Integrate(double t_stop);
-  // Forces at y, reused while neither y, the modes nor the input changed.
+  // Forces at y, reused while neither y nor the modes changed; a new input recomputes only
+  // the motor terms.
   void Forces(const StateVector& y);
   void Commit(const StateVector& y);
   void ApplyRoots(const std::vector<int>& direction);
@@ -87,7 +88,8 @@ class PlantSimulator final : private OdeSystem {
   std::array<ServoState, kNumActuators> servo_{};
   PlantEvaluation eval_;
   StateVector forces_y_ = StateVector::Zero();
-  bool forces_valid_ = false;
+  bool forces_valid_ = false;             // eval_ holds CalcForces at forces_y_ and hybrid_
+  bool motor_terms_valid_ = false;        // ... and its motor terms are for input_
   std::vector<bool> height_root_masked_;  // Zeno guard, per contact point, per servo interval
   std::unique_ptr<Integrator> integrator_;
 };

@@ -19,6 +19,7 @@ set(KURMET_PLANT_FAST_TESTS
   hop_events_test.cpp
   joint_limits_test.cpp
   rigid_body_test.cpp
+  root_locator_test.cpp
   sensors_test.cpp
   servo_test.cpp
   stance_test.cpp
