@@ -1,5 +1,6 @@
 #include "plant/integrator.hpp"
 
+#include "plant/fixed_size_vector_ops.hpp"
 #include "plant/root_locator.hpp"
 
 #include <arkode/arkode_arkstep.h>
@@ -122,9 +123,11 @@ class SundialsBase : public Integrator {
       : settings_(s), system_(system) {
     Check(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
     y_ = N_VNew_Serial(kNumStates, context_);
-    // Fused vector operations: a Runge-Kutta stage is one loop instead of a chain of
-    // N_VLinearSum calls (they are off by default; the integrators clone y_ with them on).
+    // Fused vector operations (a Runge-Kutta stage is one combination instead of a chain of
+    // N_VLinearSum calls; off by default), with fixed-length kernels for the hot ones. The
+    // integrators clone y_, and the clones inherit its operations.
     Check(N_VEnableFusedOps_Serial(y_, SUNTRUE), "N_VEnableFusedOps_Serial");
+    UseFixedSizeVectorOps(y_);
     N_VConst(0.0, y_);
     g_start_.resize(system.num_roots());
     g_end_.resize(system.num_roots());
