@@ -7,7 +7,6 @@
 #include "plant/dc_motor.hpp"
 #include "plant/gearbox.hpp"
 #include "plant/joint_limits.hpp"
-#include "plant/rotations.hpp"
 
 namespace kurmet::plant {
 namespace {
@@ -21,9 +20,9 @@ Vector6d RevoluteAxis(const Vector3d& axis_W, const Vector3d& point_W) {
   return s;
 }
 
-/// R * Rz(angle) without forming Rz: only the first two columns mix.
-Matrix3d PostRotZ(const Matrix3d& R, double angle) {
-  const double c = std::cos(angle), sn = std::sin(angle);
+/// R * Rz(angle) without forming Rz, given c = cos(angle) and sn = sin(angle): only the
+/// first two columns mix.
+Matrix3d PostRotZ(const Matrix3d& R, double c, double sn) {
   Matrix3d out;
   out.col(0) = c * R.col(0) + sn * R.col(1);
   out.col(1) = -sn * R.col(0) + c * R.col(1);
@@ -58,7 +57,10 @@ void LinkAngles(const StateVector& y, std::array<double, kNumActuators>& angle,
 void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& kin,
                     const HybridState* hybrid) {
   const auto& legs = model.parameters.legs;
-  kin.R_WB = RotZ(y[kBoomYaw]) * RotY(-y[kBoomElevation]);
+  // R_WB = Rz(yaw) * Ry(-elevation), multiplied out.
+  const double cy = std::cos(y[kBoomYaw]), sy = std::sin(y[kBoomYaw]);
+  const double ce = std::cos(y[kBoomElevation]), se = std::sin(y[kBoomElevation]);
+  kin.R_WB << cy * ce, -sy, -cy * se, sy * ce, cy, -sy * se, se, 0, ce;
   const Matrix3d& R_WB = kin.R_WB;
 
   // Boom joints turn about axes through the pivot (the origin of B): yaw about world z,
@@ -73,14 +75,22 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const int h = kHipJoint[leg], k = kKneeJoint[leg];
     const Vector3d hip(model.hip_x_B_m[leg], 0, 0);
-    const Matrix3d R_thigh = PostRotZ(model.R_B_zscrew, y[h]);
+    const double ch = std::cos(y[h]), sh = std::sin(y[h]);
+    const double ck = std::cos(y[k]), sk = std::sin(y[k]);
+    // The shank's absolute angle is hip + knee: its rotation from the angle-sum identities.
+    const double cs = ch * ck - sh * sk, ss = sh * ck + ch * sk;
+    const Matrix3d R_thigh = PostRotZ(model.R_B_zscrew, ch, sh);
     const Vector3d knee = hip + R_thigh.col(0) * legs.thigh_length_m;
     kin.R_B_body[h] = R_thigh;
     kin.p_B_body[h] = hip;
     kin.axis_B[h] = RevoluteAxis(Vector3d::UnitX(), hip);
-    kin.R_B_body[k] = PostRotZ(R_thigh, y[k]);
+    kin.cos_link_angle[h] = ch;
+    kin.sin_link_angle[h] = sh;
+    kin.R_B_body[k] = PostRotZ(model.R_B_zscrew, cs, ss);
     kin.p_B_body[k] = knee;
     kin.axis_B[k] = RevoluteAxis(Vector3d::UnitX(), knee);
+    kin.cos_link_angle[k] = cs;
+    kin.sin_link_angle[k] = ss;
   }
 
   for (int j = 0; j < kNumJoints; ++j) {
@@ -205,7 +215,37 @@ void CalcBodyInertias(const PlantModel& model, const Kinematics& kin,
   inertia_B[kBoomYaw] = SpatialInertia{};  // Boom1 is massless
   inertia_B[kBoomElevation] = model.boom_inertia_B;
   for (int j = kRightHip; j < kNumJoints; ++j) {
-    inertia_B[j] = SpatialInertia::Of(model.body[j], kin.R_B_body[j], kin.p_B_body[j]);
+    // SpatialInertia::Of specialised to a rotation about B's x axis: the inertia about the
+    // centre of mass is the zero-angle one turned by Rx, in closed form.
+    const double c = kin.cos_link_angle[j], s = kin.sin_link_angle[j];
+    const double m = model.body[j].mass_kg;
+    const Matrix3d& J = model.leg_inertia_about_com_B0[j];
+    const Vector3d& c0 = model.leg_com_B0[j];
+    const Vector3d com = kin.p_B_body[j] + Vector3d(c0.x(), c * c0.y() - s * c0.z(),
+                                                    s * c0.y() + c * c0.z());
+    const double cc = c * c, sc = s * c, ss = s * s;
+    Matrix3d I;
+    I(0, 0) = J(0, 0);
+    I(0, 1) = c * J(0, 1) - s * J(0, 2);
+    I(0, 2) = s * J(0, 1) + c * J(0, 2);
+    I(1, 1) = cc * J(1, 1) - 2.0 * sc * J(1, 2) + ss * J(2, 2);
+    I(2, 2) = ss * J(1, 1) + 2.0 * sc * J(1, 2) + cc * J(2, 2);
+    I(1, 2) = sc * (J(1, 1) - J(2, 2)) + (cc - ss) * J(1, 2);
+    // Parallel axes to the pivot: m (|c|^2 1 - c c^T).
+    const double c2 = com.squaredNorm();
+    I(0, 0) += m * (c2 - com.x() * com.x());
+    I(1, 1) += m * (c2 - com.y() * com.y());
+    I(2, 2) += m * (c2 - com.z() * com.z());
+    I(0, 1) -= m * com.x() * com.y();
+    I(0, 2) -= m * com.x() * com.z();
+    I(1, 2) -= m * com.y() * com.z();
+    I(1, 0) = I(0, 1);
+    I(2, 0) = I(0, 2);
+    I(2, 1) = I(1, 2);
+    SpatialInertia& out = inertia_B[j];
+    out.mass_kg = m;
+    out.first_moment_kg_m = m * com;
+    out.rotational_kg_m2 = I;
   }
 }
 

@@ -33,6 +33,9 @@ struct Kinematics {
   std::array<Eigen::Vector3d, kNumJoints> p_B_body;    // body frame origin in B (from pivot)
   std::array<Vector6d, kNumJoints> axis_B;             // joint spatial axis (about the pivot)
   std::array<Vector6d, kNumJoints> velocity_B;         // body spatial velocity
+  // Leg bodies: cosine and sine of the absolute link angle about B's x axis
+  // (R_B_body = Rx(angle) * R_B_zscrew); unused for the boom joints.
+  std::array<double, kNumJoints> cos_link_angle{}, sin_link_angle{};
   std::array<Eigen::Vector3d, kMaxContactPoints> p_W_point;
   std::array<Eigen::Vector3d, kMaxContactPoints> v_W_point;  // see CalcKinematics
 };

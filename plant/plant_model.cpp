@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "plant/plant_config.hpp"
 #include "plant/rigid_body_inertia.hpp"
@@ -94,6 +95,14 @@ PlantModel BuildPlantModel(const PlantParameters& p) {
   m.body[kRightKnee] =
       Express(I3, o, p.legs.shank.mass_kg, p.legs.shank.com_m, p.legs.shank.inertia_kg_m2);
   m.body[kLeftKnee] = m.body[kRightKnee];
+  if ((m.R_B_zscrew.col(2) - Eigen::Vector3d::UnitX()).norm() > 1e-12) {
+    throw std::logic_error("BuildPlantModel: the leg joint axes must lie along the boom (B x)");
+  }
+  for (int j = kRightHip; j < kNumJoints; ++j) {
+    m.leg_inertia_about_com_B0[j] =
+        m.R_B_zscrew * m.body[j].inertia_about_com_kg_m2 * m.R_B_zscrew.transpose();
+    m.leg_com_B0[j] = m.R_B_zscrew * m.body[j].com_m;
+  }
 
   // Hemispherical foot: contact points evenly on the arc in the shank x-y plane (Sec. 2.3.4),
   // the sphere's lowest point at the shank tip.

@@ -46,6 +46,11 @@ struct PlantModel {
   Eigen::Vector3d pivot_W_m = Eigen::Vector3d::Zero();       // boom pivot in world
   Eigen::Matrix3d R_B_zscrew = Eigen::Matrix3d::Identity();  // leg zero frame in B
   std::array<double, kNumLegs> hip_x_B_m{};                  // hip positions along the boom axis
+  // Leg bodies at zero link angle, in B: every leg joint turns about B's x axis, so a leg
+  // body at absolute link angle phi has R_B_body = Rx(phi) * R_B_zscrew and its inertia is
+  // these rotated about x (closed form, plant_dynamics.cpp). Unused for the boom joints.
+  std::array<Eigen::Matrix3d, kNumJoints> leg_inertia_about_com_B0{};
+  std::array<Eigen::Vector3d, kNumJoints> leg_com_B0{};
   double torso_centre_radius_m = 0;                          // App. C: L + l/2
 
   // Foot: sphere centre along the shank x axis and the contact points in the shank frame.
