@@ -251,44 +251,71 @@ void CalcBodyInertias(const PlantModel& model, const Kinematics& kin,
 
 void CalcMassMatrix(const PlantModel& model, const Kinematics& kin,
                     const std::array<SpatialInertia, kNumJoints>& inertia_B, Matrix6d& M) {
-  // Composite-rigid-body algorithm; joints on different legs do not couple (zero entries).
-  std::array<SpatialInertia, kNumJoints> composite = inertia_B;
-  for (int j = kNumJoints - 1; j >= 0; --j) {
-    if (model.parent[j] >= 0) composite[model.parent[j]] += composite[j];
-  }
+  // Composite-rigid-body algorithm written out for this tree: the boom joints turn about
+  // axes through the pivot (no linear part), each leg is a chain of two, the legs couple
+  // only through the boom (zero entries between them). The yaw body is massless.
+  (void)model;
+  const Vector3d yaw_axis = kin.axis_B[kBoomYaw].head<3>();
+  const Vector3d elevation_axis = kin.axis_B[kBoomElevation].head<3>();
+  SpatialInertia root = inertia_B[kBoomElevation];
   M.setZero();
-  for (int i = 0; i < kNumJoints; ++i) {
-    const Vector6d F = composite[i] * kin.axis_B[i];
-    M(i, i) = kin.axis_B[i].dot(F);
-    for (int j = model.parent[i]; j >= 0; j = model.parent[j]) {
-      M(i, j) = M(j, i) = kin.axis_B[j].dot(F);
-    }
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const int h = kHipJoint[leg], k = kKneeJoint[leg];
+    SpatialInertia thigh_composite = inertia_B[h];
+    thigh_composite += inertia_B[k];
+    root += thigh_composite;
+    const Vector6d F_knee = inertia_B[k] * kin.axis_B[k];
+    const Vector6d F_hip = thigh_composite * kin.axis_B[h];
+    M(k, k) = kin.axis_B[k].dot(F_knee);
+    M(k, h) = M(h, k) = kin.axis_B[h].dot(F_knee);
+    M(k, kBoomElevation) = M(kBoomElevation, k) = elevation_axis.dot(F_knee.head<3>());
+    M(k, kBoomYaw) = M(kBoomYaw, k) = yaw_axis.dot(F_knee.head<3>());
+    M(h, h) = kin.axis_B[h].dot(F_hip);
+    M(h, kBoomElevation) = M(kBoomElevation, h) = elevation_axis.dot(F_hip.head<3>());
+    M(h, kBoomYaw) = M(kBoomYaw, h) = yaw_axis.dot(F_hip.head<3>());
   }
+  const Vector3d I_elevation = root.rotational_kg_m2 * elevation_axis;
+  M(kBoomElevation, kBoomElevation) = elevation_axis.dot(I_elevation);
+  M(kBoomYaw, kBoomElevation) = M(kBoomElevation, kBoomYaw) = yaw_axis.dot(I_elevation);
+  M(kBoomYaw, kBoomYaw) = yaw_axis.dot(root.rotational_kg_m2 * yaw_axis);
 }
 
 Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
                         const std::array<SpatialInertia, kNumJoints>& inertia_B,
                         const StateVector& y,
                         const std::array<Vector6d, kNumJoints>& external_force_B) {
-  // Recursive Newton-Euler with q'' = 0; gravity as a fictitious upward acceleration of the
-  // base (world +z, expressed in B).
+  // Recursive Newton-Euler with q'' = 0, written out for this tree; gravity as a fictitious
+  // upward acceleration of the base (world +z, expressed in B). The massless yaw body
+  // carries no force of its own, and its acceleration is the base's (the yaw joint's own
+  // velocity product vanishes).
+  const auto qd = [&y](int j) { return y[state_index::kJointRate + j]; };
+  const auto body_force = [&](int j, const Vector6d& acc) {
+    const SpatialInertia& I = inertia_B[j];
+    const Vector6d& v = kin.velocity_B[j];
+    return Vector6d(I * acc + CrossForce(v, I * v) - external_force_B[j]);
+  };
   Vector6d base_acceleration;
   base_acceleration << 0, 0, 0, model.parameters.gravity_m_s2 * kin.R_WB.row(2).transpose();
-  std::array<Vector6d, kNumJoints> f;
-  std::array<Vector6d, kNumJoints> acc;
-  for (int j = 0; j < kNumJoints; ++j) {
-    const int p = model.parent[j];
-    const Vector6d& v = kin.velocity_B[j];
-    acc[j] = (p < 0 ? base_acceleration : acc[p]) +
-             CrossMotion(v, kin.axis_B[j] * y[state_index::kJointRate + j]);
-    const SpatialInertia& I = inertia_B[j];
-    f[j] = I * acc[j] + CrossForce(v, I * v) - external_force_B[j];
-  }
+  const Vector6d acc_boom =
+      base_acceleration + CrossMotion(kin.velocity_B[kBoomElevation],
+                                      kin.axis_B[kBoomElevation] * qd(kBoomElevation));
+  Vector6d f_boom = body_force(kBoomElevation, acc_boom);
   Vector6d h;
-  for (int j = kNumJoints - 1; j >= 0; --j) {
-    h[j] = kin.axis_B[j].dot(f[j]);
-    if (model.parent[j] >= 0) f[model.parent[j]] += f[j];
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const int hip = kHipJoint[leg], knee = kKneeJoint[leg];
+    const Vector6d acc_thigh =
+        acc_boom + CrossMotion(kin.velocity_B[hip], kin.axis_B[hip] * qd(hip));
+    const Vector6d acc_shank =
+        acc_thigh + CrossMotion(kin.velocity_B[knee], kin.axis_B[knee] * qd(knee));
+    const Vector6d f_shank = body_force(knee, acc_shank);
+    const Vector6d f_thigh = body_force(hip, acc_thigh) + f_shank;
+    h[knee] = kin.axis_B[knee].dot(f_shank);
+    h[hip] = kin.axis_B[hip].dot(f_thigh);
+    f_boom += f_thigh;
   }
+  f_boom -= external_force_B[kBoomYaw];
+  h[kBoomElevation] = kin.axis_B[kBoomElevation].dot(f_boom);
+  h[kBoomYaw] = kin.axis_B[kBoomYaw].dot(f_boom);
   return h;
 }
 
