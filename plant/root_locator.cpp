@@ -30,9 +30,8 @@ RootLocation LocateFirstRoot(double t_start, const std::vector<double>& g_start,
                              double time_tolerance_s) {
   RootLocation r;
   r.t_s = t_end;
-  r.g = g_end;
   int lead = EarliestCrossing(g_start, g_end);
-  if (lead < 0) return r;
+  if (lead < 0) return r;  // the common case: no allocation, one pass over the guards
 
   double t_lo = t_start, t_hi = t_end;
   std::vector<double> g_lo = g_start, g_hi = g_end, g_mid(g_start.size());

@@ -19,7 +19,7 @@ using GuardAtTime = std::function<void(double t, double* g)>;
 struct RootLocation {
   bool found = false;
   double t_s = 0;              // the first time at or just past the root, within tolerance
-  std::vector<double> g;       // the guards at t_s
+  std::vector<double> g;       // the guards at t_s (when found)
   std::vector<int> direction;  // per guard: -1 fell through zero, +1 rose, 0 unchanged
   int guard_evaluations = 0;   // evaluations of guard_at_time spent locating
 };
