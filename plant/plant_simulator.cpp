@@ -53,6 +53,7 @@ bool CommitContactModes(const PlantModel& model, const StateVector& y, HybridSta
     if (!changed) return any_change;
     any_change = true;
   }
+  CalcForces(model, hybrid, no_input, y, eval);  // scratch always ends current
   return any_change;
 }
 
@@ -96,9 +97,9 @@ void PlantSimulator::Forces(const StateVector& y) {
 
 void PlantSimulator::Commit(const StateVector& y) {
   Forces(y);
-  // CommitContactModes evaluates without input; the cache holds the full forces only if
-  // nothing changed, and the motor terms are recomputed on the next Forces() call anyway.
-  if (CommitContactModes(*model_, y, hybrid_, eval_, true)) forces_valid_ = false;
+  // CommitContactModes leaves the forces of the committed modes in eval_, evaluated
+  // without input: only the motor terms need recomputing.
+  if (CommitContactModes(*model_, y, hybrid_, eval_, true)) motor_terms_valid_ = false;
 }
 
 const PlantEvaluation& PlantSimulator::Evaluate() {
@@ -233,9 +234,12 @@ void PlantSimulator::ApplyRoots(const std::vector<int>& direction) {
       s = Stick(p);
     }
   }
-  // A point that touched down outside the friction cone slides at once, and so on.
+  // A point that touched down outside the friction cone slides at once, and so on. The
+  // forces of the final modes are left in eval_ (without input).
   CommitContactModes(*model_, y_, hybrid_, eval_, false);
-  forces_valid_ = false;
+  forces_y_ = y_;
+  forces_valid_ = true;
+  motor_terms_valid_ = false;
 }
 
 void PlantSimulator::Derivatives(const StateVector& y, StateVector& ydot) {

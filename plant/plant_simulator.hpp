@@ -25,7 +25,8 @@ struct SimulationStatus {
 /// Brings the discrete contact state in line with the continuous state: touchdown below
 /// the ground, lift-off above it, break-away outside the static friction cone, sticking
 /// when a sliding point's slip velocity has reversed. Idempotent. forces_current says that
-/// scratch already holds CalcForces at (y, hybrid). Returns true if any mode changed.
+/// scratch already holds CalcForces at (y, hybrid). On return scratch holds CalcForces at
+/// y for the committed modes, evaluated without input. Returns true if any mode changed.
 bool CommitContactModes(const PlantModel& model, const StateVector& y, HybridState& hybrid,
                         PlantEvaluation& scratch, bool forces_current);
 
