@@ -167,7 +167,8 @@ std::string RootName(const PlantModel& model, int r) {
 
 SimulationStatus PlantSimulator::Integrate(double t_stop) {
   int roots = 0;
-  std::vector<int> fired(model_->num_roots, 0);
+  std::vector<int>& fired = roots_fired_;
+  fired.assign(model_->num_roots, 0);
   height_root_masked_.assign(model_->num_contact_points, false);
   while (t_s_ < t_stop) {
     AdvanceResult r = integrator_->Advance(t_s_, y_, t_stop);

@@ -92,6 +92,7 @@ class PlantSimulator final : private OdeSystem {
   bool forces_valid_ = false;             // eval_ holds CalcForces at forces_y_ and hybrid_
   bool motor_terms_valid_ = false;        // ... and its motor terms are for input_
   std::vector<bool> height_root_masked_;  // Zeno guard, per contact point, per servo interval
+  std::vector<int> roots_fired_;          // per root, in the current servo interval
   std::unique_ptr<Integrator> integrator_;
 };
 
