@@ -14,12 +14,6 @@ namespace {
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-Vector6d RevoluteAxis(const Vector3d& axis_W, const Vector3d& point_W) {
-  Vector6d s;
-  s << axis_W, point_W.cross(axis_W);
-  return s;
-}
-
 /// R * Rz(angle) without forming Rz, given c = cos(angle) and sn = sin(angle): only the
 /// first two columns mix.
 Matrix3d PostRotZ(const Matrix3d& R, double c, double sn) {
@@ -28,6 +22,15 @@ Matrix3d PostRotZ(const Matrix3d& R, double c, double sn) {
   out.col(1) = -sn * R.col(0) + c * R.col(1);
   out.col(2) = R.col(2);
   return out;
+}
+
+/// The x and y axes in B of a leg link at absolute link angle phi (c = cos phi, s = sin phi):
+/// the columns of R_B_body = Rx(phi) * R_B_zscrew = R_B_zscrew * Rz(phi), both about B's x.
+Vector3d LinkXAxis(const PlantModel& model, double c, double s) {
+  return c * model.R_B_zscrew.col(0) + s * model.R_B_zscrew.col(1);
+}
+Vector3d LinkYAxis(const PlantModel& model, double c, double s) {
+  return -s * model.R_B_zscrew.col(0) + c * model.R_B_zscrew.col(1);
 }
 
 constexpr std::array<int, kNumLegs> kHipJoint = {kRightHip, kLeftHip};
@@ -56,7 +59,7 @@ void LinkAngles(const StateVector& y, std::array<double, kNumActuators>& angle,
 
 void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& kin,
                     const HybridState* hybrid) {
-  const auto& legs = model.parameters.legs;
+  const auto qd = [&y](int j) { return y[state_index::kJointRate + j]; };
   // R_WB = Rz(yaw) * Ry(-elevation), multiplied out.
   const double cy = std::cos(y[kBoomYaw]), sy = std::sin(y[kBoomYaw]);
   const double ce = std::cos(y[kBoomElevation]), se = std::sin(y[kBoomElevation]);
@@ -64,58 +67,57 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
   const Matrix3d& R_WB = kin.R_WB;
 
   // Boom joints turn about axes through the pivot (the origin of B): yaw about world z,
-  // elevation about -y of the yaw frame (= -y of B).
-  kin.R_B_body[kBoomYaw] = Matrix3d::Identity();
+  // elevation about -y of the yaw frame (= -y of B). Their axes, and so the boom's velocity,
+  // have no linear part.
+  const Vector3d yaw_axis = R_WB.row(2).transpose();
   kin.p_B_body[kBoomYaw].setZero();
-  kin.axis_B[kBoomYaw] << R_WB.row(2).transpose(), 0, 0, 0;
-  kin.R_B_body[kBoomElevation] = Matrix3d::Identity();
   kin.p_B_body[kBoomElevation].setZero();
+  kin.axis_B[kBoomYaw] << yaw_axis, 0, 0, 0;
   kin.axis_B[kBoomElevation] << 0, -1, 0, 0, 0, 0;
+  const Vector3d w_yaw = yaw_axis * qd(kBoomYaw);
+  const Vector3d w_boom(w_yaw.x(), w_yaw.y() - qd(kBoomElevation), w_yaw.z());
+  kin.velocity_B[kBoomYaw] << w_yaw, 0, 0, 0;
+  kin.velocity_B[kBoomElevation] << w_boom, 0, 0, 0;
 
+  // Leg joints turn about B's x axis. The hips lie on it, so a hip axis [x; hip x x] and the
+  // thigh's velocity have no linear part either; a knee axis has the linear part knee x x.
+  const int per_foot = model.parameters.foot.contact_points;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const int h = kHipJoint[leg], k = kKneeJoint[leg];
-    const Vector3d hip(model.hip_x_B_m[leg], 0, 0);
     const double ch = std::cos(y[h]), sh = std::sin(y[h]);
     const double ck = std::cos(y[k]), sk = std::sin(y[k]);
     // The shank's absolute angle is hip + knee: its rotation from the angle-sum identities.
     const double cs = ch * ck - sh * sk, ss = sh * ck + ch * sk;
-    const Matrix3d R_thigh = PostRotZ(model.R_B_zscrew, ch, sh);
-    const Vector3d knee = hip + R_thigh.col(0) * legs.thigh_length_m;
-    kin.R_B_body[h] = R_thigh;
-    kin.p_B_body[h] = hip;
-    kin.axis_B[h] = RevoluteAxis(Vector3d::UnitX(), hip);
     kin.cos_link_angle[h] = ch;
     kin.sin_link_angle[h] = sh;
-    kin.R_B_body[k] = PostRotZ(model.R_B_zscrew, cs, ss);
-    kin.p_B_body[k] = knee;
-    kin.axis_B[k] = RevoluteAxis(Vector3d::UnitX(), knee);
     kin.cos_link_angle[k] = cs;
     kin.sin_link_angle[k] = ss;
-  }
+    const Vector3d hip(model.hip_x_B_m[leg], 0, 0);
+    const Vector3d knee = hip + model.parameters.legs.thigh_length_m * LinkXAxis(model, ch, sh);
+    kin.p_B_body[h] = hip;
+    kin.p_B_body[k] = knee;
+    kin.axis_B[h] << 1, 0, 0, 0, 0, 0;
+    kin.axis_B[k] << 1, 0, 0, 0, knee.z(), -knee.y();
+    const Vector3d w_thigh(w_boom.x() + qd(h), w_boom.y(), w_boom.z());
+    kin.velocity_B[h] << w_thigh, 0, 0, 0;
+    const Vector3d w_shank(w_thigh.x() + qd(k), w_thigh.y(), w_thigh.z());
+    kin.velocity_B[k] << w_shank, kin.axis_B[k].tail<3>() * qd(k);
 
-  for (int j = 0; j < kNumJoints; ++j) {
-    const int p = model.parent[j];
-    kin.velocity_B[j] = (p < 0 ? Vector6d::Zero() : kin.velocity_B[p]) +
-                        kin.axis_B[j] * y[state_index::kJointRate + j];
-  }
-
-  // Foot points, in world: each shank's frame and velocity are moved to world once, then
-  // every point lies in the shank x-y plane.
-  const int per_foot = model.parameters.foot.contact_points;
-  for (int leg = 0; leg < kNumLegs; ++leg) {
-    const int k = kKneeJoint[leg];
-    const Matrix3d R_W_shank = R_WB * kin.R_B_body[k];
-    const Vector3d o_W = model.pivot_W_m + R_WB * kin.p_B_body[k];
-    const Vector6d& v = kin.velocity_B[k];
-    const Vector3d w_W = R_WB * v.head<3>();
-    const Vector3d v_o_W = R_WB * (v.tail<3>() + v.head<3>().cross(kin.p_B_body[k]));
+    // Foot points, in world. They lie in the shank's x-y plane: only the first two columns
+    // of the shank's world rotation are needed, and a point's velocity relative to the knee
+    // is w x r = x (w x e_x) + y (w x e_y) with the two cross products shared by all points.
+    const Vector3d e_x_W = R_WB * LinkXAxis(model, cs, ss);
+    const Vector3d e_y_W = R_WB * LinkYAxis(model, cs, ss);
+    const Vector3d knee_W = model.pivot_W_m + R_WB * knee;
+    const Vector3d w_W = R_WB * w_shank;
+    const Vector3d v_knee_W = R_WB * (kin.velocity_B[k].tail<3>() + w_shank.cross(knee));
+    const Vector3d w_cross_e_x = w_W.cross(e_x_W), w_cross_e_y = w_W.cross(e_y_W);
     for (int i = 0; i < per_foot; ++i) {
       const int c = leg * per_foot + i;
-      const Eigen::Vector3d& local = model.foot_points_shank_m[i];
-      const Vector3d r = local.x() * R_W_shank.col(0) + local.y() * R_W_shank.col(1);
-      kin.p_W_point[c] = o_W + r;
+      const double x = model.foot_points_shank_m[i].x(), yy = model.foot_points_shank_m[i].y();
+      kin.p_W_point[c] = knee_W + x * e_x_W + yy * e_y_W;
       if (hybrid == nullptr || hybrid->contact[c].mode != ContactMode::kAir) {
-        kin.v_W_point[c] = v_o_W + w_W.cross(r);
+        kin.v_W_point[c] = v_knee_W + x * w_cross_e_x + yy * w_cross_e_y;
       }
     }
   }
@@ -221,8 +223,8 @@ void CalcBodyInertias(const PlantModel& model, const Kinematics& kin,
     const double m = model.body[j].mass_kg;
     const Matrix3d& J = model.leg_inertia_about_com_B0[j];
     const Vector3d& c0 = model.leg_com_B0[j];
-    const Vector3d com = kin.p_B_body[j] + Vector3d(c0.x(), c * c0.y() - s * c0.z(),
-                                                    s * c0.y() + c * c0.z());
+    const Vector3d com =
+        kin.p_B_body[j] + Vector3d(c0.x(), c * c0.y() - s * c0.z(), s * c0.y() + c * c0.z());
     const double cc = c * c, sc = s * c, ss = s * s;
     Matrix3d I;
     I(0, 0) = J(0, 0);
@@ -251,33 +253,39 @@ void CalcBodyInertias(const PlantModel& model, const Kinematics& kin,
 
 void CalcMassMatrix(const PlantModel& model, const Kinematics& kin,
                     const std::array<SpatialInertia, kNumJoints>& inertia_B, Matrix6d& M) {
-  // Composite-rigid-body algorithm written out for this tree: the boom joints turn about
-  // axes through the pivot (no linear part), each leg is a chain of two, the legs couple
-  // only through the boom (zero entries between them). The yaw body is massless.
+  // Composite-rigid-body algorithm written out for this tree, M_ij = s_i . (I^C_j s_j). The
+  // boom axes [a; 0] and the hip axes [x; 0] have no linear part, so only the moment of a
+  // composite's force I^C s is needed for them, and for an axis [x; 0] that moment is the
+  // first column of the composite's rotational inertia. Each leg is a chain of two; the legs
+  // couple only through the boom (zero entries between them). The yaw body is massless.
   (void)model;
   const Vector3d yaw_axis = kin.axis_B[kBoomYaw].head<3>();
-  const Vector3d elevation_axis = kin.axis_B[kBoomElevation].head<3>();
-  SpatialInertia root = inertia_B[kBoomElevation];
+  Matrix3d root = inertia_B[kBoomElevation].rotational_kg_m2;
   M.setZero();
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const int h = kHipJoint[leg], k = kKneeJoint[leg];
-    SpatialInertia thigh_composite = inertia_B[h];
-    thigh_composite += inertia_B[k];
-    root += thigh_composite;
-    const Vector6d F_knee = inertia_B[k] * kin.axis_B[k];
-    const Vector6d F_hip = thigh_composite * kin.axis_B[h];
-    M(k, k) = kin.axis_B[k].dot(F_knee);
-    M(k, h) = M(h, k) = kin.axis_B[h].dot(F_knee);
-    M(k, kBoomElevation) = M(kBoomElevation, k) = elevation_axis.dot(F_knee.head<3>());
-    M(k, kBoomYaw) = M(kBoomYaw, k) = yaw_axis.dot(F_knee.head<3>());
-    M(h, h) = kin.axis_B[h].dot(F_hip);
-    M(h, kBoomElevation) = M(kBoomElevation, h) = elevation_axis.dot(F_hip.head<3>());
-    M(h, kBoomYaw) = M(kBoomYaw, h) = yaw_axis.dot(F_hip.head<3>());
+    const SpatialInertia& thigh = inertia_B[h];
+    const SpatialInertia& shank = inertia_B[k];
+    root += thigh.rotational_kg_m2;
+    root += shank.rotational_kg_m2;
+    // The shank's force for the knee axis [x; u]: I [x; u] = [I_O x + h x u; m u - h x x].
+    const Vector3d u = kin.axis_B[k].tail<3>();
+    const Vector3d& first_moment = shank.first_moment_kg_m;
+    const Vector3d n_knee = shank.rotational_kg_m2.col(0) + first_moment.cross(u);
+    const Vector3d f_knee =
+        shank.mass_kg * u - Vector3d(0, first_moment.z(), -first_moment.y());  // h x x
+    const Vector3d n_hip = thigh.rotational_kg_m2.col(0) + shank.rotational_kg_m2.col(0);
+    M(k, k) = n_knee.x() + u.dot(f_knee);
+    M(k, h) = M(h, k) = n_knee.x();
+    M(k, kBoomElevation) = M(kBoomElevation, k) = -n_knee.y();  // elevation axis -y
+    M(k, kBoomYaw) = M(kBoomYaw, k) = yaw_axis.dot(n_knee);
+    M(h, h) = n_hip.x();
+    M(h, kBoomElevation) = M(kBoomElevation, h) = -n_hip.y();
+    M(h, kBoomYaw) = M(kBoomYaw, h) = yaw_axis.dot(n_hip);
   }
-  const Vector3d I_elevation = root.rotational_kg_m2 * elevation_axis;
-  M(kBoomElevation, kBoomElevation) = elevation_axis.dot(I_elevation);
-  M(kBoomYaw, kBoomElevation) = M(kBoomElevation, kBoomYaw) = yaw_axis.dot(I_elevation);
-  M(kBoomYaw, kBoomYaw) = yaw_axis.dot(root.rotational_kg_m2 * yaw_axis);
+  M(kBoomElevation, kBoomElevation) = root(1, 1);
+  M(kBoomYaw, kBoomElevation) = M(kBoomElevation, kBoomYaw) = -yaw_axis.dot(root.col(1));
+  M(kBoomYaw, kBoomYaw) = yaw_axis.dot(root * yaw_axis);
 }
 
 Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
@@ -285,37 +293,47 @@ Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
                         const StateVector& y,
                         const std::array<Vector6d, kNumJoints>& external_force_B) {
   // Recursive Newton-Euler with q'' = 0, written out for this tree; gravity as a fictitious
-  // upward acceleration of the base (world +z, expressed in B). The massless yaw body
-  // carries no force of its own, and its acceleration is the base's (the yaw joint's own
-  // velocity product vanishes).
+  // upward acceleration g_B of the base (world +z, expressed in B). The boom and the thighs
+  // have no linear velocity about the pivot, so their accelerations are [alpha; g_B] and only
+  // the moments of their forces reach a joint (their joint axes have no linear part). The
+  // massless yaw body carries no force of its own, and its acceleration is the base's (the
+  // yaw joint's own velocity product vanishes).
   const auto qd = [&y](int j) { return y[state_index::kJointRate + j]; };
-  const auto body_force = [&](int j, const Vector6d& acc) {
+  const Vector3d g_B = model.parameters.gravity_m_s2 * kin.R_WB.row(2).transpose();
+  // Moment part of I a + v x* I v - f_ext for v = [w; 0], a = [alpha; g_B].
+  const auto moment_of_rotating_body = [&](int j, const Vector3d& alpha) {
     const SpatialInertia& I = inertia_B[j];
-    const Vector6d& v = kin.velocity_B[j];
-    return Vector6d(I * acc + CrossForce(v, I * v) - external_force_B[j]);
+    const Vector3d w = kin.velocity_B[j].head<3>();
+    return Vector3d(I.rotational_kg_m2 * alpha + I.first_moment_kg_m.cross(g_B) +
+                    w.cross(I.rotational_kg_m2 * w) - external_force_B[j].head<3>());
   };
-  Vector6d base_acceleration;
-  base_acceleration << 0, 0, 0, model.parameters.gravity_m_s2 * kin.R_WB.row(2).transpose();
-  const Vector6d acc_boom =
-      base_acceleration + CrossMotion(kin.velocity_B[kBoomElevation],
-                                      kin.axis_B[kBoomElevation] * qd(kBoomElevation));
-  Vector6d f_boom = body_force(kBoomElevation, acc_boom);
+  // alpha = w x (a qd) for an axis a = -y (elevation) or x (hip), written out.
+  const Vector3d w_boom = kin.velocity_B[kBoomElevation].head<3>();
+  const double qd_elevation = qd(kBoomElevation);
+  const Vector3d alpha_boom(qd_elevation * w_boom.z(), 0, -qd_elevation * w_boom.x());
+  Vector3d n_boom = moment_of_rotating_body(kBoomElevation, alpha_boom);
   Vector6d h;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const int hip = kHipJoint[leg], knee = kKneeJoint[leg];
-    const Vector6d acc_thigh =
-        acc_boom + CrossMotion(kin.velocity_B[hip], kin.axis_B[hip] * qd(hip));
+    const Vector3d w_thigh = kin.velocity_B[hip].head<3>();
+    const Vector3d alpha_thigh = alpha_boom + qd(hip) * Vector3d(0, w_thigh.z(), -w_thigh.y());
+    // The shank moves with a linear velocity about the pivot: the general spatial form.
+    Vector6d acc_thigh;
+    acc_thigh << alpha_thigh, g_B;
     const Vector6d acc_shank =
         acc_thigh + CrossMotion(kin.velocity_B[knee], kin.axis_B[knee] * qd(knee));
-    const Vector6d f_shank = body_force(knee, acc_shank);
-    const Vector6d f_thigh = body_force(hip, acc_thigh) + f_shank;
+    const SpatialInertia& I = inertia_B[knee];
+    const Vector6d& v = kin.velocity_B[knee];
+    const Vector6d f_shank = I * acc_shank + CrossForce(v, I * v) - external_force_B[knee];
+    const Vector3d n_thigh = moment_of_rotating_body(hip, alpha_thigh) + f_shank.head<3>();
     h[knee] = kin.axis_B[knee].dot(f_shank);
-    h[hip] = kin.axis_B[hip].dot(f_thigh);
-    f_boom += f_thigh;
+    h[hip] = n_thigh.x();  // hip axis [x; 0]
+    n_boom += n_thigh;
   }
-  f_boom -= external_force_B[kBoomYaw];
-  h[kBoomElevation] = kin.axis_B[kBoomElevation].dot(f_boom);
-  h[kBoomYaw] = kin.axis_B[kBoomYaw].dot(f_boom);
+  h[kBoomElevation] = -n_boom.y();  // elevation axis [-y; 0]
+  // A force on the massless yaw body loads the yaw joint only.
+  n_boom -= external_force_B[kBoomYaw].head<3>();
+  h[kBoomYaw] = kin.axis_B[kBoomYaw].head<3>().dot(n_boom);
   return h;
 }
 
@@ -339,28 +357,27 @@ void CalcAccelerations(const PlantModel& model, const HybridState& hybrid, const
                        PlantEvaluation& eval) {
   const Kinematics& kin = eval.kinematics;
 
-  // Contact forces act on the shanks: spatial force [p x F; F] about the pivot, in B.
+  // Contact forces act on the shanks: spatial force [p x F; F] about the pivot, in B. Each
+  // foot's moment about the pivot is summed in world as sum p x F - pivot x sum F (no
+  // per-point offsets), then moved to B once.
   std::array<Vector6d, kNumJoints> external;
   for (auto& e : external) e.setZero();
   const int per_foot = model.parameters.foot.contact_points;
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    // Sum the foot's forces and their moment about the knee in world, then move the
-    // resultant to B once.
-    const int k = kKneeJoint[leg];
-    const Vector3d knee_W = model.pivot_W_m + kin.R_WB * kin.p_B_body[k];
     Vector3d moment_W = Vector3d::Zero();
     bool loaded = false;
     for (int i = 0; i < per_foot; ++i) {
       const int c = leg * per_foot + i;
       if (hybrid.contact[c].mode == ContactMode::kAir) continue;
-      moment_W += (kin.p_W_point[c] - knee_W).cross(eval.contact[c].force_W_n);
+      moment_W += kin.p_W_point[c].cross(eval.contact[c].force_W_n);
       loaded = true;
     }
     if (!loaded) continue;
-    const Vector3d F_B = kin.R_WB.transpose() * eval.foot_force_W_n[leg];
-    Vector6d& e = external[k];
-    e.head<3>() = kin.R_WB.transpose() * moment_W + kin.p_B_body[k].cross(F_B);
-    e.tail<3>() = F_B;
+    const Vector3d& F_W = eval.foot_force_W_n[leg];
+    moment_W -= model.pivot_W_m.cross(F_W);
+    Vector6d& e = external[kKneeJoint[leg]];
+    e.head<3>() = kin.R_WB.transpose() * moment_W;
+    e.tail<3>() = kin.R_WB.transpose() * F_W;
   }
 
   std::array<SpatialInertia, kNumJoints> inertia_B;
@@ -436,9 +453,12 @@ EnergyBreakdown CalcEnergy(const PlantModel& model, const HybridState& hybrid, c
   for (int j = 0; j < kNumJoints; ++j) {
     const BodyInertia& b = model.body[j];
     if (b.mass_kg == 0.0) continue;
-    const SpatialInertia I = SpatialInertia::Of(b, kin.R_B_body[j], kin.p_B_body[j]);
+    const Matrix3d R_B_body =
+        j < kRightHip ? Matrix3d::Identity()
+                      : PostRotZ(model.R_B_zscrew, kin.cos_link_angle[j], kin.sin_link_angle[j]);
+    const SpatialInertia I = SpatialInertia::Of(b, R_B_body, kin.p_B_body[j]);
     e.kinetic_j += 0.5 * kin.velocity_B[j].dot(I * kin.velocity_B[j]);
-    const Vector3d c_W = model.pivot_W_m + kin.R_WB * (kin.p_B_body[j] + kin.R_B_body[j] * b.com_m);
+    const Vector3d c_W = model.pivot_W_m + kin.R_WB * (kin.p_B_body[j] + R_B_body * b.com_m);
     e.gravity_j += b.mass_kg * p.gravity_m_s2 * c_W.z();
   }
   for (int a = 0; a < kNumActuators; ++a) {

@@ -29,12 +29,12 @@ inline constexpr int kMaxContactPoints = 62;
 /// changes. Contact points are also given in world coordinates for the ground model.
 struct Kinematics {
   Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();  // boom frame orientation in world
-  std::array<Eigen::Matrix3d, kNumJoints> R_B_body;    // body orientation in B
   std::array<Eigen::Vector3d, kNumJoints> p_B_body;    // body frame origin in B (from pivot)
   std::array<Vector6d, kNumJoints> axis_B;             // joint spatial axis (about the pivot)
   std::array<Vector6d, kNumJoints> velocity_B;         // body spatial velocity
-  // Leg bodies: cosine and sine of the absolute link angle about B's x axis
-  // (R_B_body = Rx(angle) * R_B_zscrew); unused for the boom joints.
+  // Leg bodies: cosine and sine of the absolute link angle about B's x axis (the body's
+  // orientation in B is Rx(angle) * R_B_zscrew; the boom's is the identity); unused for the
+  // boom joints.
   std::array<double, kNumJoints> cos_link_angle{}, sin_link_angle{};
   std::array<Eigen::Vector3d, kMaxContactPoints> p_W_point;
   std::array<Eigen::Vector3d, kMaxContactPoints> v_W_point;  // see CalcKinematics
