@@ -82,6 +82,7 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
   // Leg joints turn about B's x axis. The hips lie on it, so a hip axis [x; hip x x] and the
   // thigh's velocity have no linear part either; a knee axis has the linear part knee x x.
   const int per_foot = model.parameters.foot.contact_points;
+  const Vector3d* foot_points = model.foot_points_shank_m.data();
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const int h = kHipJoint[leg], k = kKneeJoint[leg];
     const double ch = std::cos(y[h]), sh = std::sin(y[h]);
@@ -112,12 +113,15 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
     const Vector3d w_W = R_WB * w_shank;
     const Vector3d v_knee_W = R_WB * (kin.velocity_B[k].tail<3>() + w_shank.cross(knee));
     const Vector3d w_cross_e_x = w_W.cross(e_x_W), w_cross_e_y = w_W.cross(e_y_W);
+    const ContactPointState* contact =
+        hybrid == nullptr ? nullptr : hybrid->contact.data() + leg * per_foot;
+    Vector3d* p_W = kin.p_W_point.data() + leg * per_foot;
+    Vector3d* v_W = kin.v_W_point.data() + leg * per_foot;
     for (int i = 0; i < per_foot; ++i) {
-      const int c = leg * per_foot + i;
-      const double x = model.foot_points_shank_m[i].x(), yy = model.foot_points_shank_m[i].y();
-      kin.p_W_point[c] = knee_W + x * e_x_W + yy * e_y_W;
-      if (hybrid == nullptr || hybrid->contact[c].mode != ContactMode::kAir) {
-        kin.v_W_point[c] = v_knee_W + x * w_cross_e_x + yy * w_cross_e_y;
+      const double x = foot_points[i].x(), yy = foot_points[i].y();
+      p_W[i] = knee_W + x * e_x_W + yy * e_y_W;
+      if (contact == nullptr || contact[i].mode != ContactMode::kAir) {
+        v_W[i] = v_knee_W + x * w_cross_e_x + yy * w_cross_e_y;
       }
     }
   }
