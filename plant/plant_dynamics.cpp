@@ -24,15 +24,6 @@ Matrix3d PostRotZ(const Matrix3d& R, double c, double sn) {
   return out;
 }
 
-/// The x and y axes in B of a leg link at absolute link angle phi (c = cos phi, s = sin phi):
-/// the columns of R_B_body = Rx(phi) * R_B_zscrew = R_B_zscrew * Rz(phi), both about B's x.
-Vector3d LinkXAxis(const PlantModel& model, double c, double s) {
-  return c * model.R_B_zscrew.col(0) + s * model.R_B_zscrew.col(1);
-}
-Vector3d LinkYAxis(const PlantModel& model, double c, double s) {
-  return -s * model.R_B_zscrew.col(0) + c * model.R_B_zscrew.col(1);
-}
-
 constexpr std::array<int, kNumLegs> kHipJoint = {kRightHip, kLeftHip};
 constexpr std::array<int, kNumLegs> kKneeJoint = {kRightKnee, kLeftKnee};
 constexpr std::array<int, kNumLegs> kThighActuator = {kRightThigh, kLeftThigh};
@@ -83,6 +74,15 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
   // thigh's velocity have no linear part either; a knee axis has the linear part knee x x.
   const int per_foot = model.parameters.foot.contact_points;
   const Vector3d* foot_points = model.foot_points_shank_m.data();
+  // The x and y axes in B of a leg link at absolute angle phi (c = cos phi, s = sin phi): the
+  // first two columns of R_B_body = Rx(phi) * R_B_zscrew = R_B_zscrew * Rz(phi).
+  const Vector3d zscrew_x = model.R_B_zscrew.col(0), zscrew_y = model.R_B_zscrew.col(1);
+  const auto link_x_axis = [&](double c, double s) -> Vector3d {
+    return c * zscrew_x + s * zscrew_y;
+  };
+  const auto link_y_axis = [&](double c, double s) -> Vector3d {
+    return c * zscrew_y - s * zscrew_x;
+  };
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const int h = kHipJoint[leg], k = kKneeJoint[leg];
     const double ch = std::cos(y[h]), sh = std::sin(y[h]);
@@ -94,7 +94,7 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
     kin.cos_link_angle[k] = cs;
     kin.sin_link_angle[k] = ss;
     const Vector3d hip(model.hip_x_B_m[leg], 0, 0);
-    const Vector3d knee = hip + model.parameters.legs.thigh_length_m * LinkXAxis(model, ch, sh);
+    const Vector3d knee = hip + model.parameters.legs.thigh_length_m * link_x_axis(ch, sh);
     kin.p_B_body[h] = hip;
     kin.p_B_body[k] = knee;
     kin.axis_B[h] << 1, 0, 0, 0, 0, 0;
@@ -107,8 +107,8 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
     // Foot points, in world. They lie in the shank's x-y plane: only the first two columns
     // of the shank's world rotation are needed, and a point's velocity relative to the knee
     // is w x r = x (w x e_x) + y (w x e_y) with the two cross products shared by all points.
-    const Vector3d e_x_W = R_WB * LinkXAxis(model, cs, ss);
-    const Vector3d e_y_W = R_WB * LinkYAxis(model, cs, ss);
+    const Vector3d e_x_W = R_WB * link_x_axis(cs, ss);
+    const Vector3d e_y_W = R_WB * link_y_axis(cs, ss);
     const Vector3d knee_W = model.pivot_W_m + R_WB * knee;
     const Vector3d w_W = R_WB * w_shank;
     const Vector3d v_knee_W = R_WB * (kin.velocity_B[k].tail<3>() + w_shank.cross(knee));
@@ -265,7 +265,8 @@ void CalcMassMatrix(const PlantModel& model, const Kinematics& kin,
   (void)model;
   const Vector3d yaw_axis = kin.axis_B[kBoomYaw].head<3>();
   Matrix3d root = inertia_B[kBoomElevation].rotational_kg_m2;
-  M.setZero();
+  M.block<2, 2>(kRightHip, kLeftHip).setZero();
+  M.block<2, 2>(kLeftHip, kRightHip).setZero();
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const int h = kHipJoint[leg], k = kKneeJoint[leg];
     const SpatialInertia& thigh = inertia_B[h];
