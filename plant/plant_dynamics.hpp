@@ -1,9 +1,11 @@
 // Dynamics of the KURMET plant as functions of (model, hybrid state, input, state):
 // the flow (right-hand side), the guards (root functions) and the energy.
 //
-// The rigid-body tree is evaluated in world coordinates with spatial vectors about the
-// world origin (Featherstone, RBDA ch. 2): the composite-rigid-body algorithm gives the
-// mass matrix, recursive Newton-Euler the bias forces; a 6x6 LDLT solves for q''.
+// The rigid-body tree is evaluated in the boom frame B with spatial vectors about the boom
+// pivot (Featherstone, RBDA ch. 2): the composite-rigid-body algorithm gives the mass matrix,
+// recursive Newton-Euler the bias forces, both written out for this tree and its zeros (see
+// Kinematics); a block solve by the legs' structure gives q''. tests/plant/
+// dynamics_oracle_test.cpp checks them against the general algorithms in world coordinates.
 #pragma once
 
 #include <Eigen/Core>
