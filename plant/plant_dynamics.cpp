@@ -105,23 +105,22 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
     kin.velocity_B[k] << w_shank, kin.axis_B[k].tail<3>() * qd(k);
 
     // Foot points, in world. They lie in the shank's x-y plane: only the first two columns
-    // of the shank's world rotation are needed, and a point's velocity relative to the knee
-    // is w x r = x (w x e_x) + y (w x e_y) with the two cross products shared by all points.
+    // of the shank's world rotation are needed.
     const Vector3d e_x_W = R_WB * link_x_axis(cs, ss);
     const Vector3d e_y_W = R_WB * link_y_axis(cs, ss);
     const Vector3d knee_W = model.pivot_W_m + R_WB * knee;
     const Vector3d w_W = R_WB * w_shank;
     const Vector3d v_knee_W = R_WB * (kin.velocity_B[k].tail<3>() + w_shank.cross(knee));
-    const Vector3d w_cross_e_x = w_W.cross(e_x_W), w_cross_e_y = w_W.cross(e_y_W);
     const ContactPointState* contact =
         hybrid == nullptr ? nullptr : hybrid->contact.data() + leg * per_foot;
     Vector3d* p_W = kin.p_W_point.data() + leg * per_foot;
     Vector3d* v_W = kin.v_W_point.data() + leg * per_foot;
     for (int i = 0; i < per_foot; ++i) {
       const double x = foot_points[i].x(), yy = foot_points[i].y();
-      p_W[i] = knee_W + x * e_x_W + yy * e_y_W;
+      const Vector3d r = x * e_x_W + yy * e_y_W;  // from the knee
+      p_W[i] = knee_W + r;
       if (contact == nullptr || contact[i].mode != ContactMode::kAir) {
-        v_W[i] = v_knee_W + x * w_cross_e_x + yy * w_cross_e_y;
+        v_W[i] = v_knee_W + w_W.cross(r);
       }
     }
   }
