@@ -24,6 +24,16 @@ Matrix3d PostRotZ(const Matrix3d& R, double c, double sn) {
   return out;
 }
 
+/// The moment part of the RNEA body force I a + v x* I v - f_ext of a body whose spatial
+/// velocity v = [w; 0] and acceleration a = [alpha; g] have no linear part of their own
+/// beyond the base's fictitious gravity g (the boom and the thighs about the pivot).
+inline Vector3d MomentOfRotatingBody(const SpatialInertia& I, const Vector3d& w,
+                                     const Vector3d& alpha, const Vector3d& g,
+                                     const Vector3d& external_moment) {
+  return I.rotational_kg_m2 * alpha + I.first_moment_kg_m.cross(g) +
+         w.cross(I.rotational_kg_m2 * w) - external_moment;
+}
+
 constexpr std::array<int, kNumLegs> kHipJoint = {kRightHip, kLeftHip};
 constexpr std::array<int, kNumLegs> kKneeJoint = {kRightKnee, kLeftKnee};
 constexpr std::array<int, kNumLegs> kThighActuator = {kRightThigh, kLeftThigh};
@@ -304,12 +314,9 @@ Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
   // yaw joint's own velocity product vanishes).
   const auto qd = [&y](int j) { return y[state_index::kJointRate + j]; };
   const Vector3d g_B = model.parameters.gravity_m_s2 * kin.R_WB.row(2).transpose();
-  // Moment part of I a + v x* I v - f_ext for v = [w; 0], a = [alpha; g_B].
   const auto moment_of_rotating_body = [&](int j, const Vector3d& alpha) {
-    const SpatialInertia& I = inertia_B[j];
-    const Vector3d w = kin.velocity_B[j].head<3>();
-    return Vector3d(I.rotational_kg_m2 * alpha + I.first_moment_kg_m.cross(g_B) +
-                    w.cross(I.rotational_kg_m2 * w) - external_force_B[j].head<3>());
+    return MomentOfRotatingBody(inertia_B[j], kin.velocity_B[j].head<3>(), alpha, g_B,
+                                external_force_B[j].head<3>());
   };
   // alpha = w x (a qd) for an axis a = -y (elevation) or x (hip), written out.
   const Vector3d w_boom = kin.velocity_B[kBoomElevation].head<3>();
