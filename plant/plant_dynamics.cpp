@@ -193,11 +193,12 @@ void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantI
     Q[k] += tau_s + knee_limit.torque_nm;
   }
 
-  // Ground contact at every foot point.
+  // Ground contact at every foot point; each foot's resultant force and moment.
   const int per_foot = p.foot.contact_points;
   const Kinematics& kin = eval.kinematics;
   for (int leg = 0; leg < kNumLegs; ++leg) {
     eval.foot_force_W_n[leg].setZero();
+    eval.foot_moment_W_nm[leg].setZero();
     for (int i = 0; i < per_foot; ++i) {
       const int c = leg * per_foot + i;
       ContactForce& f = eval.contact[c];
@@ -209,6 +210,7 @@ void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantI
       }
       CalcContactForce(p.ground, hybrid.contact[c], kin.p_W_point[c], kin.v_W_point[c], f);
       eval.foot_force_W_n[leg] += f.force_W_n;
+      eval.foot_moment_W_nm[leg] += kin.p_W_point[c].cross(f.force_W_n);
     }
   }
 }
@@ -368,24 +370,13 @@ void CalcAccelerations(const PlantModel& model, const HybridState& hybrid, const
                        PlantEvaluation& eval) {
   const Kinematics& kin = eval.kinematics;
 
-  // Contact forces act on the shanks: spatial force [p x F; F] about the pivot, in B. Each
-  // foot's moment about the pivot is summed in world as sum p x F - pivot x sum F (no
-  // per-point offsets), then moved to B once.
+  // Contact forces act on the shanks: each foot's resultant as a spatial force [n; F] about
+  // the pivot, in B (n = moment about W's origin - pivot x F, zero for a foot in the air).
   std::array<Vector6d, kNumJoints> external;
   for (auto& e : external) e.setZero();
-  const int per_foot = model.parameters.foot.contact_points;
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    Vector3d moment_W = Vector3d::Zero();
-    bool loaded = false;
-    for (int i = 0; i < per_foot; ++i) {
-      const int c = leg * per_foot + i;
-      if (hybrid.contact[c].mode == ContactMode::kAir) continue;
-      moment_W += kin.p_W_point[c].cross(eval.contact[c].force_W_n);
-      loaded = true;
-    }
-    if (!loaded) continue;
     const Vector3d& F_W = eval.foot_force_W_n[leg];
-    moment_W -= model.pivot_W_m.cross(F_W);
+    const Vector3d moment_W = eval.foot_moment_W_nm[leg] - model.pivot_W_m.cross(F_W);
     Vector6d& e = external[kKneeJoint[leg]];
     e.head<3>() = kin.R_WB.transpose() * moment_W;
     e.tail<3>() = kin.R_WB.transpose() * F_W;

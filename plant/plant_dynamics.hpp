@@ -53,7 +53,9 @@ struct PlantEvaluation {
   std::array<double, kNumActuators> motor_acceleration_rad_s2{};
   std::array<double, kNumJoints> joint_limit_torque_nm{};
   std::array<ContactForce, kMaxContactPoints> contact{};
+  // Each foot's resultant: the sum of its point forces and their moment about W's origin.
   std::array<Eigen::Vector3d, kNumLegs> foot_force_W_n{};
+  std::array<Eigen::Vector3d, kNumLegs> foot_moment_W_nm{};
   Vector6d generalized_force = Vector6d::Zero();  // actuators, limits, damping (no contact)
   Vector6d joint_acceleration = Vector6d::Zero();
 };
