@@ -1,9 +1,11 @@
 // Dynamics of the KURMET plant as functions of (model, hybrid state, input, state):
 // the flow (right-hand side), the guards (root functions) and the energy.
 //
-// The rigid-body tree is evaluated in world coordinates with spatial vectors about the
-// world origin (Featherstone, RBDA ch. 2): the composite-rigid-body algorithm gives the
-// mass matrix, recursive Newton-Euler the bias forces; a 6x6 LDLT solves for q''.
+// The rigid-body tree is evaluated in the boom frame B with spatial vectors about the boom
+// pivot (Featherstone, RBDA ch. 2): the composite-rigid-body algorithm gives the mass matrix,
+// recursive Newton-Euler the bias forces, both written out for this tree and its zeros (see
+// Kinematics); a block solve by the legs' structure gives q''. tests/plant/
+// dynamics_oracle_test.cpp checks them against the general algorithms in world coordinates.
 #pragma once
 
 #include <Eigen/Core>
@@ -29,12 +31,12 @@ inline constexpr int kMaxContactPoints = 62;
 /// changes. Contact points are also given in world coordinates for the ground model.
 struct Kinematics {
   Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();  // boom frame orientation in world
-  std::array<Eigen::Matrix3d, kNumJoints> R_B_body;    // body orientation in B
   std::array<Eigen::Vector3d, kNumJoints> p_B_body;    // body frame origin in B (from pivot)
   std::array<Vector6d, kNumJoints> axis_B;             // joint spatial axis (about the pivot)
   std::array<Vector6d, kNumJoints> velocity_B;         // body spatial velocity
-  // Leg bodies: cosine and sine of the absolute link angle about B's x axis
-  // (R_B_body = Rx(angle) * R_B_zscrew); unused for the boom joints.
+  // Leg bodies: cosine and sine of the absolute link angle about B's x axis (the body's
+  // orientation in B is Rx(angle) * R_B_zscrew; the boom's is the identity); unused for the
+  // boom joints.
   std::array<double, kNumJoints> cos_link_angle{}, sin_link_angle{};
   std::array<Eigen::Vector3d, kMaxContactPoints> p_W_point;
   std::array<Eigen::Vector3d, kMaxContactPoints> v_W_point;  // see CalcKinematics
@@ -51,7 +53,9 @@ struct PlantEvaluation {
   std::array<double, kNumActuators> motor_acceleration_rad_s2{};
   std::array<double, kNumJoints> joint_limit_torque_nm{};
   std::array<ContactForce, kMaxContactPoints> contact{};
+  // Each foot's resultant: the sum of its point forces and their moment about W's origin.
   std::array<Eigen::Vector3d, kNumLegs> foot_force_W_n{};
+  std::array<Eigen::Vector3d, kNumLegs> foot_moment_W_nm{};
   Vector6d generalized_force = Vector6d::Zero();  // actuators, limits, damping (no contact)
   Vector6d joint_acceleration = Vector6d::Zero();
 };
