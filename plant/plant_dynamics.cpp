@@ -62,8 +62,9 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
                     const HybridState* hybrid) {
   const auto qd = [&y](int j) { return y[state_index::kJointRate + j]; };
   // R_WB = Rz(yaw) * Ry(-elevation), multiplied out.
-  const double cy = std::cos(y[kBoomYaw]), sy = std::sin(y[kBoomYaw]);
-  const double ce = std::cos(y[kBoomElevation]), se = std::sin(y[kBoomElevation]);
+  double cy, sy, ce, se;
+  kin.sincos[kBoomYaw].Evaluate(y[kBoomYaw], sy, cy);
+  kin.sincos[kBoomElevation].Evaluate(y[kBoomElevation], se, ce);
   kin.R_WB << cy * ce, -sy, -cy * se, sy * ce, cy, -sy * se, se, 0, ce;
   const Matrix3d& R_WB = kin.R_WB;
 
@@ -95,8 +96,9 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
   };
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const int h = kHipJoint[leg], k = kKneeJoint[leg];
-    const double ch = std::cos(y[h]), sh = std::sin(y[h]);
-    const double ck = std::cos(y[k]), sk = std::sin(y[k]);
+    double ch, sh, ck, sk;
+    kin.sincos[h].Evaluate(y[h], sh, ch);
+    kin.sincos[k].Evaluate(y[k], sk, ck);
     // The shank's absolute angle is hip + knee: its rotation from the angle-sum identities.
     const double cs = ch * ck - sh * sk, ss = sh * ck + ch * sk;
     kin.cos_link_angle[h] = ch;

@@ -13,6 +13,7 @@
 #include <array>
 
 #include "plant/ground_contact.hpp"
+#include "plant/incremental_sincos.hpp"
 #include "plant/plant_model.hpp"
 #include "plant/plant_state.hpp"
 #include "plant/spatial_algebra.hpp"
@@ -40,6 +41,8 @@ struct Kinematics {
   std::array<double, kNumJoints> cos_link_angle{}, sin_link_angle{};
   std::array<Eigen::Vector3d, kMaxContactPoints> p_W_point;
   std::array<Eigen::Vector3d, kMaxContactPoints> v_W_point;  // see CalcKinematics
+  // Workspace: the sine and cosine of each joint angle, anchored at a recent evaluation.
+  std::array<IncrementalSinCos, kNumJoints> sincos;
 };
 
 /// Everything one evaluation of the plant computes; reused as a workspace.

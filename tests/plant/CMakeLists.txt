@@ -18,6 +18,7 @@ set(KURMET_PLANT_FAST_TESTS
   gearbox_test.cpp
   ground_contact_test.cpp
   hop_events_test.cpp
+  incremental_sincos_test.cpp
   joint_limits_test.cpp
   rigid_body_test.cpp
   root_locator_test.cpp

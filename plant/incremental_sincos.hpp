@@ -1,0 +1,53 @@
+// Sine and cosine of joint angles that move little between evaluations.
+//
+// The integrator evaluates the plant at angles that differ from one evaluation to the next
+// by at most a few hundredths of a radian; six libm sincos calls were a twelfth of the
+// default integrator's instructions. An anchor keeps the exact sine and cosine of one
+// angle; a nearby angle a = anchor + d uses the angle-sum identities with sin d and cos d
+// from their Taylor series (truncation below 1e-20 for |d| <= kMaxStepRad). The anchor
+// moves only when an angle leaves that range, and then to an exact libm evaluation, so
+// errors never accumulate: results agree with std::sin / std::cos to an ulp or two.
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+namespace kurmet::plant {
+
+class IncrementalSinCos {
+ public:
+  static constexpr double kMaxStepRad = 1.0 / 16.0;
+
+  /// sin(angle_rad) and cos(angle_rad).
+  void Evaluate(double angle_rad, double& sin_out, double& cos_out) {
+    const double d = angle_rad - anchor_rad_;
+    if (!(std::abs(d) <= kMaxStepRad)) {  // also the first call (the anchor is NaN)
+      anchor_rad_ = angle_rad;
+      anchor_sin_ = std::sin(angle_rad);
+      anchor_cos_ = std::cos(angle_rad);
+      sin_out = anchor_sin_;
+      cos_out = anchor_cos_;
+      return;
+    }
+    const double d2 = d * d;
+    // Horner forms of d - d^3/3! + ... - d^11/11! and 1 - d^2/2! + ... + d^12/12!, with
+    // the ratios of successive terms as products (a division costs ten multiplications).
+    constexpr double s3 = 1.0 / 6, s5 = 1.0 / 20, s7 = 1.0 / 42, s9 = 1.0 / 72, s11 = 1.0 / 110;
+    constexpr double c2 = 1.0 / 2, c4 = 1.0 / 12, c6 = 1.0 / 30, c8 = 1.0 / 56, c10 = 1.0 / 90,
+                     c12 = 1.0 / 132;
+    const double sin_d =
+        d * (1 - d2 * s3 * (1 - d2 * s5 * (1 - d2 * s7 * (1 - d2 * s9 * (1 - d2 * s11)))));
+    const double cos_d =
+        1 -
+        d2 * c2 * (1 - d2 * c4 * (1 - d2 * c6 * (1 - d2 * c8 * (1 - d2 * c10 * (1 - d2 * c12)))));
+    sin_out = anchor_sin_ * cos_d + anchor_cos_ * sin_d;
+    cos_out = anchor_cos_ * cos_d - anchor_sin_ * sin_d;
+  }
+
+ private:
+  double anchor_rad_ = std::numeric_limits<double>::quiet_NaN();
+  double anchor_sin_ = 0.0;
+  double anchor_cos_ = 1.0;
+};
+
+}  // namespace kurmet::plant
