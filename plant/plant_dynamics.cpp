@@ -59,7 +59,8 @@ void LinkAngles(const StateVector& y, std::array<double, kNumActuators>& angle,
 }
 
 void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& kin,
-                    const HybridState* hybrid) {
+                    const HybridState* hybrid, FootPoints points) {
+  const bool all_points = points == FootPoints::kAll || hybrid == nullptr;
   const auto qd = [&y](int j) { return y[state_index::kJointRate + j]; };
   // R_WB = Rz(yaw) * Ry(-elevation), multiplied out.
   double cy, sy, ce, se;
@@ -128,12 +129,12 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
     Vector3d* p_W = kin.p_W_point.data() + leg * per_foot;
     Vector3d* v_W = kin.v_W_point.data() + leg * per_foot;
     for (int i = 0; i < per_foot; ++i) {
+      const bool on_ground = contact == nullptr || contact[i].mode != ContactMode::kAir;
+      if (!on_ground && !all_points) continue;
       const double x = foot_points[i].x(), yy = foot_points[i].y();
       const Vector3d r = x * e_x_W + yy * e_y_W;  // from the knee
       p_W[i] = knee_W + r;
-      if (contact == nullptr || contact[i].mode != ContactMode::kAir) {
-        v_W[i] = v_knee_W + w_W.cross(r);
-      }
+      if (on_ground) v_W[i] = v_knee_W + w_W.cross(r);
     }
   }
 }
@@ -155,9 +156,9 @@ Vector6d SolveMassMatrix(const Matrix6d& M, const Vector6d& b) {
 }
 
 void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
-                const StateVector& y, PlantEvaluation& eval) {
+                const StateVector& y, PlantEvaluation& eval, FootPoints points) {
   const PlantParameters& p = model.parameters;
-  CalcKinematics(model, y, eval.kinematics, &hybrid);
+  CalcKinematics(model, y, eval.kinematics, &hybrid, points);
   LinkAngles(y, eval.link_angle_rad, eval.link_rate_rad_s);
 
   // Actuators: USEA torque on each link, motor current and gearbox reaction.

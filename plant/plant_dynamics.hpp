@@ -67,11 +67,16 @@ struct PlantEvaluation {
 void LinkAngles(const StateVector& y, std::array<double, kNumActuators>& angle,
                 std::array<double, kNumActuators>& rate);
 
+/// Which foot points an evaluation moves: all of them (the guards need every point's
+/// height, a touchdown its position), or only those on the ground (all the right-hand side
+/// needs; the others are left as they were).
+enum class FootPoints { kAll, kOnGround };
+
 /// Kinematics only (positions, velocities, contact points). With a hybrid state, contact
 /// point velocities are computed only for points on the ground (the others are left as
-/// they were); without one, for all points.
+/// they were); without one, for all points. kOnGround needs a hybrid state.
 void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& kin,
-                    const HybridState* hybrid = nullptr);
+                    const HybridState* hybrid = nullptr, FootPoints points = FootPoints::kAll);
 
 /// Solves M x = b exploiting the tree's structure: the two legs couple only through the
 /// boom (2x2 blocks and a 2x2 Schur complement).
@@ -79,7 +84,7 @@ Vector6d SolveMassMatrix(const Matrix6d& M, const Vector6d& b);
 
 /// Forces (no mass matrix): USEA, motors, limits, contact.
 void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
-                const StateVector& y, PlantEvaluation& eval);
+                const StateVector& y, PlantEvaluation& eval, FootPoints points = FootPoints::kAll);
 
 /// The input-dependent part of CalcForces: armature currents and motor accelerations, from
 /// the gearbox torques already in eval. Everything else CalcForces computes does not depend

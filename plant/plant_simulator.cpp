@@ -83,15 +83,17 @@ void PlantSimulator::SetJointLocked(int joint, bool locked) {
   forces_valid_ = false;
 }
 
-void PlantSimulator::Forces(const StateVector& y) {
-  if (forces_valid_ && y == forces_y_) {
+void PlantSimulator::Forces(const StateVector& y, FootPoints points) {
+  const bool all_needed = points == FootPoints::kAll;
+  if (forces_valid_ && y == forces_y_ && (forces_all_points_ || !all_needed)) {
     if (!motor_terms_valid_) CalcMotorTerms(*model_, input_, y, eval_);
     motor_terms_valid_ = true;
     return;
   }
-  CalcForces(*model_, hybrid_, input_, y, eval_);
+  CalcForces(*model_, hybrid_, input_, y, eval_, points);
   forces_y_ = y;
   forces_valid_ = true;
+  forces_all_points_ = all_needed;
   motor_terms_valid_ = true;
 }
 
@@ -240,11 +242,12 @@ void PlantSimulator::ApplyRoots(const std::vector<int>& direction) {
   CommitContactModes(*model_, y_, hybrid_, eval_, false);
   forces_y_ = y_;
   forces_valid_ = true;
+  forces_all_points_ = true;
   motor_terms_valid_ = false;
 }
 
 void PlantSimulator::Derivatives(const StateVector& y, StateVector& ydot) {
-  Forces(y);
+  Forces(y, FootPoints::kOnGround);
   CalcAccelerations(*model_, hybrid_, y, eval_);
   DerivativesFromEvaluation(y, eval_, ydot);
   for (int j = 0; j < kNumJoints; ++j) {

@@ -66,7 +66,7 @@ class PlantSimulator final : private OdeSystem {
   SimulationStatus Integrate(double t_stop);
   // Forces at y, reused while neither y nor the modes changed; a new input recomputes only
   // the motor terms.
-  void Forces(const StateVector& y);
+  void Forces(const StateVector& y, FootPoints points = FootPoints::kAll);
   void Commit(const StateVector& y);
   void ApplyRoots(const std::vector<int>& direction);
 
@@ -91,6 +91,7 @@ class PlantSimulator final : private OdeSystem {
   StateVector forces_y_ = StateVector::Zero();
   bool forces_valid_ = false;             // eval_ holds CalcForces at forces_y_ and hybrid_
   bool motor_terms_valid_ = false;        // ... and its motor terms are for input_
+  bool forces_all_points_ = false;        // ... and every foot point moved, not only those down
   std::vector<bool> height_root_masked_;  // Zeno guard, per contact point, per servo interval
   std::vector<int> roots_fired_;          // per root, in the current servo interval
   std::unique_ptr<Integrator> integrator_;
