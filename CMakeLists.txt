@@ -18,6 +18,10 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(KURMET_WERROR "Treat compiler warnings as errors" OFF)
 option(KURMET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(KURMET_BUILD_TESTS "Build the test suite" ON)
+# Off by default so that a build runs on any x86-64 machine (cluster nodes of the tuner may
+# differ); on for a box that runs its own builds (docs/PERFORMANCE.md: the hop about 15 %
+# faster). Results stay bit-identical: ISO C++ mode does not contract multiply-adds.
+option(KURMET_NATIVE_ARCH "Compile for this machine's CPU (-march=native)" OFF)
 
 add_library(kurmet_warnings INTERFACE)
 target_compile_options(kurmet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -26,6 +30,9 @@ target_compile_options(kurmet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
                        $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 if(KURMET_WERROR)
   target_compile_options(kurmet_warnings INTERFACE -Werror)
+endif()
+if(KURMET_NATIVE_ARCH)
+  add_compile_options(-march=native)
 endif()
 if(KURMET_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
