@@ -1,4 +1,23 @@
-# server: kurmetd, the gRPC server that owns the robot link (issue 3). Empty until then; the
-# target fixes its place in the dependency order.
-add_library(kurmet_server INTERFACE)
-target_link_libraries(kurmet_server INTERFACE kurmet_tuner)
+# server: kurmetd and the library behind it (also used in-process by kurmetctl --local and
+# the tests): the robot owner and its control thread, the services, the operation store.
+add_library(kurmet_server
+  drop_sequence.cpp
+  operations.cpp
+  operations_service.cpp
+  request_log.cpp
+  robot_owner.cpp
+  robot_service.cpp
+  sequence_stream.cpp
+  server_runtime.cpp
+  sim_robot_backend.cpp
+  status_details.cpp
+  telemetry_hub.cpp
+  telemetry_proto.cpp
+)
+target_include_directories(kurmet_server PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(kurmet_server
+  PUBLIC kurmet_tuner kurmet_control kurmet_plant kurmet_proto gRPC::grpc++ spdlog::spdlog
+  PRIVATE kurmet_warnings gRPC::grpc++_reflection)
+
+add_executable(kurmetd main.cpp)
+target_link_libraries(kurmetd PRIVATE kurmet_server kurmet_warnings CLI11::CLI11)

@@ -1,0 +1,91 @@
+// kurmetd: the gRPC server that owns the robot (README "kurmetd").
+//
+// SIGINT / SIGTERM are blocked in every thread and taken by one waiting thread, which
+// starts the orderly shutdown (the running sequence ends with the motors holding, streams
+// finish) and lets main return 0. No work happens in a signal handler.
+#include <pthread.h>
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <iostream>
+
+#include "server/server_runtime.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitError = 1;
+constexpr int kExitUsage = 2;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using kurmet::server::ServerOptions;
+  ServerOptions options;
+  options.data_dir = kurmet::server::DefaultDataDir();
+  std::string log_level = "info";
+
+  CLI::App app{"kurmetd: the kurmet server; owns the robot and runs motion sequences on request"};
+  app.add_option("--listen", options.listen_address,
+                 "Address to listen on, HOST:PORT (port 0: any free port, printed at start)")
+      ->capture_default_str();
+  app.add_option("--robot", options.robot, "Robot backend: sim (the simulated KURMET)")
+      ->capture_default_str();
+  app.add_option("--plant", options.plant_path,
+                 "Plant configuration for --robot sim (default: configs/plant/kurmet.yaml)");
+  app.add_option("--plant-set", options.plant_set,
+                 "Override a plant parameter: dotted.key=value (repeatable)");
+  app.add_option("--integrator", options.integrator,
+                 "Integrator configuration for --robot sim (kurmet-sim bench --help lists them)")
+      ->capture_default_str();
+  app.add_option("--data-dir", options.data_dir,
+                 "Where operation records are kept (created if missing)")
+      ->capture_default_str();
+  app.add_flag("--realtime", options.realtime,
+               "Pace the simulated robot to the wall clock (default: as fast as it goes)");
+  app.add_option("--hold-s", options.hold_s,
+                 "How long the motors are commanded to hold after a stop (s)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ kurmetd: %v");
+
+  // Before any thread exists, so that every thread inherits the mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  std::unique_ptr<kurmet::server::ServerRuntime> runtime;
+  try {
+    runtime = std::make_unique<kurmet::server::ServerRuntime>(options);
+  } catch (const kurmet::server::StartupError& e) {
+    std::cerr << "kurmetd: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "kurmetd: " << e.what() << "\n";
+    return kExitError;
+  }
+  const std::string host = options.listen_address.substr(0, options.listen_address.rfind(':'));
+  // One line on stdout, for scripts and tests that start kurmetd on port 0.
+  std::cout << "kurmetd: listening on " << host << ":" << runtime->port() << std::endl;
+  spdlog::info("robot {} (integrator '{}'{}), operations in {}", options.robot, options.integrator,
+               options.realtime ? ", real time" : "", options.data_dir.string());
+
+  int signal_number = 0;
+  sigwait(&signals, &signal_number);
+  spdlog::info("{}: stopping the robot and shutting down", strsignal(signal_number));
+  runtime->Shutdown();
+  spdlog::info("shut down");
+  return kExitOk;
+}

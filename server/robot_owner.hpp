@@ -1,0 +1,112 @@
+// The one owner of the robot: a control thread of its own runs the motion sequences, one at
+// a time, and is the only thread that ever touches the RobotBackend. RPC threads hand it
+// sequences (Start), ask it to end them (Stop) and read its state (Status); none of those
+// calls waits for a control tick, so status and telemetry stay responsive while a sequence
+// runs.
+//
+// Every sequence ends with the motors holding: when a stop is requested (Stop, the client
+// cancelling its call, a deadline, server shutdown) the control thread commands
+// HoldMotors() for hold_s, then reports idle; when the robot faults it commands the hold
+// at once and records the fault.
+#pragma once
+
+#include <google/protobuf/timestamp.pb.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "kurmet/v1/robot_service.pb.h"
+#include "server/motion_sequence.hpp"
+#include "server/operations.hpp"
+#include "server/robot_backend.hpp"
+#include "server/status_details.hpp"
+#include "server/telemetry_hub.hpp"
+
+namespace kurmet::server {
+
+/// Why a sequence is being ended before its end.
+enum class StopReason {
+  kNone,
+  kStopRequest,       // Stop or CancelOperation
+  kClientCancelled,   // the client cancelled the call that started it
+  kDeadlineExceeded,  // that call's deadline passed
+  kShutdown,          // SIGINT / SIGTERM
+};
+
+struct RobotOwnerOptions {
+  bool realtime = false;  // pace the ticks to the wall clock
+  double hold_s = 0.1;    // how long the motors are commanded to hold after a stop
+};
+
+class RobotOwner {
+ public:
+  RobotOwner(std::unique_ptr<RobotBackend> backend, TelemetryHub& hub, OperationStore& operations,
+             RobotOwnerOptions options);
+  /// Shuts down (stops the running sequence safely) and joins the control thread.
+  ~RobotOwner();
+  RobotOwner(const RobotOwner&) = delete;
+  RobotOwner& operator=(const RobotOwner&) = delete;
+
+  /// Queues the sequence and records its Operation (done = false). ABORTED / ROBOT_BUSY if a
+  /// sequence runs or is queued; UNAVAILABLE / SERVER_SHUTTING_DOWN after Shutdown().
+  std::optional<ServiceError> Start(std::shared_ptr<MotionSequence> sequence);
+
+  /// Asks the running sequence to end (only if its operation is `operation`, when given).
+  /// Returns the operation being stopped, or nullopt if nothing (matching) runs.
+  std::optional<std::string> Stop(StopReason reason, const std::string& operation = {});
+  /// Waits until no sequence runs (or the deadline). True if idle.
+  bool WaitIdle(std::chrono::system_clock::time_point deadline);
+
+  v1::RobotStatus Status() const;
+  /// Stops the running sequence with kShutdown, refuses new ones and joins the thread.
+  void Shutdown();
+
+  // Immutable facts about the backend, readable from any thread.
+  const std::string& backend_name() const { return backend_name_; }
+  double control_period_s() const { return control_period_s_; }
+  bool has_ground_truth() const { return has_ground_truth_; }
+  /// The backend's checks of drop settings (it is immutable in them, so any thread may ask).
+  std::vector<std::string> CheckDrop(const plant::DropSettings& settings) const;
+
+ private:
+  class Context;
+  void ControlLoop();
+  void RunSequence(const std::shared_ptr<MotionSequence>& sequence);
+  ServiceError StopError(StopReason reason, const std::string& operation) const;
+
+  std::unique_ptr<RobotBackend> backend_;
+  TelemetryHub& hub_;
+  OperationStore& operations_;
+  const RobotOwnerOptions options_;
+  const std::string backend_name_;
+  const double control_period_s_;
+  const bool has_ground_truth_;
+  const std::string integrator_;
+
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;  // a sequence was queued, or shutdown
+  std::condition_variable idle_;  // the robot became idle
+  std::shared_ptr<MotionSequence> pending_;
+  std::shared_ptr<MotionSequence> running_;
+  v1::MotionState state_ = v1::MOTION_STATE_IDLE;
+  google::protobuf::Timestamp start_time_;
+  std::optional<v1::Fault> last_fault_;
+  bool shutdown_ = false;
+
+  std::atomic<StopReason> stop_reason_{StopReason::kNone};
+  std::atomic<double> sequence_t_s_{0.0};
+  long tick_ = 0;  // control ticks since start (control thread only)
+
+  std::thread thread_;
+};
+
+/// The current wall-clock time as a protobuf Timestamp.
+google::protobuf::Timestamp NowTimestamp();
+
+}  // namespace kurmet::server

@@ -1,0 +1,24 @@
+// One telemetry sample as the control thread takes it: ground truth and/or decoded sensors,
+// shared read-only between every stream that receives it (no copy per subscriber).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "plant/plant_sample.hpp"
+#include "plant/sensors.hpp"
+
+namespace kurmet::server {
+
+struct RobotSample {
+  double t_s = 0;         // robot time since the sequence started
+  std::string operation;  // the sequence's Operation name
+  bool motors_holding = false;
+  std::optional<plant::PlantSample> ground_truth;
+  std::optional<plant::DecodedSensors> sensors;
+};
+
+using SharedSample = std::shared_ptr<const RobotSample>;
+
+}  // namespace kurmet::server

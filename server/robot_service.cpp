@@ -1,0 +1,218 @@
+#include "server/robot_service.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "server/drop_sequence.hpp"
+#include "server/request_log.hpp"
+#include "server/status_details.hpp"
+#include "server/telemetry_proto.hpp"
+
+namespace kurmet::server {
+namespace {
+
+// A drop's own samples queued for its stream before new ones are dropped: a 16 s drop at
+// full rate, about 5 MB.
+constexpr std::size_t kDropStreamSampleCapacity = 16384;
+// Samples queued per StreamTelemetry call before its oldest are dropped.
+constexpr std::size_t kTelemetrySampleCapacity = 1024;
+// Longest decimation a drop may ask for (one sample a minute at 1 kHz).
+constexpr std::uint32_t kMaxTelemetryDecimation = 60000;
+// How often a streaming handler looks at its call while nothing else happens.
+constexpr std::chrono::milliseconds kPollInterval{20};
+// Longest a Stop waits for the robot to report idle when the call has no deadline.
+constexpr std::chrono::seconds kStopWaitLimit{30};
+
+// UNSPECIFIED resolved to the backend's richest source; an unknown value or one the
+// backend cannot give is an error naming the field.
+std::optional<ServiceError> ResolveSource(int value, const char* field, bool has_ground_truth,
+                                          v1::TelemetrySource* source) {
+  if (!v1::TelemetrySource_IsValid(value)) {
+    std::ostringstream m;
+    m << value << " is not a TelemetrySource; allowed " << v1::TELEMETRY_SOURCE_UNSPECIFIED
+      << " (UNSPECIFIED), " << v1::TELEMETRY_SOURCE_GROUND_TRUTH << " (GROUND_TRUTH), "
+      << v1::TELEMETRY_SOURCE_SENSORS << " (SENSORS)";
+    return InvalidField(field, reason::kUnknownEnumValue, m.str());
+  }
+  *source = static_cast<v1::TelemetrySource>(value);
+  if (*source == v1::TELEMETRY_SOURCE_UNSPECIFIED) {
+    *source = has_ground_truth ? v1::TELEMETRY_SOURCE_GROUND_TRUTH : v1::TELEMETRY_SOURCE_SENSORS;
+  }
+  if (*source == v1::TELEMETRY_SOURCE_GROUND_TRUTH && !has_ground_truth) {
+    return ServiceError{grpc::StatusCode::FAILED_PRECONDITION,
+                        reason::kUnsupportedByBackend,
+                        std::string(field) + ": GROUND_TRUTH exists only on the simulated robot",
+                        {{"field", field}}};
+  }
+  return std::nullopt;
+}
+
+SampleNeeds NeedsFor(v1::TelemetrySource source) {
+  SampleNeeds needs;
+  needs.ground_truth = source == v1::TELEMETRY_SOURCE_GROUND_TRUTH;
+  needs.sensors = source == v1::TELEMETRY_SOURCE_SENSORS;
+  return needs;
+}
+
+// Why the call went away: its deadline passed, or the client cancelled it.
+StopReason CallEndReason(const grpc::ServerContext& context) {
+  return context.deadline() <= std::chrono::system_clock::now() ? StopReason::kDeadlineExceeded
+                                                                : StopReason::kClientCancelled;
+}
+
+}  // namespace
+
+grpc::Status RobotServiceImpl::GetStatus(grpc::ServerContext* context,
+                                         const v1::GetStatusRequest* /*request*/,
+                                         v1::RobotStatus* response) {
+  RequestLog log("GetStatus", context);
+  *response = owner_.Status();
+  return log.Done(grpc::Status::OK);
+}
+
+grpc::Status RobotServiceImpl::Drop(grpc::ServerContext* context, const v1::DropRequest* request,
+                                    grpc::ServerWriter<v1::DropUpdate>* writer) {
+  RequestLog log("Drop", context);
+  std::string note;
+  const grpc::Status status = RunDrop(context, *request, writer, &note);
+  return log.Done(status, note);
+}
+
+grpc::Status RobotServiceImpl::RunDrop(grpc::ServerContext* context, const v1::DropRequest& request,
+                                       grpc::ServerWriter<v1::DropUpdate>* writer,
+                                       std::string* note) {
+  // Unset fields take the kurmet-sim defaults.
+  plant::DropSettings settings;
+  if (request.has_torso_height_m()) settings.torso_height_m = request.torso_height_m();
+  if (request.has_thigh_deg()) settings.thigh_deg = request.thigh_deg();
+  if (request.has_shank_deg()) settings.shank_deg = request.shank_deg();
+  if (request.has_duration_s()) settings.duration_s = request.duration_s();
+  v1::TelemetrySource source;
+  if (auto error = ResolveSource(request.telemetry_source(), "telemetry_source",
+                                 owner_.has_ground_truth(), &source)) {
+    return ToGrpcStatus(*error);
+  }
+  if (request.telemetry_decimation() > kMaxTelemetryDecimation) {
+    std::ostringstream m;
+    m << request.telemetry_decimation() << " is outside the allowed range [0, "
+      << kMaxTelemetryDecimation << "] ticks";
+    return ToGrpcStatus(InvalidField("telemetry_decimation", reason::kFieldOutOfRange, m.str()));
+  }
+  if (auto error = InvalidArgumentFromProblems(owner_.CheckDrop(settings))) {
+    return ToGrpcStatus(*error);
+  }
+
+  const std::string name = operations_.NewName("drop");
+  auto stream = std::make_shared<SequenceStream>(kDropStreamSampleCapacity);
+  const long decimation = request.telemetry_decimation();
+  auto sequence =
+      std::make_shared<DropSequence>(name, settings, decimation, NeedsFor(source), stream);
+  if (auto error = owner_.Start(sequence)) return ToGrpcStatus(*error);
+  *note = name;
+
+  bool call_gone = false;
+  // The first message names the operation, so the client can Get/Wait/Cancel it later.
+  v1::DropUpdate first;
+  if (auto operation = operations_.Get(name)) *first.mutable_operation() = *operation;
+  if (!writer->Write(first)) {
+    owner_.Stop(CallEndReason(*context), name);
+    call_gone = true;
+  }
+
+  std::vector<SequenceStream::Item> items;
+  SequenceOutcome outcome;
+  for (;;) {
+    items.clear();
+    const bool finished = stream->Wait(kPollInterval, &items, &outcome);
+    for (const auto& item : items) {
+      if (call_gone) break;
+      v1::DropUpdate update;
+      if (const auto* event = std::get_if<plant::HopEvent>(&item)) {
+        *update.mutable_event() = ToProto(*event);
+      } else {
+        *update.mutable_sample() =
+            ToProto(*std::get<SharedSample>(item), source, stream->samples_dropped());
+      }
+      if (!writer->Write(update)) {
+        owner_.Stop(CallEndReason(*context), name);
+        call_gone = true;
+      }
+    }
+    if (finished) break;
+    if (!call_gone && context->IsCancelled()) {
+      // The client cancelled or its deadline passed: end the sequence, motors holding.
+      owner_.Stop(CallEndReason(*context), name);
+      call_gone = true;
+    }
+  }
+  if (outcome.error) return ToGrpcStatus(*outcome.error);
+  v1::DropUpdate last;
+  outcome.response.UnpackTo(last.mutable_summary());
+  writer->Write(last);
+  return grpc::Status::OK;
+}
+
+grpc::Status RobotServiceImpl::StreamTelemetry(grpc::ServerContext* context,
+                                               const v1::StreamTelemetryRequest* request,
+                                               grpc::ServerWriter<v1::TelemetrySample>* writer) {
+  RequestLog log("StreamTelemetry", context);
+  std::string note;
+  const grpc::Status status = RunTelemetry(context, *request, writer, &note);
+  return log.Done(status, note);
+}
+
+grpc::Status RobotServiceImpl::RunTelemetry(grpc::ServerContext* context,
+                                            const v1::StreamTelemetryRequest& request,
+                                            grpc::ServerWriter<v1::TelemetrySample>* writer,
+                                            std::string* note) {
+  const double max_rate_hz = 1.0 / owner_.control_period_s();
+  if (!(request.rate_hz() > 0.0 && request.rate_hz() <= max_rate_hz)) {
+    std::ostringstream m;
+    m << request.rate_hz() << " is outside the allowed range (0, " << max_rate_hz << "] Hz";
+    return ToGrpcStatus(InvalidField("rate_hz", reason::kFieldOutOfRange, m.str()));
+  }
+  v1::TelemetrySource source;
+  if (auto error = ResolveSource(request.source(), "source", owner_.has_ground_truth(), &source)) {
+    return ToGrpcStatus(*error);
+  }
+  const long decimation = std::max(1L, std::lround(max_rate_hz / request.rate_hz()));
+  auto subscription = hub_.Subscribe(decimation, NeedsFor(source), kTelemetrySampleCapacity);
+  std::uint64_t sent = 0;
+  std::uint64_t dropped = 0;
+  for (;;) {
+    SharedSample sample;
+    if (subscription->Pop(std::chrono::milliseconds(100), &sample, &dropped)) {
+      if (!writer->Write(ToProto(*sample, source, dropped))) break;  // the client is gone
+      ++sent;
+    } else if (subscription->closed()) {
+      break;  // server shutdown: the stream ends OK
+    }
+    if (context->IsCancelled()) break;
+  }
+  *note = std::to_string(sent) + " samples sent, " + std::to_string(dropped) + " dropped";
+  if (context->IsCancelled()) {
+    return grpc::Status(grpc::StatusCode::CANCELLED, "telemetry stream cancelled by the client");
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status RobotServiceImpl::Stop(grpc::ServerContext* context,
+                                    const v1::StopRequest* /*request*/,
+                                    v1::StopResponse* response) {
+  RequestLog log("Stop", context);
+  const std::optional<std::string> stopped = owner_.Stop(StopReason::kStopRequest);
+  const auto deadline =
+      std::min(context->deadline(), std::chrono::system_clock::now() + kStopWaitLimit);
+  if (!owner_.WaitIdle(deadline)) {
+    return log.Done(ToGrpcStatus(ServiceError{
+        grpc::StatusCode::DEADLINE_EXCEEDED,
+        reason::kDeadlineExceeded,
+        "the robot did not report idle before the deadline; the stop is still in progress",
+        {{"operation", stopped.value_or("")}}}));
+  }
+  response->set_was_running(stopped.has_value());
+  if (stopped) response->set_operation(*stopped);
+  return log.Done(grpc::Status::OK, stopped ? "stopped " + *stopped : "nothing was running");
+}
+
+}  // namespace kurmet::server

@@ -1,0 +1,39 @@
+// kurmet.v1.RobotService: a thin adapter between the RPCs and the RobotOwner. Handlers run
+// on gRPC's threads; they validate, hand work to the control thread and stream what it
+// produces, and never touch the robot themselves.
+#pragma once
+
+#include "kurmet/v1/robot_service.grpc.pb.h"
+#include "server/operations.hpp"
+#include "server/robot_owner.hpp"
+#include "server/telemetry_hub.hpp"
+
+namespace kurmet::server {
+
+class RobotServiceImpl final : public v1::RobotService::Service {
+ public:
+  RobotServiceImpl(RobotOwner& owner, TelemetryHub& hub, OperationStore& operations)
+      : owner_(owner), hub_(hub), operations_(operations) {}
+
+  grpc::Status GetStatus(grpc::ServerContext* context, const v1::GetStatusRequest* request,
+                         v1::RobotStatus* response) override;
+  grpc::Status Drop(grpc::ServerContext* context, const v1::DropRequest* request,
+                    grpc::ServerWriter<v1::DropUpdate>* writer) override;
+  grpc::Status StreamTelemetry(grpc::ServerContext* context,
+                               const v1::StreamTelemetryRequest* request,
+                               grpc::ServerWriter<v1::TelemetrySample>* writer) override;
+  grpc::Status Stop(grpc::ServerContext* context, const v1::StopRequest* request,
+                    v1::StopResponse* response) override;
+
+ private:
+  grpc::Status RunDrop(grpc::ServerContext* context, const v1::DropRequest& request,
+                       grpc::ServerWriter<v1::DropUpdate>* writer, std::string* note);
+  grpc::Status RunTelemetry(grpc::ServerContext* context, const v1::StreamTelemetryRequest& request,
+                            grpc::ServerWriter<v1::TelemetrySample>* writer, std::string* note);
+
+  RobotOwner& owner_;
+  TelemetryHub& hub_;
+  OperationStore& operations_;
+};
+
+}  // namespace kurmet::server

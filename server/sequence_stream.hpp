@@ -1,0 +1,55 @@
+// The stream of one running sequence, from the control thread to the RPC thread that
+// started it: hop events (never dropped), the sequence's own telemetry samples (bounded:
+// when the reader falls behind, new samples are dropped and counted, so the control thread
+// never waits) and, last, the outcome.
+#pragma once
+
+#include <google/protobuf/any.pb.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <optional>
+#include <variant>
+#include <vector>
+
+#include "plant/hop_events.hpp"
+#include "server/robot_sample.hpp"
+#include "server/status_details.hpp"
+
+namespace kurmet::server {
+
+/// How a sequence ended: its response, or why it did not finish.
+struct SequenceOutcome {
+  std::optional<ServiceError> error;  // unset: it ran to its end
+  google::protobuf::Any response;     // the sequence's summary, when it ran to its end
+};
+
+class SequenceStream {
+ public:
+  using Item = std::variant<plant::HopEvent, SharedSample>;
+
+  explicit SequenceStream(std::size_t sample_capacity) : sample_capacity_(sample_capacity) {}
+
+  void PushEvent(const plant::HopEvent& event);
+  void PushSample(SharedSample sample);
+  void Finish(SequenceOutcome outcome);
+
+  /// Waits up to timeout for news; appends what is queued to *items. Returns true once the
+  /// sequence has finished and every item has been handed out (then *outcome is filled).
+  bool Wait(std::chrono::milliseconds timeout, std::vector<Item>* items, SequenceOutcome* outcome);
+  std::uint64_t samples_dropped() const;
+
+ private:
+  const std::size_t sample_capacity_;
+  mutable std::mutex mutex_;
+  std::condition_variable ready_;
+  std::deque<Item> items_;
+  std::size_t samples_queued_ = 0;
+  std::uint64_t samples_dropped_ = 0;
+  std::optional<SequenceOutcome> outcome_;
+};
+
+}  // namespace kurmet::server

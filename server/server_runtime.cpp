@@ -1,0 +1,115 @@
+#include "server/server_runtime.hpp"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/server_builder.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+
+#include "plant/plant_config.hpp"
+#include "server/operations_service.hpp"
+#include "server/robot_service.hpp"
+#include "server/sim_robot_backend.hpp"
+
+namespace kurmet::server {
+namespace {
+
+// Health service names: the whole server ("") and each service.
+constexpr const char* kHealthNames[] = {"", "kurmet.v1.RobotService",
+                                        "google.longrunning.Operations"};
+// How long in-flight calls get to finish at shutdown before they are cancelled.
+constexpr std::chrono::seconds kShutdownGrace{2};
+
+}  // namespace
+
+struct ServerRuntime::Services {
+  Services(RobotOwner& owner, TelemetryHub& hub, OperationStore& operations)
+      : robot(owner, hub, operations), operations_service(operations, owner) {}
+  RobotServiceImpl robot;
+  OperationsServiceImpl operations_service;
+};
+
+std::filesystem::path DefaultDataDir() {
+  if (const char* state = std::getenv("XDG_STATE_HOME"); state && *state) {
+    return std::filesystem::path(state) / "kurmet";
+  }
+  if (const char* home = std::getenv("HOME"); home && *home) {
+    return std::filesystem::path(home) / ".local" / "state" / "kurmet";
+  }
+  return std::filesystem::path("kurmet-state");
+}
+
+std::unique_ptr<RobotBackend> MakeBackend(const ServerOptions& options) {
+  if (options.robot == "sim") {
+    std::shared_ptr<const plant::PlantModel> model;
+    plant::IntegratorSettings integrator;
+    try {
+      const std::string path =
+          options.plant_path.empty() ? plant::DefaultPlantConfigPath() : options.plant_path;
+      model =
+          std::make_shared<const plant::PlantModel>(plant::LoadPlantModel(path, options.plant_set));
+      integrator = plant::NamedIntegrator(options.integrator);
+    } catch (const std::exception& e) {
+      throw StartupError(e.what());
+    }
+    return std::make_unique<SimRobotBackend>(std::move(model), std::move(integrator));
+  }
+  if (options.robot == "galil") {
+    throw StartupError("--robot galil: the Galil DMC-4040 link is not built yet; use --robot sim");
+  }
+  throw StartupError("--robot " + options.robot + ": unknown robot; allowed: sim");
+}
+
+ServerRuntime::ServerRuntime(const ServerOptions& options, std::unique_ptr<RobotBackend> backend) {
+  if (!backend) backend = MakeBackend(options);
+  try {
+    operations_ = std::make_unique<OperationStore>(options.data_dir);
+  } catch (const std::exception& e) {
+    throw StartupError(e.what());
+  }
+  for (const auto& problem : operations_->load_problems()) spdlog::warn("{}", problem);
+  hub_ = std::make_unique<TelemetryHub>();
+  owner_ = std::make_unique<RobotOwner>(std::move(backend), *hub_, *operations_,
+                                        RobotOwnerOptions{options.realtime, options.hold_s});
+  services_ = std::make_unique<Services>(*owner_, *hub_, *operations_);
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  if (!options.listen_address.empty()) {
+    // Plaintext: kurmetd binds loopback unless told otherwise (README, "Security").
+    builder.AddListeningPort(options.listen_address, grpc::InsecureServerCredentials(), &port_);
+  }
+  builder.RegisterService(&services_->robot);
+  builder.RegisterService(&services_->operations_service);
+  server_ = builder.BuildAndStart();
+  if (!server_ || (!options.listen_address.empty() && port_ == 0)) {
+    owner_->Shutdown();
+    throw StartupError("cannot listen on " + options.listen_address +
+                       " (address in use or not valid?)");
+  }
+  for (const char* name : kHealthNames) {
+    server_->GetHealthCheckService()->SetServingStatus(name, true);
+  }
+}
+
+ServerRuntime::~ServerRuntime() {
+  Shutdown();
+}
+
+std::shared_ptr<grpc::Channel> ServerRuntime::InProcessChannel() {
+  return server_->InProcessChannel(grpc::ChannelArguments());
+}
+
+void ServerRuntime::Shutdown() {
+  if (shut_down_) return;
+  shut_down_ = true;
+  server_->GetHealthCheckService()->Shutdown();  // every service NOT_SERVING from now on
+  owner_->Shutdown();  // the running sequence ends, motors holding; its Drop call ends
+  hub_->Close();       // telemetry streams end OK
+  server_->Shutdown(std::chrono::system_clock::now() + kShutdownGrace);
+  server_->Wait();
+}
+
+}  // namespace kurmet::server

@@ -1,0 +1,75 @@
+// Everything kurmetd runs, assembled: the operation store, the telemetry hub, the robot
+// owner with its control thread, the services (RobotService, google.longrunning.Operations,
+// grpc.health.v1, reflection) and the gRPC server. kurmetd listens on TCP; kurmetctl --local
+// and the in-process tests use the same runtime through an in-process channel.
+#pragma once
+
+#include <grpcpp/channel.h>
+#include <grpcpp/server.h>
+
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "server/robot_backend.hpp"
+#include "server/robot_owner.hpp"
+
+namespace kurmet::server {
+
+struct ServerOptions {
+  std::string listen_address = "127.0.0.1:50051";  // empty: in-process channel only
+  std::string robot = "sim";
+  std::string plant_path;  // empty: the nominal configs/plant/kurmet.yaml
+  std::vector<std::string> plant_set;
+  std::string integrator = "default";
+  std::filesystem::path data_dir;  // empty: operations kept in memory only
+  bool realtime = false;
+  double hold_s = 0.1;
+};
+
+/// Bad options (unknown robot, invalid plant, address in use): the message says which.
+class StartupError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The default --data-dir: $XDG_STATE_HOME/kurmet, else ~/.local/state/kurmet.
+std::filesystem::path DefaultDataDir();
+
+/// The backend named by options.robot ("sim"; "galil" is not built yet).
+std::unique_ptr<RobotBackend> MakeBackend(const ServerOptions& options);
+
+class ServerRuntime {
+ public:
+  /// Builds and starts everything. backend: a ready backend (tests); null: MakeBackend().
+  /// Throws StartupError.
+  explicit ServerRuntime(const ServerOptions& options,
+                         std::unique_ptr<RobotBackend> backend = nullptr);
+  ~ServerRuntime();
+  ServerRuntime(const ServerRuntime&) = delete;
+  ServerRuntime& operator=(const ServerRuntime&) = delete;
+
+  /// The TCP port bound (0 without a listen address): --listen HOST:0 picks a free one.
+  int port() const { return port_; }
+  std::shared_ptr<grpc::Channel> InProcessChannel();
+
+  /// The orderly stop: health NOT_SERVING, the running sequence stopped with the motors
+  /// holding, telemetry streams finished, then the server shut down. Idempotent.
+  void Shutdown();
+
+  RobotOwner& owner() { return *owner_; }
+
+ private:
+  struct Services;
+  std::unique_ptr<OperationStore> operations_;
+  std::unique_ptr<TelemetryHub> hub_;
+  std::unique_ptr<RobotOwner> owner_;
+  std::unique_ptr<Services> services_;
+  std::unique_ptr<grpc::Server> server_;
+  int port_ = 0;
+  bool shut_down_ = false;
+};
+
+}  // namespace kurmet::server

@@ -1,0 +1,63 @@
+// Errors the service returns: a canonical gRPC code with exactly one google.rpc.ErrorInfo
+// detail (AIP-193), carried in the standard grpc-status-details-bin trailer so that any gRPC
+// client can decode the reason and its metadata.
+#pragma once
+
+#include <grpcpp/support/status.h>
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "google/rpc/status.pb.h"
+
+namespace kurmet::server {
+
+/// ErrorInfo.domain of every error this service reports.
+inline constexpr char kErrorDomain[] = "kurmet.v1";
+
+/// ErrorInfo.reason values (UPPER_SNAKE, stable: clients may branch on them).
+namespace reason {
+inline constexpr char kFieldOutOfRange[] = "FIELD_OUT_OF_RANGE";
+inline constexpr char kUnknownEnumValue[] = "UNKNOWN_ENUM_VALUE";
+inline constexpr char kUnsupportedByBackend[] = "UNSUPPORTED_BY_BACKEND";
+inline constexpr char kRobotBusy[] = "ROBOT_BUSY";
+inline constexpr char kStopped[] = "STOPPED";
+inline constexpr char kClientCancelled[] = "CLIENT_CANCELLED";
+inline constexpr char kDeadlineExceeded[] = "DEADLINE_EXCEEDED";
+inline constexpr char kServerShuttingDown[] = "SERVER_SHUTTING_DOWN";
+inline constexpr char kRobotFault[] = "ROBOT_FAULT";
+inline constexpr char kServerRestarted[] = "SERVER_RESTARTED";
+inline constexpr char kOperationNotFound[] = "OPERATION_NOT_FOUND";
+inline constexpr char kOperationRunning[] = "OPERATION_RUNNING";
+}  // namespace reason
+
+/// A request the service refuses or a sequence that did not finish; domain kErrorDomain.
+struct ServiceError {
+  grpc::StatusCode code = grpc::StatusCode::UNKNOWN;
+  std::string reason;
+  std::string message;
+  std::map<std::string, std::string> metadata;  // every variable the message mentions
+};
+
+/// google.rpc.Status{code, message, details = [ErrorInfo]}: what Operation.error holds.
+google::rpc::Status ToRpcStatus(const ServiceError& error);
+/// The same as a grpc::Status, the ErrorInfo in its binary details.
+grpc::Status ToGrpcStatus(const ServiceError& error);
+/// Reads back what ToRpcStatus wrote (an Operation loaded from disk, a client's view).
+ServiceError FromRpcStatus(const google::rpc::Status& status);
+
+/// INVALID_ARGUMENT / FIELD_OUT_OF_RANGE from plant::CheckDropSettings-style problems
+/// ("field: value is outside the allowed range [lo, hi] unit"): metadata "field" is the
+/// first field at fault, "fields" all of them; the message lists every problem.
+std::optional<ServiceError> InvalidArgumentFromProblems(const std::vector<std::string>& problems);
+
+/// INVALID_ARGUMENT naming one field.
+ServiceError InvalidField(const std::string& field, const std::string& reason_code,
+                          const std::string& message);
+
+/// "INVALID_ARGUMENT", "ABORTED", ...: the canonical name of a code.
+const char* StatusCodeName(grpc::StatusCode code);
+
+}  // namespace kurmet::server
