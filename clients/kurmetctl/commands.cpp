@@ -1,0 +1,357 @@
+#include "clients/kurmetctl/commands.hpp"
+
+#include <google/longrunning/operations.grpc.pb.h>
+#include <google/protobuf/util/json_util.h>
+#include <grpcpp/client_context.h>
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "clients/kurmetctl/client_errors.hpp"
+#include "clients/kurmetctl/telemetry_csv.hpp"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "kurmet/v1/robot_service.grpc.pb.h"
+
+namespace kurmet::ctl {
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitError = 1;
+
+std::mutex interrupt_mutex;
+grpc::ClientContext* interrupt_context = nullptr;
+std::atomic<bool> interrupt_fired{false};
+
+void SetDeadline(grpc::ClientContext& context, double seconds) {
+  context.set_deadline(std::chrono::system_clock::now() +
+                       std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                           std::chrono::duration<double>(seconds)));
+}
+
+int ReportError(const char* command, const GlobalOptions& g, const grpc::Status& status) {
+  const RpcError error = DescribeStatus(status);
+  std::cerr << "kurmetctl " << command << ": " << FormatError(error);
+  if (status.error_code() == grpc::StatusCode::UNAVAILABLE && !g.local) {
+    std::cerr << " (is kurmetd running at " << g.server << "?)";
+  }
+  std::cerr << "\n";
+  if (g.json) std::cout << ErrorJson(error) << "\n";
+  return kExitError;
+}
+
+std::string Lower(std::string name, const std::string& prefix) {
+  if (name.rfind(prefix, 0) == 0) name = name.substr(prefix.size());
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return name;
+}
+
+std::string StateName(v1::MotionState s) {
+  return Lower(v1::MotionState_Name(s), "MOTION_STATE_");
+}
+std::string KindName(v1::SequenceKind k) {
+  return Lower(v1::SequenceKind_Name(k), "SEQUENCE_KIND_");
+}
+// The kurmet-sim spelling: touchdown, liftoff, tof.
+std::string EventName(v1::HopEventKind k) {
+  return Lower(v1::HopEventKind_Name(k), "HOP_EVENT_KIND_");
+}
+
+}  // namespace
+
+void Interrupt::Register(grpc::ClientContext* context) {
+  std::lock_guard lock(interrupt_mutex);
+  interrupt_context = context;
+  if (interrupt_fired) context->TryCancel();
+}
+
+void Interrupt::Unregister() {
+  std::lock_guard lock(interrupt_mutex);
+  interrupt_context = nullptr;
+}
+
+void Interrupt::Fire() {
+  std::lock_guard lock(interrupt_mutex);
+  interrupt_fired = true;
+  if (interrupt_context) interrupt_context->TryCancel();
+}
+
+bool Interrupt::fired() {
+  return interrupt_fired;
+}
+
+int RunStatus(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g) {
+  auto stub = v1::RobotService::NewStub(channel);
+  grpc::ClientContext context;
+  SetDeadline(context, g.timeout_s);
+  v1::RobotStatus status;
+  const grpc::Status rpc = stub->GetStatus(&context, v1::GetStatusRequest{}, &status);
+  if (!rpc.ok()) return ReportError("status", g, rpc);
+  if (g.json) {
+    nlohmann::json j;
+    j["backend"] = status.backend();
+    j["connected"] = status.connected();
+    j["motion_state"] = StateName(status.motion_state());
+    j["control_period_s"] = status.control_period_s();
+    j["integrator"] = status.integrator();
+    j["realtime"] = status.realtime();
+    j["current_sequence"] = nullptr;
+    if (status.has_current_sequence()) {
+      const auto& s = status.current_sequence();
+      j["current_sequence"] = {
+          {"operation", s.operation()}, {"kind", KindName(s.kind())}, {"t_s", s.t_s()}};
+    }
+    j["last_fault"] = nullptr;
+    if (status.has_last_fault()) {
+      const auto& f = status.last_fault();
+      j["last_fault"] = {{"message", f.message()}, {"operation", f.operation()}, {"t_s", f.t_s()}};
+    }
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << "backend:      " << status.backend()
+            << (status.connected() ? " (connected)" : " (NOT connected)") << "\n";
+  if (!status.integrator().empty()) {
+    std::cout << "integrator:   " << status.integrator() << (status.realtime() ? ", real time" : "")
+              << "\n";
+  }
+  std::cout << "motion state: " << StateName(status.motion_state()) << "\n";
+  if (status.has_current_sequence()) {
+    const auto& s = status.current_sequence();
+    std::cout << "sequence:     " << s.operation() << " (" << KindName(s.kind())
+              << ") at t = " << std::fixed << std::setprecision(3) << s.t_s() << " s\n";
+  }
+  if (status.has_last_fault()) {
+    const auto& f = status.last_fault();
+    std::cout << "last fault:   " << f.message() << " (" << f.operation() << ", t = " << std::fixed
+              << std::setprecision(3) << f.t_s() << " s)\n";
+  }
+  return kExitOk;
+}
+
+int RunHealth(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
+              const std::string& service) {
+  auto stub = grpc::health::v1::Health::NewStub(channel);
+  grpc::ClientContext context;
+  SetDeadline(context, g.timeout_s);
+  grpc::health::v1::HealthCheckRequest request;
+  request.set_service(service);
+  grpc::health::v1::HealthCheckResponse response;
+  const grpc::Status rpc = stub->Check(&context, request, &response);
+  if (!rpc.ok()) return ReportError("health", g, rpc);
+  const std::string status =
+      grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
+  if (g.json) {
+    std::cout << nlohmann::json{{"service", service}, {"status", status}}.dump(2) << "\n";
+  } else {
+    std::cout << (service.empty() ? "server" : service) << ": " << status << "\n";
+  }
+  return response.status() == grpc::health::v1::HealthCheckResponse::SERVING ? kExitOk : kExitError;
+}
+
+int RunDrop(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
+            const DropCommandOptions& o) {
+  v1::DropRequest request;
+  // Only what the user gave: the server fills in the defaults (the same as kurmet-sim's).
+  if (o.height_set) request.set_torso_height_m(o.settings.torso_height_m);
+  if (o.thigh_set) request.set_thigh_deg(o.settings.thigh_deg);
+  if (o.shank_set) request.set_shank_deg(o.settings.shank_deg);
+  if (o.duration_set) request.set_duration_s(o.settings.duration_s);
+  std::ofstream csv;
+  if (!o.csv_path.empty()) {
+    csv.open(o.csv_path);
+    if (!csv) {
+      std::cerr << "kurmetctl drop: cannot write " << o.csv_path << "\n";
+      return kExitError;
+    }
+    csv << std::setprecision(10);
+    plant::WriteCsvHeader(csv);
+    request.set_telemetry_decimation(1);
+    request.set_telemetry_source(v1::TELEMETRY_SOURCE_GROUND_TRUTH);
+  }
+  const double duration_s =
+      o.duration_set ? o.settings.duration_s : plant::DropSettings{}.duration_s;
+  grpc::ClientContext context;
+  SetDeadline(context,
+              o.deadline_s > 0
+                  ? o.deadline_s
+                  : 60.0 + 4.0 * (std::isfinite(duration_s) ? std::max(0.0, duration_s) : 0.0));
+  Interrupt::Register(&context);
+  auto stub = v1::RobotService::NewStub(channel);
+  auto reader = stub->Drop(&context, request);
+  v1::DropUpdate update;
+  std::string operation;
+  std::optional<v1::DropSummary> summary;
+  while (reader->Read(&update)) {
+    switch (update.update_case()) {
+      case v1::DropUpdate::kOperation:
+        operation = update.operation().name();
+        break;
+      case v1::DropUpdate::kSample:
+        if (csv.is_open()) plant::WriteCsvRow(csv, ToPlantSample(update.sample()));
+        break;
+      case v1::DropUpdate::kSummary:
+        summary = update.summary();
+        break;
+      default:
+        break;  // events arrive again in the summary
+    }
+  }
+  const grpc::Status rpc = reader->Finish();
+  Interrupt::Unregister();
+  if (!rpc.ok()) return ReportError("drop", g, rpc);
+  if (!summary) {
+    std::cerr << "kurmetctl drop: the server ended the call without a summary\n";
+    return kExitError;
+  }
+  if (summary->samples_dropped() > 0) {
+    std::cerr << "kurmetctl drop: warning: " << summary->samples_dropped()
+              << " trajectory samples were dropped (the client read too slowly)\n";
+  }
+  if (g.json) {
+    // The shape of `kurmet-sim drop --json`.
+    nlohmann::json j;
+    j["events"] = nlohmann::json::array();
+    for (const auto& e : summary->events()) {
+      j["events"].push_back({{"kind", EventName(e.kind())},
+                             {"t_s", e.t_s()},
+                             {"torso_height_m", e.torso_height_m()}});
+    }
+    j["settled_torso_height_m"] = summary->settled_torso_height_m();
+    j["integrator"] = summary->integrator();
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << "drop test " << operation << ": " << std::fixed << std::setprecision(3)
+            << summary->duration_s() << " s";
+  if (!summary->integrator().empty())
+    std::cout << " with integrator '" << summary->integrator() << "'";
+  std::cout << "\n\n  event        t (s)   torso height (m)\n";
+  for (const auto& e : summary->events()) {
+    std::cout << "  " << std::left << std::setw(10) << EventName(e.kind()) << std::right
+              << std::setw(8) << std::setprecision(4) << e.t_s() << std::setw(13)
+              << e.torso_height_m() << "\n";
+  }
+  std::cout << "\nsettled torso height: " << std::setprecision(4)
+            << summary->settled_torso_height_m() << " m\n";
+  if (csv.is_open()) std::cout << "trajectory written to " << o.csv_path << "\n";
+  return kExitOk;
+}
+
+int RunTelemetry(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
+                 const TelemetryCommandOptions& o) {
+  v1::StreamTelemetryRequest request;
+  request.set_rate_hz(o.rate_hz);
+  if (o.source == "ground-truth") request.set_source(v1::TELEMETRY_SOURCE_GROUND_TRUTH);
+  if (o.source == "sensors") request.set_source(v1::TELEMETRY_SOURCE_SENSORS);
+  std::ofstream file;
+  std::ostream* out = &std::cout;
+  if (!o.csv_path.empty()) {
+    file.open(o.csv_path);
+    if (!file) {
+      std::cerr << "kurmetctl telemetry: cannot write " << o.csv_path << "\n";
+      return kExitError;
+    }
+    out = &file;
+  }
+  *out << std::setprecision(10);
+  WriteTelemetryCsvHeader(*out);
+  out->flush();
+  grpc::ClientContext context;
+  if (o.duration_s > 0) SetDeadline(context, o.duration_s);
+  Interrupt::Register(&context);
+  auto stub = v1::RobotService::NewStub(channel);
+  auto reader = stub->StreamTelemetry(&context, request);
+  v1::TelemetrySample sample;
+  long count = 0;
+  std::uint64_t dropped = 0;
+  while (reader->Read(&sample)) {
+    WriteTelemetryCsvRow(*out, sample);
+    dropped = sample.samples_dropped();
+    if (o.max_samples > 0 && ++count >= o.max_samples) {
+      context.TryCancel();
+      break;
+    }
+  }
+  out->flush();
+  const grpc::Status rpc = reader->Finish();
+  Interrupt::Unregister();
+  // Ending the stream is how this command ends: Ctrl-C, --duration, --max-samples.
+  const bool ended_by_us =
+      Interrupt::fired() || (o.max_samples > 0 && count >= o.max_samples) ||
+      (o.duration_s > 0 && rpc.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED);
+  if (!rpc.ok() && !ended_by_us) return ReportError("telemetry", g, rpc);
+  if (dropped > 0) std::cerr << "kurmetctl telemetry: " << dropped << " samples were dropped\n";
+  return kExitOk;
+}
+
+int RunStop(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g) {
+  auto stub = v1::RobotService::NewStub(channel);
+  grpc::ClientContext context;
+  SetDeadline(context, g.timeout_s);
+  v1::StopResponse response;
+  const grpc::Status rpc = stub->Stop(&context, v1::StopRequest{}, &response);
+  if (!rpc.ok()) return ReportError("stop", g, rpc);
+  if (g.json) {
+    std::cout << nlohmann::json{{"was_running", response.was_running()},
+                                {"operation", response.operation()}}
+                     .dump(2)
+              << "\n";
+  } else if (response.was_running()) {
+    std::cout << "stopped " << response.operation() << "; motors holding, robot idle\n";
+  } else {
+    std::cout << "nothing was running; robot idle\n";
+  }
+  return kExitOk;
+}
+
+int RunOperations(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
+                  const std::string& name, bool wait) {
+  auto stub = google::longrunning::Operations::NewStub(channel);
+  grpc::ClientContext context;
+  SetDeadline(context, g.timeout_s);
+  google::protobuf::util::JsonPrintOptions print;
+  print.add_whitespace = true;
+  print.preserve_proto_field_names = true;
+  std::string text;
+  if (name.empty()) {
+    google::longrunning::ListOperationsRequest request;
+    google::longrunning::ListOperationsResponse response;
+    const grpc::Status rpc = stub->ListOperations(&context, request, &response);
+    if (!rpc.ok()) return ReportError("operations", g, rpc);
+    if (g.json) {
+      (void)google::protobuf::util::MessageToJsonString(response, &text, print);
+      std::cout << text;
+      return kExitOk;
+    }
+    for (const auto& op : response.operations()) {
+      std::cout << op.name() << "  "
+                << (!op.done()       ? "running"
+                    : op.has_error() ? "ended: " + op.error().message()
+                                     : "done")
+                << "\n";
+    }
+    return kExitOk;
+  }
+  google::longrunning::Operation operation;
+  grpc::Status rpc;
+  if (wait) {
+    google::longrunning::WaitOperationRequest request;
+    request.set_name(name);
+    request.mutable_timeout()->set_seconds(static_cast<std::int64_t>(g.timeout_s));
+    rpc = stub->WaitOperation(&context, request, &operation);
+  } else {
+    google::longrunning::GetOperationRequest request;
+    request.set_name(name);
+    rpc = stub->GetOperation(&context, request, &operation);
+  }
+  if (!rpc.ok()) return ReportError("operations", g, rpc);
+  (void)google::protobuf::util::MessageToJsonString(operation, &text, print);
+  std::cout << text;
+  return kExitOk;
+}
+
+}  // namespace kurmet::ctl

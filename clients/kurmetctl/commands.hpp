@@ -1,0 +1,62 @@
+// The kurmetctl commands, each over a gRPC channel: a TCP channel to kurmetd, or the
+// in-process channel of a ServerRuntime (--local). They print to stdout, report errors on
+// stderr and return the exit code (0 ok, 1 error from the server).
+#pragma once
+
+#include <grpcpp/channel.h>
+
+#include <atomic>
+#include <optional>
+#include <string>
+
+#include "plant/drop_test.hpp"
+
+namespace kurmet::ctl {
+
+struct GlobalOptions {
+  std::string server = "127.0.0.1:50051";
+  bool local = false;
+  bool json = false;
+  double timeout_s = 10;  // deadline of unary calls
+};
+
+/// Cancellation from Ctrl-C: the command registers its call, the signal thread cancels it.
+class Interrupt {
+ public:
+  static void Register(grpc::ClientContext* context);
+  static void Unregister();
+  /// Called by the signal thread.
+  static void Fire();
+  static bool fired();
+};
+
+int RunStatus(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g);
+int RunHealth(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
+              const std::string& service);
+
+struct DropCommandOptions {
+  plant::DropSettings settings;
+  bool height_set = false, thigh_set = false, shank_set = false, duration_set = false;
+  std::string csv_path;
+  double deadline_s = 0;  // 0: 60 s + 4 x duration
+};
+int RunDrop(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
+            const DropCommandOptions& o);
+
+struct TelemetryCommandOptions {
+  double rate_hz = 100;
+  std::string csv_path;  // empty: stdout
+  std::string source = "default";
+  double duration_s = 0;  // 0: until Ctrl-C
+  long max_samples = 0;   // 0: unlimited
+};
+int RunTelemetry(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
+                 const TelemetryCommandOptions& o);
+
+int RunStop(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g);
+
+/// `operations` (list) or `operations NAME` (one record), optionally waiting for it.
+int RunOperations(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
+                  const std::string& name, bool wait);
+
+}  // namespace kurmet::ctl

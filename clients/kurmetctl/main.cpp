@@ -1,0 +1,159 @@
+// kurmetctl: drives kurmetd over gRPC (README "kurmetctl"). With --local no server process
+// is needed: the same services run in this process behind an in-process channel, on the
+// simulated robot, so every command also works offline and in tests.
+//
+// Exit codes: 0 success, 1 an error from the server (its code, reason and message are
+// printed), 2 bad usage.
+#include <grpcpp/create_channel.h>
+#include <grpcpp/security/credentials.h>
+#include <pthread.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <iostream>
+#include <thread>
+
+#include "clients/kurmetctl/commands.hpp"
+#include "server/server_runtime.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitUsage = 2;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace kurmet;
+  ctl::GlobalOptions global;
+  server::ServerOptions local;  // --local only
+  local.listen_address.clear();
+  local.data_dir.clear();
+  std::string local_log_level = "warn";
+
+  CLI::App app{
+      "kurmetctl: drive the kurmet server (kurmetd), or run its services in-process "
+      "with --local"};
+  app.require_subcommand(1);
+  app.fallthrough();  // global options may come after the command too
+  app.add_option("--server", global.server, "kurmetd address, HOST:PORT")->capture_default_str();
+  app.add_flag("--local", global.local,
+               "No server process: run the services in-process on the simulated robot");
+  app.add_flag("--json", global.json, "Machine-readable output on stdout");
+  app.add_option("--timeout", global.timeout_s, "Deadline of short calls (s)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--plant", local.plant_path, "With --local: plant configuration (YAML)");
+  app.add_option("--plant-set", local.plant_set,
+                 "With --local: override a plant parameter, dotted.key=value (repeatable)");
+  app.add_option("--integrator", local.integrator, "With --local: integrator configuration")
+      ->capture_default_str();
+  app.add_flag("--realtime", local.realtime, "With --local: pace the robot to the wall clock");
+  app.add_option("--data-dir", local.data_dir,
+                 "With --local: keep operation records here (default: in memory only)");
+  app.add_option("--local-log-level", local_log_level,
+                 "With --local: log level of the in-process server (stderr)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+
+  CLI::App* status_cmd = app.add_subcommand(
+      "status", "Backend, connection, motion state, running sequence, last fault");
+  std::string health_service;
+  CLI::App* health_cmd = app.add_subcommand("health", "gRPC health check (grpc.health.v1)");
+  health_cmd->add_option("--service", health_service, "Service name (default: the whole server)");
+
+  ctl::DropCommandOptions drop;
+  CLI::App* drop_cmd = app.add_subcommand(
+      "drop", "Drop test of Sec. 2.5.2 on the server's robot: held, posed, released at t = 0");
+  drop_cmd->add_option("--height", drop.settings.torso_height_m, "Torso height at release (m)")
+      ->capture_default_str();
+  drop_cmd->add_option("--thigh-deg", drop.settings.thigh_deg, "Thigh link angle (deg)")
+      ->capture_default_str();
+  drop_cmd->add_option("--shank-deg", drop.settings.shank_deg, "Shank link angle (deg)")
+      ->capture_default_str();
+  drop_cmd->add_option("--duration", drop.settings.duration_s, "Robot time to run (s)")
+      ->capture_default_str();
+  drop_cmd->add_option(
+      "--csv", drop.csv_path,
+      "Write the trajectory (one row per ms, the kurmet-sim columns) to this file");
+  drop_cmd->add_option("--deadline", drop.deadline_s,
+                       "Deadline of the call (s; default 60 + 4 x duration)");
+
+  ctl::TelemetryCommandOptions telemetry;
+  CLI::App* telemetry_cmd = app.add_subcommand(
+      "telemetry", "Stream samples of the robot while anything runs, as CSV, until Ctrl-C");
+  telemetry_cmd->add_option("--rate-hz", telemetry.rate_hz, "Samples per second, (0, 1000]")
+      ->capture_default_str();
+  telemetry_cmd->add_option("--csv", telemetry.csv_path, "Write to this file (default: stdout)");
+  telemetry_cmd->add_option("--source", telemetry.source, "default, ground-truth or sensors")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"default", "ground-truth", "sensors"}));
+  telemetry_cmd->add_option("--duration", telemetry.duration_s,
+                            "Stop after this many wall-clock seconds (default: until Ctrl-C)");
+  telemetry_cmd->add_option("--max-samples", telemetry.max_samples,
+                            "Stop after this many samples (default: no limit)");
+
+  CLI::App* stop_cmd = app.add_subcommand(
+      "stop", "End the running sequence: motors hold, then the robot reports idle");
+
+  std::string operation_name;
+  bool operation_wait = false;
+  CLI::App* operations_cmd = app.add_subcommand(
+      "operations", "List the operations (sequences run), or show one (google.longrunning)");
+  operations_cmd->add_option("name", operation_name, "operations/...: show this one");
+  operations_cmd->add_flag("--wait", operation_wait, "Wait (up to --timeout) until it is done");
+
+  try {
+    app.parse(argc, argv);
+    drop.height_set = drop_cmd->count("--height") > 0;
+    drop.thigh_set = drop_cmd->count("--thigh-deg") > 0;
+    drop.shank_set = drop_cmd->count("--shank-deg") > 0;
+    drop.duration_set = drop_cmd->count("--duration") > 0;
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+
+  // Ctrl-C cancels the call in flight (a drop then ends with the motors holding).
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  std::thread([signals] {
+    int signal_number = 0;
+    sigwait(&signals, &signal_number);
+    ctl::Interrupt::Fire();
+  }).detach();
+
+  std::unique_ptr<server::ServerRuntime> runtime;
+  std::shared_ptr<grpc::Channel> channel;
+  if (global.local) {
+    // stdout is the command's output (--json): the in-process server logs on stderr.
+    spdlog::set_default_logger(spdlog::stderr_color_mt("kurmetctl"));
+    spdlog::set_level(spdlog::level::from_str(local_log_level));
+    spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %l kurmetctl --local: %v");
+    try {
+      runtime = std::make_unique<server::ServerRuntime>(local);
+    } catch (const std::exception& e) {
+      std::cerr << "kurmetctl: " << e.what() << "\n";
+      return kExitUsage;
+    }
+    channel = runtime->InProcessChannel();
+  } else {
+    channel = grpc::CreateChannel(global.server, grpc::InsecureChannelCredentials());
+  }
+
+  int code = kExitOk;
+  if (status_cmd->parsed()) code = ctl::RunStatus(channel, global);
+  if (health_cmd->parsed()) code = ctl::RunHealth(channel, global, health_service);
+  if (drop_cmd->parsed()) code = ctl::RunDrop(channel, global, drop);
+  if (telemetry_cmd->parsed()) code = ctl::RunTelemetry(channel, global, telemetry);
+  if (stop_cmd->parsed()) code = ctl::RunStop(channel, global);
+  if (operations_cmd->parsed())
+    code = ctl::RunOperations(channel, global, operation_name, operation_wait);
+  if (runtime) runtime->Shutdown();
+  return code;
+}
