@@ -62,6 +62,29 @@ StopReason CallEndReason(const grpc::ServerContext& context) {
 
 }  // namespace
 
+class RobotServiceImpl::StreamGuard {
+ public:
+  explicit StreamGuard(RobotServiceImpl& service) : service_(service) {
+    std::lock_guard lock(service_.streams_mutex_);
+    ++service_.active_streams_;
+  }
+  ~StreamGuard() {
+    {
+      std::lock_guard lock(service_.streams_mutex_);
+      --service_.active_streams_;
+    }
+    service_.streams_ended_.notify_all();
+  }
+
+ private:
+  RobotServiceImpl& service_;
+};
+
+bool RobotServiceImpl::WaitForStreamsToEnd(std::chrono::system_clock::time_point deadline) {
+  std::unique_lock lock(streams_mutex_);
+  return streams_ended_.wait_until(lock, deadline, [&] { return active_streams_ == 0; });
+}
+
 grpc::Status RobotServiceImpl::GetStatus(grpc::ServerContext* context,
                                          const v1::GetStatusRequest* /*request*/,
                                          v1::RobotStatus* response) {
@@ -73,6 +96,7 @@ grpc::Status RobotServiceImpl::GetStatus(grpc::ServerContext* context,
 grpc::Status RobotServiceImpl::Drop(grpc::ServerContext* context, const v1::DropRequest* request,
                                     grpc::ServerWriter<v1::DropUpdate>* writer) {
   RequestLog log("Drop", context);
+  const StreamGuard guard(*this);
   std::string note;
   const grpc::Status status = RunDrop(context, *request, writer, &note);
   return log.Done(status, note);
@@ -156,6 +180,7 @@ grpc::Status RobotServiceImpl::StreamTelemetry(grpc::ServerContext* context,
                                                const v1::StreamTelemetryRequest* request,
                                                grpc::ServerWriter<v1::TelemetrySample>* writer) {
   RequestLog log("StreamTelemetry", context);
+  const StreamGuard guard(*this);
   std::string note;
   const grpc::Status status = RunTelemetry(context, *request, writer, &note);
   return log.Done(status, note);
@@ -177,6 +202,8 @@ grpc::Status RobotServiceImpl::RunTelemetry(grpc::ServerContext* context,
   }
   const long decimation = std::max(1L, std::lround(max_rate_hz / request.rate_hz()));
   auto subscription = hub_.Subscribe(decimation, NeedsFor(source), kTelemetrySampleCapacity);
+  // Tells the client the stream is established (subscribed) before any sample exists.
+  writer->SendInitialMetadata();
   std::uint64_t sent = 0;
   std::uint64_t dropped = 0;
   for (;;) {

@@ -3,6 +3,10 @@
 // produces, and never touch the robot themselves.
 #pragma once
 
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+
 #include "kurmet/v1/robot_service.grpc.pb.h"
 #include "server/operations.hpp"
 #include "server/robot_owner.hpp"
@@ -25,15 +29,26 @@ class RobotServiceImpl final : public v1::RobotService::Service {
   grpc::Status Stop(grpc::ServerContext* context, const v1::StopRequest* request,
                     v1::StopResponse* response) override;
 
+  /// Waits until every streaming handler has returned (after the owner has stopped and the
+  /// hub has closed, at shutdown), so that their final status is on its way before the
+  /// server tears the transports down. False at the deadline.
+  bool WaitForStreamsToEnd(std::chrono::system_clock::time_point deadline);
+
  private:
   grpc::Status RunDrop(grpc::ServerContext* context, const v1::DropRequest& request,
                        grpc::ServerWriter<v1::DropUpdate>* writer, std::string* note);
   grpc::Status RunTelemetry(grpc::ServerContext* context, const v1::StreamTelemetryRequest& request,
                             grpc::ServerWriter<v1::TelemetrySample>* writer, std::string* note);
 
+  // Counts a streaming handler while it runs.
+  class StreamGuard;
+
   RobotOwner& owner_;
   TelemetryHub& hub_;
   OperationStore& operations_;
+  std::mutex streams_mutex_;
+  std::condition_variable streams_ended_;
+  int active_streams_ = 0;
 };
 
 }  // namespace kurmet::server

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdlib>
+#include <thread>
 
 #include "plant/plant_config.hpp"
 #include "server/operations_service.hpp"
@@ -20,6 +21,8 @@ constexpr const char* kHealthNames[] = {"", "kurmet.v1.RobotService",
                                         "google.longrunning.Operations"};
 // How long in-flight calls get to finish at shutdown before they are cancelled.
 constexpr std::chrono::seconds kShutdownGrace{2};
+// After the last stream handler returned, before the transports close (see Shutdown).
+constexpr std::chrono::milliseconds kStatusLinger{200};
 
 }  // namespace
 
@@ -108,7 +111,15 @@ void ServerRuntime::Shutdown() {
   server_->GetHealthCheckService()->Shutdown();  // every service NOT_SERVING from now on
   owner_->Shutdown();  // the running sequence ends, motors holding; its Drop call ends
   hub_->Close();       // telemetry streams end OK
-  server_->Shutdown(std::chrono::system_clock::now() + kShutdownGrace);
+  const auto deadline = std::chrono::system_clock::now() + kShutdownGrace;
+  // Let the streams send their final status before the transports close. A handler that
+  // has returned has not yet delivered its status: gRPC 1.51's in-process transport, torn
+  // down at once, reports UNAVAILABLE "Transport closed" to a client whose stream ended OK
+  // (seen in tests/server/in_process_test.cpp). The sync API has no "status sent" hook,
+  // so the runtime waits for the handlers and then lingers briefly.
+  services_->robot.WaitForStreamsToEnd(deadline);
+  std::this_thread::sleep_for(kStatusLinger);
+  server_->Shutdown(deadline);
   server_->Wait();
 }
 

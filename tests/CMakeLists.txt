@@ -3,4 +3,5 @@
 include(GoogleTest)
 add_subdirectory(plant)
 add_subdirectory(control)
+add_subdirectory(server)
 add_subdirectory(clients)

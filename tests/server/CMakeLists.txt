@@ -1,0 +1,36 @@
+# tests/server: the service layer.
+#
+# kurmet_server_loopback_tests: a real kurmetd process started on 127.0.0.1 port 0 per test,
+#   reached over TCP; runs the shared contract (service_contract_test.cpp) plus reflection,
+#   SIGTERM and start-up errors. It links the generated protos and the plant only, never
+#   kurmet_server: the reflection client stubs must not share a binary with
+#   libgrpc++_reflection (duplicate descriptors abort at start-up).
+# kurmet_server_tests: the same contract in-process (ServerRuntime + in-process channel,
+#   as kurmetctl --local), plus the units (telemetry hub, sequence stream, operation store,
+#   error details) and fault injection through a test backend.
+# Every test here is fast: drops are short, or paced to the wall clock and stopped early.
+add_library(kurmet_server_test_support STATIC client_support.cpp temporary_directory.cpp)
+target_include_directories(kurmet_server_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(kurmet_server_test_support PUBLIC kurmet_proto kurmet_plant
+                      PRIVATE kurmet_warnings)
+
+add_executable(kurmet_server_loopback_tests service_contract_test.cpp loopback_target.cpp
+               loopback_test.cpp kurmetd_process.cpp)
+target_compile_definitions(kurmet_server_loopback_tests PRIVATE
+                           KURMET_KURMETD_PATH="$<TARGET_FILE:kurmetd>")
+add_dependencies(kurmet_server_loopback_tests kurmetd)
+target_link_libraries(kurmet_server_loopback_tests PRIVATE kurmet_server_test_support
+                      kurmet_reflection_client_proto kurmet_warnings GTest::gtest_main)
+gtest_discover_tests(kurmet_server_loopback_tests
+  TEST_PREFIX "server.loopback."
+  PROPERTIES LABELS fast TIMEOUT 300
+  DISCOVERY_TIMEOUT 60)
+
+add_executable(kurmet_server_tests service_contract_test.cpp in_process_target.cpp
+               in_process_test.cpp server_units_test.cpp)
+target_link_libraries(kurmet_server_tests PRIVATE kurmet_server_test_support kurmet_server
+                      kurmet_warnings GTest::gtest_main)
+gtest_discover_tests(kurmet_server_tests
+  TEST_PREFIX "server.in_process."
+  PROPERTIES LABELS fast TIMEOUT 300
+  DISCOVERY_TIMEOUT 60)
