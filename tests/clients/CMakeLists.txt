@@ -41,3 +41,15 @@ kurmet_sim_test(bench_rejects_unknown_scenario fast bad-input scenario -- bench 
 
 # kurmet-sim bench: measures (a few seconds: the reference and baseline runs included).
 kurmet_sim_test(bench_json long bench-json)
+
+# kurmetctl and the Python lab example against a real kurmetd (check_kurmetctl.py).
+set(ctl_check ${CMAKE_CURRENT_SOURCE_DIR}/check_kurmetctl.py)
+foreach(check local-vs-server drop-csv exit-codes status-stop stop-mid-drop telemetry python-example)
+  string(REPLACE "-" "_" name ${check})
+  add_test(NAME clients.kurmetctl.${name}
+           COMMAND ${KURMET_SYSTEM_PYTHON3} ${ctl_check} --bin $<TARGET_FILE_DIR:kurmetctl>
+                   --python-example ${PROJECT_SOURCE_DIR}/clients/python/kurmet_drop_to_csv.py
+                   --stubs ${CMAKE_BINARY_DIR}/python ${check}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(clients.kurmetctl.${name} PROPERTIES LABELS fast TIMEOUT 300)
+endforeach()

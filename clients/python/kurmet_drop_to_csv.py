@@ -1,0 +1,103 @@
+#!/usr/bin/python3
+"""A small lab script: connect to kurmetd, run a drop test, write its events as CSV.
+
+    /usr/bin/python3 clients/python/kurmet_drop_to_csv.py --server 127.0.0.1:50051 \
+        --height 0.6 --duration 3 --out drop_events.csv
+
+It uses Debian's python3-grpcio and python3-protobuf, which belong to Debian's own
+interpreter (/usr/bin/python3; another python3 may come first on PATH), and the stubs that
+the build generates from proto/ with protoc and grpc_python_plugin into build/python
+(--stubs, or the KURMET_PYTHON_STUBS environment variable).
+
+Exit codes: 0 success, 1 an error from the server (code, ErrorInfo reason and message are
+printed), 2 bad usage.
+"""
+
+import argparse
+import csv
+import os
+import sys
+
+DEFAULT_STUBS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "build",
+                             "python")
+
+
+def parse_args():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--server", default="127.0.0.1:50051", help="kurmetd address HOST:PORT")
+    p.add_argument("--height", type=float, help="torso height at release (m)")
+    p.add_argument("--thigh-deg", type=float, help="thigh link angle (deg)")
+    p.add_argument("--shank-deg", type=float, help="shank link angle (deg)")
+    p.add_argument("--duration", type=float, help="robot time to run (s)")
+    p.add_argument("--out", required=True, help="CSV file for the events")
+    p.add_argument("--timeout", type=float, default=120.0, help="deadline of the call (s)")
+    p.add_argument("--stubs", default=os.environ.get("KURMET_PYTHON_STUBS", DEFAULT_STUBS),
+                   help="directory of the generated Python stubs (build/python)")
+    return p.parse_args()
+
+
+def error_info(rpc_error):
+    """The google.rpc.ErrorInfo that kurmetd puts in every error (AIP-193), or None."""
+    from google.rpc import error_info_pb2, status_pb2
+    for key, value in rpc_error.trailing_metadata() or ():
+        if key == "grpc-status-details-bin":
+            status = status_pb2.Status.FromString(value)
+            for detail in status.details:
+                info = error_info_pb2.ErrorInfo()
+                if detail.Unpack(info):
+                    return info
+    return None
+
+
+def main():
+    args = parse_args()
+    sys.path.insert(0, os.path.abspath(args.stubs))
+    import grpc
+    from kurmet.v1 import robot_service_pb2 as pb
+    from kurmet.v1 import robot_service_pb2_grpc as pb_grpc
+
+    # Only what was given: the server fills in the defaults (those of kurmet-sim drop).
+    request = pb.DropRequest()
+    for field, value in (("torso_height_m", args.height), ("thigh_deg", args.thigh_deg),
+                         ("shank_deg", args.shank_deg), ("duration_s", args.duration)):
+        if value is not None:
+            setattr(request, field, value)
+
+    kinds = {pb.HOP_EVENT_KIND_TOUCHDOWN: "touchdown", pb.HOP_EVENT_KIND_LIFTOFF: "liftoff",
+             pb.HOP_EVENT_KIND_TOF: "tof"}
+    with grpc.insecure_channel(args.server) as channel:
+        robot = pb_grpc.RobotServiceStub(channel)
+        summary = None
+        operation = ""
+        try:
+            for update in robot.Drop(request, timeout=args.timeout):
+                which = update.WhichOneof("update")
+                if which == "operation":
+                    operation = update.operation.name
+                    print(f"drop started: {operation}", file=sys.stderr)
+                elif which == "event":
+                    e = update.event
+                    print(f"  {kinds[e.kind]:<10} t = {e.t_s:.4f} s, torso at {e.torso_height_m:.4f} m",
+                          file=sys.stderr)
+                elif which == "summary":
+                    summary = update.summary
+        except grpc.RpcError as e:
+            info = error_info(e)
+            reason = f" ({info.reason})" if info and info.reason else ""
+            print(f"kurmet_drop_to_csv: {e.code().name}{reason}: {e.details()}", file=sys.stderr)
+            return 1
+    if summary is None:
+        print("kurmet_drop_to_csv: the server sent no summary", file=sys.stderr)
+        return 1
+    with open(args.out, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["kind", "t_s", "torso_height_m"])
+        for e in summary.events:
+            writer.writerow([kinds[e.kind], repr(e.t_s), repr(e.torso_height_m)])
+    print(f"{len(summary.events)} events written to {args.out}; settled torso height "
+          f"{summary.settled_torso_height_m:.4f} m ({summary.integrator})", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
