@@ -82,8 +82,10 @@ int main(int argc, char** argv) {
   const std::string host = options.listen_address.substr(0, options.listen_address.rfind(':'));
   // One line on stdout, for scripts and tests that start kurmetd on port 0.
   std::cout << "kurmetd: listening on " << host << ":" << runtime->port() << std::endl;
-  spdlog::info("robot {} (integrator '{}'{}), operations in {}", options.robot, options.integrator,
-               options.realtime ? ", real time" : "", options.data_dir.string());
+  const kurmet::v1::RobotStatus status = runtime->owner().Status();
+  spdlog::info("robot {} (integrator '{}'{}), operations in {}", status.backend(),
+               status.integrator(), options.realtime ? ", real time" : "",
+               options.data_dir.string());
 
   int signal_number = 0;
   sigwait(&signals, &signal_number);

@@ -313,9 +313,9 @@ void RobotOwner::RunSequence(const std::shared_ptr<MotionSequence>& sequence) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (outcome.error) {
-    spdlog::warn("sequence {} ended {} ({}) at t = {:.3f} s after {:.3f} s: {}", name,
-                 outcome.error->reason, static_cast<int>(outcome.error->code), context.t_s(),
-                 wall_s, outcome.error->message);
+    spdlog::warn("sequence {} ended {} {} at t = {:.3f} s after {:.3f} s: {}", name,
+                 StatusCodeName(outcome.error->code), outcome.error->reason, context.t_s(), wall_s,
+                 outcome.error->message);
   } else {
     spdlog::info("sequence {} done at t = {:.3f} s after {:.3f} s", name, context.t_s(), wall_s);
   }
