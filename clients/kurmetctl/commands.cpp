@@ -258,13 +258,16 @@ int RunTelemetry(const std::shared_ptr<grpc::Channel>& channel, const GlobalOpti
     out = &file;
   }
   *out << std::setprecision(10);
-  WriteTelemetryCsvHeader(*out);
-  out->flush();
   grpc::ClientContext context;
   if (o.duration_s > 0) SetDeadline(context, o.duration_s);
   Interrupt::Register(&context);
   auto stub = v1::RobotService::NewStub(channel);
   auto reader = stub->StreamTelemetry(&context, request);
+  // The server sends its initial metadata once it has subscribed: from then on no sample
+  // is missed, and the header says so to whoever watches the file.
+  reader->WaitForInitialMetadata();
+  WriteTelemetryCsvHeader(*out);
+  out->flush();
   v1::TelemetrySample sample;
   long count = 0;
   std::uint64_t dropped = 0;

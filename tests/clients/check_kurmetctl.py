@@ -182,12 +182,12 @@ def check_telemetry(args):
         telemetry = subprocess.Popen(
             [os.path.join(args.bin, "kurmetctl"), "--server", kurmetd.address, "telemetry",
              "--rate-hz", "100", "--csv", path], stderr=subprocess.PIPE, text=True)
-        # The stream is set up once the header is written.
-        for _ in range(500):
+        # kurmetctl writes the header once the server has subscribed the stream.
+        for _ in range(3000):
             if os.path.exists(path) and os.path.getsize(path) > 0:
                 break
             time.sleep(0.01)
-        time.sleep(0.2)
+        require(os.path.getsize(path) > 0, "the telemetry stream was never set up")
         ctl(args, "--server", kurmetd.address, "drop", "--duration", "0.5")
         time.sleep(0.3)
         telemetry.send_signal(signal.SIGINT)

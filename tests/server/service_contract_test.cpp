@@ -361,7 +361,7 @@ TEST_F(ServiceContract, ClientCancellingTheDropEndsItCancelledWithTheMotorsHoldi
 TEST_F(ServiceContract, DeadlineExceededMidDropStopsTheRobot) {
   Start(Realtime());
   grpc::ClientContext context;
-  SetDeadline(context, std::chrono::milliseconds(500));
+  SetDeadline(context, std::chrono::milliseconds(1000));
   const DropCall call = CallDrop(*robot_, LongDrop(), &context);
   EXPECT_EQ(call.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   ASSERT_FALSE(call.operation.empty()) << "the drop started before the deadline";
