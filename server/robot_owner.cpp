@@ -301,10 +301,10 @@ void RobotOwner::RunSequence(const std::shared_ptr<MotionSequence>& sequence) {
   } else {
     *operation.mutable_response() = outcome.response;
   }
-  operations_.Put(operation);
-
   {
+    // One step for every observer: the Operation is done exactly when the robot is idle.
     std::lock_guard lock(mutex_);
+    operations_.Put(operation);
     running_.reset();
     state_ = v1::MOTION_STATE_IDLE;
     stop_reason_.store(StopReason::kNone);

@@ -89,6 +89,8 @@ class RobotOwner {
   const bool has_ground_truth_;
   const std::string integrator_;
 
+  // Lock order: mutex_, then the OperationStore's (Start and the end of a sequence write the
+  // record under mutex_, so that "Operation done" and "robot idle" are one step).
   mutable std::mutex mutex_;
   std::condition_variable wake_;  // a sequence was queued, or shutdown
   std::condition_variable idle_;  // the robot became idle
