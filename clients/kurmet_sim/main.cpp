@@ -6,6 +6,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "clients/drop_pose_options.hpp"
 #include "clients/kurmet_sim/bench.hpp"
 #include "clients/kurmet_sim/cli_common.hpp"
 #include "plant/drop_test.hpp"
@@ -97,14 +98,7 @@ int main(int argc, char** argv) {
   CLI::App* drop_cmd = app.add_subcommand(
       "drop", "Drop test of Sec. 2.5.2: torso held, legs posed, released at t = 0");
   drop.plant.Add(*drop_cmd);
-  drop_cmd->add_option("--height", drop.settings.torso_height_m, "Torso height at release (m)")
-      ->capture_default_str();
-  drop_cmd->add_option("--thigh-deg", drop.settings.thigh_deg, "Thigh link angle (deg)")
-      ->capture_default_str();
-  drop_cmd->add_option("--shank-deg", drop.settings.shank_deg, "Shank link angle (deg)")
-      ->capture_default_str();
-  drop_cmd->add_option("--duration", drop.settings.duration_s, "Simulated time (s)")
-      ->capture_default_str();
+  clients::AddDropPoseOptions(*drop_cmd, drop.settings, "Simulated time (s)");
   drop_cmd->add_option("--integrator", drop.integrator, "Integrator configuration (see bench)")
       ->capture_default_str();
   drop_cmd->add_option("--csv", drop.csv_path,

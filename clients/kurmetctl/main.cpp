@@ -15,6 +15,7 @@
 #include <iostream>
 #include <thread>
 
+#include "clients/drop_pose_options.hpp"
 #include "clients/kurmetctl/commands.hpp"
 #include "server/server_runtime.hpp"
 
@@ -67,14 +68,7 @@ int main(int argc, char** argv) {
   ctl::DropCommandOptions drop;
   CLI::App* drop_cmd = app.add_subcommand(
       "drop", "Drop test of Sec. 2.5.2 on the server's robot: held, posed, released at t = 0");
-  drop_cmd->add_option("--height", drop.settings.torso_height_m, "Torso height at release (m)")
-      ->capture_default_str();
-  drop_cmd->add_option("--thigh-deg", drop.settings.thigh_deg, "Thigh link angle (deg)")
-      ->capture_default_str();
-  drop_cmd->add_option("--shank-deg", drop.settings.shank_deg, "Shank link angle (deg)")
-      ->capture_default_str();
-  drop_cmd->add_option("--duration", drop.settings.duration_s, "Robot time to run (s)")
-      ->capture_default_str();
+  clients::AddDropPoseOptions(*drop_cmd, drop.settings, "Robot time to run (s)");
   drop_cmd->add_option(
       "--csv", drop.csv_path,
       "Write the trajectory (one row per ms, the kurmet-sim columns) to this file");
