@@ -30,16 +30,13 @@ class IncrementalSinCos {
       return;
     }
     const double d2 = d * d;
-    // Horner forms of d - d^3/3! + ... - d^11/11! and 1 - d^2/2! + ... + d^12/12!, with
-    // the ratios of successive terms as products (a division costs ten multiplications).
-    constexpr double s3 = 1.0 / 6, s5 = 1.0 / 20, s7 = 1.0 / 42, s9 = 1.0 / 72, s11 = 1.0 / 110;
-    constexpr double c2 = 1.0 / 2, c4 = 1.0 / 12, c6 = 1.0 / 30, c8 = 1.0 / 56, c10 = 1.0 / 90,
-                     c12 = 1.0 / 132;
-    const double sin_d =
-        d * (1 - d2 * s3 * (1 - d2 * s5 * (1 - d2 * s7 * (1 - d2 * s9 * (1 - d2 * s11)))));
-    const double cos_d =
-        1 -
-        d2 * c2 * (1 - d2 * c4 * (1 - d2 * c6 * (1 - d2 * c8 * (1 - d2 * c10 * (1 - d2 * c12)))));
+    // Taylor polynomials in Horner form: sin d through d^9, cos d through d^10. For
+    // |d| <= 1/16 the first omitted terms, d^11/11! and d^12/12!, are below 2e-21.
+    constexpr double s3 = -1.0 / 6, s5 = 1.0 / 120, s7 = -1.0 / 5040, s9 = 1.0 / 362880;
+    constexpr double c2 = -1.0 / 2, c4 = 1.0 / 24, c6 = -1.0 / 720, c8 = 1.0 / 40320,
+                     c10 = -1.0 / 3628800;
+    const double sin_d = d + d * d2 * (s3 + d2 * (s5 + d2 * (s7 + d2 * s9)));
+    const double cos_d = 1.0 + d2 * (c2 + d2 * (c4 + d2 * (c6 + d2 * (c8 + d2 * c10))));
     sin_out = anchor_sin_ * cos_d + anchor_cos_ * sin_d;
     cos_out = anchor_cos_ * cos_d - anchor_sin_ * sin_d;
   }

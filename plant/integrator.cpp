@@ -14,6 +14,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -149,7 +150,8 @@ class SundialsBase : public Integrator {
     auto* self = static_cast<SundialsBase*>(user);
     ToState(y, self->scratch_y_);
     self->system_.Derivatives(self->scratch_y_, self->scratch_ydot_);
-    if (!self->scratch_ydot_.allFinite()) return 1;  // recoverable: retry with a smaller step
+    // A NaN or infinity anywhere makes the sum non-finite (one pass, no per-element test).
+    if (!std::isfinite(self->scratch_ydot_.sum())) return 1;  // recoverable: smaller step
     FromState(self->scratch_ydot_, ydot);
     ++self->stats_.rhs_evaluations;
     return 0;

@@ -58,9 +58,22 @@ void LinkAngles(const StateVector& y, std::array<double, kNumActuators>& angle,
   }
 }
 
+GroundedFootPoints FindGroundedFootPoints(const PlantModel& model, const HybridState& hybrid) {
+  GroundedFootPoints g;
+  const int per_foot = model.parameters.foot.contact_points;
+  int n = 0;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    g.leg_begin[leg] = n;
+    for (int c = leg * per_foot; c < (leg + 1) * per_foot; ++c) {
+      if (hybrid.contact[c].mode != ContactMode::kAir) g.index[n++] = c;
+    }
+  }
+  g.leg_begin[kNumLegs] = n;
+  return g;
+}
+
 void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& kin,
-                    const HybridState* hybrid, FootPoints points) {
-  const bool all_points = points == FootPoints::kAll || hybrid == nullptr;
+                    const HybridState* hybrid, const GroundedFootPoints* only) {
   const auto qd = [&y](int j) { return y[state_index::kJointRate + j]; };
   // R_WB = Rz(yaw) * Ry(-elevation), multiplied out.
   double cy, sy, ce, se;
@@ -119,22 +132,26 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
 
     // Foot points, in world. They lie in the shank's x-y plane: only the first two columns
     // of the shank's world rotation are needed.
+    if (only != nullptr && only->leg_begin[leg] == only->leg_begin[leg + 1]) continue;
     const Vector3d e_x_W = R_WB * link_x_axis(cs, ss);
     const Vector3d e_y_W = R_WB * link_y_axis(cs, ss);
     const Vector3d knee_W = model.pivot_W_m + R_WB * knee;
     const Vector3d w_W = R_WB * w_shank;
     const Vector3d v_knee_W = R_WB * (kin.velocity_B[k].tail<3>() + w_shank.cross(knee));
-    const ContactPointState* contact =
-        hybrid == nullptr ? nullptr : hybrid->contact.data() + leg * per_foot;
-    Vector3d* p_W = kin.p_W_point.data() + leg * per_foot;
-    Vector3d* v_W = kin.v_W_point.data() + leg * per_foot;
-    for (int i = 0; i < per_foot; ++i) {
-      const bool on_ground = contact == nullptr || contact[i].mode != ContactMode::kAir;
-      if (!on_ground && !all_points) continue;
-      const double x = foot_points[i].x(), yy = foot_points[i].y();
-      const Vector3d r = x * e_x_W + yy * e_y_W;  // from the knee
-      p_W[i] = knee_W + r;
-      if (on_ground) v_W[i] = v_knee_W + w_W.cross(r);
+    const auto move_point = [&](int c, bool with_velocity) {
+      const Vector3d& b = foot_points[c - leg * per_foot];
+      const Vector3d r = b.x() * e_x_W + b.y() * e_y_W;  // from the knee
+      kin.p_W_point[c] = knee_W + r;
+      if (with_velocity) kin.v_W_point[c] = v_knee_W + w_W.cross(r);
+    };
+    if (only != nullptr) {
+      for (int n = only->leg_begin[leg]; n < only->leg_begin[leg + 1]; ++n) {
+        move_point(only->index[n], true);
+      }
+      continue;
+    }
+    for (int c = leg * per_foot; c < (leg + 1) * per_foot; ++c) {
+      move_point(c, hybrid == nullptr || hybrid->contact[c].mode != ContactMode::kAir);
     }
   }
 }
@@ -156,9 +173,9 @@ Vector6d SolveMassMatrix(const Matrix6d& M, const Vector6d& b) {
 }
 
 void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
-                const StateVector& y, PlantEvaluation& eval, FootPoints points) {
+                const StateVector& y, PlantEvaluation& eval, const GroundedFootPoints* only) {
   const PlantParameters& p = model.parameters;
-  CalcKinematics(model, y, eval.kinematics, &hybrid, points);
+  CalcKinematics(model, y, eval.kinematics, &hybrid, only);
   LinkAngles(y, eval.link_angle_rad, eval.link_rate_rad_s);
 
   // Actuators: USEA torque on each link, motor current and gearbox reaction.
@@ -196,24 +213,38 @@ void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantI
     Q[k] += tau_s + knee_limit.torque_nm;
   }
 
-  // Ground contact at every foot point; each foot's resultant force and moment.
+  CalcContactForces(model, hybrid, eval, only);
+}
+
+void CalcContactForces(const PlantModel& model, const HybridState& hybrid, PlantEvaluation& eval,
+                       const GroundedFootPoints* only) {
+  const PlantParameters& p = model.parameters;
   const int per_foot = p.foot.contact_points;
   const Kinematics& kin = eval.kinematics;
+  const auto add_contact = [&](int leg, int c) {
+    ContactForce& f = eval.contact[c];
+    CalcContactForce(p.ground, hybrid.contact[c], kin.p_W_point[c], kin.v_W_point[c], f);
+    eval.foot_force_W_n[leg] += f.force_W_n;
+    eval.foot_moment_W_nm[leg] += kin.p_W_point[c].cross(f.force_W_n);
+  };
   for (int leg = 0; leg < kNumLegs; ++leg) {
     eval.foot_force_W_n[leg].setZero();
     eval.foot_moment_W_nm[leg].setZero();
-    for (int i = 0; i < per_foot; ++i) {
-      const int c = leg * per_foot + i;
-      ContactForce& f = eval.contact[c];
-      if (hybrid.contact[c].mode == ContactMode::kAir) {
-        f.force_W_n.setZero();
-        f.normal_n = 0;
-        f.potential_energy_j = 0;
+    if (only != nullptr) {
+      for (int n = only->leg_begin[leg]; n < only->leg_begin[leg + 1]; ++n) {
+        add_contact(leg, only->index[n]);
+      }
+      continue;
+    }
+    for (int c = leg * per_foot; c < (leg + 1) * per_foot; ++c) {
+      if (hybrid.contact[c].mode != ContactMode::kAir) {
+        add_contact(leg, c);
         continue;
       }
-      CalcContactForce(p.ground, hybrid.contact[c], kin.p_W_point[c], kin.v_W_point[c], f);
-      eval.foot_force_W_n[leg] += f.force_W_n;
-      eval.foot_moment_W_nm[leg] += kin.p_W_point[c].cross(f.force_W_n);
+      ContactForce& f = eval.contact[c];
+      f.force_W_n.setZero();
+      f.normal_n = 0;
+      f.potential_energy_j = 0;
     }
   }
 }

@@ -67,24 +67,39 @@ struct PlantEvaluation {
 void LinkAngles(const StateVector& y, std::array<double, kNumActuators>& angle,
                 std::array<double, kNumActuators>& rate);
 
-/// Which foot points an evaluation moves: all of them (the guards need every point's
-/// height, a touchdown its position), or only those on the ground (all the right-hand side
-/// needs; the others are left as they were).
-enum class FootPoints { kAll, kOnGround };
+/// The foot points on the ground, by leg, in increasing index order: all the right-hand
+/// side needs to move (the guards need every point's height, a touchdown its position).
+/// Valid for the hybrid state it was found from, until a contact mode changes.
+struct GroundedFootPoints {
+  std::array<int, kMaxContactPoints> index{};
+  std::array<int, kNumLegs + 1> leg_begin{};  // leg l: index[leg_begin[l], leg_begin[l + 1])
+};
+GroundedFootPoints FindGroundedFootPoints(const PlantModel& model, const HybridState& hybrid);
 
 /// Kinematics only (positions, velocities, contact points). With a hybrid state, contact
 /// point velocities are computed only for points on the ground (the others are left as
-/// they were); without one, for all points. kOnGround needs a hybrid state.
+/// they were); without one, for all points. With `only`, just the listed (grounded) points
+/// move; the others' positions and velocities are left as they were.
 void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& kin,
-                    const HybridState* hybrid = nullptr, FootPoints points = FootPoints::kAll);
+                    const HybridState* hybrid = nullptr,
+                    const GroundedFootPoints* only = nullptr);
 
 /// Solves M x = b exploiting the tree's structure: the two legs couple only through the
 /// boom (2x2 blocks and a 2x2 Schur complement).
 Vector6d SolveMassMatrix(const Matrix6d& M, const Vector6d& b);
 
-/// Forces (no mass matrix): USEA, motors, limits, contact.
+/// Forces (no mass matrix): USEA, motors, limits, contact. With `only` (the grounded points
+/// of hybrid), the points in the air are not visited: their positions, velocities and
+/// contact forces are left as they were (the right-hand side reads none of them).
 void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
-                const StateVector& y, PlantEvaluation& eval, FootPoints points = FootPoints::kAll);
+                const StateVector& y, PlantEvaluation& eval,
+                const GroundedFootPoints* only = nullptr);
+
+/// The ground-contact part of CalcForces: every foot point's force and each foot's resultant,
+/// from the kinematics already in eval. A change of a contact point's state that moves no
+/// body (a sliding point's new slip direction) needs only this.
+void CalcContactForces(const PlantModel& model, const HybridState& hybrid, PlantEvaluation& eval,
+                       const GroundedFootPoints* only = nullptr);
 
 /// The input-dependent part of CalcForces: armature currents and motor accelerations, from
 /// the gearbox torques already in eval. Everything else CalcForces computes does not depend

@@ -71,7 +71,8 @@ PlantSimulator::PlantSimulator(std::shared_ptr<const PlantModel> model,
     hybrid_.joint_locked = initial_hybrid.joint_locked;
   }
   CommitContactModes(*model_, y_, hybrid_, eval_, false);
-  height_root_masked_.assign(model_->num_contact_points, false);
+  ContactModesChanged();
+  height_root_masked_.assign(model_->num_contact_points, 0);
   integrator_ = MakeIntegrator(integrator, *this);
 }
 
@@ -83,14 +84,14 @@ void PlantSimulator::SetJointLocked(int joint, bool locked) {
   forces_valid_ = false;
 }
 
-void PlantSimulator::Forces(const StateVector& y, FootPoints points) {
-  const bool all_needed = points == FootPoints::kAll;
+void PlantSimulator::Forces(const StateVector& y, bool grounded_points_only) {
+  const bool all_needed = !grounded_points_only;
   if (forces_valid_ && y == forces_y_ && (forces_all_points_ || !all_needed)) {
     if (!motor_terms_valid_) CalcMotorTerms(*model_, input_, y, eval_);
     motor_terms_valid_ = true;
     return;
   }
-  CalcForces(*model_, hybrid_, input_, y, eval_, points);
+  CalcForces(*model_, hybrid_, input_, y, eval_, all_needed ? nullptr : &grounded_);
   forces_y_ = y;
   forces_valid_ = true;
   forces_all_points_ = all_needed;
@@ -101,7 +102,10 @@ void PlantSimulator::Commit(const StateVector& y) {
   Forces(y);
   // CommitContactModes leaves the forces of the committed modes in eval_, evaluated
   // without input: only the motor terms need recomputing.
-  if (CommitContactModes(*model_, y, hybrid_, eval_, true)) motor_terms_valid_ = false;
+  if (CommitContactModes(*model_, y, hybrid_, eval_, true)) {
+    motor_terms_valid_ = false;
+    ContactModesChanged();
+  }
 }
 
 const PlantEvaluation& PlantSimulator::Evaluate() {
@@ -171,7 +175,7 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
   int roots = 0;
   std::vector<int>& fired = roots_fired_;
   fired.assign(model_->num_roots, 0);
-  height_root_masked_.assign(model_->num_contact_points, false);
+  height_root_masked_.assign(model_->num_contact_points, 0);
   while (t_s_ < t_stop) {
     AdvanceResult r = integrator_->Advance(t_s_, y_, t_stop);
     if (r.outcome == AdvanceResult::Outcome::kFailed) {
@@ -187,7 +191,7 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
       ApplyRoots(r.root_direction);
       for (int i = 0; i < model_->num_roots; ++i) fired[i] += r.root_direction[i] != 0;
       for (int c = 0; c < model_->num_contact_points; ++c) {
-        if (fired[2 * c] >= kMaxHeightCrossingsPerInterval) height_root_masked_[c] = true;
+        if (fired[2 * c] >= kMaxHeightCrossingsPerInterval) height_root_masked_[c] = 1;
       }
       if (++roots > kMaxRootsPerInterval) {
         const int worst =
@@ -206,15 +210,19 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
   // Discrete state is committed at the sample: consistency, and a sliding point's slip
   // direction follows its velocity.
   Commit(y_);
+  bool slip_turned = false;
   for (int c = 0; c < model_->num_contact_points; ++c) {
     ContactPointState& s = hybrid_.contact[c];
     if (s.mode != ContactMode::kSlip) continue;
     const Eigen::Vector2d v = eval_.kinematics.v_W_point[c].head<2>();
     if (v.norm() > kSlipDirectionMinSpeed_m_s) {
       s.slip_direction = v.normalized();
-      forces_valid_ = false;
+      slip_turned = true;
     }
   }
+  // A new slip direction moves no body: only the contact forces change, and the cached
+  // evaluation at y_ stays valid once they are recomputed.
+  if (slip_turned) CalcContactForces(*model_, hybrid_, eval_);
   return SimulationStatus{true, t_s_, {}};
 }
 
@@ -240,6 +248,7 @@ void PlantSimulator::ApplyRoots(const std::vector<int>& direction) {
   // A point that touched down outside the friction cone slides at once, and so on. The
   // forces of the final modes are left in eval_ (without input).
   CommitContactModes(*model_, y_, hybrid_, eval_, false);
+  ContactModesChanged();
   forces_y_ = y_;
   forces_valid_ = true;
   forces_all_points_ = true;
@@ -247,7 +256,7 @@ void PlantSimulator::ApplyRoots(const std::vector<int>& direction) {
 }
 
 void PlantSimulator::Derivatives(const StateVector& y, StateVector& ydot) {
-  Forces(y, FootPoints::kOnGround);
+  Forces(y, /*grounded_points_only=*/true);
   CalcAccelerations(*model_, hybrid_, y, eval_);
   DerivativesFromEvaluation(y, eval_, ydot);
   for (int j = 0; j < kNumJoints; ++j) {

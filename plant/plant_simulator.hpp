@@ -66,7 +66,9 @@ class PlantSimulator final : private OdeSystem {
   SimulationStatus Integrate(double t_stop);
   // Forces at y, reused while neither y nor the modes changed; a new input recomputes only
   // the motor terms.
-  void Forces(const StateVector& y, FootPoints points = FootPoints::kAll);
+  void Forces(const StateVector& y, bool grounded_points_only = false);
+  // Call after any contact mode may have changed.
+  void ContactModesChanged() { grounded_ = FindGroundedFootPoints(*model_, hybrid_); }
   void Commit(const StateVector& y);
   void ApplyRoots(const std::vector<int>& direction);
 
@@ -92,7 +94,8 @@ class PlantSimulator final : private OdeSystem {
   bool forces_valid_ = false;             // eval_ holds CalcForces at forces_y_ and hybrid_
   bool motor_terms_valid_ = false;        // ... and its motor terms are for input_
   bool forces_all_points_ = false;        // ... and every foot point moved, not only those down
-  std::vector<bool> height_root_masked_;  // Zeno guard, per contact point, per servo interval
+  GroundedFootPoints grounded_;           // of hybrid_
+  std::vector<char> height_root_masked_;  // Zeno guard, per contact point, per servo interval
   std::vector<int> roots_fired_;          // per root, in the current servo interval
   std::unique_ptr<Integrator> integrator_;
 };
