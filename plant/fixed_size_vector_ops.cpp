@@ -2,6 +2,7 @@
 
 #include <nvector/nvector_serial.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "plant/plant_state.hpp"
@@ -69,6 +70,10 @@ realtype WSqrSumLocal(N_Vector x, N_Vector w) {
   return sum;
 }
 
+realtype WrmsNorm(N_Vector x, N_Vector w) {
+  return std::sqrt(WSqrSumLocal(x, w) / kN);
+}
+
 }  // namespace
 
 void UseFixedSizeVectorOps(N_Vector v) {
@@ -82,6 +87,7 @@ void UseFixedSizeVectorOps(N_Vector v) {
   v->ops->nvscaleaddmulti = ScaleAddMulti;
   v->ops->nvconstvectorarray = ConstVectorArray;
   v->ops->nvwsqrsumlocal = WSqrSumLocal;
+  v->ops->nvwrmsnorm = WrmsNorm;
 }
 
 }  // namespace kurmet::plant
