@@ -183,10 +183,10 @@ void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantI
     const double motor_angle = y[state_index::kMotorAngle + a];
     const double motor_rate = y[state_index::kMotorRate + a];
     eval.usea[a] =
-        CalcUseaTorques(p.usea, p.gearbox.ratio, kUseaDirection[a], eval.link_angle_rad[a],
+        CalcUseaTorques(model.usea, kUseaDirection[a], eval.link_angle_rad[a],
                         eval.link_rate_rad_s[a], motor_angle, motor_rate);
     eval.gearbox_torque_nm[a] =
-        GearboxInputTorque(p.gearbox, eval.usea[a].link_torque_nm, motor_rate);
+        GearboxInputTorque(model.gearbox, eval.usea[a].link_torque_nm, motor_rate);
   }
   CalcMotorTerms(model, input, y, eval);
 
@@ -251,12 +251,11 @@ void CalcContactForces(const PlantModel& model, const HybridState& hybrid, Plant
 
 void CalcMotorTerms(const PlantModel& model, const PlantInput& input, const StateVector& y,
                     PlantEvaluation& eval) {
-  const PlantParameters& p = model.parameters;
   for (int a = 0; a < kNumActuators; ++a) {
     const double motor_rate = y[state_index::kMotorRate + a];
     eval.armature_current_a[a] =
-        ArmatureCurrent(p.motor, p.supply, input.commanded_current_a[a], motor_rate);
-    eval.motor_acceleration_rad_s2[a] = MotorAcceleration(p.motor, eval.armature_current_a[a],
+        ArmatureCurrent(model.motor, input.commanded_current_a[a], motor_rate);
+    eval.motor_acceleration_rad_s2[a] = MotorAcceleration(model.motor, eval.armature_current_a[a],
                                                           motor_rate, eval.gearbox_torque_nm[a]);
   }
 }

@@ -118,7 +118,10 @@ PlantModel BuildPlantModel(const PlantParameters& p) {
   }
   m.num_contact_points = kNumLegs * foot.contact_points;
 
-  m.pretension_deflection_rad = p.usea.pretension_torque_nm / p.usea.spring_stiffness_nm_rad;
+  m.usea = MakeUseaConstants(p.usea, p.gearbox.ratio);
+  m.pretension_deflection_rad = m.usea.pretension_deflection_rad;
+  m.gearbox = MakeGearboxConstants(p.gearbox);
+  m.motor = MakeMotorConstants(p.motor, p.supply);
 
   // Two roots per contact point (height; stick/slip), one per USEA hardstop, two per joint
   // limit pair on the four leg joints.

@@ -18,7 +18,10 @@
 #include <array>
 #include <vector>
 
+#include "plant/dc_motor.hpp"
+#include "plant/gearbox.hpp"
 #include "plant/plant_parameters.hpp"
+#include "plant/usea.hpp"
 #include "plant/spatial_algebra.hpp"
 
 namespace kurmet::plant {
@@ -58,8 +61,11 @@ struct PlantModel {
   std::vector<Eigen::Vector3d> foot_points_shank_m;  // per foot, same for both
   int num_contact_points = 0;                        // both feet
 
-  // Actuation constants used in the RHS.
+  // Actuation constants used in the RHS (reciprocals and quotients of the parameters).
   double pretension_deflection_rad = 0;  // theta_p = tau_p / K_s
+  UseaConstants usea;
+  GearboxConstants gearbox;
+  MotorConstants motor;
 
   int num_roots = 0;  // root functions of the hybrid system (see plant_dynamics.hpp)
 };

@@ -20,16 +20,29 @@ struct UseaTorques {
   double hardstop_gap_rad = 0;    // > 0 while the hardstop is engaged (root function)
 };
 
+/// The USEA parameters as the right-hand side uses them (quotients computed once per model).
+struct UseaConstants {
+  UseaParameters usea;
+  double inverse_gear_ratio = 0;         // 1 / n_m
+  double pretension_deflection_rad = 0;  // theta_p = tau_p / K_s
+};
+
+inline UseaConstants MakeUseaConstants(const UseaParameters& u, double gear_ratio) {
+  return {u, 1.0 / gear_ratio, u.pretension_torque_nm / u.spring_stiffness_nm_rad};
+}
+
 /// direction = +1 for a thigh USEA (Eq. 2.9), -1 for a shank USEA (Eq. 2.10).
 /// Angles are link side except motor_angle_rad / motor_rate_rad_s (motor side).
-inline UseaTorques CalcUseaTorques(const UseaParameters& u, double gear_ratio, double direction,
+inline UseaTorques CalcUseaTorques(const UseaConstants& c, double direction,
                                    double link_angle_rad, double link_rate_rad_s,
                                    double motor_angle_rad, double motor_rate_rad_s) {
-  const double theta_p = u.pretension_torque_nm / u.spring_stiffness_nm_rad;
+  const UseaParameters& u = c.usea;
+  const double theta_p = c.pretension_deflection_rad;
   // Spring extension in the loading direction (positive = the spring pulls the link along
   // direction).
-  const double extension = direction * (motor_angle_rad / gear_ratio - link_angle_rad);
-  const double extension_rate = direction * (motor_rate_rad_s / gear_ratio - link_rate_rad_s);
+  const double extension = direction * (motor_angle_rad * c.inverse_gear_ratio - link_angle_rad);
+  const double extension_rate =
+      direction * (motor_rate_rad_s * c.inverse_gear_ratio - link_rate_rad_s);
   UseaTorques t;
   t.spring_torque_nm = direction * u.spring_stiffness_nm_rad * extension;
   t.potential_energy_j = 0.5 * u.spring_stiffness_nm_rad * extension * extension;
@@ -43,6 +56,13 @@ inline UseaTorques CalcUseaTorques(const UseaParameters& u, double gear_ratio, d
   }
   t.link_torque_nm = t.spring_torque_nm + t.hardstop_torque_nm;
   return t;
+}
+
+inline UseaTorques CalcUseaTorques(const UseaParameters& u, double gear_ratio, double direction,
+                                   double link_angle_rad, double link_rate_rad_s,
+                                   double motor_angle_rad, double motor_rate_rad_s) {
+  return CalcUseaTorques(MakeUseaConstants(u, gear_ratio), direction, link_angle_rad,
+                         link_rate_rad_s, motor_angle_rad, motor_rate_rad_s);
 }
 
 /// The spring extension at which an unloaded USEA rests: pretension balanced by the hardstop.
