@@ -35,12 +35,18 @@ RootLocation LocateFirstRoot(double t_start, const std::vector<double>& g_start,
 
   double t_lo = t_start, t_hi = t_end;
   std::vector<double> g_lo = g_start, g_hi = g_end, g_mid(g_start.size());
-  // Illinois: when the same end is kept twice in a row, halve the weight of the other so
-  // the secant stops creeping towards the root from one side.
-  int side = 0, previous_side = 0;
+  // Anderson-Bjorck: when the same end is kept twice in a row, scale its guard value by
+  // m = 1 - g(new) / g(previous trial on the moving side) (or 1/2 if that is not positive),
+  // so the secant stops creeping towards the root from one side. weight scales g_lo
+  // relative to g_hi.
+  int side = 0;
   double weight = 1.0;
+  int weighted_lead = lead;
   while (t_hi - t_lo > time_tolerance_s) {
-    weight = (side != 0 && side == previous_side) ? (side == 2 ? weight * 2.0 : weight * 0.5) : 1.0;
+    if (lead != weighted_lead) {
+      weight = 1.0;  // another guard leads: its secant starts afresh
+      weighted_lead = lead;
+    }
     const double width = t_hi - t_lo;
     double t_mid = t_hi - width * g_hi[lead] / (g_hi[lead] - weight * g_lo[lead]);
     // Aim half a tolerance past the estimate, away from the end that just moved: once the
@@ -54,18 +60,36 @@ RootLocation LocateFirstRoot(double t_start, const std::vector<double>& g_start,
     if (!(t_hi - t_mid >= margin)) t_mid = t_hi - std::max(margin, 0.1 * width);
     guard_at_time(t_mid, g_mid.data());
     ++r.guard_evaluations;
-    previous_side = side;
+    const int previous_side = side;
     const int lead_lo = EarliestCrossing(g_lo, g_mid);
     if (lead_lo >= 0) {
+      // The root is in (t_lo, t_mid]: hi moves, lo is kept.
+      const double ratio = g_mid[lead] / g_hi[lead];
       t_hi = t_mid;
       g_hi.swap(g_mid);
-      lead = lead_lo;
       side = 1;
+      if (lead_lo != lead) {
+        lead = lead_lo;
+      } else if (previous_side == 1) {
+        const double m = 1.0 - ratio;
+        weight *= m > 0.0 ? m : 0.5;
+      } else {
+        weight = 1.0;
+      }
     } else {
+      const double ratio = g_mid[lead] / g_lo[lead];
       t_lo = t_mid;
       g_lo.swap(g_mid);
-      lead = EarliestCrossing(g_lo, g_hi);
       side = 2;
+      const int lead_hi = EarliestCrossing(g_lo, g_hi);
+      if (lead_hi != lead) {
+        lead = lead_hi;
+      } else if (previous_side == 2) {
+        const double m = 1.0 - ratio;
+        weight /= m > 0.0 ? m : 0.5;
+      } else {
+        weight = 1.0;
+      }
     }
   }
 

@@ -2,7 +2,7 @@
 //
 // The integrators advance one step at a time; after each step the guards g(y) are evaluated
 // at the new state and compared with their values at the step's start. If any changed sign,
-// the root is located on the integrator's dense output by the Illinois variant of regula
+// the root is located on the integrator's dense output by the Anderson-Bjorck variant of regula
 // falsi (as SUNDIALS' own root finders do), to a time tolerance instead of SUNDIALS' fixed
 // 100 ulp: the guards here are heights, gaps and force margins, and 1e-10 s puts a touching
 // foot point within a nanometre of the ground at any speed this robot reaches.

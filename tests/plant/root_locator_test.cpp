@@ -82,13 +82,14 @@ TEST(RootLocator, AGuardThatStartsAtZeroWasJustHandled) {
 }
 
 TEST(RootLocator, SteepNonlinearGuardStillConvergesToTolerance) {
-  // Regula falsi alone would creep from one side; the Illinois weights must close the
-  // bracket from both.
+  // Regula falsi alone would creep from one side; the Anderson-Bjorck weights must close
+  // the bracket from both, and quickly (plain regula falsi takes hundreds of evaluations,
+  // the Illinois weights 32).
   const auto g = [](double t, double* out) { out[0] = std::exp(20.0 * t) - 2.0; };
   const RootLocation r = Locate(g, 1, 0.0, 1.0);
   ASSERT_TRUE(r.found);
   EXPECT_NEAR(r.t_s, std::log(2.0) / 20.0, kTolerance_s);
-  EXPECT_LE(r.guard_evaluations, 40);
+  EXPECT_LE(r.guard_evaluations, 16);
 }
 
 }  // namespace
