@@ -364,10 +364,18 @@ Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
     const Vector3d w_thigh = kin.velocity_B[hip].head<3>();
     const Vector3d alpha_thigh = alpha_boom + qd(hip) * Vector3d(0, w_thigh.z(), -w_thigh.y());
     // The shank moves with a linear velocity about the pivot: the general spatial form.
-    Vector6d acc_thigh;
-    acc_thigh << alpha_thigh, g_B;
-    const Vector6d acc_shank =
-        acc_thigh + CrossMotion(kin.velocity_B[knee], kin.axis_B[knee] * qd(knee));
+    // acc_thigh + v x (s qd) with the knee axis s = [x; u], u = (0, u_y, u_z), and the
+    // shank's velocity v = [w; u qd]: the cross product written out on those zeros,
+    // v x (s qd) = qd [w x x; w x u + qd (u x x)].
+    const Vector3d w = kin.velocity_B[knee].head<3>();
+    const Vector3d u = kin.axis_B[knee].tail<3>();
+    const double qd_knee = qd(knee);
+    Vector6d acc_shank;
+    acc_shank << alpha_thigh.x(), alpha_thigh.y() + qd_knee * w.z(),
+        alpha_thigh.z() - qd_knee * w.y(),
+        g_B.x() + qd_knee * (w.y() * u.z() - w.z() * u.y()),
+        g_B.y() + qd_knee * (-w.x() * u.z() + qd_knee * u.z()),
+        g_B.z() + qd_knee * (w.x() * u.y() - qd_knee * u.y());
     const SpatialInertia& I = inertia_B[knee];
     const Vector6d& v = kin.velocity_B[knee];
     const Vector6d f_shank = I * acc_shank + CrossForce(v, I * v) - external_force_B[knee];
