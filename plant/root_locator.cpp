@@ -7,6 +7,20 @@
 namespace kurmet::plant {
 namespace {
 
+/// Whether any guard changed sign: GuardCrossed without a branch per guard. The guards'
+/// signs follow no pattern a branch predictor learns, and this check runs after every step.
+bool AnyCrossing(const std::vector<double>& lo, const std::vector<double>& hi) {
+  const std::size_t n = lo.size();
+  const double* l = lo.data();
+  const double* h = hi.data();
+  long crossed = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    crossed |= static_cast<long>((l[i] < 0.0) & (h[i] >= 0.0)) |
+               static_cast<long>((l[i] > 0.0) & (h[i] <= 0.0));
+  }
+  return crossed != 0;
+}
+
 /// Among the guards that changed sign from lo to hi, the one whose secant crosses zero
 /// earliest (largest fraction of the interval still to go); -1 if none changed sign.
 int EarliestCrossing(const std::vector<double>& lo, const std::vector<double>& hi) {
@@ -30,8 +44,8 @@ RootLocation LocateFirstRoot(double t_start, const std::vector<double>& g_start,
                              double time_tolerance_s) {
   RootLocation r;
   r.t_s = t_end;
+  if (!AnyCrossing(g_start, g_end)) return r;  // the common case: one pass, no allocation
   int lead = EarliestCrossing(g_start, g_end);
-  if (lead < 0) return r;  // the common case: no allocation, one pass over the guards
 
   double t_lo = t_start, t_hi = t_end;
   std::vector<double> g_lo = g_start, g_hi = g_end, g_mid(g_start.size());
