@@ -221,31 +221,38 @@ void CalcContactForces(const PlantModel& model, const HybridState& hybrid, Plant
   const PlantParameters& p = model.parameters;
   const int per_foot = p.foot.contact_points;
   const Kinematics& kin = eval.kinematics;
-  const auto add_contact = [&](int leg, int c) {
-    ContactForce& f = eval.contact[c];
-    CalcContactForce(p.ground, hybrid.contact[c], kin.p_W_point[c], kin.v_W_point[c], f);
-    eval.foot_force_W_n[leg] += f.force_W_n;
-    eval.foot_moment_W_nm[leg] += kin.p_W_point[c].cross(f.force_W_n);
-  };
+  std::array<int, kMaxContactPoints> grounded_here;
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    eval.foot_force_W_n[leg].setZero();
-    eval.foot_moment_W_nm[leg].setZero();
+    // The grounded points of this leg, from `only` or found here (zeroing the others), so
+    // that one call site of the contact force remains (and is inlined).
+    const int* points = grounded_here.data();
+    int count = 0;
     if (only != nullptr) {
-      for (int n = only->leg_begin[leg]; n < only->leg_begin[leg + 1]; ++n) {
-        add_contact(leg, only->index[n]);
+      points = only->index.data() + only->leg_begin[leg];
+      count = only->leg_begin[leg + 1] - only->leg_begin[leg];
+    } else {
+      for (int c = leg * per_foot; c < (leg + 1) * per_foot; ++c) {
+        if (hybrid.contact[c].mode != ContactMode::kAir) {
+          grounded_here[count++] = c;
+          continue;
+        }
+        ContactForce& f = eval.contact[c];
+        f.force_W_n.setZero();
+        f.normal_n = 0;
+        f.potential_energy_j = 0;
       }
-      continue;
     }
-    for (int c = leg * per_foot; c < (leg + 1) * per_foot; ++c) {
-      if (hybrid.contact[c].mode != ContactMode::kAir) {
-        add_contact(leg, c);
-        continue;
-      }
+    // The resultant is summed in locals: eval's own fields could alias the point forces.
+    Vector3d force = Vector3d::Zero(), moment = Vector3d::Zero();
+    for (int n = 0; n < count; ++n) {
+      const int c = points[n];
       ContactForce& f = eval.contact[c];
-      f.force_W_n.setZero();
-      f.normal_n = 0;
-      f.potential_energy_j = 0;
+      CalcContactForce(p.ground, hybrid.contact[c], kin.p_W_point[c], kin.v_W_point[c], f);
+      force += f.force_W_n;
+      moment += kin.p_W_point[c].cross(f.force_W_n);
     }
+    eval.foot_force_W_n[leg] = force;
+    eval.foot_moment_W_nm[leg] = moment;
   }
 }
 
@@ -462,17 +469,12 @@ void RootsFromEvaluation(const PlantModel& model, const HybridState& hybrid, con
   int r = 0;
   for (int c = 0; c < model.num_contact_points; ++c) {
     g[r++] = eval.kinematics.p_W_point[c].z();
-    switch (hybrid.contact[c].mode) {
-      case ContactMode::kAir:
-        g[r++] = 1.0;
-        break;
-      case ContactMode::kStick:
-        g[r++] = eval.contact[c].stick_margin_n;
-        break;
-      case ContactMode::kSlip:
-        g[r++] = eval.contact[c].slip_speed_m_s;
-        break;
-    }
+    // Selects rather than a switch: the modes along the feet follow no pattern a branch
+    // predictor learns, and the guards are evaluated after every step.
+    const ContactMode mode = hybrid.contact[c].mode;
+    const double stick_or_slip = mode == ContactMode::kStick ? eval.contact[c].stick_margin_n
+                                                            : eval.contact[c].slip_speed_m_s;
+    g[r++] = mode == ContactMode::kAir ? 1.0 : stick_or_slip;
   }
   for (int a = 0; a < kNumActuators; ++a) g[r++] = eval.usea[a].hardstop_gap_rad;
   const auto& lim = model.parameters.joint_limits;
