@@ -77,7 +77,10 @@ Measurement Measure(const std::string& scenario, const std::string& method,
   double best = std::numeric_limits<double>::infinity();
   double total = 0;
   ScenarioRun run;
-  for (int i = 0; i < 50 && (i < 2 || total < min_seconds); ++i) {
+  // At least two runs and min_seconds of them (a quiet moment is likelier in a longer
+  // window), bounded so that a misconfigured call still ends.
+  constexpr int kMaxRuns = 5000;
+  for (int i = 0; i < kMaxRuns && (i < 2 || total < min_seconds); ++i) {
     const auto start = Clock::now();
     run = RunScenario(scenario, model, settings);
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
@@ -106,7 +109,7 @@ void AddBenchCommand(CLI::App& app, BenchOptions& o) {
   cmd->add_option("--integrator", o.integrators, "Integrator configurations to measure")
       ->capture_default_str();
   cmd->add_option("--scenario", o.scenarios, "Scenarios: drop, hop")->capture_default_str();
-  cmd->add_option("--min-seconds", o.min_seconds, "Minimum wall time spent per measurement")
+  cmd->add_option("--min-seconds", o.min_seconds, "Minimum wall time spent per measurement (the best of its runs counts)")
       ->capture_default_str();
   cmd->add_flag("--json", o.json, "Machine-readable output");
 }
