@@ -105,9 +105,10 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
   const auto link_x_axis = [&](double c, double s) -> Vector3d {
     return c * zscrew_x + s * zscrew_y;
   };
-  const auto link_y_axis = [&](double c, double s) -> Vector3d {
-    return c * zscrew_y - s * zscrew_x;
-  };
+  // The same axes in world: rotating by R_WB is linear, so R_WB zscrew_x and R_WB zscrew_y
+  // once per evaluation serve every link (R_WB (c x + s y) = c R_WB x + s R_WB y).
+  const Vector3d zscrew_x_W = R_WB * zscrew_x, zscrew_y_W = R_WB * zscrew_y;
+  const Vector3d boom_axis_W = R_WB.col(0);
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const int h = kHipJoint[leg], k = kKneeJoint[leg];
     double ch, sh, ck, sk;
@@ -133,11 +134,16 @@ void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& k
     // Foot points, in world. They lie in the shank's x-y plane: only the first two columns
     // of the shank's world rotation are needed.
     if (only != nullptr && only->leg_begin[leg] == only->leg_begin[leg + 1]) continue;
-    const Vector3d e_x_W = R_WB * link_x_axis(cs, ss);
-    const Vector3d e_y_W = R_WB * link_y_axis(cs, ss);
-    const Vector3d knee_W = model.pivot_W_m + R_WB * knee;
+    const Vector3d e_x_W = cs * zscrew_x_W + ss * zscrew_y_W;
+    const Vector3d e_y_W = cs * zscrew_y_W - ss * zscrew_x_W;
+    const Vector3d knee_from_pivot_W =
+        model.hip_x_B_m[leg] * boom_axis_W +
+        model.parameters.legs.thigh_length_m * (ch * zscrew_x_W + sh * zscrew_y_W);
+    const Vector3d knee_W = model.pivot_W_m + knee_from_pivot_W;
     const Vector3d w_W = R_WB * w_shank;
-    const Vector3d v_knee_W = R_WB * (kin.velocity_B[k].tail<3>() + w_shank.cross(knee));
+    // R_WB (u qd + w x knee) with u = knee x x, by R (a x b) = (R a) x (R b).
+    const Vector3d v_knee_W =
+        qd(k) * knee_from_pivot_W.cross(boom_axis_W) + w_W.cross(knee_from_pivot_W);
     const auto move_point = [&](int c, bool with_velocity) {
       const Vector3d& b = foot_points[c - leg * per_foot];
       const Vector3d r = b.x() * e_x_W + b.y() * e_y_W;  // from the knee
