@@ -23,8 +23,12 @@ struct MotorConstants {
 };
 
 inline MotorConstants MakeMotorConstants(const MotorParameters& m, const SupplyParameters& s) {
-  return {s.voltage_v,          m.back_emf_constant_v_s_rad, 1.0 / m.winding_resistance_ohm,
-          m.torque_constant_nm_a, m.damping_nm_s_rad,         1.0 / m.inertia_kg_m2};
+  return {s.voltage_v,
+          m.back_emf_constant_v_s_rad,
+          1.0 / m.winding_resistance_ohm,
+          m.torque_constant_nm_a,
+          m.damping_nm_s_rad,
+          1.0 / m.inertia_kg_m2};
 }
 
 /// Armature current given the commanded current and the motor rate (motor side).

@@ -12,7 +12,9 @@ namespace {
 
 constexpr int kN = kNumStates;
 
-inline realtype* Data(N_Vector v) { return NV_DATA_S(v); }
+inline realtype* Data(N_Vector v) {
+  return NV_DATA_S(v);
+}
 
 void LinearSum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
   const realtype *xd = Data(x), *yd = Data(y);

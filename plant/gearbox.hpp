@@ -18,10 +18,10 @@ namespace kurmet::plant {
 /// The gearbox parameters as the right-hand side uses them: reciprocals and gains computed
 /// once per model, so that an evaluation divides only where it must.
 struct GearboxConstants {
-  double inverse_ratio = 0;               // 1 / n_m
-  double inverse_band_s_rad = 0;          // 1 / efficiency band (motor side)
-  double forward_gain = 0;                // 1 / eta_f - 1
-  double backward_gain = 0;               // 1 - eta_b
+  double inverse_ratio = 0;       // 1 / n_m
+  double inverse_band_s_rad = 0;  // 1 / efficiency band (motor side)
+  double forward_gain = 0;        // 1 / eta_f - 1
+  double backward_gain = 0;       // 1 - eta_b
 };
 
 inline GearboxConstants MakeGearboxConstants(const GearboxParameters& g) {
@@ -45,8 +45,7 @@ inline double GearboxTorqueRatio(const GearboxConstants& g, double link_torque_n
 /// The load torque the motor feels at the gearbox input (motor side), tau_L / (eta n_m).
 inline double GearboxInputTorque(const GearboxConstants& g, double link_torque_nm,
                                  double motor_rate_rad_s) {
-  return link_torque_nm * g.inverse_ratio *
-         GearboxTorqueRatio(g, link_torque_nm, motor_rate_rad_s);
+  return link_torque_nm * g.inverse_ratio * GearboxTorqueRatio(g, link_torque_nm, motor_rate_rad_s);
 }
 
 inline double GearboxTorqueRatio(const GearboxParameters& g, double link_torque_nm,

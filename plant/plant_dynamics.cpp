@@ -188,9 +188,8 @@ void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantI
   for (int a = 0; a < kNumActuators; ++a) {
     const double motor_angle = y[state_index::kMotorAngle + a];
     const double motor_rate = y[state_index::kMotorRate + a];
-    eval.usea[a] =
-        CalcUseaTorques(model.usea, kUseaDirection[a], eval.link_angle_rad[a],
-                        eval.link_rate_rad_s[a], motor_angle, motor_rate);
+    eval.usea[a] = CalcUseaTorques(model.usea, kUseaDirection[a], eval.link_angle_rad[a],
+                                   eval.link_rate_rad_s[a], motor_angle, motor_rate);
     eval.gearbox_torque_nm[a] =
         GearboxInputTorque(model.gearbox, eval.usea[a].link_torque_nm, motor_rate);
   }
@@ -385,8 +384,7 @@ Vector6d CalcBiasForces(const PlantModel& model, const Kinematics& kin,
     const double qd_knee = qd(knee);
     Vector6d acc_shank;
     acc_shank << alpha_thigh.x(), alpha_thigh.y() + qd_knee * w.z(),
-        alpha_thigh.z() - qd_knee * w.y(),
-        g_B.x() + qd_knee * (w.y() * u.z() - w.z() * u.y()),
+        alpha_thigh.z() - qd_knee * w.y(), g_B.x() + qd_knee * (w.y() * u.z() - w.z() * u.y()),
         g_B.y() + qd_knee * (-w.x() * u.z() + qd_knee * u.z()),
         g_B.z() + qd_knee * (w.x() * u.y() - qd_knee * u.y());
     const SpatialInertia& I = inertia_B[knee];
@@ -479,7 +477,7 @@ void RootsFromEvaluation(const PlantModel& model, const HybridState& hybrid, con
     // predictor learns, and the guards are evaluated after every step.
     const ContactMode mode = hybrid.contact[c].mode;
     const double stick_or_slip = mode == ContactMode::kStick ? eval.contact[c].stick_margin_n
-                                                            : eval.contact[c].slip_speed_m_s;
+                                                             : eval.contact[c].slip_speed_m_s;
     g[r++] = mode == ContactMode::kAir ? 1.0 : stick_or_slip;
   }
   for (int a = 0; a < kNumActuators; ++a) g[r++] = eval.usea[a].hardstop_gap_rad;

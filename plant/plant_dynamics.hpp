@@ -81,8 +81,7 @@ GroundedFootPoints FindGroundedFootPoints(const PlantModel& model, const HybridS
 /// they were); without one, for all points. With `only`, just the listed (grounded) points
 /// move; the others' positions and velocities are left as they were.
 void CalcKinematics(const PlantModel& model, const StateVector& y, Kinematics& kin,
-                    const HybridState* hybrid = nullptr,
-                    const GroundedFootPoints* only = nullptr);
+                    const HybridState* hybrid = nullptr, const GroundedFootPoints* only = nullptr);
 
 /// Solves M x = b exploiting the tree's structure: the two legs couple only through the
 /// boom (2x2 blocks and a 2x2 Schur complement).

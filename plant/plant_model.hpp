@@ -21,8 +21,8 @@
 #include "plant/dc_motor.hpp"
 #include "plant/gearbox.hpp"
 #include "plant/plant_parameters.hpp"
-#include "plant/usea.hpp"
 #include "plant/spatial_algebra.hpp"
+#include "plant/usea.hpp"
 
 namespace kurmet::plant {
 
@@ -54,7 +54,7 @@ struct PlantModel {
   // these rotated about x (closed form, plant_dynamics.cpp). Unused for the boom joints.
   std::array<Eigen::Matrix3d, kNumJoints> leg_inertia_about_com_B0{};
   std::array<Eigen::Vector3d, kNumJoints> leg_com_B0{};
-  double torso_centre_radius_m = 0;                          // App. C: L + l/2
+  double torso_centre_radius_m = 0;  // App. C: L + l/2
 
   // Foot: sphere centre along the shank x axis and the contact points in the shank frame.
   double foot_centre_x_m = 0;

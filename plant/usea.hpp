@@ -33,9 +33,9 @@ inline UseaConstants MakeUseaConstants(const UseaParameters& u, double gear_rati
 
 /// direction = +1 for a thigh USEA (Eq. 2.9), -1 for a shank USEA (Eq. 2.10).
 /// Angles are link side except motor_angle_rad / motor_rate_rad_s (motor side).
-inline UseaTorques CalcUseaTorques(const UseaConstants& c, double direction,
-                                   double link_angle_rad, double link_rate_rad_s,
-                                   double motor_angle_rad, double motor_rate_rad_s) {
+inline UseaTorques CalcUseaTorques(const UseaConstants& c, double direction, double link_angle_rad,
+                                   double link_rate_rad_s, double motor_angle_rad,
+                                   double motor_rate_rad_s) {
   const UseaParameters& u = c.usea;
   const double theta_p = c.pretension_deflection_rad;
   // Spring extension in the loading direction (positive = the spring pulls the link along

@@ -109,7 +109,8 @@ void AddBenchCommand(CLI::App& app, BenchOptions& o) {
   cmd->add_option("--integrator", o.integrators, "Integrator configurations to measure")
       ->capture_default_str();
   cmd->add_option("--scenario", o.scenarios, "Scenarios: drop, hop")->capture_default_str();
-  cmd->add_option("--min-seconds", o.min_seconds, "Minimum wall time spent per measurement (the best of its runs counts)")
+  cmd->add_option("--min-seconds", o.min_seconds,
+                  "Minimum wall time spent per measurement (the best of its runs counts)")
       ->capture_default_str();
   cmd->add_flag("--json", o.json, "Machine-readable output");
 }
