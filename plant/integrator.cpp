@@ -90,6 +90,7 @@ class SundialsBase : public Integrator {
     double t_previous = t;
     for (;;) {
       realtype t_reached = t_previous;
+      if (settings_.restep_to_roots) ToState(y_, step_start_y_);
       const int flag = Evolve(t_stop, t_reached, /*one_step=*/true);
       if (flag < 0) return Finish(flag, t_reached, y);
       ToState(y_, scratch_y_);
@@ -104,7 +105,16 @@ class SundialsBase : public Integrator {
           settings_.root_time_tolerance_s);
       stats_.guard_evaluations += root.guard_evaluations;
       if (root.found) {
-        Check(DenseOutput(root.t_s, y_), "dense output");
+        if (settings_.restep_to_roots) {
+          // From the step's start again, with the root's time as the hard stop.
+          FromState(step_start_y_, y_);
+          Restart(t_previous, root.t_s);
+          realtype t_root = t_previous;
+          const int again = Evolve(root.t_s, t_root, /*one_step=*/false);
+          if (again < 0) return Finish(again, t_root, y);
+        } else {
+          Check(DenseOutput(root.t_s, y_), "dense output");
+        }
         ++stats_.root_returns;
         AdvanceResult r = Finish(0, root.t_s, y);
         r.outcome = AdvanceResult::Outcome::kRoot;
@@ -175,6 +185,7 @@ class SundialsBase : public Integrator {
   std::vector<double> g_start_, g_end_;
   StateVector scratch_y_ = StateVector::Zero();
   StateVector scratch_ydot_ = StateVector::Zero();
+  StateVector step_start_y_ = StateVector::Zero();  // for restep_to_roots
   IntegratorStats stats_;
 };
 
@@ -419,6 +430,7 @@ IntegratorSettings NamedIntegrator(const std::string& name) {
     s.butcher_table = ARKODE_DORMAND_PRINCE_7_4_5;
     s.relative_tolerance = 1e-10;
     s.absolute_tolerance = 1e-12;
+    s.restep_to_roots = true;
   } else if (name == "erk-bs3-adaptive") {
     s.method = IntegratorMethod::kErk;
     s.butcher_table = ARKODE_BOGACKI_SHAMPINE_4_2_3;

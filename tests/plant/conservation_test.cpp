@@ -99,6 +99,24 @@ TEST(EnergyConservation, DriftShrinksWithTheTolerance) {
       << "tight " << tight.max_drift_j << " J, loose " << loose.max_drift_j << " J";
 }
 
+TEST(EnergyConservation, RestartingFromAReStepBeatsTheDenseOutputAtEvents) {
+  // The reference restarts every event from a step integrated again to the root's time;
+  // restarting from the dense output there carries the interpolant's error into the state
+  // at each event (some 57 a second in this bounce: every point touches down and lifts off).
+  const double e0 = 0.03;
+  IntegratorSettings dense = NamedIntegrator("reference");
+  ASSERT_TRUE(dense.restep_to_roots);
+  dense.restep_to_roots = false;
+  const DriftResult restep = LockedLegBounce(NamedIntegrator("reference"), e0, 5000);
+  const DriftResult interpolated = LockedLegBounce(dense, e0, 5000);
+  ASSERT_TRUE(restep.ok && interpolated.ok);
+  EXPECT_GE(restep.contact_phases, 20) << "set-up: the robot should bounce many times";
+  EXPECT_LT(restep.max_drift_j * 5.0, interpolated.max_drift_j)
+      << "re-stepped " << restep.max_drift_j << " J, dense output " << interpolated.max_drift_j
+      << " J";
+  EXPECT_LT(restep.max_drift_j, 0.1 * kEnergyDriftRel * LockedDropEnergy(e0));
+}
+
 TEST(EnergyConservation, WholeRobotWithFreeMotorsSpringsAndStops) {
   // Every joint free, motors unpowered: the legs fold under gravity against the USEA springs,
   // pretensioned hardstops and joint limits, and the feet land on the ground springs.
