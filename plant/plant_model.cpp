@@ -119,7 +119,6 @@ PlantModel BuildPlantModel(const PlantParameters& p) {
   m.num_contact_points = kNumLegs * foot.contact_points;
 
   m.usea = MakeUseaConstants(p.usea, p.gearbox.ratio);
-  m.pretension_deflection_rad = m.usea.pretension_deflection_rad;
   m.gearbox = MakeGearboxConstants(p.gearbox);
   m.motor = MakeMotorConstants(p.motor, p.supply);
 

@@ -62,7 +62,6 @@ struct PlantModel {
   int num_contact_points = 0;                        // both feet
 
   // Actuation constants used in the RHS (reciprocals and quotients of the parameters).
-  double pretension_deflection_rad = 0;  // theta_p = tau_p / K_s
   UseaConstants usea;
   GearboxConstants gearbox;
   MotorConstants motor;

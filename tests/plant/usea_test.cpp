@@ -36,7 +36,7 @@ class UseaTest : public ::testing::Test {
 TEST_F(UseaTest, PretensionDeflectionIsTauOverKs) {
   // NOTES.md: theta_p = 2 / 30 = 0.0667 rad; the model carries it as a constant.
   const PlantModel model = LoadPlantModel(DefaultPlantConfigPath());
-  EXPECT_NEAR(model.pretension_deflection_rad, 2.0 / 30.0, kAngleTol_rad);
+  EXPECT_NEAR(model.usea.pretension_deflection_rad, 2.0 / 30.0, kAngleTol_rad);
   EXPECT_NEAR(theta_p(), 2.0 / 30.0, kAngleTol_rad);
 }
 
