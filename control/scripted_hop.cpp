@@ -71,7 +71,7 @@ ScriptedHopResult RunScriptedHop(std::shared_ptr<const plant::PlantModel> model,
     std::array<double, kNumActuators> setpoints{};
     for (int a = 0; a < kNumActuators; ++a) setpoints[a] = motor[a].Position(t + period);
     result.status = sim.Tick(setpoints);
-    if (!result.status.ok) break;
+    if (!result.status.ok()) break;
   }
   result.simulated_s = sim.time_s();
   result.integrator_stats = sim.integrator_stats();

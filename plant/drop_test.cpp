@@ -120,7 +120,7 @@ DropResult RunDrop(std::shared_ptr<const PlantModel> model, const DropSettings& 
       break;
     }
     result.status = sim.Tick(pose.motor_setpoints_rad);
-    if (!result.status.ok) break;
+    if (!result.status.ok()) break;
   }
   result.integrator_stats = sim.integrator_stats();
   return result;

@@ -5,6 +5,21 @@
 #include <sstream>
 
 namespace kurmet::plant {
+
+const char* SimulationReasonName(SimulationStatus::Reason reason) {
+  switch (reason) {
+    case SimulationStatus::Reason::kReachedEnd:
+      return "reached end";
+    case SimulationStatus::Reason::kSolverFailed:
+      return "solver failed";
+    case SimulationStatus::Reason::kNonFiniteState:
+      return "non-finite state";
+    case SimulationStatus::Reason::kChattering:
+      return "chattering";
+  }
+  return "unknown";
+}
+
 namespace {
 
 // A sliding point whose slip velocity is below this keeps its slip direction at a tick.
@@ -133,11 +148,11 @@ SimulationStatus PlantSimulator::Tick(const std::array<double, kNumActuators>& s
     motor_terms_valid_ = false;  // the new command changes only the motor terms
     const double t_stop = static_cast<double>(tick_) * control_period_s_ + (k + 1) * servo_period;
     SimulationStatus status = Integrate(t_stop);
-    if (!status.ok) return status;
+    if (!status.ok()) return status;
   }
   ++tick_;
   t_s_ = time_s();
-  return SimulationStatus{true, t_s_, {}};
+  return SimulationStatus{SimulationStatus::Reason::kReachedEnd, t_s_, {}};
 }
 
 SimulationStatus PlantSimulator::TickWithCurrents(
@@ -145,7 +160,7 @@ SimulationStatus PlantSimulator::TickWithCurrents(
   input_.commanded_current_a = currents;
   motor_terms_valid_ = false;
   SimulationStatus status = Integrate(static_cast<double>(tick_ + 1) * control_period_s_);
-  if (!status.ok) return status;
+  if (!status.ok()) return status;
   ++tick_;
   t_s_ = time_s();
   return status;
@@ -179,12 +194,12 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
   while (t_s_ < t_stop) {
     AdvanceResult r = integrator_->Advance(t_s_, y_, t_stop);
     if (r.outcome == AdvanceResult::Outcome::kFailed) {
-      return SimulationStatus{false, t_s_, r.error};
+      return SimulationStatus{SimulationStatus::Reason::kSolverFailed, t_s_, r.error};
     }
     if (!y_.allFinite()) {
       std::ostringstream s;
       s << "non-finite plant state at t = " << r.t_s << " s";
-      return SimulationStatus{false, r.t_s, s.str()};
+      return SimulationStatus{SimulationStatus::Reason::kNonFiniteState, r.t_s, s.str()};
     }
     if (r.outcome == AdvanceResult::Outcome::kRoot) {
       t_s_ = r.t_s;
@@ -201,7 +216,7 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
           << " contact events in one servo period at t = " << t_s_
           << " s (chattering hybrid state; most often: " << RootName(*model_, worst) << ", "
           << fired[worst] << " times)";
-        return SimulationStatus{false, t_s_, s.str()};
+        return SimulationStatus{SimulationStatus::Reason::kChattering, t_s_, s.str()};
       }
       continue;
     }
@@ -223,7 +238,7 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
   // A new slip direction moves no body: only the contact forces change, and the cached
   // evaluation at y_ stays valid once they are recomputed.
   if (slip_turned) CalcContactForces(*model_, hybrid_, eval_);
-  return SimulationStatus{true, t_s_, {}};
+  return SimulationStatus{SimulationStatus::Reason::kReachedEnd, t_s_, {}};
 }
 
 void PlantSimulator::ApplyRoots(const std::vector<int>& direction) {

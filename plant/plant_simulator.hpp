@@ -12,15 +12,9 @@
 #include "plant/plant_model.hpp"
 #include "plant/plant_state.hpp"
 #include "plant/servo.hpp"
+#include "plant/simulation_status.hpp"
 
 namespace kurmet::plant {
-
-/// Outcome of advancing the simulation, Drake SimulatorStatus-style.
-struct SimulationStatus {
-  bool ok = true;
-  double t_s = 0;
-  std::string message;
-};
 
 /// Brings the discrete contact state in line with the continuous state: touchdown below
 /// the ground, lift-off above it, break-away outside the static friction cone, sticking

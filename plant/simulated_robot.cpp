@@ -23,7 +23,7 @@ SensorReadings SimulatedRobot::Read() {
 RobotStatus SimulatedRobot::Tick(const MotorCommand& command) {
   if (fault_) return RobotStatus{false, fault_message_};
   const SimulationStatus s = simulator_.Tick(command.motor_setpoint_rad);
-  if (!s.ok) {
+  if (!s.ok()) {
     // A failed simulation is a faulted robot: it stays stopped.
     fault_ = true;
     fault_message_ = s.message;

@@ -29,7 +29,7 @@ ScenarioRun RunScenario(const std::string& scenario, std::shared_ptr<const plant
   if (scenario == "drop") {
     plant::DropSettings s;
     const auto r = plant::RunDrop(model, s, integrator);
-    run.ok = r.status.ok;
+    run.ok = r.status.ok();
     run.error = r.status.message;
     run.simulated_s = s.duration_s;
     run.rhs_evaluations = r.integrator_stats.rhs_evaluations;
@@ -42,7 +42,7 @@ ScenarioRun RunScenario(const std::string& scenario, std::shared_ptr<const plant
   } else {
     control::ScriptedHopSettings s;
     const auto r = control::RunScriptedHop(model, s, integrator);
-    run.ok = r.status.ok;
+    run.ok = r.status.ok();
     run.error = r.status.message;
     run.simulated_s = r.simulated_s;
     run.tof_height_m = r.hop_tof_height_m;

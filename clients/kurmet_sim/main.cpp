@@ -54,7 +54,7 @@ int RunDropCommand(const DropOptions& o) {
       plant::RunDrop(model, o.settings, integrator, [&](const plant::PlantSample& s) {
         if (csv.is_open()) plant::WriteCsvRow(csv, s);
       });
-  if (!r.status.ok) {
+  if (!r.status.ok()) {
     std::cerr << "kurmet-sim drop: simulation failed: " << r.status.message << "\n";
     return sim_cli::kExitError;
   }

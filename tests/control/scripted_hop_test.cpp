@@ -34,13 +34,13 @@ TEST(ScriptedHop, ReachesAHigherTopOfFlightThanTheDrop) {
   const auto integrator = plant::NamedIntegrator("default");
 
   const plant::DropResult drop = plant::RunDrop(model, plant::DropSettings{}, integrator);
-  ASSERT_TRUE(drop.status.ok) << drop.status.message;
+  ASSERT_TRUE(drop.status.ok()) << drop.status.message;
   const double drop_tof_m = FirstTofHeight(drop.events);
   ASSERT_TRUE(std::isfinite(drop_tof_m)) << "the drop test has no top of flight";
 
   const ScriptedHopSettings settings;
   const ScriptedHopResult hop = RunScriptedHop(model, settings, integrator);
-  ASSERT_TRUE(hop.status.ok) << hop.status.message;
+  ASSERT_TRUE(hop.status.ok()) << hop.status.message;
   ASSERT_TRUE(std::isfinite(hop.hop_tof_height_m)) << "the scripted hop never reached a TOF";
 
   // A passive drop loses energy in every contact; only the thrust can lift the torso above
@@ -66,7 +66,7 @@ TEST(ScriptedHop, WithoutThrustStaysBelowTheReleaseHeight) {
   settings.shank_thrust_motor_rad = 0.0;
   settings.max_duration_s = 1.5;
   const ScriptedHopResult hop = RunScriptedHop(model, settings, plant::NamedIntegrator("default"));
-  ASSERT_TRUE(hop.status.ok) << hop.status.message;
+  ASSERT_TRUE(hop.status.ok()) << hop.status.message;
   int tofs = 0;
   for (const auto& e : hop.events) {
     if (e.kind == HopEvent::Kind::kTof) {

@@ -89,7 +89,7 @@ TEST(ActuatorDynamics, UseaHardstopBounceOfTheShank) {
   double t_in = NAN, t_out = NAN, rebound = NAN;
   for (int k = 0; k < 200 && std::isnan(t_out); ++k) {
     const double t0 = sim.time_s(), g0 = theta_p - e.u, gd0 = -e.rate;
-    ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok);
+    ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok());
     e = RightShankExtension(*model, sim.state());
     const double g1 = theta_p - e.u, gd1 = -e.rate;
     if (g0 <= 0.0 && g1 > 0.0) t_in = HermiteZeroCrossing(t0, dt, g0, gd0, g1, gd1);
@@ -137,7 +137,7 @@ TEST(ActuatorDynamics, KneeJointLimitBounceLastsHalfAPeriod) {
   for (int k = 0; k < 100 && std::isnan(t_out); ++k) {
     const double t0 = sim.time_s(), x0 = sim.state()[kRightKnee],
                  v0 = sim.state()[state_index::kJointRate + kRightKnee];
-    ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok);
+    ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok());
     const double x1 = sim.state()[kRightKnee],
                  v1 = sim.state()[state_index::kJointRate + kRightKnee];
     if (x0 >= 0.0 && x1 < 0.0) t_in = HermiteZeroCrossing(t0, dt, x0, v0, x1, v1);
@@ -178,7 +178,7 @@ TEST(ActuatorDynamics, MotorSpinUpAtTheVoltageLimit) {
   const double spring_tol =
       2.0 * p.usea.spring_stiffness_nm_rad * max_extension / n / (k * V / R) * w_nl;
   for (int i = 1; i <= ticks; ++i) {
-    ASSERT_TRUE(sim.TickWithCurrents({1e4, 0, 0, 0}).ok);
+    ASSERT_TRUE(sim.TickWithCurrents({1e4, 0, 0, 0}).ok());
     const double t = sim.time_s();
     const double w = sim.state()[state_index::kMotorRate + kRightThigh];
     EXPECT_NEAR(w, w_nl * (1.0 - std::exp(-t / tau)), spring_tol + 1e-6) << "t = " << t;
@@ -201,7 +201,7 @@ TEST(ActuatorDynamics, StallTorqueIsLimitedByTheAmplifierCurrent) {
   std::array<double, kNumActuators> set{};
   for (int a = 0; a < kNumActuators; ++a) set[a] = y[state_index::kMotorAngle + a];
   set[kRightThigh] += 1e4;  // far away: the PD saturates
-  ASSERT_TRUE(sim.Tick(set).ok);
+  ASSERT_TRUE(sim.Tick(set).ok());
   EXPECT_EQ(sim.input().commanded_current_a[kRightThigh], p.amplifier.peak_current_a);
   const PlantEvaluation& e = sim.Evaluate();
   EXPECT_EQ(e.armature_current_a[kRightThigh], p.amplifier.peak_current_a);
@@ -214,7 +214,7 @@ TEST(ActuatorDynamics, StallTorqueIsLimitedByTheAmplifierCurrent) {
                   p.motor.damping_nm_s_rad * w + e.gearbox_torque_nm[kRightThigh],
               p.motor.torque_constant_nm_a * p.amplifier.peak_current_a, 1e-12);
   const long peak_ticks = std::lround(p.amplifier.peak_duration_s / p.integration.control_period_s);
-  while (sim.tick_count() < peak_ticks + 5) ASSERT_TRUE(sim.Tick(set).ok);
+  while (sim.tick_count() < peak_ticks + 5) ASSERT_TRUE(sim.Tick(set).ok());
   EXPECT_EQ(std::abs(sim.input().commanded_current_a[kRightThigh]),
             p.amplifier.continuous_current_a);
 }
@@ -253,7 +253,7 @@ void CheckZohExactness(const std::string& integrator, double rel_tol) {
   double max_rate = 0;
   for (int k = 0; k < 300; ++k) {
     const double i = current(rng);
-    ASSERT_TRUE(sim.TickWithCurrents({i, 0, 0, 0}).ok);
+    ASSERT_TRUE(sim.TickWithCurrents({i, 0, 0, 0}).ok());
     x = ExactZohStep(p, link, x, i, dt);
     const double angle = sim.state()[state_index::kMotorAngle + kRightThigh];
     const double rate = sim.state()[state_index::kMotorRate + kRightThigh];

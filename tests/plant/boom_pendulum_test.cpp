@@ -84,7 +84,7 @@ TEST(BoomPendulum, ApexMatchesTheExactEnergyIntegral) {
   const double dt = p.integration.control_period_s;
   double e_prev = e0, rate_prev = rate0, apex = NAN;
   for (int k = 0; k < 1000; ++k) {
-    ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok);
+    ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok());
     const double e = sim.state()[kBoomElevation];
     const double rate = sim.state()[state_index::kJointRate + kBoomElevation];
     if (rate_prev > 0.0 && rate <= 0.0) {
@@ -112,7 +112,7 @@ TEST(BoomPendulum, MotorsAtRestStayAtRest) {
   StateVector y = RestState(*model, 0.0, 0.2);
   JointRate(y, kBoomElevation) = 0.5;
   PlantSimulator sim = MakeLockedLegSimulator(model, y, "reference", true);
-  for (int k = 0; k < 50; ++k) ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok);
+  for (int k = 0; k < 50; ++k) ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok());
   for (int a = 0; a < kNumActuators; ++a) {
     EXPECT_NEAR(sim.state()[state_index::kMotorAngle + a], y[state_index::kMotorAngle + a], 1e-9);
   }

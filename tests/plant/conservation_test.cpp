@@ -47,7 +47,7 @@ DriftResult RunAndMeasureDrift(PlantSimulator& sim, int ticks) {
   const double e0 = sim.Energy().total_j();
   bool was_on_ground = false;
   for (int k = 0; k < ticks; ++k) {
-    if (!sim.TickWithCurrents({0, 0, 0, 0}).ok) {
+    if (!sim.TickWithCurrents({0, 0, 0, 0}).ok()) {
       r.ok = false;
       return r;
     }
@@ -140,7 +140,7 @@ double MaxEnergyGainPerTick(const std::vector<std::string>& overrides, int ticks
   PlantSimulator sim(model, NamedIntegrator("reference"), pose.state, InitialHybridState(*model));
   double previous = sim.Energy().total_j(), max_gain = -1e9;
   for (int k = 0; k < ticks; ++k) {
-    if (!sim.TickWithCurrents({0, 0, 0, 0}).ok) return NAN;
+    if (!sim.TickWithCurrents({0, 0, 0, 0}).ok()) return NAN;
     const double e = sim.Energy().total_j();
     max_gain = std::max(max_gain, e - previous);
     previous = e;
@@ -199,7 +199,7 @@ TEST(AngularMomentum, YawMomentumConservedInFlightWhileTheLegsSwing) {
     const double s = 0.3 * std::sin(2.0 * std::numbers::pi * 3.0 * t);
     const std::array<double, kNumActuators> set = {rest[0] + n * s, rest[1] + n * s,
                                                    rest[2] - n * s, rest[3] - n * s};
-    ASSERT_TRUE(sim.Tick(set).ok);
+    ASSERT_TRUE(sim.Tick(set).ok());
     max_drift = std::max(max_drift, std::abs(YawMomentum(*model, sim.state()) - L0));
     const double rate = sim.state()[state_index::kJointRate + kBoomYaw];
     min_rate = std::min(min_rate, rate);

@@ -62,7 +62,7 @@ TofErrors DropTofErrors(const std::shared_ptr<const PlantModel>& model) {
   const DropResult e05 = Drop(model, Euler(0.5e-4));
   const DropResult def = Drop(model, NamedIntegrator("default"));
   for (const DropResult* r : {&ref, &e1, &e05, &def})
-    EXPECT_TRUE(r->status.ok) << r->status.message;
+    EXPECT_TRUE(r->status.ok()) << r->status.message;
   const auto tof_ref = FirstTof(ref), tof_e1 = FirstTof(e1), tof_e05 = FirstTof(e05),
              tof_def = FirstTof(def);
   EXPECT_TRUE(tof_ref && tof_e1 && tof_e05 && tof_def)
@@ -125,7 +125,7 @@ TEST(Determinism, IdenticalDropsGiveBitIdenticalEvents) {
   for (const std::string name : {"default", "reference"}) {
     const DropResult a = Drop(model, NamedIntegrator(name));
     const DropResult b = Drop(model, NamedIntegrator(name));
-    ASSERT_TRUE(a.status.ok && b.status.ok);
+    ASSERT_TRUE(a.status.ok() && b.status.ok());
     ASSERT_EQ(a.events.size(), b.events.size()) << name;
     ASSERT_FALSE(a.events.empty());
     for (std::size_t i = 0; i < a.events.size(); ++i) {
@@ -146,10 +146,10 @@ TEST(Determinism, InterleavedSimulatorsDoNotShareState) {
   PlantSimulator b(model, NamedIntegrator("default"), pose.state, InitialHybridState(*model));
   PlantSimulator solo(model, NamedIntegrator("default"), pose.state, InitialHybridState(*model));
   for (int k = 0; k < 400; ++k) {
-    ASSERT_TRUE(a.Tick(pose.motor_setpoints_rad).ok);
-    ASSERT_TRUE(b.Tick(pose.motor_setpoints_rad).ok);
+    ASSERT_TRUE(a.Tick(pose.motor_setpoints_rad).ok());
+    ASSERT_TRUE(b.Tick(pose.motor_setpoints_rad).ok());
   }
-  for (int k = 0; k < 400; ++k) ASSERT_TRUE(solo.Tick(pose.motor_setpoints_rad).ok);
+  for (int k = 0; k < 400; ++k) ASSERT_TRUE(solo.Tick(pose.motor_setpoints_rad).ok());
   for (int i = 0; i < kNumStates; ++i) {
     EXPECT_EQ(a.state()[i], b.state()[i]) << i;
     EXPECT_EQ(a.state()[i], solo.state()[i]) << i;

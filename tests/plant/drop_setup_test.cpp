@@ -93,7 +93,7 @@ TEST(DropSetup, HeldPoseIsStaticWhileTheHolderHoldsTheBoom) {
   const double bound = 10.0 * q / p.gearbox.ratio;  // 0.25 mrad
   double max_dev = 0;
   for (int k = 0; k < 300; ++k) {
-    ASSERT_TRUE(sim.Tick(pose.motor_setpoints_rad).ok);
+    ASSERT_TRUE(sim.Tick(pose.motor_setpoints_rad).ok());
     for (int j = kRightHip; j <= kLeftKnee; ++j)
       max_dev = std::max(max_dev, std::abs(sim.state()[j] - pose.state[j]));
   }
@@ -116,7 +116,7 @@ TEST(DropSetup, GearboxSmoothingBandDoesNotChangeTheDrop) {
     DropSettings d;
     d.duration_s = 0.9;
     const DropResult r = RunDrop(model, d, NamedIntegrator("reference"));
-    EXPECT_TRUE(r.status.ok) << r.status.message;
+    EXPECT_TRUE(r.status.ok()) << r.status.message;
     for (const auto& e : r.events) {
       if (e.kind == HopEvent::Kind::kTof) return e.torso_height_m;
     }

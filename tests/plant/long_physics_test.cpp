@@ -63,7 +63,7 @@ TEST(LongEnergyConservation, LockedLegsBounceForThirtySeconds) {
   const double E0 = sim.Energy().total_j();
   double drift_10s = 0, drift = 0;
   for (int k = 0; k < 30000; ++k) {
-    ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok);
+    ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok());
     drift = std::max(drift, std::abs(sim.Energy().total_j() - E0));
     if (k == 9999) drift_10s = drift;
   }
@@ -81,7 +81,7 @@ TEST(LongEnergyConservation, WholeRobotForTenSeconds) {
   const double E0 = sim.Energy().total_j();
   double drift = 0;
   for (int k = 0; k < 10000; ++k) {
-    ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok) << "tick " << k;
+    ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok()) << "tick " << k;
     drift = std::max(drift, std::abs(sim.Energy().total_j() - E0));
   }
   const double scale = 15.0 * model->parameters.gravity_m_s2 * 0.06;
@@ -127,7 +127,7 @@ TEST(LongDeterminism, EveryNamedIntegratorRepeatsBitForBit) {
   for (const auto& name : IntegratorNames()) {
     const DropResult a = Drop(model, NamedIntegrator(name), 0.60, 3.0);
     const DropResult b = Drop(model, NamedIntegrator(name), 0.60, 3.0);
-    ASSERT_EQ(a.status.ok, b.status.ok) << name;
+    ASSERT_EQ(a.status.ok(), b.status.ok()) << name;
     ASSERT_EQ(a.events.size(), b.events.size()) << name;
     for (std::size_t i = 0; i < a.events.size(); ++i) {
       EXPECT_EQ(a.events[i].kind, b.events[i].kind) << name;

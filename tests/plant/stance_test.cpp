@@ -61,7 +61,7 @@ TEST(Stance, StaticSettlingOnTheElevenPointFeet) {
   // Start with the feet 1 mm above the ground and let the ground dampers settle it.
   PlantSimulator sim(model, NamedIntegrator("reference"), RestState(*model, 0.0, 0.5e-3),
                      LegsAndYawLocked(*model, true));
-  for (int k = 0; k < 1500; ++k) ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok);
+  for (int k = 0; k < 1500; ++k) ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok());
 
   // Boom pitch: the ground carries the robot's weight moment.
   EXPECT_NEAR(Elevation(sim), e_star, kElevationTol_rad);
@@ -107,7 +107,7 @@ Oscillation Record(PlantSimulator& sim, double e_star, int ticks) {
   double t0 = sim.time_s(), x0 = Elevation(sim) - e_star, v0 = ElevationRate(sim);
   double xm1 = NAN;  // the sample before (t0, x0), for peak interpolation
   for (int k = 0; k < ticks; ++k) {
-    if (!sim.TickWithCurrents({0, 0, 0, 0}).ok) return o;
+    if (!sim.TickWithCurrents({0, 0, 0, 0}).ok()) return o;
     const double t1 = sim.time_s(), x1 = Elevation(sim) - e_star, v1 = ElevationRate(sim);
     if (x0 < 0.0 && x1 >= 0.0) {
       o.crossings_s.push_back(test::HermiteZeroCrossing(t0, dt, x0, v0, x1, v1));
@@ -220,7 +220,7 @@ TEST(Stance, CoulombSlidingDeceleratesTheYaw) {
   const double t_a = 0.05, t_b = 0.25;
   bool all_sliding = true;
   for (int k = 0; k < 250; ++k) {
-    ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok);
+    ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok());
     if (sim.tick_count() == std::lround(t_a / 1e-3)) rate_a = yaw_rate();
     if (sim.tick_count() >= std::lround(t_a / 1e-3)) {
       for (const auto& pt : sim.hybrid().contact) all_sliding &= pt.mode != ContactMode::kStick;
@@ -232,7 +232,7 @@ TEST(Stance, CoulombSlidingDeceleratesTheYaw) {
   EXPECT_NEAR(measured, expected, kYawDecelRelTol * std::abs(expected));
   // Once stopped the feet stick: at the expected stopping time + 0.3 s the yaw is still.
   const double t_stop = rate0 / -expected;
-  while (sim.time_s() < t_stop + 0.3) ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok);
+  while (sim.time_s() < t_stop + 0.3) ASSERT_TRUE(sim.TickWithCurrents({0, 0, 0, 0}).ok());
   EXPECT_LT(std::abs(yaw_rate()), 1e-3 * rate0);
 }
 

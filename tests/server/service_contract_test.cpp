@@ -164,7 +164,7 @@ TEST_F(ServiceContract, DropGivesTheEventsOfThePlantLibrary) {
   settings.shank_deg = 12;
   settings.duration_s = 1.0;
   const plant::DropResult reference = ReferenceDrop(settings);
-  ASSERT_TRUE(reference.status.ok);
+  ASSERT_TRUE(reference.status.ok());
   ASSERT_GE(reference.events.size(), 3u) << "the reference drop must hop at least once";
 
   v1::DropRequest request;
