@@ -1,7 +1,13 @@
-# control: trajectories and motion sequences on top of the robot interface (depends on plant).
+# control: controllers and the one runner on top of the robot interface (depends on plant).
 add_library(kurmet_control
   cubic_spline.cpp
+  drop.cpp
+  hop_events.cpp
+  host_estimator.cpp
+  runner.cpp
   scripted_hop.cpp
+  sequence_kinds.cpp
+  simulated_run.cpp
 )
 target_include_directories(kurmet_control PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kurmet_control PUBLIC kurmet_plant PRIVATE kurmet_warnings)

@@ -1,9 +1,8 @@
 # plant: the KURMET robot as a hybrid ODE (depends on nothing else of ours).
 add_library(kurmet_plant
-  drop_test.cpp
   fixed_size_vector_ops.cpp
   ground_contact.cpp
-  hop_events.cpp
+  held_pose.cpp
   integrator.cpp
   plant_config.cpp
   plant_dynamics.cpp

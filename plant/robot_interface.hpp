@@ -33,11 +33,24 @@ struct RobotStatus {
   std::string message;  // why not ok
 };
 
+/// Where a sequence starts: the torso held in the air at a height (App. C) with both legs
+/// posed at these link angles (relative to the torso), the motors holding them. The drop of
+/// Sec. 2.5.2 starts so; the robot is let go at the first tick of the sequence.
+struct StartPose {
+  double torso_height_m = 0.60;
+  double thigh_rad = 0;  // theta_t, both legs
+  double shank_rad = 0;  // theta_s, both legs
+};
+
 class RobotInterface {
  public:
   virtual ~RobotInterface() = default;
   virtual std::string backend() const = 0;
   virtual double control_period_s() const = 0;
+  /// Brings the robot to the pose with the motors holding it and fills *holding with the
+  /// setpoints that hold it there; robot time restarts at 0. (The simulated robot starts
+  /// afresh in the pose; the Galil link servos the motors there while the torso is held.)
+  virtual RobotStatus Prepare(const StartPose& pose, MotorCommand* holding) = 0;
   /// Sensors at the current tick.
   virtual SensorReadings Read() = 0;
   /// Sends the setpoints and returns once the tick they apply to has elapsed.

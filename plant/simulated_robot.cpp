@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "plant/held_pose.hpp"
 #include "plant/sensors.hpp"
 
 namespace kurmet::plant {
@@ -9,20 +10,43 @@ namespace kurmet::plant {
 SimulatedRobot::SimulatedRobot(std::shared_ptr<const PlantModel> model,
                                const IntegratorSettings& integrator,
                                const StateVector& initial_state, const HybridState& initial_hybrid)
-    : simulator_(std::move(model), integrator, initial_state, initial_hybrid) {}
+    : model_(std::move(model)),
+      integrator_(integrator),
+      simulator_(std::make_unique<PlantSimulator>(model_, integrator_, initial_state,
+                                                  initial_hybrid)) {}
+
+SimulatedRobot::SimulatedRobot(std::shared_ptr<const PlantModel> model,
+                               const IntegratorSettings& integrator)
+    : model_(std::move(model)),
+      integrator_(integrator),
+      fault_(true),
+      fault_message_("the simulated robot has not been prepared") {}
 
 double SimulatedRobot::control_period_s() const {
-  return simulator_.model().parameters.integration.control_period_s;
+  return model_->parameters.integration.control_period_s;
+}
+
+RobotStatus SimulatedRobot::Prepare(const StartPose& pose, MotorCommand* holding) {
+  const HeldPose held = MakeHeldPose(*model_, pose);
+  simulator_ = std::make_unique<PlantSimulator>(model_, integrator_, held.state,
+                                                InitialHybridState(*model_));
+  holding->motor_setpoint_rad = held.motor_setpoints_rad;
+  held_ = *holding;
+  holding_ = true;
+  fault_ = false;
+  fault_message_.clear();
+  return RobotStatus{};
 }
 
 SensorReadings SimulatedRobot::Read() {
-  const PlantEvaluation& eval = simulator_.Evaluate();
-  return EncodeSensors(simulator_.model(), simulator_.time_s(), simulator_.state(), eval);
+  if (!simulator_) return SensorReadings{};
+  const PlantEvaluation& eval = simulator_->Evaluate();
+  return EncodeSensors(*model_, simulator_->time_s(), simulator_->state(), eval);
 }
 
 RobotStatus SimulatedRobot::Tick(const MotorCommand& command) {
   if (fault_) return RobotStatus{false, fault_message_};
-  const SimulationStatus s = simulator_.Tick(command.motor_setpoint_rad);
+  const SimulationStatus s = simulator_->Tick(command.motor_setpoint_rad);
   if (!s.ok()) {
     // A failed simulation is a faulted robot: it stays stopped.
     fault_ = true;
@@ -46,11 +70,12 @@ RobotStatus SimulatedRobot::Write(const MotorCommand& command) {
 }
 
 RobotStatus SimulatedRobot::HoldMotors() {
+  if (!simulator_) return RobotStatus{false, fault_message_};
   if (!holding_) {
     for (int a = 0; a < kNumMotors; ++a) {
       held_.motor_setpoint_rad[a] =
-          QuantizeAngle(simulator_.state()[state_index::kMotorAngle + a],
-                        simulator_.model().parameters.sensors.motor_encoder_counts_per_rev);
+          QuantizeAngle(simulator_->state()[state_index::kMotorAngle + a],
+                        model_->parameters.sensors.motor_encoder_counts_per_rev);
     }
     holding_ = true;
   }

@@ -13,20 +13,31 @@ class SimulatedRobot final : public RobotInterface {
  public:
   SimulatedRobot(std::shared_ptr<const PlantModel> model, const IntegratorSettings& integrator,
                  const StateVector& initial_state, const HybridState& initial_hybrid);
+  /// A robot not yet prepared: Prepare() starts its simulation (until then Read() reads
+  /// zeros and Write() / HoldMotors() fault).
+  SimulatedRobot(std::shared_ptr<const PlantModel> model, const IntegratorSettings& integrator);
 
   std::string backend() const override { return "sim"; }
   double control_period_s() const override;
+  /// Starts a fresh simulation in the held pose (MakeHeldPose) at t = 0; a fault is cleared.
+  RobotStatus Prepare(const StartPose& pose, MotorCommand* holding) override;
   SensorReadings Read() override;
   RobotStatus Write(const MotorCommand& command) override;
   RobotStatus HoldMotors() override;
 
-  /// Ground truth, for the workbench and tests (a real robot has none).
-  PlantSimulator& simulator() { return simulator_; }
+  /// Ground truth, for the workbench, telemetry and tests (a real robot has none); only
+  /// once prepared.
+  PlantSimulator& simulator() { return *simulator_; }
+  bool prepared() const { return simulator_ != nullptr; }
+  const PlantModel& model() const { return *model_; }
+  const IntegratorSettings& integrator() const { return integrator_; }
 
  private:
   RobotStatus Tick(const MotorCommand& command);
 
-  PlantSimulator simulator_;
+  std::shared_ptr<const PlantModel> model_;
+  IntegratorSettings integrator_;
+  std::unique_ptr<PlantSimulator> simulator_;
   MotorCommand held_;  // the holding setpoints while holding_
   bool holding_ = false;
   bool fault_ = false;

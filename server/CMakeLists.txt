@@ -1,12 +1,13 @@
 # server: kurmetd and the library behind it (also used in-process by kurmetctl --local and
 # the tests): the robot owner and its control thread, the services, the operation store.
 add_library(kurmet_server
-  drop_sequence.cpp
   operations.cpp
   operations_service.cpp
   request_log.cpp
   robot_owner.cpp
   robot_service.cpp
+  sequence_job.cpp
+  sequence_proto.cpp
   sequence_stream.cpp
   server_runtime.cpp
   sim_robot_backend.cpp

@@ -1,15 +1,16 @@
 // The one owner of the robot: a control thread of its own runs the motion sequences, one at
-// a time, and is the only thread that ever touches the RobotBackend. RPC threads hand it
-// sequences (Start), ask it to end them (Stop) and read its state (Status); none of those
-// calls waits for a control tick, so status and telemetry stay responsive while a sequence
-// runs.
+// a time, through control::RunController, and is the only thread that ever touches the
+// RobotBackend. RPC threads hand it sequences (Start), ask it to end them (Stop) and read
+// its state (Status); none of those calls waits for a control tick, so status and telemetry
+// stay responsive while a sequence runs.
 //
-// Every sequence ends with the motors holding: when a stop is requested (Stop, the client
-// cancelling its call, a deadline, server shutdown) the control thread commands
-// HoldMotors() for hold_s, then reports idle; when the robot faults it commands the hold
-// at once and records the fault.
+// Every sequence ends with the motors holding (the runner's safe stop): when a stop is
+// requested (Stop, the client cancelling its call, a deadline, server shutdown) the motors
+// hold for hold_s, then the robot reports idle; when the robot faults it is commanded to
+// hold at once and the fault is recorded.
 #pragma once
 
+#include <google/longrunning/operations.pb.h>
 #include <google/protobuf/timestamp.pb.h>
 
 #include <atomic>
@@ -20,11 +21,12 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <variant>
 
 #include "kurmet/v1/robot_service.pb.h"
-#include "server/motion_sequence.hpp"
 #include "server/operations.hpp"
 #include "server/robot_backend.hpp"
+#include "server/sequence_job.hpp"
 #include "server/status_details.hpp"
 #include "server/telemetry_hub.hpp"
 
@@ -53,9 +55,12 @@ class RobotOwner {
   RobotOwner(const RobotOwner&) = delete;
   RobotOwner& operator=(const RobotOwner&) = delete;
 
-  /// Queues the sequence and records its Operation (done = false). ABORTED / ROBOT_BUSY if a
-  /// sequence runs or is queued; UNAVAILABLE / SERVER_SHUTTING_DOWN after Shutdown().
-  std::optional<ServiceError> Start(std::shared_ptr<MotionSequence> sequence);
+  /// Queues the sequence and records its Operation (done = false), which it returns: the
+  /// Operation as accepted, whatever the control thread does with it next. ABORTED /
+  /// ROBOT_BUSY if a sequence runs or is queued; UNAVAILABLE / SERVER_SHUTTING_DOWN after
+  /// Shutdown().
+  std::variant<google::longrunning::Operation, ServiceError> Start(
+      std::shared_ptr<SequenceJob> job);
 
   /// Asks the running sequence to end (only if its operation is `operation`, when given).
   /// Returns the operation being stopped, or nullopt if nothing (matching) runs.
@@ -71,14 +76,15 @@ class RobotOwner {
   const std::string& backend_name() const { return backend_name_; }
   double control_period_s() const { return control_period_s_; }
   bool has_ground_truth() const { return has_ground_truth_; }
-  /// The backend's checks of drop settings (it is immutable in them, so any thread may ask).
-  std::vector<std::string> CheckDrop(const plant::DropSettings& settings) const;
+  const std::string& integrator() const { return integrator_; }
+  /// The host's model of the robot, for checking specs (immutable).
+  const plant::PlantModel& model() const { return model_; }
 
  private:
-  class Context;
   void ControlLoop();
-  void RunSequence(const std::shared_ptr<MotionSequence>& sequence);
+  void RunSequence(const std::shared_ptr<SequenceJob>& job);
   ServiceError StopError(StopReason reason, const std::string& operation) const;
+  void SetState(v1::MotionState state);
 
   std::unique_ptr<RobotBackend> backend_;
   TelemetryHub& hub_;
@@ -88,14 +94,15 @@ class RobotOwner {
   const double control_period_s_;
   const bool has_ground_truth_;
   const std::string integrator_;
+  const plant::PlantModel& model_;
 
   // Lock order: mutex_, then the OperationStore's (Start and the end of a sequence write the
   // record under mutex_, so that "Operation done" and "robot idle" are one step).
   mutable std::mutex mutex_;
   std::condition_variable wake_;  // a sequence was queued, or shutdown
   std::condition_variable idle_;  // the robot became idle
-  std::shared_ptr<MotionSequence> pending_;
-  std::shared_ptr<MotionSequence> running_;
+  std::shared_ptr<SequenceJob> pending_;
+  std::shared_ptr<SequenceJob> running_;
   v1::MotionState state_ = v1::MOTION_STATE_IDLE;
   google::protobuf::Timestamp start_time_;
   std::optional<v1::Fault> last_fault_;

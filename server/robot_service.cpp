@@ -3,7 +3,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "server/drop_sequence.hpp"
+#include "server/sequence_proto.hpp"
 #include "server/request_log.hpp"
 #include "server/status_details.hpp"
 #include "server/telemetry_proto.hpp"
@@ -11,12 +11,12 @@
 namespace kurmet::server {
 namespace {
 
-// A drop's own samples queued for its stream before new ones are dropped: a 16 s drop at
-// full rate, about 5 MB.
-constexpr std::size_t kDropStreamSampleCapacity = 16384;
+// A sequence's own samples queued for its stream before new ones are dropped: 16 s at full
+// rate, about 5 MB.
+constexpr std::size_t kSequenceStreamSampleCapacity = 16384;
 // Samples queued per StreamTelemetry call before its oldest are dropped.
 constexpr std::size_t kTelemetrySampleCapacity = 1024;
-// Longest decimation a drop may ask for (one sample a minute at 1 kHz).
+// Longest decimation a sequence may ask for (one sample a minute at 1 kHz).
 constexpr std::uint32_t kMaxTelemetryDecimation = 60000;
 // How often a streaming handler looks at its call while nothing else happens.
 constexpr std::chrono::milliseconds kPollInterval{20};
@@ -54,10 +54,32 @@ SampleNeeds NeedsFor(v1::TelemetrySource source) {
   return needs;
 }
 
+// A client's deadline passes before the server's: the server's deadline is the time the
+// call arrived plus the timeout the client sent, so it is later by the time the request
+// took to arrive. When the client's deadline passes, its library cancels the call, and the
+// server sees the same HTTP/2 RST_STREAM (CANCEL) as for a deliberate cancel; gRPC itself
+// then tells the two apart by the server's deadline alone, and so calls a deadline a cancel
+// whenever the cancel outruns the request's latency. A call that goes away within this
+// window before the server's deadline has therefore reached its deadline: the request's
+// latency (milliseconds on loopback, more on a loaded machine) is inside it, while a cancel
+// on purpose that close to the deadline differs from the deadline by less than the latency.
+constexpr std::chrono::milliseconds kMaxDeadlineSkew{500};
+// The window is at most this fraction of the call's whole timeout, so that a cancel early in
+// a short call is still a cancel.
+constexpr double kDeadlineSkewFraction = 0.25;
+
 // Why the call went away: its deadline passed, or the client cancelled it.
-StopReason CallEndReason(const grpc::ServerContext& context) {
-  return context.deadline() <= std::chrono::system_clock::now() ? StopReason::kDeadlineExceeded
-                                                                : StopReason::kClientCancelled;
+StopReason CallEndReason(const grpc::ServerContext& context,
+                         std::chrono::system_clock::time_point call_start) {
+  using Duration = std::chrono::duration<double>;
+  const auto deadline = context.deadline();
+  const auto now = std::chrono::system_clock::now();
+  if (deadline == std::chrono::system_clock::time_point::max()) return StopReason::kClientCancelled;
+  if (deadline <= now) return StopReason::kDeadlineExceeded;
+  const Duration window = std::min(Duration(kMaxDeadlineSkew),
+                                   Duration(deadline - call_start) * kDeadlineSkewFraction);
+  return Duration(deadline - now) <= window ? StopReason::kDeadlineExceeded
+                                            : StopReason::kClientCancelled;
 }
 
 }  // namespace
@@ -93,24 +115,21 @@ grpc::Status RobotServiceImpl::GetStatus(grpc::ServerContext* context,
   return log.Done(grpc::Status::OK);
 }
 
-grpc::Status RobotServiceImpl::Drop(grpc::ServerContext* context, const v1::DropRequest* request,
-                                    grpc::ServerWriter<v1::DropUpdate>* writer) {
-  RequestLog log("Drop", context);
+grpc::Status RobotServiceImpl::RunSequence(grpc::ServerContext* context,
+                                           const v1::RunSequenceRequest* request,
+                                           grpc::ServerWriter<v1::SequenceUpdate>* writer) {
+  RequestLog log("RunSequence", context);
   const StreamGuard guard(*this);
   std::string note;
-  const grpc::Status status = RunDrop(context, *request, writer, &note);
+  const grpc::Status status = StreamSequence(context, *request, writer, &note);
   return log.Done(status, note);
 }
 
-grpc::Status RobotServiceImpl::RunDrop(grpc::ServerContext* context, const v1::DropRequest& request,
-                                       grpc::ServerWriter<v1::DropUpdate>* writer,
-                                       std::string* note) {
-  // Unset fields take the kurmet-sim defaults.
-  plant::DropSettings settings;
-  if (request.has_torso_height_m()) settings.torso_height_m = request.torso_height_m();
-  if (request.has_thigh_deg()) settings.thigh_deg = request.thigh_deg();
-  if (request.has_shank_deg()) settings.shank_deg = request.shank_deg();
-  if (request.has_duration_s()) settings.duration_s = request.duration_s();
+grpc::Status RobotServiceImpl::StreamSequence(grpc::ServerContext* context,
+                                              const v1::RunSequenceRequest& request,
+                                              grpc::ServerWriter<v1::SequenceUpdate>* writer,
+                                              std::string* note) {
+  const auto call_start = std::chrono::system_clock::now();
   v1::TelemetrySource source;
   if (auto error = ResolveSource(request.telemetry_source(), "telemetry_source",
                                  owner_.has_ground_truth(), &source)) {
@@ -122,24 +141,33 @@ grpc::Status RobotServiceImpl::RunDrop(grpc::ServerContext* context, const v1::D
       << kMaxTelemetryDecimation << "] ticks";
     return ToGrpcStatus(InvalidField("telemetry_decimation", reason::kFieldOutOfRange, m.str()));
   }
-  if (auto error = InvalidArgumentFromProblems(owner_.CheckDrop(settings))) {
+  ParsedSpec parsed;
+  if (auto error = SpecFromProto(request.spec(), &parsed)) return ToGrpcStatus(*error);
+  if (auto error = SpecProblems(*parsed.kind, parsed.spec->Check(owner_.model()))) {
     return ToGrpcStatus(*error);
   }
 
-  const std::string name = operations_.NewName("drop");
-  auto stream = std::make_shared<SequenceStream>(kDropStreamSampleCapacity);
-  const long decimation = request.telemetry_decimation();
-  auto sequence =
-      std::make_shared<DropSequence>(name, settings, decimation, NeedsFor(source), stream);
-  if (auto error = owner_.Start(sequence)) return ToGrpcStatus(*error);
+  auto job = std::make_shared<SequenceJob>();
+  job->operation = operations_.NewName(parsed.kind->command);
+  job->kind = parsed.kind;
+  job->spec = std::move(parsed.spec);
+  SpecToProto(*job->kind, *job->spec, job->request.mutable_spec());
+  job->request.set_telemetry_decimation(request.telemetry_decimation());
+  job->request.set_telemetry_source(source);
+  job->stream_decimation = request.telemetry_decimation();
+  job->stream_needs = NeedsFor(source);
+  job->stream = std::make_shared<SequenceStream>(kSequenceStreamSampleCapacity);
+  const std::string name = job->operation;
+  auto started = owner_.Start(job);
+  if (auto* error = std::get_if<ServiceError>(&started)) return ToGrpcStatus(*error);
   *note = name;
 
   bool call_gone = false;
-  // The first message names the operation, so the client can Get/Wait/Cancel it later.
-  v1::DropUpdate first;
-  if (auto operation = operations_.Get(name)) *first.mutable_operation() = *operation;
+  // The first message is the Operation as accepted, so the client can Get/Wait/Cancel it.
+  v1::SequenceUpdate first;
+  *first.mutable_operation() = std::get<google::longrunning::Operation>(started);
   if (!writer->Write(first)) {
-    owner_.Stop(CallEndReason(*context), name);
+    owner_.Stop(CallEndReason(*context, call_start), name);
     call_gone = true;
   }
 
@@ -147,31 +175,31 @@ grpc::Status RobotServiceImpl::RunDrop(grpc::ServerContext* context, const v1::D
   SequenceOutcome outcome;
   for (;;) {
     items.clear();
-    const bool finished = stream->Wait(kPollInterval, &items, &outcome);
+    const bool finished = job->stream->Wait(kPollInterval, &items, &outcome);
     for (const auto& item : items) {
       if (call_gone) break;
-      v1::DropUpdate update;
-      if (const auto* event = std::get_if<plant::HopEvent>(&item)) {
+      v1::SequenceUpdate update;
+      if (const auto* event = std::get_if<control::HopEvent>(&item)) {
         *update.mutable_event() = ToProto(*event);
       } else {
         *update.mutable_sample() =
-            ToProto(*std::get<SharedSample>(item), source, stream->samples_dropped());
+            ToProto(*std::get<SharedSample>(item), source, job->stream->samples_dropped());
       }
       if (!writer->Write(update)) {
-        owner_.Stop(CallEndReason(*context), name);
+        owner_.Stop(CallEndReason(*context, call_start), name);
         call_gone = true;
       }
     }
     if (finished) break;
     if (!call_gone && context->IsCancelled()) {
       // The client cancelled or its deadline passed: end the sequence, motors holding.
-      owner_.Stop(CallEndReason(*context), name);
+      owner_.Stop(CallEndReason(*context, call_start), name);
       call_gone = true;
     }
   }
   if (outcome.error) return ToGrpcStatus(*outcome.error);
-  v1::DropUpdate last;
-  outcome.response.UnpackTo(last.mutable_summary());
+  v1::SequenceUpdate last;
+  outcome.response.UnpackTo(last.mutable_result());
   writer->Write(last);
   return grpc::Status::OK;
 }

@@ -21,8 +21,8 @@ class RobotServiceImpl final : public v1::RobotService::Service {
 
   grpc::Status GetStatus(grpc::ServerContext* context, const v1::GetStatusRequest* request,
                          v1::RobotStatus* response) override;
-  grpc::Status Drop(grpc::ServerContext* context, const v1::DropRequest* request,
-                    grpc::ServerWriter<v1::DropUpdate>* writer) override;
+  grpc::Status RunSequence(grpc::ServerContext* context, const v1::RunSequenceRequest* request,
+                           grpc::ServerWriter<v1::SequenceUpdate>* writer) override;
   grpc::Status StreamTelemetry(grpc::ServerContext* context,
                                const v1::StreamTelemetryRequest* request,
                                grpc::ServerWriter<v1::TelemetrySample>* writer) override;
@@ -35,8 +35,8 @@ class RobotServiceImpl final : public v1::RobotService::Service {
   bool WaitForStreamsToEnd(std::chrono::system_clock::time_point deadline);
 
  private:
-  grpc::Status RunDrop(grpc::ServerContext* context, const v1::DropRequest& request,
-                       grpc::ServerWriter<v1::DropUpdate>* writer, std::string* note);
+  grpc::Status StreamSequence(grpc::ServerContext* context, const v1::RunSequenceRequest& request,
+                              grpc::ServerWriter<v1::SequenceUpdate>* writer, std::string* note);
   grpc::Status RunTelemetry(grpc::ServerContext* context, const v1::StreamTelemetryRequest& request,
                             grpc::ServerWriter<v1::TelemetrySample>* writer, std::string* note);
 

@@ -2,7 +2,7 @@
 
 namespace kurmet::server {
 
-void SequenceStream::PushEvent(const plant::HopEvent& event) {
+void SequenceStream::PushEvent(const control::HopEvent& event) {
   {
     std::lock_guard lock(mutex_);
     items_.emplace_back(event);

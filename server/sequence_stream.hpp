@@ -15,7 +15,7 @@
 #include <variant>
 #include <vector>
 
-#include "plant/hop_events.hpp"
+#include "control/hop_events.hpp"
 #include "server/robot_sample.hpp"
 #include "server/status_details.hpp"
 
@@ -29,11 +29,11 @@ struct SequenceOutcome {
 
 class SequenceStream {
  public:
-  using Item = std::variant<plant::HopEvent, SharedSample>;
+  using Item = std::variant<control::HopEvent, SharedSample>;
 
   explicit SequenceStream(std::size_t sample_capacity) : sample_capacity_(sample_capacity) {}
 
-  void PushEvent(const plant::HopEvent& event);
+  void PushEvent(const control::HopEvent& event);
   void PushSample(SharedSample sample);
   void Finish(SequenceOutcome outcome);
 

@@ -11,6 +11,7 @@
 #include "plant/plant_config.hpp"
 #include "server/operations_service.hpp"
 #include "server/robot_service.hpp"
+#include "server/sequence_proto.hpp"
 #include "server/sim_robot_backend.hpp"
 
 namespace kurmet::server {
@@ -65,6 +66,12 @@ std::unique_ptr<RobotBackend> MakeBackend(const ServerOptions& options) {
 }
 
 ServerRuntime::ServerRuntime(const ServerOptions& options, std::unique_ptr<RobotBackend> backend) {
+  // The service runs every registered kind by field name: they must agree with kurmet.v1.
+  if (const auto problems = CheckKindsAgainstProto(); !problems.empty()) {
+    std::string message = "the sequence kinds do not match kurmet.v1:";
+    for (const auto& p : problems) message += "\n  " + p;
+    throw StartupError(message);
+  }
   if (!backend) backend = MakeBackend(options);
   try {
     operations_ = std::make_unique<OperationStore>(options.data_dir);
@@ -109,7 +116,7 @@ void ServerRuntime::Shutdown() {
   if (shut_down_) return;
   shut_down_ = true;
   server_->GetHealthCheckService()->Shutdown();  // every service NOT_SERVING from now on
-  owner_->Shutdown();  // the running sequence ends, motors holding; its Drop call ends
+  owner_->Shutdown();  // the running sequence ends, motors holding; its RunSequence call ends
   hub_->Close();       // telemetry streams end OK
   const auto deadline = std::chrono::system_clock::now() + kShutdownGrace;
   // Let the streams send their final status before the transports close. A handler that

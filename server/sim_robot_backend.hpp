@@ -17,23 +17,15 @@ class SimRobotBackend final : public RobotBackend {
 
   std::string name() const override { return "sim"; }
   bool connected() const override { return true; }
-  double control_period_s() const override;
-  std::string integrator() const override { return integrator_.name; }
+  std::string integrator() const override { return robot_.integrator().name; }
   bool has_ground_truth() const override { return true; }
-  plant::RobotInterface& robot() override { return *robot_; }
-
-  std::vector<std::string> CheckDrop(const plant::DropSettings& settings) const override;
-  plant::RobotStatus PrepareDrop(const plant::DropSettings& settings,
-                                 plant::MotorCommand* hold) override;
-
-  plant::TorsoObservation ObserveTorso() override;
+  plant::SimulatedRobot& robot() override { return robot_; }
+  const plant::PlantModel& model() const override { return *model_; }
   plant::PlantSample GroundTruth() override;
-  plant::DecodedSensors Sensors() override;
 
  private:
   std::shared_ptr<const plant::PlantModel> model_;
-  plant::IntegratorSettings integrator_;
-  std::unique_ptr<plant::SimulatedRobot> robot_;
+  plant::SimulatedRobot robot_;
 };
 
 }  // namespace kurmet::server

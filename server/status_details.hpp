@@ -28,6 +28,7 @@ inline constexpr char kClientCancelled[] = "CLIENT_CANCELLED";
 inline constexpr char kDeadlineExceeded[] = "DEADLINE_EXCEEDED";
 inline constexpr char kServerShuttingDown[] = "SERVER_SHUTTING_DOWN";
 inline constexpr char kRobotFault[] = "ROBOT_FAULT";
+inline constexpr char kControllerFault[] = "CONTROLLER_FAULT";
 inline constexpr char kServerRestarted[] = "SERVER_RESTARTED";
 inline constexpr char kOperationNotFound[] = "OPERATION_NOT_FOUND";
 inline constexpr char kOperationRunning[] = "OPERATION_RUNNING";

@@ -30,8 +30,11 @@ v1::TelemetrySample ToProto(const RobotSample& sample, v1::TelemetrySource sourc
     for (bool c : s.foot_loaded) out.add_foot_contact(c);
     out.set_mechanical_energy_j(s.mechanical_energy_j);
   } else if (source == v1::TELEMETRY_SOURCE_SENSORS && sample.sensors) {
-    const plant::DecodedSensors& s = *sample.sensors;
-    out.set_torso_height_m(s.torso_height_m);
+    const plant::DecodedSensors& s = sample.sensors->sensors;
+    const control::TorsoEstimate& torso = sample.sensors->torso;
+    out.set_torso_height_m(torso.height_m);
+    out.set_torso_vertical_velocity_m_s(torso.vertical_velocity_m_s);
+    out.set_torso_horizontal_velocity_m_s(torso.horizontal_velocity_m_s);
     out.set_boom_yaw_rad(s.boom_yaw_rad);
     // The boom encoder reads theta_B2, pi/2 with the boom level (App. C).
     out.set_boom_elevation_rad(s.boom_pitch_rad - std::numbers::pi / 2);

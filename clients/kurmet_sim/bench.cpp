@@ -7,8 +7,9 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "control/drop.hpp"
 #include "control/scripted_hop.hpp"
-#include "plant/drop_test.hpp"
+#include "control/simulated_run.hpp"
 
 namespace kurmet::sim_cli {
 namespace {
@@ -23,31 +24,24 @@ struct ScenarioRun {
   long rhs_evaluations = 0;
 };
 
+// The scenario through the one runner on the simulated robot; the TOF height is the ground
+// truth's (the integrator's accuracy, not the sensors').
 ScenarioRun RunScenario(const std::string& scenario, std::shared_ptr<const plant::PlantModel> model,
                         const plant::IntegratorSettings& integrator) {
-  ScenarioRun run;
+  std::unique_ptr<control::SequenceSpec> spec;
   if (scenario == "drop") {
-    plant::DropSettings s;
-    const auto r = plant::RunDrop(model, s, integrator);
-    run.ok = r.status.ok();
-    run.error = r.status.message;
-    run.simulated_s = s.duration_s;
-    run.rhs_evaluations = r.integrator_stats.rhs_evaluations;
-    for (const auto& e : r.events) {
-      if (e.kind == plant::HopEvent::Kind::kTof) {
-        run.tof_height_m = e.torso_height_m;
-        break;
-      }
-    }
+    spec = std::make_unique<control::DropSpec>();
   } else {
-    control::ScriptedHopSettings s;
-    const auto r = control::RunScriptedHop(model, s, integrator);
-    run.ok = r.status.ok();
-    run.error = r.status.message;
-    run.simulated_s = r.simulated_s;
-    run.tof_height_m = r.hop_tof_height_m;
-    run.rhs_evaluations = r.integrator_stats.rhs_evaluations;
+    spec = std::make_unique<control::ScriptedHopSpec>();
   }
+  const auto controller = spec->MakeController();
+  const control::SimulatedRun r = control::RunOnSimulatedRobot(model, integrator, *controller);
+  ScenarioRun run;
+  run.ok = r.run.end == control::RunResult::End::kCompleted;
+  run.error = r.run.message;
+  run.simulated_s = r.run.t_s;
+  run.tof_height_m = control::FirstTofHeight(r.true_events);
+  run.rhs_evaluations = r.integrator_stats.rhs_evaluations;
   return run;
 }
 
@@ -122,12 +116,12 @@ int RunBench(const BenchOptions& o) {
     for (const auto& name : o.integrators) plant::NamedIntegrator(name);
   } catch (const std::exception& e) {
     std::cerr << "kurmet-sim bench: " << e.what() << "\n";
-    return kExitUsage;
+    return clients::kExitUsage;
   }
   for (const auto& s : o.scenarios) {
     if (s != "drop" && s != "hop") {
       std::cerr << "kurmet-sim bench: --scenario " << s << ": allowed values are drop, hop\n";
-      return kExitUsage;
+      return clients::kExitUsage;
     }
   }
   std::vector<Measurement> all;
@@ -136,7 +130,7 @@ int RunBench(const BenchOptions& o) {
     if (!reference.ok) {
       std::cerr << "kurmet-sim bench: reference run of " << scenario
                 << " failed: " << reference.error << "\n";
-      return kExitError;
+      return clients::kExitError;
     }
     std::vector<std::string> methods = o.integrators;
     if (std::find(methods.begin(), methods.end(), kBaseline) == methods.end())
@@ -174,7 +168,7 @@ int RunBench(const BenchOptions& o) {
       j["runs"].push_back(r);
     }
     std::cout << j.dump(2) << "\n";
-    return kExitOk;
+    return clients::kExitOk;
   }
   std::cout << "scenario  method                    RTF   x baseline  RHS/tick  TOF height (m)  "
                "TOF error (mm)\n";
@@ -187,7 +181,7 @@ int RunBench(const BenchOptions& o) {
               << (m.baseline ? "  (baseline: the thesis' explicit Euler, 0.1 ms)" : "")
               << (m.ok ? "" : "  FAILED: " + m.error) << "\n";
   }
-  return kExitOk;
+  return clients::kExitOk;
 }
 
 }  // namespace kurmet::sim_cli

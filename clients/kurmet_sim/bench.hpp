@@ -3,12 +3,12 @@
 
 #include <CLI/CLI.hpp>
 
-#include "clients/kurmet_sim/cli_common.hpp"
+#include "clients/common/plant_options.hpp"
 
 namespace kurmet::sim_cli {
 
 struct BenchOptions {
-  PlantOptions plant;
+  clients::PlantOptions plant;
   std::vector<std::string> integrators;
   std::vector<std::string> scenarios = {"drop", "hop"};
   double min_seconds = 1.0;

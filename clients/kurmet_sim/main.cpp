@@ -1,109 +1,94 @@
-// kurmet-sim: the plant workbench. `drop` runs the drop test of Sec. 2.5.2; `bench` measures
-// the real-time factor of the integrators.
+// kurmet-sim: the plant workbench. One command per sequence kind (the drop test of
+// Sec. 2.5.2, the scripted hop, ...) runs it on the simulated robot through the one runner;
+// `bench` measures the real-time factor of the integrators.
 #include <CLI/CLI.hpp>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <nlohmann/json.hpp>
 
-#include "clients/drop_pose_options.hpp"
+#include "clients/common/plant_options.hpp"
+#include "clients/common/sequence_options.hpp"
+#include "clients/common/sequence_output.hpp"
 #include "clients/kurmet_sim/bench.hpp"
-#include "clients/kurmet_sim/cli_common.hpp"
-#include "plant/drop_test.hpp"
-#include "plant/plant_config.hpp"
+#include "control/simulated_run.hpp"
+#include "server/sequence_proto.hpp"
 
 namespace {
 
 using namespace kurmet;
 
-struct DropOptions {
-  sim_cli::PlantOptions plant;
-  plant::DropSettings settings;
+struct RunOptions {
+  clients::PlantOptions plant;
   std::string integrator = "default";
   std::string csv_path;
   bool json = false;
 };
 
-int RunDropCommand(const DropOptions& o) {
+int RunSequenceCommand(const clients::SequenceCommand& c, const RunOptions& o) {
+  const std::string name = std::string("kurmet-sim ") + c.kind->command;
   std::shared_ptr<const plant::PlantModel> model;
   plant::IntegratorSettings integrator;
   try {
     model = o.plant.Load();
     integrator = plant::NamedIntegrator(o.integrator);
   } catch (const std::exception& e) {
-    std::cerr << "kurmet-sim drop: " << e.what() << "\n";
-    return sim_cli::kExitUsage;
+    std::cerr << name << ": " << e.what() << "\n";
+    return clients::kExitUsage;
   }
-  const auto problems = plant::CheckDropSettings(*model, o.settings);
-  if (!problems.empty()) {
-    std::cerr << "kurmet-sim drop: invalid arguments:\n";
+  if (const auto problems = c.spec->Check(*model); !problems.empty()) {
+    std::cerr << name << ": invalid arguments:\n";
     for (const auto& p : problems) std::cerr << "  " << p << "\n";
-    return sim_cli::kExitUsage;
+    return clients::kExitUsage;
   }
   std::ofstream csv;
   if (!o.csv_path.empty()) {
     csv.open(o.csv_path);
     if (!csv) {
-      std::cerr << "kurmet-sim drop: cannot write " << o.csv_path << "\n";
-      return sim_cli::kExitError;
+      std::cerr << name << ": cannot write " << o.csv_path << "\n";
+      return clients::kExitError;
     }
     csv << std::setprecision(10);
     plant::WriteCsvHeader(csv);
   }
-  const plant::DropResult r =
-      plant::RunDrop(model, o.settings, integrator, [&](const plant::PlantSample& s) {
+  const auto controller = c.spec->MakeController();
+  const control::SimulatedRun r =
+      control::RunOnSimulatedRobot(model, integrator, *controller, [&](const plant::PlantSample& s) {
         if (csv.is_open()) plant::WriteCsvRow(csv, s);
       });
-  if (!r.status.ok()) {
-    std::cerr << "kurmet-sim drop: simulation failed: " << r.status.message << "\n";
-    return sim_cli::kExitError;
+  if (r.run.end != control::RunResult::End::kCompleted) {
+    std::cerr << name << ": " << control::RunEndName(r.run.end) << ": " << r.run.message << "\n";
+    return clients::kExitError;
   }
+  clients::SequenceReport report;
+  report.kind = c.kind->name;
+  server::SpecToProto(*c.kind, *c.spec, &report.spec);
+  report.result = server::ResultToProto(*c.kind, r.run, *controller, integrator.name);
   if (o.json) {
-    nlohmann::json j;
-    j["events"] = nlohmann::json::array();
-    for (const auto& e : r.events) {
-      j["events"].push_back({{"kind", plant::EventKindName(e.kind)},
-                             {"t_s", e.t_s},
-                             {"torso_height_m", e.torso_height_m}});
-    }
-    j["settled_torso_height_m"] = r.settled_torso_height_m;
-    j["integrator"] = integrator.name;
-    std::cout << j.dump(2) << "\n";
-    return sim_cli::kExitOk;
+    std::cout << clients::SequenceJson(report) << "\n";
+  } else {
+    clients::PrintSequenceTable(std::cout, report);
+    if (csv.is_open()) std::cout << "trajectory written to " << o.csv_path << "\n";
   }
-  std::cout << std::fixed << std::setprecision(3) << "drop test: torso held at "
-            << o.settings.torso_height_m << " m, thigh " << std::setprecision(1)
-            << o.settings.thigh_deg << " deg, shank " << o.settings.shank_deg
-            << " deg, motors holding; " << std::setprecision(3) << o.settings.duration_s
-            << " s with integrator '" << integrator.name << "'\n\n";
-  std::cout << "  event        t (s)   torso height (m)\n";
-  for (const auto& e : r.events) {
-    std::cout << "  " << std::left << std::setw(10) << plant::EventKindName(e.kind) << std::right
-              << std::setw(8) << std::setprecision(4) << e.t_s << std::setw(13) << e.torso_height_m
-              << "\n";
-  }
-  std::cout << "\nsettled torso height: " << std::setprecision(4) << r.settled_torso_height_m
-            << " m\n";
-  if (csv.is_open()) std::cout << "trajectory written to " << o.csv_path << "\n";
-  return sim_cli::kExitOk;
+  return clients::kExitOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"kurmet-sim: the KURMET plant workbench (drop test, integrator benchmark)"};
+  CLI::App app{"kurmet-sim: the KURMET plant workbench (motion sequences, integrator benchmark)"};
   app.require_subcommand(1);
 
-  DropOptions drop;
-  CLI::App* drop_cmd = app.add_subcommand(
-      "drop", "Drop test of Sec. 2.5.2: torso held, legs posed, released at t = 0");
-  drop.plant.Add(*drop_cmd);
-  clients::AddDropPoseOptions(*drop_cmd, drop.settings, "Simulated time (s)");
-  drop_cmd->add_option("--integrator", drop.integrator, "Integrator configuration (see bench)")
-      ->capture_default_str();
-  drop_cmd->add_option("--csv", drop.csv_path,
-                       "Write the trajectory (one row per ms) to this file");
-  drop_cmd->add_flag("--json", drop.json, "Machine-readable output");
+  std::vector<clients::SequenceCommand> sequences = clients::AddSequenceCommands(app);
+  std::vector<RunOptions> options(sequences.size());
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    CLI::App& cmd = *sequences[i].command;
+    options[i].plant.Add(cmd);
+    cmd.add_option("--integrator", options[i].integrator, "Integrator configuration (see bench)")
+        ->capture_default_str();
+    cmd.add_option("--csv", options[i].csv_path,
+                   "Write the ground-truth trajectory (one row per ms) to this file");
+    cmd.add_flag("--json", options[i].json, "Machine-readable output");
+  }
 
   sim_cli::BenchOptions bench;
   sim_cli::AddBenchCommand(app, bench);
@@ -112,8 +97,10 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
-    return code == 0 ? 0 : sim_cli::kExitUsage;
+    return code == 0 ? clients::kExitOk : clients::kExitUsage;
   }
-  if (drop_cmd->parsed()) return RunDropCommand(drop);
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    if (sequences[i].command->parsed()) return RunSequenceCommand(sequences[i], options[i]);
+  }
   return sim_cli::RunBench(bench);
 }

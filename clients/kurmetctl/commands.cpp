@@ -11,6 +11,8 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "clients/common/plant_options.hpp"
+#include "clients/common/sequence_output.hpp"
 #include "clients/kurmetctl/client_errors.hpp"
 #include "clients/kurmetctl/telemetry_csv.hpp"
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -19,8 +21,8 @@
 namespace kurmet::ctl {
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitError = 1;
+using clients::kExitError;
+using clients::kExitOk;
 
 std::mutex interrupt_mutex;
 grpc::ClientContext* interrupt_context = nullptr;
@@ -51,13 +53,6 @@ std::string Lower(std::string name, const std::string& prefix) {
 
 std::string StateName(v1::MotionState s) {
   return Lower(v1::MotionState_Name(s), "MOTION_STATE_");
-}
-std::string KindName(v1::SequenceKind k) {
-  return Lower(v1::SequenceKind_Name(k), "SEQUENCE_KIND_");
-}
-// The kurmet-sim spelling: touchdown, liftoff, tof.
-std::string EventName(v1::HopEventKind k) {
-  return Lower(v1::HopEventKind_Name(k), "HOP_EVENT_KIND_");
 }
 
 }  // namespace
@@ -102,7 +97,7 @@ int RunStatus(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions
     if (status.has_current_sequence()) {
       const auto& s = status.current_sequence();
       j["current_sequence"] = {
-          {"operation", s.operation()}, {"kind", KindName(s.kind())}, {"t_s", s.t_s()}};
+          {"operation", s.operation()}, {"kind", s.kind()}, {"t_s", s.t_s()}};
     }
     j["last_fault"] = nullptr;
     if (status.has_last_fault()) {
@@ -121,7 +116,7 @@ int RunStatus(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions
   std::cout << "motion state: " << StateName(status.motion_state()) << "\n";
   if (status.has_current_sequence()) {
     const auto& s = status.current_sequence();
-    std::cout << "sequence:     " << s.operation() << " (" << KindName(s.kind())
+    std::cout << "sequence:     " << s.operation() << " (" << s.kind()
               << ") at t = " << std::fixed << std::setprecision(3) << s.t_s() << " s\n";
   }
   if (status.has_last_fault()) {
@@ -152,19 +147,17 @@ int RunHealth(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions
   return response.status() == grpc::health::v1::HealthCheckResponse::SERVING ? kExitOk : kExitError;
 }
 
-int RunDrop(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
-            const DropCommandOptions& o) {
-  v1::DropRequest request;
+int RunSequence(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
+                const clients::SequenceCommand& c, const SequenceCommandOptions& o) {
+  const char* command = c.kind->command;
+  v1::RunSequenceRequest request;
   // Only what the user gave: the server fills in the defaults (the same as kurmet-sim's).
-  if (o.height_set) request.set_torso_height_m(o.settings.torso_height_m);
-  if (o.thigh_set) request.set_thigh_deg(o.settings.thigh_deg);
-  if (o.shank_set) request.set_shank_deg(o.settings.shank_deg);
-  if (o.duration_set) request.set_duration_s(o.settings.duration_s);
+  clients::GivenFieldsToProto(c, request.mutable_spec());
   std::ofstream csv;
   if (!o.csv_path.empty()) {
     csv.open(o.csv_path);
     if (!csv) {
-      std::cerr << "kurmetctl drop: cannot write " << o.csv_path << "\n";
+      std::cerr << "kurmetctl " << command << ": cannot write " << o.csv_path << "\n";
       return kExitError;
     }
     csv << std::setprecision(10);
@@ -172,71 +165,56 @@ int RunDrop(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& 
     request.set_telemetry_decimation(1);
     request.set_telemetry_source(v1::TELEMETRY_SOURCE_GROUND_TRUTH);
   }
-  const double duration_s =
-      o.duration_set ? o.settings.duration_s : plant::DropSettings{}.duration_s;
+  const double robot_time_s = c.spec->max_robot_time_s();
   grpc::ClientContext context;
   SetDeadline(context,
               o.deadline_s > 0
                   ? o.deadline_s
-                  : 60.0 + 4.0 * (std::isfinite(duration_s) ? std::max(0.0, duration_s) : 0.0));
+                  : 60.0 + 4.0 * (std::isfinite(robot_time_s) ? std::max(0.0, robot_time_s) : 0.0));
   Interrupt::Register(&context);
   auto stub = v1::RobotService::NewStub(channel);
-  auto reader = stub->Drop(&context, request);
-  v1::DropUpdate update;
-  std::string operation;
-  std::optional<v1::DropSummary> summary;
+  auto reader = stub->RunSequence(&context, request);
+  v1::SequenceUpdate update;
+  clients::SequenceReport report;
+  report.kind = c.kind->name;
+  bool has_result = false;
   while (reader->Read(&update)) {
     switch (update.update_case()) {
-      case v1::DropUpdate::kOperation:
-        operation = update.operation().name();
+      case v1::SequenceUpdate::kOperation: {
+        report.operation = update.operation().name();
+        v1::SequenceMetadata metadata;
+        if (update.operation().metadata().UnpackTo(&metadata)) {
+          report.spec = metadata.request().spec();
+        }
         break;
-      case v1::DropUpdate::kSample:
+      }
+      case v1::SequenceUpdate::kSample:
         if (csv.is_open()) plant::WriteCsvRow(csv, ToPlantSample(update.sample()));
         break;
-      case v1::DropUpdate::kSummary:
-        summary = update.summary();
+      case v1::SequenceUpdate::kResult:
+        report.result = update.result();
+        has_result = true;
         break;
       default:
-        break;  // events arrive again in the summary
+        break;  // events arrive again in the result
     }
   }
   const grpc::Status rpc = reader->Finish();
   Interrupt::Unregister();
-  if (!rpc.ok()) return ReportError("drop", g, rpc);
-  if (!summary) {
-    std::cerr << "kurmetctl drop: the server ended the call without a summary\n";
+  if (!rpc.ok()) return ReportError(command, g, rpc);
+  if (!has_result) {
+    std::cerr << "kurmetctl " << command << ": the server ended the call without a result\n";
     return kExitError;
   }
-  if (summary->samples_dropped() > 0) {
-    std::cerr << "kurmetctl drop: warning: " << summary->samples_dropped()
+  if (report.result.samples_dropped() > 0) {
+    std::cerr << "kurmetctl " << command << ": warning: " << report.result.samples_dropped()
               << " trajectory samples were dropped (the client read too slowly)\n";
   }
   if (g.json) {
-    // The shape of `kurmet-sim drop --json`.
-    nlohmann::json j;
-    j["events"] = nlohmann::json::array();
-    for (const auto& e : summary->events()) {
-      j["events"].push_back({{"kind", EventName(e.kind())},
-                             {"t_s", e.t_s()},
-                             {"torso_height_m", e.torso_height_m()}});
-    }
-    j["settled_torso_height_m"] = summary->settled_torso_height_m();
-    j["integrator"] = summary->integrator();
-    std::cout << j.dump(2) << "\n";
+    std::cout << clients::SequenceJson(report) << "\n";
     return kExitOk;
   }
-  std::cout << "drop test " << operation << ": " << std::fixed << std::setprecision(3)
-            << summary->duration_s() << " s";
-  if (!summary->integrator().empty())
-    std::cout << " with integrator '" << summary->integrator() << "'";
-  std::cout << "\n\n  event        t (s)   torso height (m)\n";
-  for (const auto& e : summary->events()) {
-    std::cout << "  " << std::left << std::setw(10) << EventName(e.kind()) << std::right
-              << std::setw(8) << std::setprecision(4) << e.t_s() << std::setw(13)
-              << e.torso_height_m() << "\n";
-  }
-  std::cout << "\nsettled torso height: " << std::setprecision(4)
-            << summary->settled_torso_height_m() << " m\n";
+  clients::PrintSequenceTable(std::cout, report);
   if (csv.is_open()) std::cout << "trajectory written to " << o.csv_path << "\n";
   return kExitOk;
 }

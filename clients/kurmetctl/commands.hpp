@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "plant/drop_test.hpp"
+#include "clients/common/sequence_options.hpp"
 
 namespace kurmet::ctl {
 
@@ -34,14 +34,13 @@ int RunStatus(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions
 int RunHealth(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
               const std::string& service);
 
-struct DropCommandOptions {
-  plant::DropSettings settings;
-  bool height_set = false, thigh_set = false, shank_set = false, duration_set = false;
-  std::string csv_path;
-  double deadline_s = 0;  // 0: 60 s + 4 x duration
+struct SequenceCommandOptions {
+  std::string csv_path;   // the ground-truth trajectory, one row per tick
+  double deadline_s = 0;  // 0: 60 s + 4 x the kind's longest robot time
 };
-int RunDrop(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
-            const DropCommandOptions& o);
+/// Any sequence kind: RunSequence with the options the user gave, streamed to its end.
+int RunSequence(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
+                const clients::SequenceCommand& command, const SequenceCommandOptions& o);
 
 struct TelemetryCommandOptions {
   double rate_hz = 100;

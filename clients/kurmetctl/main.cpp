@@ -15,14 +15,15 @@
 #include <iostream>
 #include <thread>
 
-#include "clients/drop_pose_options.hpp"
+#include "clients/common/plant_options.hpp"
+#include "clients/common/sequence_options.hpp"
 #include "clients/kurmetctl/commands.hpp"
 #include "server/server_runtime.hpp"
 
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitUsage = 2;
+using kurmet::clients::kExitOk;
+using kurmet::clients::kExitUsage;
 
 }  // namespace
 
@@ -46,9 +47,8 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", global.timeout_s, "Deadline of short calls (s)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--plant", local.plant_path, "With --local: plant configuration (YAML)");
-  app.add_option("--plant-set", local.plant_set,
-                 "With --local: override a plant parameter, dotted.key=value (repeatable)");
+  clients::PlantOptions local_plant;
+  local_plant.Add(app, "With --local: ");
   app.add_option("--integrator", local.integrator, "With --local: integrator configuration")
       ->capture_default_str();
   app.add_flag("--realtime", local.realtime, "With --local: pace the robot to the wall clock");
@@ -65,15 +65,17 @@ int main(int argc, char** argv) {
   CLI::App* health_cmd = app.add_subcommand("health", "gRPC health check (grpc.health.v1)");
   health_cmd->add_option("--service", health_service, "Service name (default: the whole server)");
 
-  ctl::DropCommandOptions drop;
-  CLI::App* drop_cmd = app.add_subcommand(
-      "drop", "Drop test of Sec. 2.5.2 on the server's robot: held, posed, released at t = 0");
-  clients::AddDropPoseOptions(*drop_cmd, drop.settings, "Robot time to run (s)");
-  drop_cmd->add_option(
-      "--csv", drop.csv_path,
-      "Write the trajectory (one row per ms, the kurmet-sim columns) to this file");
-  drop_cmd->add_option("--deadline", drop.deadline_s,
-                       "Deadline of the call (s; default 60 + 4 x duration)");
+  // One command per sequence kind, with the kind's options (those of kurmet-sim).
+  std::vector<clients::SequenceCommand> sequences = clients::AddSequenceCommands(app);
+  std::vector<ctl::SequenceCommandOptions> sequence_options(sequences.size());
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    CLI::App& cmd = *sequences[i].command;
+    cmd.add_option("--csv", sequence_options[i].csv_path,
+                   "Write the ground-truth trajectory (one row per ms, the kurmet-sim columns) to "
+                   "this file");
+    cmd.add_option("--deadline", sequence_options[i].deadline_s,
+                   "Deadline of the call (s; default 60 + 4 x the longest robot time)");
+  }
 
   ctl::TelemetryCommandOptions telemetry;
   CLI::App* telemetry_cmd = app.add_subcommand(
@@ -101,16 +103,12 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
-    drop.height_set = drop_cmd->count("--height") > 0;
-    drop.thigh_set = drop_cmd->count("--thigh-deg") > 0;
-    drop.shank_set = drop_cmd->count("--shank-deg") > 0;
-    drop.duration_set = drop_cmd->count("--duration") > 0;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitUsage;
   }
 
-  // Ctrl-C cancels the call in flight (a drop then ends with the motors holding).
+  // Ctrl-C cancels the call in flight (a sequence then ends with the motors holding).
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);
@@ -129,6 +127,8 @@ int main(int argc, char** argv) {
     spdlog::set_default_logger(spdlog::stderr_color_mt("kurmetctl"));
     spdlog::set_level(spdlog::level::from_str(local_log_level));
     spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %l kurmetctl --local: %v");
+    local.plant_path = local_plant.plant_path;
+    local.plant_set = local_plant.plant_set;
     try {
       runtime = std::make_unique<server::ServerRuntime>(local);
     } catch (const std::exception& e) {
@@ -143,7 +143,11 @@ int main(int argc, char** argv) {
   int code = kExitOk;
   if (status_cmd->parsed()) code = ctl::RunStatus(channel, global);
   if (health_cmd->parsed()) code = ctl::RunHealth(channel, global, health_service);
-  if (drop_cmd->parsed()) code = ctl::RunDrop(channel, global, drop);
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    if (sequences[i].command->parsed()) {
+      code = ctl::RunSequence(channel, global, sequences[i], sequence_options[i]);
+    }
+  }
   if (telemetry_cmd->parsed()) code = ctl::RunTelemetry(channel, global, telemetry);
   if (stop_cmd->parsed()) code = ctl::RunStop(channel, global);
   if (operations_cmd->parsed())

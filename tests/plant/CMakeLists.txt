@@ -17,7 +17,6 @@ set(KURMET_PLANT_FAST_TESTS
   dynamics_oracle_test.cpp
   gearbox_test.cpp
   ground_contact_test.cpp
-  hop_events_test.cpp
   incremental_sincos_test.cpp
   joint_limits_test.cpp
   rigid_body_test.cpp
@@ -29,11 +28,15 @@ set(KURMET_PLANT_FAST_TESTS
 )
 
 add_executable(kurmet_plant_tests ${KURMET_PLANT_FAST_TESTS})
-target_link_libraries(kurmet_plant_tests PRIVATE kurmet_plant kurmet_warnings GTest::gtest_main)
+# The drop checks run the drop through control's one runner (tests come last in the
+# dependency order, so they may use control).
+target_link_libraries(kurmet_plant_tests PRIVATE kurmet_control kurmet_plant kurmet_warnings
+                      GTest::gtest_main)
 gtest_discover_tests(kurmet_plant_tests TEST_PREFIX "plant." PROPERTIES LABELS fast
                      DISCOVERY_TIMEOUT 60)
 
 add_executable(kurmet_plant_long_tests long_physics_test.cpp)
-target_link_libraries(kurmet_plant_long_tests PRIVATE kurmet_plant kurmet_warnings GTest::gtest_main)
+target_link_libraries(kurmet_plant_long_tests PRIVATE kurmet_control kurmet_plant kurmet_warnings
+                      GTest::gtest_main)
 gtest_discover_tests(kurmet_plant_long_tests TEST_PREFIX "plant." PROPERTIES LABELS long
                      DISCOVERY_TIMEOUT 60)

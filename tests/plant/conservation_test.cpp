@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "plant/drop_test.hpp"
+#include "plant/held_pose.hpp"
 #include "plant/plant_simulator.hpp"
 #include "plant_test_support.hpp"
 
@@ -122,7 +122,7 @@ TEST(EnergyConservation, WholeRobotWithFreeMotorsSpringsAndStops) {
   // pretensioned hardstops and joint limits, and the feet land on the ground springs.
   const auto model = LoadModel(NoDissipation());
   const HeldPose pose =
-      MakeHeldPose(*model, 0.56, -10.0 * std::numbers::pi / 180.0, 10.0 * std::numbers::pi / 180.0);
+      MakeHeldPose(*model, StartPose{0.56, -10.0 * std::numbers::pi / 180.0, 10.0 * std::numbers::pi / 180.0});
   PlantSimulator sim(model, NamedIntegrator("reference"), pose.state, InitialHybridState(*model));
   const DriftResult r = RunAndMeasureDrift(sim, 700);
   ASSERT_TRUE(r.ok);
@@ -136,7 +136,7 @@ TEST(EnergyConservation, WholeRobotWithFreeMotorsSpringsAndStops) {
 double MaxEnergyGainPerTick(const std::vector<std::string>& overrides, int ticks) {
   const auto model = LoadModel(overrides);
   const HeldPose pose =
-      MakeHeldPose(*model, 0.56, -10.0 * std::numbers::pi / 180.0, 10.0 * std::numbers::pi / 180.0);
+      MakeHeldPose(*model, StartPose{0.56, -10.0 * std::numbers::pi / 180.0, 10.0 * std::numbers::pi / 180.0});
   PlantSimulator sim(model, NamedIntegrator("reference"), pose.state, InitialHybridState(*model));
   double previous = sim.Energy().total_j(), max_gain = -1e9;
   for (int k = 0; k < ticks; ++k) {

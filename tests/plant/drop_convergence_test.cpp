@@ -6,16 +6,19 @@
 #include <numbers>
 #include <optional>
 
-#include "plant/drop_test.hpp"
+#include "drop_run.hpp"
+#include "plant/held_pose.hpp"
 #include "plant/plant_simulator.hpp"
 #include "plant_test_support.hpp"
 
 namespace kurmet::plant {
 namespace {
 
+using control::HopEvent;
 using test::kFirstOrderRatioMax;
 using test::kFirstOrderRatioMin;
 using test::LoadModel;
+using DropResult = test::TrueDrop;
 
 // Accuracy required of the production integrator: TOF height within 0.5 mm of the reference.
 constexpr double kDefaultTofTol_m = 0.5e-3;
@@ -38,10 +41,10 @@ std::optional<HopEvent> FirstTof(const DropResult& r) {
 
 DropResult Drop(const std::shared_ptr<const PlantModel>& model, const IntegratorSettings& s,
                 double height = 0.60) {
-  DropSettings d;
+  control::DropSpec d;
   d.torso_height_m = height;
   d.duration_s = kDropDuration_s;
-  return RunDrop(model, d, s);
+  return test::RunTrueDrop(model, d, s);
 }
 
 IntegratorSettings Euler(double step_s) {
@@ -62,7 +65,7 @@ TofErrors DropTofErrors(const std::shared_ptr<const PlantModel>& model) {
   const DropResult e05 = Drop(model, Euler(0.5e-4));
   const DropResult def = Drop(model, NamedIntegrator("default"));
   for (const DropResult* r : {&ref, &e1, &e05, &def})
-    EXPECT_TRUE(r->status.ok()) << r->status.message;
+    EXPECT_TRUE(r->ok) << r->message;
   const auto tof_ref = FirstTof(ref), tof_e1 = FirstTof(e1), tof_e05 = FirstTof(e05),
              tof_def = FirstTof(def);
   EXPECT_TRUE(tof_ref && tof_e1 && tof_e05 && tof_def)
@@ -125,7 +128,7 @@ TEST(Determinism, IdenticalDropsGiveBitIdenticalEvents) {
   for (const std::string name : {"default", "reference"}) {
     const DropResult a = Drop(model, NamedIntegrator(name));
     const DropResult b = Drop(model, NamedIntegrator(name));
-    ASSERT_TRUE(a.status.ok() && b.status.ok());
+    ASSERT_TRUE(a.ok && b.ok);
     ASSERT_EQ(a.events.size(), b.events.size()) << name;
     ASSERT_FALSE(a.events.empty());
     for (std::size_t i = 0; i < a.events.size(); ++i) {
@@ -140,8 +143,8 @@ TEST(Determinism, IdenticalDropsGiveBitIdenticalEvents) {
 
 TEST(Determinism, InterleavedSimulatorsDoNotShareState) {
   const auto model = LoadModel();
-  const HeldPose pose =
-      MakeHeldPose(*model, 0.6, -10 * std::numbers::pi / 180, 10 * std::numbers::pi / 180);
+  const HeldPose pose = MakeHeldPose(
+      *model, StartPose{0.6, -10 * std::numbers::pi / 180, 10 * std::numbers::pi / 180});
   PlantSimulator a(model, NamedIntegrator("default"), pose.state, InitialHybridState(*model));
   PlantSimulator b(model, NamedIntegrator("default"), pose.state, InitialHybridState(*model));
   PlantSimulator solo(model, NamedIntegrator("default"), pose.state, InitialHybridState(*model));

@@ -1,17 +1,21 @@
-// The drop test set-up of Sec. 2.5.2: settings validation and the held pose.
+// The drop test set-up of Sec. 2.5.2: the drop spec's validation and the held pose.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <sstream>
 
-#include "plant/drop_test.hpp"
+#include "control/drop.hpp"
+#include "drop_run.hpp"
+#include "plant/held_pose.hpp"
 #include "plant/plant_simulator.hpp"
 #include "plant_test_support.hpp"
 
 namespace kurmet::plant {
 namespace {
 
+using control::DropSpec;
+using control::HopEvent;
 using test::LoadModel;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -32,42 +36,42 @@ bool Mentions(const std::vector<std::string>& problems, const std::string& what)
 
 TEST(DropSetup, NominalSettingsAreValid) {
   const auto model = LoadModel();
-  EXPECT_TRUE(CheckDropSettings(*model, DropSettings{}).empty());
+  EXPECT_TRUE(DropSpec{}.Check(*model).empty());
 }
 
 TEST(DropSetup, BadSettingsNameTheFieldAndRange) {
   const auto model = LoadModel();
-  DropSettings s;
+  DropSpec s;
   s.thigh_deg = 100.0;  // beyond the hip limit of 1.232 rad = 70.6 deg
-  auto p = CheckDropSettings(*model, s);
+  auto p = s.Check(*model);
   EXPECT_TRUE(Mentions(p, "thigh_deg")) << ::testing::PrintToString(p);
   EXPECT_TRUE(Mentions(p, "allowed range")) << ::testing::PrintToString(p);
 
-  s = DropSettings{};
+  s = DropSpec{};
   s.shank_deg = s.thigh_deg - 5.0;  // knee = shank - thigh = -5 deg < knee_min = 0
-  p = CheckDropSettings(*model, s);
+  p = s.Check(*model);
   EXPECT_TRUE(Mentions(p, "shank_deg")) << ::testing::PrintToString(p);
 
-  s = DropSettings{};
+  s = DropSpec{};
   s.duration_s = 0.0;
-  p = CheckDropSettings(*model, s);
+  p = s.Check(*model);
   EXPECT_TRUE(Mentions(p, "duration_s")) << ::testing::PrintToString(p);
 
-  s = DropSettings{};
+  s = DropSpec{};
   s.torso_height_m = 0.45;  // legs 0.49 m long at these angles: the feet would be in the ground
-  p = CheckDropSettings(*model, s);
+  p = s.Check(*model);
   EXPECT_TRUE(Mentions(p, "torso_height_m")) << ::testing::PrintToString(p);
   EXPECT_TRUE(Mentions(p, "into the ground")) << ::testing::PrintToString(p);
 
-  s = DropSettings{};
+  s = DropSpec{};
   s.thigh_deg = std::nan("");
-  p = CheckDropSettings(*model, s);
+  p = s.Check(*model);
   EXPECT_TRUE(Mentions(p, "thigh_deg")) << ::testing::PrintToString(p);
 }
 
 TEST(DropSetup, HeldPoseGeometry) {
   const auto model = LoadModel();
-  const HeldPose pose = MakeHeldPose(*model, 0.6, -10 * kDeg, 10 * kDeg);
+  const HeldPose pose = MakeHeldPose(*model, StartPose{0.6, -10 * kDeg, 10 * kDeg});
   // Eq. C.1 inverted for the elevation; Eq. 2.3-2.4 for the joints.
   EXPECT_NEAR(TorsoHeight(*model, pose.state[kBoomElevation]), 0.6, 1e-12);
   EXPECT_NEAR(pose.state[kRightHip], -10 * kDeg, 1e-15);
@@ -85,7 +89,7 @@ TEST(DropSetup, HeldPoseIsStaticWhileTheHolderHoldsTheBoom) {
   // efficiency at rest, would sag the legs by dM / K_s: 0.1 N m gives 3 mrad.)
   const auto model = LoadModel();
   const auto& p = model->parameters;
-  const HeldPose pose = MakeHeldPose(*model, 0.6, -10 * kDeg, 10 * kDeg);
+  const HeldPose pose = MakeHeldPose(*model, StartPose{0.6, -10 * kDeg, 10 * kDeg});
   HybridState h = InitialHybridState(*model);
   h.joint_locked[kBoomYaw] = h.joint_locked[kBoomElevation] = true;
   PlantSimulator sim(model, NamedIntegrator("default"), pose.state, h);
@@ -113,10 +117,10 @@ TEST(DropSetup, GearboxSmoothingBandDoesNotChangeTheDrop) {
   const auto tof = [](const std::string& band) -> double {
     const auto model = LoadModel({"gearbox.efficiency_band_motor_rad_s=" + band,
                                   "ground.static_friction=0", "ground.kinetic_friction=0"});
-    DropSettings d;
+    DropSpec d;
     d.duration_s = 0.9;
-    const DropResult r = RunDrop(model, d, NamedIntegrator("reference"));
-    EXPECT_TRUE(r.status.ok()) << r.status.message;
+    const test::TrueDrop r = test::RunTrueDrop(model, d, NamedIntegrator("reference"));
+    EXPECT_TRUE(r.ok) << r.message;
     for (const auto& e : r.events) {
       if (e.kind == HopEvent::Kind::kTof) return e.torso_height_m;
     }

@@ -7,13 +7,16 @@
 #include <optional>
 #include <sstream>
 
-#include "plant/drop_test.hpp"
+#include "drop_run.hpp"
+#include "plant/held_pose.hpp"
 #include "plant/plant_simulator.hpp"
 #include "plant_test_support.hpp"
 
 namespace kurmet::plant {
 namespace {
 
+using control::HopEvent;
+using DropResult = test::TrueDrop;
 using test::HandLockedRobot;
 using test::HandWorld;
 using test::kEnergyDriftRel;
@@ -37,10 +40,10 @@ std::optional<double> FirstTofHeight(const DropResult& r) {
 
 DropResult Drop(const std::shared_ptr<const PlantModel>& model, const IntegratorSettings& s,
                 double height = 0.60, double duration = 0.9) {
-  DropSettings d;
+  control::DropSpec d;
   d.torso_height_m = height;
   d.duration_s = duration;
-  return RunDrop(model, d, s);
+  return test::RunTrueDrop(model, d, s);
 }
 
 std::string Num(double v) {
@@ -76,7 +79,7 @@ TEST(LongEnergyConservation, LockedLegsBounceForThirtySeconds) {
 TEST(LongEnergyConservation, WholeRobotForTenSeconds) {
   const auto model = LoadModel(NoDissipation());
   const HeldPose pose =
-      MakeHeldPose(*model, 0.56, -10 * std::numbers::pi / 180, 10 * std::numbers::pi / 180);
+      MakeHeldPose(*model, StartPose{0.56, -10 * std::numbers::pi / 180, 10 * std::numbers::pi / 180});
   PlantSimulator sim(model, NamedIntegrator("reference"), pose.state, InitialHybridState(*model));
   const double E0 = sim.Energy().total_j();
   double drift = 0;
@@ -127,7 +130,7 @@ TEST(LongDeterminism, EveryNamedIntegratorRepeatsBitForBit) {
   for (const auto& name : IntegratorNames()) {
     const DropResult a = Drop(model, NamedIntegrator(name), 0.60, 3.0);
     const DropResult b = Drop(model, NamedIntegrator(name), 0.60, 3.0);
-    ASSERT_EQ(a.status.ok(), b.status.ok()) << name;
+    ASSERT_EQ(a.ok, b.ok) << name;
     ASSERT_EQ(a.events.size(), b.events.size()) << name;
     for (std::size_t i = 0; i < a.events.size(); ++i) {
       EXPECT_EQ(a.events[i].kind, b.events[i].kind) << name;

@@ -1,11 +1,12 @@
 // Touchdown, lift-off and top-of-flight detection from tick samples (Sec. 3.1).
-#include "plant/hop_events.hpp"
+#include "control/hop_events.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
-namespace kurmet::plant {
+namespace kurmet::control {
 namespace {
 
 // The detector interpolates the apex with a parabola: exact for constant acceleration, so
@@ -70,6 +71,43 @@ TEST(HopEvents, NoTofWhileLoadedOrFalling) {
   EXPECT_TRUE(Detect(drop).empty());
 }
 
+TEST(HopEvents, OneTopOfFlightPerFlightEvenWhenTheVelocityWavers) {
+  // A filtered velocity from quantised angles crosses zero more than once near the apex:
+  // the flight still has one TOF, at the first crossing.
+  std::vector<Sample> s;
+  const double v[] = {0.3, 0.2, 0.1, -0.01, 0.02, -0.03, 0.01, -0.1, -0.2};
+  for (int k = 0; k < 9; ++k) s.push_back({k * 1e-3, 0.6, v[k], false});
+  const auto events = Detect(s);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].kind, HopEvent::Kind::kTof);
+  EXPECT_NEAR(events[0].t_s, 2e-3 + 1e-3 * 0.1 / 0.11, 1e-12);
+  // The next flight has its own.
+  s.push_back({9e-3, 0.5, -1.0, true});
+  for (int k = 10; k < 19; ++k) s.push_back({k * 1e-3, 0.6, v[k - 10], false});
+  const auto two = Detect(s);
+  int tofs = 0;
+  for (const auto& e : two) tofs += e.kind == HopEvent::Kind::kTof;
+  EXPECT_EQ(tofs, 2);
+}
+
+TEST(HopEvents, ApexIsNeverBelowTheHighestHeightSeenInTheFlight) {
+  // A velocity that lags the height (a filter's delay) turns negative 5 ticks after the
+  // apex: the interpolated height there is below the apex, the highest sample is the apex.
+  const double g = 9.81, dt = 1e-3, v0 = 1.0, lag = 5 * dt;
+  std::vector<Sample> s;
+  double highest = 0;
+  for (int k = 0; k <= 200; ++k) {
+    const double t = k * dt;
+    const double h = 0.5 + v0 * t - 0.5 * g * t * t;
+    highest = std::max(highest, h);
+    s.push_back({t, h, v0 - g * (t - lag), false});
+  }
+  const auto events = Detect(s);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_DOUBLE_EQ(events[0].torso_height_m, highest);
+  EXPECT_NEAR(events[0].t_s, v0 / g + lag, kApexTol);
+}
+
 TEST(HopEvents, KindNames) {
   EXPECT_EQ(EventKindName(HopEvent::Kind::kTouchdown), "touchdown");
   EXPECT_EQ(EventKindName(HopEvent::Kind::kLiftoff), "liftoff");
@@ -77,4 +115,4 @@ TEST(HopEvents, KindNames) {
 }
 
 }  // namespace
-}  // namespace kurmet::plant
+}  // namespace kurmet::control

@@ -1,6 +1,8 @@
-#include "plant/hop_events.hpp"
+#include "control/hop_events.hpp"
 
-namespace kurmet::plant {
+#include <algorithm>
+
+namespace kurmet::control {
 
 std::string EventKindName(HopEvent::Kind kind) {
   switch (kind) {
@@ -14,26 +16,36 @@ std::string EventKindName(HopEvent::Kind kind) {
   return "unknown";
 }
 
-bool HopEventDetector::Update(double t, double h, double v, bool feet_loaded, HopEvent* event) {
+bool HopEventDetector::Update(double t, double h, double v, bool feet_on_ground,
+                              HopEvent* event) {
   bool fired = false;
   if (has_previous_) {
-    if (in_flight_ && feet_loaded) {
+    if (in_flight_ && feet_on_ground) {
       *event = HopEvent{HopEvent::Kind::kTouchdown, t, h};
       fired = true;
-    } else if (!in_flight_ && !feet_loaded) {
+    } else if (!in_flight_ && !feet_on_ground) {
       *event = HopEvent{HopEvent::Kind::kLiftoff, t, h};
       fired = true;
-    } else if (in_flight_ && previous_velocity_m_s_ > 0.0 && v <= 0.0) {
+    } else if (in_flight_ && !tof_seen_ && previous_velocity_m_s_ > 0.0 && v <= 0.0) {
       // Parabolic apex between the two samples: constant acceleration over the tick.
       const double dt = t - previous_t_s_;
       const double a = (v - previous_velocity_m_s_) / dt;
       const double tau = -previous_velocity_m_s_ / a;
+      const double apex = previous_height_m_ + 0.5 * previous_velocity_m_s_ * tau;
       *event = HopEvent{HopEvent::Kind::kTof, previous_t_s_ + tau,
-                        previous_height_m_ + 0.5 * previous_velocity_m_s_ * tau};
+                        std::max(apex, std::max(flight_peak_height_m_, h))};
+      tof_seen_ = true;
       fired = true;
     }
   }
-  in_flight_ = !feet_loaded;
+  if (feet_on_ground || !has_previous_ || !in_flight_) {
+    // A new flight (or none yet): its peak starts here.
+    tof_seen_ = false;
+    flight_peak_height_m_ = h;
+  } else {
+    flight_peak_height_m_ = std::max(flight_peak_height_m_, h);
+  }
+  in_flight_ = !feet_on_ground;
   has_previous_ = true;
   previous_t_s_ = t;
   previous_height_m_ = h;
@@ -41,4 +53,4 @@ bool HopEventDetector::Update(double t, double h, double v, bool feet_loaded, Ho
   return fired;
 }
 
-}  // namespace kurmet::plant
+}  // namespace kurmet::control

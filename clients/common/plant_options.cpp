@@ -1,0 +1,19 @@
+#include "clients/common/plant_options.hpp"
+
+#include "plant/plant_config.hpp"
+
+namespace kurmet::clients {
+
+void PlantOptions::Add(CLI::App& app, const std::string& help_prefix) {
+  app.add_option("--plant", plant_path,
+                 help_prefix + "Plant configuration (YAML; default: configs/plant/kurmet.yaml)");
+  app.add_option("--plant-set", plant_set,
+                 help_prefix + "Override a plant parameter: dotted.key=value (repeatable)");
+}
+
+std::shared_ptr<const plant::PlantModel> PlantOptions::Load() const {
+  const std::string path = plant_path.empty() ? plant::DefaultPlantConfigPath() : plant_path;
+  return std::make_shared<const plant::PlantModel>(plant::LoadPlantModel(path, plant_set));
+}
+
+}  // namespace kurmet::clients

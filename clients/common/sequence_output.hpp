@@ -1,0 +1,30 @@
+// How both programs print a sequence's outcome, for every kind alike: a readable table, or
+// JSON (--json). kurmet-sim and kurmetctl hand it the same messages, so they print the same.
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "kurmet/v1/robot_service.pb.h"
+
+namespace kurmet::clients {
+
+struct SequenceReport {
+  std::string kind;       // "drop": the SequenceSpec field
+  std::string operation;  // "operations/drop-1"; empty when run in-process by kurmet-sim
+  v1::SequenceSpec spec;  // as run: every field resolved
+  v1::SequenceResult result;
+};
+
+/// The table: a header naming the kind, the operation, the robot time, the integrator and
+/// the spec; the events; then every result field of the kind with its unit.
+void PrintSequenceTable(std::ostream& out, const SequenceReport& report);
+
+/// {"kind", "spec": {...}, "events": [{"kind", "t_s", "torso_height_m"}], "duration_s",
+/// "integrator", then the kind's result fields}: one document for every kind (NaN: null).
+std::string SequenceJson(const SequenceReport& report);
+
+/// "touchdown", "liftoff", "tof".
+std::string EventName(v1::HopEventKind kind);
+
+}  // namespace kurmet::clients

@@ -1,0 +1,61 @@
+// The one loop that runs any controller on any robot (RobotInterface), tick by tick: the
+// workbench, the server's control thread, the tests and the tuner's evaluations all run
+// sequences through RunController.
+//
+// It prepares the robot in the controller's start pose, then every tick reads the sensors,
+// builds the observation (HostEstimator), asks the controller for the command, shows the
+// observation to the hooks and, unless the controller is done or a stop was requested,
+// sends the command (Write returns once the tick has elapsed). A sequence that does not
+// run to its end stops safely: on a stop request or a controller fault (an exception from
+// the controller is one) the motors hold for hold_s (at least one tick) with observations
+// still flowing; on a robot fault the robot is commanded to hold once (the Galil keeps its servo loops on the positions; a faulted simulation refuses to
+// advance).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "control/controller.hpp"
+#include "control/host_estimator.hpp"
+#include "plant/plant_model.hpp"
+#include "plant/robot_interface.hpp"
+
+namespace kurmet::control {
+
+struct RunHooks {
+  /// Every tick's observation, t = 0 first, including the ticks of a safe stop (holding).
+  std::function<void(const Observation& observation, bool holding)> on_observation;
+  /// Asked before every command is sent: true ends the run (a stop, motors holding).
+  std::function<bool()> stop_requested;
+  /// After every tick sent to the robot (pacing, progress).
+  std::function<void(double t_s)> after_tick;
+};
+
+struct RunSettings {
+  EstimatorSettings estimator;
+  double hold_s = 0.1;  // how long the motors hold after a stop or a controller fault
+};
+
+struct RunResult {
+  enum class End {
+    kCompleted,        // the controller said it was done
+    kStopped,          // a stop was requested (motors held for hold_s)
+    kControllerFault,  // the controller faulted (motors held for hold_s)
+    kRobotFault,       // the robot could not be prepared or reported a fault
+  };
+  End end = End::kCompleted;
+  std::string message;            // the fault, for the two fault ends
+  double t_s = 0;                 // robot time of the last observation before the end
+  std::vector<HopEvent> events;   // detected from the observations, in order (not the hold's)
+};
+
+/// "completed", "stopped", "controller fault", "robot fault".
+const char* RunEndName(RunResult::End end);
+
+/// model: the host's knowledge of the robot (geometry, sensor resolutions) for decoding.
+RunResult RunController(plant::RobotInterface& robot, const plant::PlantModel& model,
+                        Controller& controller, const RunHooks& hooks = {},
+                        const RunSettings& settings = {});
+
+}  // namespace kurmet::control
