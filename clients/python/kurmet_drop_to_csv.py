@@ -57,20 +57,21 @@ def main():
     from kurmet.v1 import robot_service_pb2_grpc as pb_grpc
 
     # Only what was given: the server fills in the defaults (those of kurmet-sim drop).
-    request = pb.DropRequest()
+    request = pb.RunSequenceRequest()
+    request.spec.drop.SetInParent()  # the kind: a drop, even with every field at its default
     for field, value in (("torso_height_m", args.height), ("thigh_deg", args.thigh_deg),
                          ("shank_deg", args.shank_deg), ("duration_s", args.duration)):
         if value is not None:
-            setattr(request, field, value)
+            setattr(request.spec.drop, field, value)
 
     kinds = {pb.HOP_EVENT_KIND_TOUCHDOWN: "touchdown", pb.HOP_EVENT_KIND_LIFTOFF: "liftoff",
              pb.HOP_EVENT_KIND_TOF: "tof"}
     with grpc.insecure_channel(args.server) as channel:
         robot = pb_grpc.RobotServiceStub(channel)
-        summary = None
+        result = None
         operation = ""
         try:
-            for update in robot.Drop(request, timeout=args.timeout):
+            for update in robot.RunSequence(request, timeout=args.timeout):
                 which = update.WhichOneof("update")
                 if which == "operation":
                     operation = update.operation.name
@@ -79,23 +80,23 @@ def main():
                     e = update.event
                     print(f"  {kinds[e.kind]:<10} t = {e.t_s:.4f} s, torso at {e.torso_height_m:.4f} m",
                           file=sys.stderr)
-                elif which == "summary":
-                    summary = update.summary
+                elif which == "result":
+                    result = update.result
         except grpc.RpcError as e:
             info = error_info(e)
             reason = f" ({info.reason})" if info and info.reason else ""
             print(f"kurmet_drop_to_csv: {e.code().name}{reason}: {e.details()}", file=sys.stderr)
             return 1
-    if summary is None:
-        print("kurmet_drop_to_csv: the server sent no summary", file=sys.stderr)
+    if result is None:
+        print("kurmet_drop_to_csv: the server sent no result", file=sys.stderr)
         return 1
     with open(args.out, "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(["kind", "t_s", "torso_height_m"])
-        for e in summary.events:
+        for e in result.events:
             writer.writerow([kinds[e.kind], repr(e.t_s), repr(e.torso_height_m)])
-    print(f"{len(summary.events)} events written to {args.out}; settled torso height "
-          f"{summary.settled_torso_height_m:.4f} m ({summary.integrator})", file=sys.stderr)
+    print(f"{len(result.events)} events written to {args.out}; settled torso height "
+          f"{result.drop.settled_torso_height_m:.4f} m ({result.integrator})", file=sys.stderr)
     return 0
 
 

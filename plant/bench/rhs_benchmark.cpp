@@ -3,7 +3,7 @@
 // and in stance. The whole-scenario real-time factors are `kurmet-sim bench`.
 #include <benchmark/benchmark.h>
 
-#include "plant/drop_test.hpp"
+#include "plant/held_pose.hpp"
 #include "plant/plant_config.hpp"
 #include "plant/plant_simulator.hpp"
 
@@ -14,7 +14,7 @@ using namespace kurmet::plant;
 struct Fixture {
   std::shared_ptr<const PlantModel> model =
       std::make_shared<const PlantModel>(LoadPlantModel(DefaultPlantConfigPath()));
-  HeldPose pose = MakeHeldPose(*model, 0.60, -0.1745, 0.1745);
+  HeldPose pose = MakeHeldPose(*model, StartPose{0.60, -0.1745, 0.1745});
 };
 
 // A simulator in stance: 200 ms into the nominal drop, both feet on the ground.

@@ -5,7 +5,8 @@ Usage: check_kurmetctl.py --bin DIR --python-example FILE --stubs DIR CHECK
 
 Checks:
   local-vs-server   kurmetctl --local drop --json and kurmetctl --server drop --json print
-                    identical JSON, identical to kurmet-sim drop --json
+                    identical JSON, identical to kurmet-sim drop --json; the same for
+                    scripted-hop
   drop-csv          kurmetctl drop --csv writes the file kurmet-sim drop --csv writes
   exit-codes        --help on every command (0), bad usage (2), an error from the server (1,
                     with its code, reason and message), no server (1)
@@ -96,8 +97,19 @@ def check_local_vs_server(args):
     require(local == remote, f"--local and --server differ:\n{local}\n---\n{remote}")
     require(local == reference, f"kurmetctl and kurmet-sim differ:\n{local}\n---\n{reference}")
     doc = json.loads(local)
-    require(set(doc) == {"events", "integrator", "settled_torso_height_m"}, f"keys: {set(doc)}")
+    require(set(doc) == {"kind", "spec", "events", "duration_s", "integrator",
+                         "settled_torso_height_m"}, f"keys: {set(doc)}")
+    require(doc["kind"] == "drop" and doc["spec"]["torso_height_m"] == 0.58, doc)
     require(len(doc["events"]) >= 3, "the drop must hop")
+    # Every kind takes the same path: the scripted hop too.
+    hop = ["scripted-hop", "--json", "--hold", "0.05"]
+    local = ctl(args, "--local", *hop).stdout
+    reference = sim(args, *hop).stdout
+    require(local == reference, f"scripted-hop: kurmetctl and kurmet-sim differ:\n{local}\n---\n"
+            f"{reference}")
+    doc = json.loads(local)
+    require(doc["kind"] == "scripted_hop" and doc["spec"]["hold_s"] == 0.05, doc)
+    require(doc["hop_tof_height_m"] > 0.6, f"the scripted hop must rise above its release: {doc}")
 
 
 def check_drop_csv(args):
@@ -112,7 +124,8 @@ def check_drop_csv(args):
 
 
 def check_exit_codes(args):
-    for command in ([], ["status"], ["health"], ["drop"], ["telemetry"], ["stop"], ["operations"]):
+    for command in ([], ["status"], ["health"], ["drop"], ["scripted-hop"], ["telemetry"], ["stop"],
+                    ["operations"]):
         out = ctl(args, *command, "--help").stdout
         require("Usage" in out or "usage" in out.lower(), f"kurmetctl {command} --help: {out}")
     ctl(args, "--no-such-option", "status", expect_code=2)
@@ -124,8 +137,8 @@ def check_exit_codes(args):
             and "allowed range" in bad.stderr, f"server error not reported: {bad.stderr}")
     bad = ctl(args, "--local", "--json", "drop", "--duration", "-1", expect_code=1)
     error = json.loads(bad.stdout)["error"]
-    require(error["code"] == "INVALID_ARGUMENT" and error["metadata"]["field"] == "duration_s",
-            f"JSON error: {error}")
+    require(error["code"] == "INVALID_ARGUMENT"
+            and error["metadata"]["field"] == "spec.drop.duration_s", f"JSON error: {error}")
     # No server at this address (port 1 on loopback is never kurmetd).
     down = ctl(args, "--server", "127.0.0.1:1", "--timeout", "5", "status", expect_code=1)
     require("UNAVAILABLE" in down.stderr, down.stderr)

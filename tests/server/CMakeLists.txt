@@ -11,7 +11,7 @@
 # Every test here is fast: drops are short, or paced to the wall clock and stopped early.
 add_library(kurmet_server_test_support STATIC client_support.cpp temporary_directory.cpp)
 target_include_directories(kurmet_server_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(kurmet_server_test_support PUBLIC kurmet_proto kurmet_plant
+target_link_libraries(kurmet_server_test_support PUBLIC kurmet_proto kurmet_control kurmet_plant
                       PRIVATE kurmet_warnings)
 
 add_executable(kurmet_server_loopback_tests service_contract_test.cpp loopback_target.cpp

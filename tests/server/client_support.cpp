@@ -29,31 +29,31 @@ void SetDeadline(grpc::ClientContext& context, std::chrono::milliseconds from_no
   context.set_deadline(std::chrono::system_clock::now() + from_now);
 }
 
-DropCall CallDrop(v1::RobotService::Stub& stub, const v1::DropRequest& request,
-                  grpc::ClientContext* context) {
+SequenceCall CallSequence(v1::RobotService::Stub& stub, const v1::RunSequenceRequest& request,
+                          grpc::ClientContext* context) {
   grpc::ClientContext own;
   if (!context) {
     SetDeadline(own, std::chrono::milliseconds(120'000));
     context = &own;
   }
-  DropCall call;
-  auto reader = stub.Drop(context, request);
-  v1::DropUpdate update;
+  SequenceCall call;
+  auto reader = stub.RunSequence(context, request);
+  v1::SequenceUpdate update;
   while (reader->Read(&update)) {
     call.updates.push_back(update);
     switch (update.update_case()) {
-      case v1::DropUpdate::kOperation:
+      case v1::SequenceUpdate::kOperation:
         call.operation = update.operation().name();
         break;
-      case v1::DropUpdate::kEvent:
+      case v1::SequenceUpdate::kEvent:
         call.events.push_back(update.event());
         break;
-      case v1::DropUpdate::kSample:
+      case v1::SequenceUpdate::kSample:
         call.samples.push_back(update.sample());
         break;
-      case v1::DropUpdate::kSummary:
-        call.has_summary = true;
-        call.summary = update.summary();
+      case v1::SequenceUpdate::kResult:
+        call.has_result = true;
+        call.result = update.result();
         break;
       default:
         break;
@@ -129,14 +129,35 @@ std::vector<v1::TelemetrySample> TelemetryRecorder::samples() const {
   return samples_;
 }
 
-plant::DropResult ReferenceDrop(const plant::DropSettings& settings,
-                                std::vector<plant::PlantSample>* samples) {
+v1::RunSequenceRequest DropRequest(const control::DropSpec& spec) {
+  v1::RunSequenceRequest request;
+  v1::DropSpec* drop = request.mutable_spec()->mutable_drop();
+  drop->set_torso_height_m(spec.torso_height_m);
+  drop->set_thigh_deg(spec.thigh_deg);
+  drop->set_shank_deg(spec.shank_deg);
+  drop->set_duration_s(spec.duration_s);
+  return request;
+}
+
+v1::RunSequenceRequest DropRequest(double duration_s) {
+  v1::RunSequenceRequest request;
+  request.mutable_spec()->mutable_drop()->set_duration_s(duration_s);
+  return request;
+}
+
+ReferenceDropRun ReferenceDrop(const control::DropSpec& spec,
+                               std::vector<plant::PlantSample>* samples) {
   auto model = std::make_shared<const plant::PlantModel>(
       plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
   std::function<void(const plant::PlantSample&)> on_sample;
   // Only when asked: sampling evaluates the plant, and the plain run must stay plain.
   if (samples) on_sample = [&](const plant::PlantSample& s) { samples->push_back(s); };
-  return plant::RunDrop(model, settings, plant::NamedIntegrator("default"), on_sample);
+  control::DropController controller(spec);
+  ReferenceDropRun reference;
+  reference.run =
+      control::RunOnSimulatedRobot(model, plant::NamedIntegrator("default"), controller, on_sample);
+  reference.settled_torso_height_m = controller.settled_torso_height_m();
+  return reference;
 }
 
 }  // namespace kurmet::testing

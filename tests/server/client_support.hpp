@@ -1,6 +1,6 @@
 // Client-side helpers of the service tests: calls with deadlines, the ErrorInfo of a
-// status, a drop call collected whole, a telemetry recorder, and the plant library's own
-// run of the same drop for reference.
+// status, a sequence call collected whole, a telemetry recorder, and the same drop run
+// in-process through the runner for reference.
 #pragma once
 
 #include <google/longrunning/operations.grpc.pb.h>
@@ -14,8 +14,9 @@
 #include <thread>
 #include <vector>
 
+#include "control/drop.hpp"
+#include "control/simulated_run.hpp"
 #include "kurmet/v1/robot_service.grpc.pb.h"
-#include "plant/drop_test.hpp"
 
 namespace kurmet::testing {
 
@@ -33,19 +34,24 @@ ErrorInfoView ErrorInfoOf(const google::rpc::Status& status);
 
 void SetDeadline(grpc::ClientContext& context, std::chrono::milliseconds from_now);
 
-/// Everything one Drop call produced, in order.
-struct DropCall {
+/// Everything one RunSequence call produced, in order.
+struct SequenceCall {
   grpc::Status status;
-  std::vector<v1::DropUpdate> updates;
+  std::vector<v1::SequenceUpdate> updates;
   std::string operation;  // from the first update
   std::vector<v1::HopEvent> events;
   std::vector<v1::TelemetrySample> samples;
-  bool has_summary = false;
-  v1::DropSummary summary;
+  bool has_result = false;
+  v1::SequenceResult result;
 };
 /// Runs the call to its end. context may be given to cancel it from another thread.
-DropCall CallDrop(v1::RobotService::Stub& stub, const v1::DropRequest& request,
-                  grpc::ClientContext* context = nullptr);
+SequenceCall CallSequence(v1::RobotService::Stub& stub, const v1::RunSequenceRequest& request,
+                          grpc::ClientContext* context = nullptr);
+
+/// A drop request with the spec's fields set (all of them: the defaults are the spec's).
+v1::RunSequenceRequest DropRequest(const control::DropSpec& spec = {});
+/// A drop request with only its duration set (the server's defaults for the rest).
+v1::RunSequenceRequest DropRequest(double duration_s);
 
 v1::RobotStatus GetStatus(v1::RobotService::Stub& stub);
 /// Polls GetStatus until a sequence runs at t >= min_t_s (false after timeout).
@@ -73,8 +79,13 @@ class TelemetryRecorder {
   std::thread thread_;
 };
 
-/// The plant library's own run (plant::RunDrop with the default integrator and plant).
-plant::DropResult ReferenceDrop(const plant::DropSettings& settings,
-                                std::vector<plant::PlantSample>* samples = nullptr);
+/// The same drop run in this process through the one runner (default integrator and plant):
+/// what the service must deliver.
+struct ReferenceDropRun {
+  control::SimulatedRun run;
+  double settled_torso_height_m = 0;  // the controller's result
+};
+ReferenceDropRun ReferenceDrop(const control::DropSpec& spec,
+                               std::vector<plant::PlantSample>* samples = nullptr);
 
 }  // namespace kurmet::testing

@@ -13,14 +13,18 @@
 namespace kurmet::testing {
 namespace {
 
-// The simulated robot, failing every command from a given tick of a drop on, as a faulted
-// amplifier or a diverged simulation would; counts the hold commands it receives.
+// The simulated robot, failing every command from a given tick of each sequence on, as a
+// faulted amplifier or a diverged simulation would; counts the hold commands it receives.
 class FaultingRobot final : public plant::RobotInterface {
  public:
   FaultingRobot(plant::RobotInterface& robot, long fault_at_tick, std::atomic<int>* holds)
       : robot_(robot), fault_at_tick_(fault_at_tick), holds_(holds) {}
   std::string backend() const override { return robot_.backend(); }
   double control_period_s() const override { return robot_.control_period_s(); }
+  plant::RobotStatus Prepare(const plant::StartPose& pose, plant::MotorCommand* holding) override {
+    ticks_ = 0;
+    return robot_.Prepare(pose, holding);
+  }
   plant::SensorReadings Read() override { return robot_.Read(); }
   plant::RobotStatus Write(const plant::MotorCommand& command) override {
     if (++ticks_ >= fault_at_tick_) return {false, "injected amplifier fault"};
@@ -39,39 +43,25 @@ class FaultingRobot final : public plant::RobotInterface {
   long ticks_ = 0;
 };
 
-// The sim backend with a FaultingRobot in front of its robot, fresh for every drop.
+// The sim backend with a FaultingRobot in front of its robot.
 class FaultingBackend final : public server::RobotBackend {
  public:
   FaultingBackend(long fault_at_tick, std::atomic<int>* holds)
       : sim_(std::make_shared<const plant::PlantModel>(
                  plant::LoadPlantModel(plant::DefaultPlantConfigPath())),
              plant::NamedIntegrator("default")),
-        fault_at_tick_(fault_at_tick),
-        holds_(holds),
-        robot_(std::make_unique<FaultingRobot>(sim_.robot(), fault_at_tick, holds)) {}
+        robot_(sim_.robot(), fault_at_tick, holds) {}
   std::string name() const override { return "sim"; }
   bool connected() const override { return true; }
-  double control_period_s() const override { return sim_.control_period_s(); }
   std::string integrator() const override { return sim_.integrator(); }
   bool has_ground_truth() const override { return true; }
-  plant::RobotInterface& robot() override { return *robot_; }
-  std::vector<std::string> CheckDrop(const plant::DropSettings& s) const override {
-    return sim_.CheckDrop(s);
-  }
-  plant::RobotStatus PrepareDrop(const plant::DropSettings& s, plant::MotorCommand* hold) override {
-    const plant::RobotStatus status = sim_.PrepareDrop(s, hold);
-    robot_ = std::make_unique<FaultingRobot>(sim_.robot(), fault_at_tick_, holds_);
-    return status;
-  }
-  plant::TorsoObservation ObserveTorso() override { return sim_.ObserveTorso(); }
+  plant::RobotInterface& robot() override { return robot_; }
+  const plant::PlantModel& model() const override { return sim_.model(); }
   plant::PlantSample GroundTruth() override { return sim_.GroundTruth(); }
-  plant::DecodedSensors Sensors() override { return sim_.Sensors(); }
 
  private:
   server::SimRobotBackend sim_;
-  const long fault_at_tick_;
-  std::atomic<int>* holds_;
-  std::unique_ptr<FaultingRobot> robot_;
+  FaultingRobot robot_;
 };
 
 server::ServerOptions InProcessOptions() {
@@ -85,9 +75,8 @@ TEST(InProcess, ARobotFaultEndsTheDropHoldingAndIsTheLastFault) {
   std::atomic<int> holds{0};
   server::ServerRuntime runtime(InProcessOptions(), std::make_unique<FaultingBackend>(150, &holds));
   auto robot = v1::RobotService::NewStub(runtime.InProcessChannel());
-  v1::DropRequest request;
-  request.set_duration_s(1.0);
-  const DropCall call = CallDrop(*robot, request);
+  const v1::RunSequenceRequest request = DropRequest(1.0);
+  const SequenceCall call = CallSequence(*robot, request);
   EXPECT_EQ(call.status.error_code(), grpc::StatusCode::INTERNAL);
   ErrorInfoView info = ErrorInfoOf(call.status);
   EXPECT_EQ(info.reason, "ROBOT_FAULT");
@@ -103,7 +92,7 @@ TEST(InProcess, ARobotFaultEndsTheDropHoldingAndIsTheLastFault) {
 
   // The robot is usable again (the next drop prepares a fresh pose) — and faults again at
   // its tick 150, which the backend counts per drop.
-  const DropCall again = CallDrop(*robot, request);
+  const SequenceCall again = CallSequence(*robot, request);
   EXPECT_EQ(again.status.error_code(), grpc::StatusCode::INTERNAL);
   EXPECT_EQ(GetStatus(*robot).last_fault().operation(), again.operation);
 }
@@ -114,10 +103,8 @@ TEST(InProcess, ShutdownMidDropStopsTheRobotAndFinishesStreams) {
   server::ServerRuntime runtime(options);
   auto robot = v1::RobotService::NewStub(runtime.InProcessChannel());
   TelemetryRecorder telemetry(*robot, 100);
-  DropCall call;
-  v1::DropRequest request;
-  request.set_duration_s(5.0);
-  std::thread runner([&] { call = CallDrop(*robot, request); });
+  SequenceCall call;
+  std::thread runner([&] { call = CallSequence(*robot, DropRequest(5.0)); });
   ASSERT_TRUE(WaitUntilRunning(*robot, 0.2));
   runtime.Shutdown();
   runner.join();

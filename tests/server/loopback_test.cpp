@@ -61,10 +61,8 @@ TEST(Loopback, SigtermMidDropStopsTheRobotFinishesStreamsAndExitsZero) {
     auto channel = grpc::CreateChannel(kurmetd.address(), grpc::InsecureChannelCredentials());
     auto robot = v1::RobotService::NewStub(channel);
     TelemetryRecorder telemetry(*robot, 1000);
-    DropCall call;
-    v1::DropRequest request;
-    request.set_duration_s(5.0);
-    std::thread runner([&] { call = CallDrop(*robot, request); });
+    SequenceCall call;
+    std::thread runner([&] { call = CallSequence(*robot, DropRequest(5.0)); });
     ASSERT_TRUE(WaitUntilRunning(*robot, 0.3));
 
     const int code = kurmetd.SignalAndWait(SIGTERM, std::chrono::seconds(30));
@@ -81,7 +79,8 @@ TEST(Loopback, SigtermMidDropStopsTheRobotFinishesStreamsAndExitsZero) {
     EXPECT_TRUE(samples.back().motors_holding());
     const std::string log = kurmetd.log();
     EXPECT_NE(log.find("shut down"), std::string::npos) << log;
-    EXPECT_NE(log.find("rpc Drop"), std::string::npos) << "one log line per request:\n" << log;
+    EXPECT_NE(log.find("rpc RunSequence"), std::string::npos) << "one log line per request:\n"
+                                                              << log;
     EXPECT_NE(log.find("sequence " + name), std::string::npos) << log;
   }
   // The record of the interrupted drop was kept: a new server reports it.

@@ -76,14 +76,14 @@ TEST(TelemetryHub, DecimationSourcesAndClose) {
 TEST(SequenceStream, EventsAreNeverDroppedSamplesAreBounded) {
   SequenceStream stream(3);
   for (int i = 0; i < 5; ++i) stream.PushSample(MakeSample(i));
-  stream.PushEvent({plant::HopEvent::Kind::kTouchdown, 0.1, 0.5});
+  stream.PushEvent({control::HopEvent::Kind::kTouchdown, 0.1, 0.5});
   stream.Finish({});
   std::vector<SequenceStream::Item> items;
   SequenceOutcome outcome;
   EXPECT_TRUE(stream.Wait(std::chrono::milliseconds(0), &items, &outcome));
   ASSERT_EQ(items.size(), 4u);
   EXPECT_DOUBLE_EQ(std::get<SharedSample>(items[0])->t_s, 0) << "a record keeps its beginning";
-  EXPECT_TRUE(std::holds_alternative<plant::HopEvent>(items[3]));
+  EXPECT_TRUE(std::holds_alternative<control::HopEvent>(items[3]));
   EXPECT_EQ(stream.samples_dropped(), 2u);
   EXPECT_FALSE(outcome.error);
 }

@@ -23,6 +23,10 @@ constexpr double kLongDrop_s = 5.0;
 // How long kurmetd commands the motors to hold after a stop (its --hold-s default).
 constexpr double kHold_s = 0.1;
 
+v1::DropSpec& Drop(v1::RunSequenceRequest& request) {
+  return *request.mutable_spec()->mutable_drop();
+}
+
 TargetOptions Realtime() {
   TargetOptions options;
   options.realtime = true;
@@ -82,11 +86,7 @@ class ServiceContract : public ::testing::Test {
     return response;
   }
 
-  static v1::DropRequest LongDrop() {
-    v1::DropRequest request;
-    request.set_duration_s(kLongDrop_s);
-    return request;
-  }
+  static v1::RunSequenceRequest LongDrop() { return DropRequest(kLongDrop_s); }
 
   // After a stop: samples of the operation flagged as holding, about hold_s of them, and the
   // motors really held (they barely move while holding).
@@ -156,89 +156,91 @@ TEST_F(ServiceContract, StatusOfAnIdleSimulatedRobot) {
   EXPECT_EQ(status.integrator(), plant::NamedIntegrator("default").name);
 }
 
-TEST_F(ServiceContract, DropGivesTheEventsOfThePlantLibrary) {
+TEST_F(ServiceContract, DropGivesTheEventsOfTheRunnerInProcess) {
   Start();
-  plant::DropSettings settings;
-  settings.torso_height_m = 0.58;
-  settings.thigh_deg = -12;
-  settings.shank_deg = 12;
-  settings.duration_s = 1.0;
-  const plant::DropResult reference = ReferenceDrop(settings);
-  ASSERT_TRUE(reference.status.ok());
-  ASSERT_GE(reference.events.size(), 3u) << "the reference drop must hop at least once";
+  control::DropSpec spec;
+  spec.torso_height_m = 0.58;
+  spec.thigh_deg = -12;
+  spec.shank_deg = 12;
+  spec.duration_s = 1.0;
+  const ReferenceDropRun reference = ReferenceDrop(spec);
+  ASSERT_EQ(reference.run.run.end, control::RunResult::End::kCompleted);
+  const auto& want_events = reference.run.run.events;
+  ASSERT_GE(want_events.size(), 3u) << "the reference drop must hop at least once";
 
-  v1::DropRequest request;
-  request.set_torso_height_m(settings.torso_height_m);
-  request.set_thigh_deg(settings.thigh_deg);
-  request.set_shank_deg(settings.shank_deg);
-  request.set_duration_s(settings.duration_s);
-  const DropCall call = CallDrop(*robot_, request);
+  const SequenceCall call = CallSequence(*robot_, DropRequest(spec));
   ASSERT_TRUE(call.status.ok()) << call.status.error_message();
 
-  // Order: the operation first, the summary last.
+  // Order: the operation as accepted first, the result last.
   ASSERT_GE(call.updates.size(), 2u);
   EXPECT_TRUE(call.updates.front().has_operation());
   EXPECT_FALSE(call.updates.front().operation().done());
   EXPECT_EQ(call.operation.rfind("operations/drop-", 0), 0u) << call.operation;
-  EXPECT_TRUE(call.updates.back().has_summary());
-  ASSERT_TRUE(call.has_summary);
+  EXPECT_TRUE(call.updates.back().has_result());
+  ASSERT_TRUE(call.has_result);
+  ASSERT_TRUE(call.result.has_drop());
 
-  ASSERT_EQ(call.summary.events_size(), static_cast<int>(reference.events.size()));
-  ASSERT_EQ(call.events.size(), reference.events.size()) << "events streamed as they happen";
-  for (std::size_t i = 0; i < reference.events.size(); ++i) {
-    const auto& want = reference.events[i];
-    const auto& got = call.summary.events(static_cast<int>(i));
+  ASSERT_EQ(call.result.events_size(), static_cast<int>(want_events.size()));
+  ASSERT_EQ(call.events.size(), want_events.size()) << "events streamed as they happen";
+  for (std::size_t i = 0; i < want_events.size(); ++i) {
+    const auto& want = want_events[i];
+    const auto& got = call.result.events(static_cast<int>(i));
     EXPECT_EQ(got.kind(), static_cast<int>(want.kind) + 1) << "event " << i;
     EXPECT_DOUBLE_EQ(got.t_s(), want.t_s) << "event " << i;
     EXPECT_DOUBLE_EQ(got.torso_height_m(), want.torso_height_m) << "event " << i;
     EXPECT_EQ(call.events[i].SerializeAsString(), got.SerializeAsString()) << "event " << i;
   }
-  EXPECT_DOUBLE_EQ(call.summary.settled_torso_height_m(), reference.settled_torso_height_m);
-  EXPECT_EQ(call.summary.integrator(), plant::NamedIntegrator("default").name);
-  EXPECT_DOUBLE_EQ(call.summary.duration_s(), settings.duration_s);
+  EXPECT_DOUBLE_EQ(call.result.drop().settled_torso_height_m(), reference.settled_torso_height_m);
+  EXPECT_EQ(call.result.integrator(), plant::NamedIntegrator("default").name);
+  EXPECT_DOUBLE_EQ(call.result.duration_s(), spec.duration_s);
 
-  // The operation record holds the same summary.
+  // The operation record holds the same result.
   google::longrunning::Operation operation;
   ASSERT_TRUE(GetOperation(call.operation, &operation).ok());
   EXPECT_TRUE(operation.done());
-  v1::DropSummary stored;
+  v1::SequenceResult stored;
   ASSERT_TRUE(operation.response().UnpackTo(&stored));
-  EXPECT_EQ(stored.SerializeAsString(), call.summary.SerializeAsString());
-  v1::DropMetadata metadata;
+  EXPECT_EQ(stored.SerializeAsString(), call.result.SerializeAsString());
+  v1::SequenceMetadata metadata;
   ASSERT_TRUE(operation.metadata().UnpackTo(&metadata));
   EXPECT_EQ(metadata.state(), v1::MOTION_STATE_IDLE);
-  EXPECT_DOUBLE_EQ(metadata.settings().torso_height_m(), 0.58);
+  EXPECT_DOUBLE_EQ(metadata.request().spec().drop().torso_height_m(), 0.58);
   EXPECT_TRUE(metadata.has_end_time());
   EXPECT_EQ(GetStatus(*robot_).motion_state(), v1::MOTION_STATE_IDLE);
 }
 
-TEST_F(ServiceContract, DropWithDefaultsMatchesTheDefaultDropSettings) {
+TEST_F(ServiceContract, DropWithDefaultsMatchesTheDefaultDropSpec) {
   Start();
-  plant::DropSettings settings;  // the kurmet-sim defaults, but a short run
-  settings.duration_s = 0.3;
-  const plant::DropResult reference = ReferenceDrop(settings);
-  v1::DropRequest request;
-  request.set_duration_s(0.3);
-  const DropCall call = CallDrop(*robot_, request);
+  control::DropSpec spec;  // the kurmet-sim defaults, but a short run
+  spec.duration_s = 0.3;
+  const ReferenceDropRun reference = ReferenceDrop(spec);
+  const SequenceCall call = CallSequence(*robot_, DropRequest(0.3));
   ASSERT_TRUE(call.status.ok()) << call.status.error_message();
-  ASSERT_EQ(call.summary.events_size(), static_cast<int>(reference.events.size()));
-  ASSERT_GE(reference.events.size(), 1u) << "0.3 s from 0.60 m touches down";
-  EXPECT_DOUBLE_EQ(call.summary.events(0).t_s(), reference.events[0].t_s);
-  EXPECT_DOUBLE_EQ(call.summary.settled_torso_height_m(), reference.settled_torso_height_m);
+  const auto& want = reference.run.run.events;
+  ASSERT_EQ(call.result.events_size(), static_cast<int>(want.size()));
+  ASSERT_GE(want.size(), 1u) << "0.3 s from 0.60 m touches down";
+  EXPECT_DOUBLE_EQ(call.result.events(0).t_s(), want[0].t_s);
+  EXPECT_DOUBLE_EQ(call.result.drop().settled_torso_height_m(), reference.settled_torso_height_m);
+  // The Operation records every field of the spec, defaults resolved.
+  ASSERT_FALSE(call.updates.empty());
+  v1::SequenceMetadata metadata;
+  ASSERT_TRUE(call.updates.front().operation().metadata().UnpackTo(&metadata));
+  EXPECT_DOUBLE_EQ(metadata.request().spec().drop().torso_height_m(), spec.torso_height_m);
+  EXPECT_DOUBLE_EQ(metadata.request().spec().drop().thigh_deg(), spec.thigh_deg);
+  EXPECT_DOUBLE_EQ(metadata.request().spec().drop().shank_deg(), spec.shank_deg);
 }
 
 TEST_F(ServiceContract, DropTelemetryIsTheGroundTruthOfThePlantLibrary) {
   Start();
-  plant::DropSettings settings;
-  settings.duration_s = 0.3;
+  control::DropSpec spec;
+  spec.duration_s = 0.3;
   std::vector<plant::PlantSample> reference_samples;
-  const plant::DropResult reference = ReferenceDrop(settings, &reference_samples);
+  const ReferenceDropRun reference = ReferenceDrop(spec, &reference_samples);
   ASSERT_EQ(reference_samples.size(), 301u);
 
-  v1::DropRequest request;
-  request.set_duration_s(0.3);
+  v1::RunSequenceRequest request = DropRequest(0.3);
   request.set_telemetry_decimation(10);
-  const DropCall call = CallDrop(*robot_, request);
+  const SequenceCall call = CallSequence(*robot_, request);
   ASSERT_TRUE(call.status.ok()) << call.status.error_message();
   ASSERT_EQ(call.samples.size(), 31u) << "ticks 0, 10, ..., 300";
   for (std::size_t i = 0; i < call.samples.size(); ++i) {
@@ -256,17 +258,16 @@ TEST_F(ServiceContract, DropTelemetryIsTheGroundTruthOfThePlantLibrary) {
     EXPECT_DOUBLE_EQ(got.mechanical_energy_j(), want.mechanical_energy_j) << "sample " << i;
   }
   // Sampling does not change the run.
-  ASSERT_EQ(call.summary.events_size(), static_cast<int>(reference.events.size()));
-  EXPECT_EQ(call.summary.samples_dropped(), 0u);
+  ASSERT_EQ(call.result.events_size(), static_cast<int>(reference.run.run.events.size()));
+  EXPECT_EQ(call.result.samples_dropped(), 0u);
 }
 
 TEST_F(ServiceContract, DropTelemetryFromTheSensors) {
   Start();
-  v1::DropRequest request;
-  request.set_duration_s(0.05);
+  v1::RunSequenceRequest request = DropRequest(0.05);
   request.set_telemetry_decimation(1);
   request.set_telemetry_source(v1::TELEMETRY_SOURCE_SENSORS);
-  const DropCall call = CallDrop(*robot_, request);
+  const SequenceCall call = CallSequence(*robot_, request);
   ASSERT_TRUE(call.status.ok()) << call.status.error_message();
   ASSERT_EQ(call.samples.size(), 51u);
   const v1::TelemetrySample& first = call.samples.front();
@@ -279,14 +280,12 @@ TEST_F(ServiceContract, DropTelemetryFromTheSensors) {
 
 TEST_F(ServiceContract, SecondMotionWhileADropRunsIsAbortedRobotBusy) {
   Start(Realtime());
-  DropCall first;
-  std::thread runner([&] { first = CallDrop(*robot_, LongDrop()); });
+  SequenceCall first;
+  std::thread runner([&] { first = CallSequence(*robot_, LongDrop()); });
   ASSERT_TRUE(WaitUntilRunning(*robot_, 0.05));
   const std::string running = GetStatus(*robot_).current_sequence().operation();
 
-  v1::DropRequest second;
-  second.set_duration_s(0.3);
-  const DropCall busy = CallDrop(*robot_, second);
+  const SequenceCall busy = CallSequence(*robot_, DropRequest(0.3));
   EXPECT_EQ(busy.status.error_code(), grpc::StatusCode::ABORTED);
   ErrorInfoView info = ErrorInfoOf(busy.status);
   EXPECT_EQ(info.details, 1) << "exactly one ErrorInfo";
@@ -305,8 +304,8 @@ TEST_F(ServiceContract, SecondMotionWhileADropRunsIsAbortedRobotBusy) {
 TEST_F(ServiceContract, StopMidDropEndsItCancelledWithTheMotorsHolding) {
   Start(Realtime());
   TelemetryRecorder telemetry(*robot_, 1000);
-  DropCall call;
-  std::thread runner([&] { call = CallDrop(*robot_, LongDrop()); });
+  SequenceCall call;
+  std::thread runner([&] { call = CallSequence(*robot_, LongDrop()); });
   ASSERT_TRUE(WaitUntilRunning(*robot_, 0.3));
 
   const v1::StopResponse stopped = Stop();
@@ -317,7 +316,7 @@ TEST_F(ServiceContract, StopMidDropEndsItCancelledWithTheMotorsHolding) {
   EXPECT_EQ(stopped.operation(), call.operation);
   EXPECT_EQ(call.status.error_code(), grpc::StatusCode::CANCELLED) << call.status.error_message();
   EXPECT_EQ(ErrorInfoOf(call.status).reason, "STOPPED");
-  EXPECT_FALSE(call.has_summary);
+  EXPECT_FALSE(call.has_result);
 
   const google::longrunning::Operation operation = WaitOperation(call.operation);
   EXPECT_TRUE(operation.done());
@@ -341,8 +340,8 @@ TEST_F(ServiceContract, ClientCancellingTheDropEndsItCancelledWithTheMotorsHoldi
   TelemetryRecorder telemetry(*robot_, 1000);
   grpc::ClientContext context;
   SetDeadline(context, std::chrono::milliseconds(120'000));
-  DropCall call;
-  std::thread runner([&] { call = CallDrop(*robot_, LongDrop(), &context); });
+  SequenceCall call;
+  std::thread runner([&] { call = CallSequence(*robot_, LongDrop(), &context); });
   ASSERT_TRUE(WaitUntilRunning(*robot_, 0.3));
   const std::string name = GetStatus(*robot_).current_sequence().operation();
   context.TryCancel();
@@ -362,7 +361,7 @@ TEST_F(ServiceContract, DeadlineExceededMidDropStopsTheRobot) {
   Start(Realtime());
   grpc::ClientContext context;
   SetDeadline(context, std::chrono::milliseconds(1000));
-  const DropCall call = CallDrop(*robot_, LongDrop(), &context);
+  const SequenceCall call = CallSequence(*robot_, LongDrop(), &context);
   EXPECT_EQ(call.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   ASSERT_FALSE(call.operation.empty()) << "the drop started before the deadline";
 
@@ -370,7 +369,7 @@ TEST_F(ServiceContract, DeadlineExceededMidDropStopsTheRobot) {
   EXPECT_TRUE(operation.done());
   EXPECT_EQ(operation.error().code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   EXPECT_EQ(ErrorInfoOf(operation.error()).reason, "DEADLINE_EXCEEDED");
-  v1::DropMetadata metadata;
+  v1::SequenceMetadata metadata;
   ASSERT_TRUE(operation.metadata().UnpackTo(&metadata));
   EXPECT_LT(metadata.t_s(), kLongDrop_s - 1.0) << "the robot ran on after the deadline";
   EXPECT_EQ(GetStatus(*robot_).motion_state(), v1::MOTION_STATE_IDLE);
@@ -385,7 +384,7 @@ TEST_F(ServiceContract, DeadlineExceededMidDropStopsTheRobot) {
 
 struct BadDrop {
   const char* name;
-  void (*set)(v1::DropRequest&);
+  void (*set)(v1::RunSequenceRequest&);
   const char* field;
   const char* reason;
 };
@@ -393,30 +392,42 @@ struct BadDrop {
 TEST_F(ServiceContract, EachBadDropArgumentIsInvalidArgumentNamingTheField) {
   Start();
   const BadDrop cases[] = {
-      {"NaN height", [](v1::DropRequest& r) { r.set_torso_height_m(std::nan("")); },
-       "torso_height_m", "FIELD_OUT_OF_RANGE"},
-      {"height into the ground", [](v1::DropRequest& r) { r.set_torso_height_m(0.2); },
-       "torso_height_m", "FIELD_OUT_OF_RANGE"},
-      {"negative duration", [](v1::DropRequest& r) { r.set_duration_s(-1); }, "duration_s",
-       "FIELD_OUT_OF_RANGE"},
+      {"NaN height", [](v1::RunSequenceRequest& r) { Drop(r).set_torso_height_m(std::nan("")); },
+       "spec.drop.torso_height_m", "FIELD_OUT_OF_RANGE"},
+      {"height into the ground", [](v1::RunSequenceRequest& r) { Drop(r).set_torso_height_m(0.2); },
+       "spec.drop.torso_height_m", "FIELD_OUT_OF_RANGE"},
+      {"negative duration", [](v1::RunSequenceRequest& r) { Drop(r).set_duration_s(-1); },
+       "spec.drop.duration_s", "FIELD_OUT_OF_RANGE"},
       {"infinite duration",
-       [](v1::DropRequest& r) { r.set_duration_s(std::numeric_limits<double>::infinity()); },
-       "duration_s", "FIELD_OUT_OF_RANGE"},
-      {"thigh beyond the hip limit", [](v1::DropRequest& r) { r.set_thigh_deg(170); }, "thigh_deg",
-       "FIELD_OUT_OF_RANGE"},
-      {"shank beyond the knee limit", [](v1::DropRequest& r) { r.set_shank_deg(-80); }, "shank_deg",
+       [](v1::RunSequenceRequest& r) {
+         Drop(r).set_duration_s(std::numeric_limits<double>::infinity());
+       },
+       "spec.drop.duration_s", "FIELD_OUT_OF_RANGE"},
+      {"thigh beyond the hip limit", [](v1::RunSequenceRequest& r) { Drop(r).set_thigh_deg(170); },
+       "spec.drop.thigh_deg", "FIELD_OUT_OF_RANGE"},
+      {"shank beyond the knee limit", [](v1::RunSequenceRequest& r) { Drop(r).set_shank_deg(-80); },
+       "spec.drop.shank_deg", "FIELD_OUT_OF_RANGE"},
+      {"scripted hop without thrust time",
+       [](v1::RunSequenceRequest& r) {
+         r.mutable_spec()->mutable_scripted_hop()->set_thrust_time_s(0);
+       },
+       "spec.scripted_hop.thrust_time_s", "FIELD_OUT_OF_RANGE"},
+      {"no sequence kind", [](v1::RunSequenceRequest& r) { r.clear_spec(); }, "spec",
        "FIELD_OUT_OF_RANGE"},
       {"unknown telemetry source enum",
-       [](v1::DropRequest& r) { r.set_telemetry_source(static_cast<v1::TelemetrySource>(7)); },
+       [](v1::RunSequenceRequest& r) {
+         r.set_telemetry_source(static_cast<v1::TelemetrySource>(7));
+       },
        "telemetry_source", "UNKNOWN_ENUM_VALUE"},
-      {"decimation too large", [](v1::DropRequest& r) { r.set_telemetry_decimation(1'000'000); },
+      {"decimation too large",
+       [](v1::RunSequenceRequest& r) { r.set_telemetry_decimation(1'000'000); },
        "telemetry_decimation", "FIELD_OUT_OF_RANGE"},
   };
   for (const BadDrop& c : cases) {
     SCOPED_TRACE(c.name);
-    v1::DropRequest request;
+    v1::RunSequenceRequest request = DropRequest(1.0);
     c.set(request);
-    const DropCall call = CallDrop(*robot_, request);
+    const SequenceCall call = CallSequence(*robot_, request);
     EXPECT_EQ(call.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
     EXPECT_NE(call.status.error_message().find(c.field), std::string::npos)
         << call.status.error_message();
@@ -427,9 +438,9 @@ TEST_F(ServiceContract, EachBadDropArgumentIsInvalidArgumentNamingTheField) {
     EXPECT_TRUE(call.updates.empty());
   }
   // The range is part of the message.
-  v1::DropRequest request;
-  request.set_torso_height_m(std::nan(""));
-  const DropCall call = CallDrop(*robot_, request);
+  v1::RunSequenceRequest request = DropRequest(1.0);
+  Drop(request).set_torso_height_m(std::nan(""));
+  const SequenceCall call = CallSequence(*robot_, request);
   EXPECT_NE(call.status.error_message().find("allowed range [0, "), std::string::npos)
       << call.status.error_message();
   // Refused requests leave no operation behind and the robot idle.
@@ -466,9 +477,7 @@ TEST_F(ServiceContract, EachBadTelemetryArgumentIsInvalidArgumentNamingTheField)
 TEST_F(ServiceContract, TelemetryStreamsAtTheRequestedRateOnlyWhileSomethingRuns) {
   Start();
   TelemetryRecorder telemetry(*robot_, 100);  // every 10th tick
-  v1::DropRequest request;
-  request.set_duration_s(0.3);
-  const DropCall call = CallDrop(*robot_, request);
+  const SequenceCall call = CallSequence(*robot_, DropRequest(0.3));
   ASSERT_TRUE(call.status.ok());
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   telemetry.Stop();
@@ -484,14 +493,12 @@ TEST_F(ServiceContract, TelemetryStreamsAtTheRequestedRateOnlyWhileSomethingRuns
 
 TEST_F(ServiceContract, OperationsServiceGetListWaitCancelDelete) {
   Start(Realtime());
-  v1::DropRequest quick;
-  quick.set_duration_s(0.05);
-  const DropCall done = CallDrop(*robot_, quick);
+  const SequenceCall done = CallSequence(*robot_, DropRequest(0.05));
   ASSERT_TRUE(done.status.ok());
 
   // Cancel a running one: it ends like a Stop.
-  DropCall running;
-  std::thread runner([&] { running = CallDrop(*robot_, LongDrop()); });
+  SequenceCall running;
+  std::thread runner([&] { running = CallSequence(*robot_, LongDrop()); });
   ASSERT_TRUE(WaitUntilRunning(*robot_, 0.1));
   const std::string name = GetStatus(*robot_).current_sequence().operation();
   {
@@ -526,15 +533,13 @@ TEST_F(ServiceContract, OperationsServiceGetListWaitCancelDelete) {
 TEST_F(ServiceContract, FinishedOperationsSurviveARestart) {
   const std::filesystem::path data_dir = MakeTemporaryDirectory("restart");
   std::string name;
-  v1::DropSummary summary;
+  v1::SequenceResult result;
   {
     Start(WithDataDir(data_dir));
-    v1::DropRequest request;
-    request.set_duration_s(0.3);
-    const DropCall call = CallDrop(*robot_, request);
+    const SequenceCall call = CallSequence(*robot_, DropRequest(0.3));
     ASSERT_TRUE(call.status.ok());
     name = call.operation;
-    summary = call.summary;
+    result = call.result;
     robot_.reset();
     operations_.reset();
     target_.reset();
@@ -548,9 +553,9 @@ TEST_F(ServiceContract, FinishedOperationsSurviveARestart) {
   google::longrunning::Operation operation;
   ASSERT_TRUE(GetOperation(name, &operation).ok());
   EXPECT_TRUE(operation.done());
-  v1::DropSummary stored;
+  v1::SequenceResult stored;
   ASSERT_TRUE(operation.response().UnpackTo(&stored));
-  EXPECT_EQ(stored.SerializeAsString(), summary.SerializeAsString());
+  EXPECT_EQ(stored.SerializeAsString(), result.SerializeAsString());
 
   ASSERT_TRUE(GetOperation("operations/drop-41", &operation).ok());
   EXPECT_TRUE(operation.done()) << "nothing runs after a restart";
@@ -558,9 +563,7 @@ TEST_F(ServiceContract, FinishedOperationsSurviveARestart) {
   EXPECT_EQ(ErrorInfoOf(operation.error()).reason, "SERVER_RESTARTED");
 
   // New operations get new names.
-  v1::DropRequest request;
-  request.set_duration_s(0.05);
-  const DropCall next = CallDrop(*robot_, request);
+  const SequenceCall next = CallSequence(*robot_, DropRequest(0.05));
   ASSERT_TRUE(next.status.ok());
   EXPECT_EQ(next.operation, "operations/drop-42");
 }
