@@ -34,8 +34,8 @@ void CheckHeldPose(const plant::PlantModel& model, const plant::StartPose& pose,
   if (lowest <= 0.0) {
     std::ostringstream m;
     m << names.height << ": " << pose.torso_height_m << " m puts the feet " << -lowest
-      << " m into the ground; allowed range (" << pose.torso_height_m - lowest << ", "
-      << max_height << "] m for these leg angles";
+      << " m into the ground; allowed range (" << pose.torso_height_m - lowest << ", " << max_height
+      << "] m for these leg angles";
     problems.push_back(m.str());
   }
 }

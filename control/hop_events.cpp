@@ -16,8 +16,7 @@ std::string EventKindName(HopEvent::Kind kind) {
   return "unknown";
 }
 
-bool HopEventDetector::Update(double t, double h, double v, bool feet_on_ground,
-                              HopEvent* event) {
+bool HopEventDetector::Update(double t, double h, double v, bool feet_on_ground, HopEvent* event) {
   bool fired = false;
   if (has_previous_) {
     if (in_flight_ && feet_on_ground) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <utility>
 
 namespace kurmet::control {
 namespace {
@@ -21,11 +22,15 @@ std::vector<std::string> CheckEstimatorSettings(const EstimatorSettings& s,
       << nyquist_hz << ") Hz";
     problems.push_back(m.str());
   }
-  if (!(s.contact_debounce_ticks >= 1 && s.contact_debounce_ticks <= kMaxDebounceTicks)) {
-    std::ostringstream m;
-    m << "contact_debounce_ticks: " << s.contact_debounce_ticks
-      << " is outside the allowed range [1, " << kMaxDebounceTicks << "] ticks";
-    problems.push_back(m.str());
+  for (const auto& [name, ticks] :
+       {std::pair{"touchdown_debounce_ticks", s.touchdown_debounce_ticks},
+        std::pair{"liftoff_debounce_ticks", s.liftoff_debounce_ticks}}) {
+    if (!(ticks >= 1 && ticks <= kMaxDebounceTicks)) {
+      std::ostringstream m;
+      m << name << ": " << ticks << " is outside the allowed range [1, " << kMaxDebounceTicks
+        << "] ticks";
+      problems.push_back(m.str());
+    }
   }
   return problems;
 }
@@ -63,9 +68,11 @@ Observation HostEstimator::Update(const plant::SensorReadings& readings) {
   torso.vertical_velocity_m_s = model_.torso_centre_radius_m * std::cos(elevation) * elevation_rate;
   torso.horizontal_velocity_m_s = plant::TorsoHorizontalVelocity(model_, elevation, yaw_rate);
   for (int leg = 0; leg < plant::kNumLegs; ++leg) {
+    const int needed =
+        contact_[leg] ? settings_.liftoff_debounce_ticks : settings_.touchdown_debounce_ticks;
     if (o.sensors.foot_contact[leg] == contact_[leg]) {
       contact_disagreement_ticks_[leg] = 0;
-    } else if (++contact_disagreement_ticks_[leg] >= settings_.contact_debounce_ticks) {
+    } else if (++contact_disagreement_ticks_[leg] >= needed) {
       contact_[leg] = o.sensors.foot_contact[leg];
       contact_disagreement_ticks_[leg] = 0;
     }

@@ -75,8 +75,7 @@ RunResult RunController(plant::RobotInterface& robot, const plant::PlantModel& m
 
   // The safe stop: hold where the motors are for hold_s (at least one tick), observations
   // flowing.
-  const long hold_ticks =
-      std::max(1L, std::lround(settings.hold_s / robot.control_period_s()));
+  const long hold_ticks = std::max(1L, std::lround(settings.hold_s / robot.control_period_s()));
   for (long k = 0; k < hold_ticks; ++k) {
     const Observation o = observe(true);
     const plant::RobotStatus held = robot.HoldMotors();

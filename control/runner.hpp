@@ -8,8 +8,8 @@
 // sends the command (Write returns once the tick has elapsed). A sequence that does not
 // run to its end stops safely: on a stop request or a controller fault (an exception from
 // the controller is one) the motors hold for hold_s (at least one tick) with observations
-// still flowing; on a robot fault the robot is commanded to hold once (the Galil keeps its servo loops on the positions; a faulted simulation refuses to
-// advance).
+// still flowing; on a robot fault the robot is commanded to hold once (the Galil keeps its servo
+// loops on the positions; a faulted simulation refuses to advance).
 #pragma once
 
 #include <functional>
@@ -45,9 +45,9 @@ struct RunResult {
     kRobotFault,       // the robot could not be prepared or reported a fault
   };
   End end = End::kCompleted;
-  std::string message;            // the fault, for the two fault ends
-  double t_s = 0;                 // robot time of the last observation before the end
-  std::vector<HopEvent> events;   // detected from the observations, in order (not the hold's)
+  std::string message;           // the fault, for the two fault ends
+  double t_s = 0;                // robot time of the last observation before the end
+  std::vector<HopEvent> events;  // detected from the observations, in order (not the hold's)
 };
 
 /// "completed", "stopped", "controller fault", "robot fault".

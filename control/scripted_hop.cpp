@@ -36,8 +36,7 @@ std::vector<SpecField> ScriptedHopSpec::Fields() {
 }
 
 plant::StartPose ScriptedHopSpec::pose() const {
-  return plant::StartPose{drop_torso_height_m, -touchdown_deflection_rad,
-                          touchdown_deflection_rad};
+  return plant::StartPose{drop_torso_height_m, -touchdown_deflection_rad, touchdown_deflection_rad};
 }
 
 std::vector<std::string> ScriptedHopSpec::Check(const plant::PlantModel& model) const {
@@ -57,10 +56,10 @@ std::vector<std::string> ScriptedHopSpec::Check(const plant::PlantModel& model) 
   CheckRange(problems, "touchdown_deflection_rad", touchdown_deflection_rad, 0.0, max_deflection,
              "rad");
   if (problems.empty()) {
-    CheckHeldPose(model, pose(),
-                  {"drop_torso_height_m", "touchdown_deflection_rad", "touchdown_deflection_rad",
-                   1.0, "rad"},
-                  problems);
+    CheckHeldPose(
+        model, pose(),
+        {"drop_torso_height_m", "touchdown_deflection_rad", "touchdown_deflection_rad", 1.0, "rad"},
+        problems);
   }
   return problems;
 }

@@ -48,8 +48,8 @@ class ScriptedHopController final : public SequenceController {
   const ScriptedHopSpec spec_;
   double period_s_ = 0;
   plant::MotorCommand touchdown_pose_;
-  std::array<CubicSpline, plant::kNumMotors> motor_ = {
-      CubicSpline::Hold(0), CubicSpline::Hold(0), CubicSpline::Hold(0), CubicSpline::Hold(0)};
+  std::array<CubicSpline, plant::kNumMotors> motor_ = {CubicSpline::Hold(0), CubicSpline::Hold(0),
+                                                       CubicSpline::Hold(0), CubicSpline::Hold(0)};
   Phase phase_ = Phase::kFalling;
   double phase_start_s_ = 0;
   double end_s_ = 0;  // kDone: the run ends at this time

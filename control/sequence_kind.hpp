@@ -69,7 +69,7 @@ const SequenceKind* FindSequenceKind(std::string_view name);
 std::string OutOfRange(std::string_view field, double value, double lo, double hi,
                        std::string_view unit);
 /// Appends OutOfRange(...) unless lo <= value <= hi (NaN is always out of range).
-void CheckRange(std::vector<std::string>& problems, std::string_view field, double value,
-                double lo, double hi, std::string_view unit);
+void CheckRange(std::vector<std::string>& problems, std::string_view field, double value, double lo,
+                double hi, std::string_view unit);
 
 }  // namespace kurmet::control

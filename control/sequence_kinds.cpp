@@ -41,8 +41,8 @@ std::string OutOfRange(std::string_view field, double value, double lo, double h
   return s.str();
 }
 
-void CheckRange(std::vector<std::string>& problems, std::string_view field, double value,
-                double lo, double hi, std::string_view unit) {
+void CheckRange(std::vector<std::string>& problems, std::string_view field, double value, double lo,
+                double hi, std::string_view unit) {
   if (!(value >= lo && value <= hi)) problems.push_back(OutOfRange(field, value, lo, hi, unit));
 }
 

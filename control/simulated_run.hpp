@@ -15,18 +15,17 @@
 namespace kurmet::control {
 
 struct SimulatedRun {
-  RunResult run;                         // the host's view: end, events, time
-  std::vector<HopEvent> true_events;     // the same events from the simulator's state
-  double true_torso_height_m = 0;        // the simulator's at the last observation
+  RunResult run;                      // the host's view: end, events, time
+  std::vector<HopEvent> true_events;  // the same events from the simulator's state
+  double true_torso_height_m = 0;     // the simulator's at the last observation
   plant::IntegratorStats integrator_stats;
 };
 
 /// on_sample (optional) receives the ground truth at every tick, t = 0 first.
-SimulatedRun RunOnSimulatedRobot(std::shared_ptr<const plant::PlantModel> model,
-                                 const plant::IntegratorSettings& integrator,
-                                 Controller& controller,
-                                 const std::function<void(const plant::PlantSample&)>& on_sample = {},
-                                 const RunSettings& settings = {});
+SimulatedRun RunOnSimulatedRobot(
+    std::shared_ptr<const plant::PlantModel> model, const plant::IntegratorSettings& integrator,
+    Controller& controller, const std::function<void(const plant::PlantSample&)>& on_sample = {},
+    const RunSettings& settings = {});
 
 /// The first top of flight among the events (NaN if none): the height a drop or a scripted
 /// hop reaches.

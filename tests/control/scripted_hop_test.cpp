@@ -87,8 +87,7 @@ TEST(ScriptedHop, BadSpecsNameTheFieldAndItsRange) {
   ASSERT_EQ(problems.size(), 2u) << ::testing::PrintToString(problems);
   EXPECT_EQ(problems[0].rfind("thrust_time_s: 0 is outside the allowed range [0.001, ", 0), 0u)
       << problems[0];
-  EXPECT_EQ(problems[1].rfind("touchdown_deflection_rad: nan is outside the allowed range", 0),
-            0u)
+  EXPECT_EQ(problems[1].rfind("touchdown_deflection_rad: nan is outside the allowed range", 0), 0u)
       << problems[1];
   spec = ScriptedHopSpec{};
   spec.drop_torso_height_m = 0.45;  // the touchdown pose reaches 0.48 m below the torso
