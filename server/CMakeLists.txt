@@ -1,6 +1,7 @@
 # server: kurmetd and the library behind it (also used in-process by kurmetctl --local and
 # the tests): the robot owner and its control thread, the services, the operation store.
 add_library(kurmet_server
+  call_end.cpp
   operations.cpp
   operations_service.cpp
   request_log.cpp

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "server/sequence_proto.hpp"
+#include "server/call_end.hpp"
 #include "server/request_log.hpp"
 #include "server/status_details.hpp"
 #include "server/telemetry_proto.hpp"
@@ -54,32 +55,10 @@ SampleNeeds NeedsFor(v1::TelemetrySource source) {
   return needs;
 }
 
-// A client's deadline passes before the server's: the server's deadline is the time the
-// call arrived plus the timeout the client sent, so it is later by the time the request
-// took to arrive. When the client's deadline passes, its library cancels the call, and the
-// server sees the same HTTP/2 RST_STREAM (CANCEL) as for a deliberate cancel; gRPC itself
-// then tells the two apart by the server's deadline alone, and so calls a deadline a cancel
-// whenever the cancel outruns the request's latency. A call that goes away within this
-// window before the server's deadline has therefore reached its deadline: the request's
-// latency (milliseconds on loopback, more on a loaded machine) is inside it, while a cancel
-// on purpose that close to the deadline differs from the deadline by less than the latency.
-constexpr std::chrono::milliseconds kMaxDeadlineSkew{500};
-// The window is at most this fraction of the call's whole timeout, so that a cancel early in
-// a short call is still a cancel.
-constexpr double kDeadlineSkewFraction = 0.25;
-
-// Why the call went away: its deadline passed, or the client cancelled it.
+// Why the call went away (server/call_end.hpp).
 StopReason CallEndReason(const grpc::ServerContext& context,
                          std::chrono::system_clock::time_point call_start) {
-  using Duration = std::chrono::duration<double>;
-  const auto deadline = context.deadline();
-  const auto now = std::chrono::system_clock::now();
-  if (deadline == std::chrono::system_clock::time_point::max()) return StopReason::kClientCancelled;
-  if (deadline <= now) return StopReason::kDeadlineExceeded;
-  const Duration window = std::min(Duration(kMaxDeadlineSkew),
-                                   Duration(deadline - call_start) * kDeadlineSkewFraction);
-  return Duration(deadline - now) <= window ? StopReason::kDeadlineExceeded
-                                            : StopReason::kClientCancelled;
+  return ClassifyCallEnd(context.deadline(), call_start, std::chrono::system_clock::now());
 }
 
 }  // namespace

@@ -1,13 +1,20 @@
 // Units of the server library: the telemetry fan-out, a sequence's stream, the operation
-// store and the error details.
+// store, the error details, how a call's end is classified, the owner's accepted
+// Operation, and the sequence kinds against the proto.
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <thread>
 
 #include "google/rpc/error_info.pb.h"
+#include "control/drop.hpp"
+#include "plant/plant_config.hpp"
+#include "server/call_end.hpp"
 #include "server/operations.hpp"
+#include "server/robot_owner.hpp"
+#include "server/sequence_proto.hpp"
 #include "server/sequence_stream.hpp"
+#include "server/sim_robot_backend.hpp"
 #include "server/status_details.hpp"
 #include "server/telemetry_hub.hpp"
 #include "tests/server/server_target.hpp"
@@ -163,6 +170,93 @@ TEST(OperationStore, WaitReturnsWhenDoneOrAtTheDeadline) {
   ASSERT_TRUE(waited);
   EXPECT_TRUE(waited->done());
   EXPECT_FALSE(store.Wait("operations/none", std::chrono::system_clock::now()));
+}
+
+TEST(CallEnd, ADeadlineIsToldApartFromACancelHoweverTheCancelArrives) {
+  using namespace std::chrono_literals;
+  const auto start = std::chrono::system_clock::time_point{} + 1000s;
+  const auto no_deadline = std::chrono::system_clock::time_point::max();
+  // Past the deadline: a deadline, however late it is noticed.
+  EXPECT_EQ(ClassifyCallEnd(start + 1s, start, start + 1s), StopReason::kDeadlineExceeded);
+  EXPECT_EQ(ClassifyCallEnd(start + 1s, start, start + 30s), StopReason::kDeadlineExceeded);
+  // The client's cancel at its own deadline outran the request's latency: still a deadline.
+  EXPECT_EQ(ClassifyCallEnd(start + 10s, start, start + 10s - 200ms),
+            StopReason::kDeadlineExceeded);
+  EXPECT_EQ(ClassifyCallEnd(start + 1s, start, start + 1s - 200ms), StopReason::kDeadlineExceeded)
+      << "a quarter of a 1 s timeout is inside the window";
+  // A cancel on purpose, well before the deadline, or in a call without one.
+  EXPECT_EQ(ClassifyCallEnd(start + 10s, start, start + 9s), StopReason::kClientCancelled);
+  EXPECT_EQ(ClassifyCallEnd(start + 1s, start, start + 500ms), StopReason::kClientCancelled)
+      << "the window never exceeds a quarter of the timeout";
+  EXPECT_EQ(ClassifyCallEnd(no_deadline, start, start + 1s), StopReason::kClientCancelled);
+}
+
+TEST(RobotOwner, StartReturnsTheOperationAsAcceptedWhateverTheControlThreadDoesNext) {
+  auto model = std::make_shared<const plant::PlantModel>(
+      plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
+  OperationStore store({});
+  TelemetryHub hub;
+  RobotOwner owner(std::make_unique<SimRobotBackend>(model, plant::NamedIntegrator("default")),
+                   hub, store, RobotOwnerOptions{});
+  auto job = std::make_shared<SequenceJob>();
+  job->operation = store.NewName("drop");
+  job->kind = control::FindSequenceKind("drop");
+  auto spec = std::make_unique<control::DropSpec>();
+  spec->duration_s = 0.01;
+  job->spec = std::move(spec);
+  job->stream = std::make_shared<SequenceStream>(16);
+  auto started = owner.Start(job);
+  ASSERT_TRUE(std::holds_alternative<google::longrunning::Operation>(started));
+  // The control thread runs the 10 ms drop to its end before the caller looks.
+  ASSERT_TRUE(owner.WaitIdle(std::chrono::system_clock::now() + std::chrono::seconds(30)));
+  const auto& accepted = std::get<google::longrunning::Operation>(started);
+  EXPECT_EQ(accepted.name(), job->operation);
+  EXPECT_FALSE(accepted.done()) << "the first message of the stream must show it running";
+  const auto stored = store.Get(job->operation);
+  ASSERT_TRUE(stored);
+  EXPECT_TRUE(stored->done());
+}
+
+TEST(SequenceKinds, EveryRegisteredKindMatchesItsProtoMessagesField_by_field) {
+  EXPECT_TRUE(CheckKindsAgainstProto().empty())
+      << ::testing::PrintToString(CheckKindsAgainstProto());
+  // Every kind's spec survives the trip through its message: what the Operation records is
+  // what runs.
+  for (const control::SequenceKind& kind : control::SequenceKinds()) {
+    SCOPED_TRACE(kind.name);
+    auto spec = kind.make_spec();
+    double value = 0.125;
+    for (const control::SpecField& field : spec->Fields()) {
+      if (auto* d = std::get_if<double*>(&field.value)) **d = (value += 1.0);
+    }
+    v1::SequenceSpec proto;
+    SpecToProto(kind, *spec, &proto);
+    ParsedSpec parsed;
+    ASSERT_FALSE(SpecFromProto(proto, &parsed));
+    EXPECT_EQ(parsed.kind, &kind);
+    auto want = spec->Fields();
+    auto got = parsed.spec->Fields();
+    ASSERT_EQ(want.size(), got.size());
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      EXPECT_EQ(*std::get<double*>(got[i].value), *std::get<double*>(want[i].value))
+          << want[i].name;
+    }
+  }
+}
+
+TEST(SequenceKinds, UnsetFieldsKeepTheKindsDefaults) {
+  v1::SequenceSpec proto;
+  proto.mutable_drop()->set_duration_s(0.5);
+  ParsedSpec parsed;
+  ASSERT_FALSE(SpecFromProto(proto, &parsed));
+  const auto& drop = dynamic_cast<const control::DropSpec&>(*parsed.spec);
+  EXPECT_EQ(drop.duration_s, 0.5);
+  EXPECT_EQ(drop.torso_height_m, control::DropSpec{}.torso_height_m);
+  EXPECT_EQ(drop.thigh_deg, control::DropSpec{}.thigh_deg);
+  const auto error = SpecFromProto(v1::SequenceSpec{}, &parsed);
+  ASSERT_TRUE(error);
+  EXPECT_EQ(error->metadata.at("field"), "spec");
+  EXPECT_NE(error->message.find("drop, scripted_hop"), std::string::npos) << error->message;
 }
 
 }  // namespace
