@@ -27,8 +27,8 @@ std::vector<SequenceCommand> AddSequenceCommands(CLI::App& app) {
 
 void GivenFieldsToProto(const SequenceCommand& c, v1::SequenceSpec* proto) {
   using google::protobuf::FieldDescriptor;
-  auto* message =
-      proto->GetReflection()->MutableMessage(proto, proto->GetDescriptor()->FindFieldByName(c.kind->name));
+  auto* message = proto->GetReflection()->MutableMessage(
+      proto, proto->GetDescriptor()->FindFieldByName(c.kind->name));
   const auto* reflection = message->GetReflection();
   for (const control::SpecField& field : c.spec->Fields()) {
     if (!field.option || c.command->count(std::string("--") + field.option) == 0) continue;

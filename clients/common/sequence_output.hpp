@@ -4,6 +4,7 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "kurmet/v1/robot_service.pb.h"
 
@@ -14,14 +15,19 @@ struct SequenceReport {
   std::string operation;  // "operations/drop-1"; empty when run in-process by kurmet-sim
   v1::SequenceSpec spec;  // as run: every field resolved
   v1::SequenceResult result;
+  // kurmet-sim --truth only: the same events detected from the simulator's state.
+  std::vector<v1::HopEvent> true_events;
+  bool has_true_events = false;
 };
 
 /// The table: a header naming the kind, the operation, the robot time, the integrator and
-/// the spec; the events; then every result field of the kind with its unit.
+/// the spec; the events; then every result field of the kind with its unit (and the ground
+/// truth's events, when the report has them).
 void PrintSequenceTable(std::ostream& out, const SequenceReport& report);
 
 /// {"kind", "spec": {...}, "events": [{"kind", "t_s", "torso_height_m"}], "duration_s",
-/// "integrator", then the kind's result fields}: one document for every kind (NaN: null).
+/// "integrator", then the kind's result fields, and "true_events" when the report has
+/// them}: one document for every kind (NaN: null).
 std::string SequenceJson(const SequenceReport& report);
 
 /// "touchdown", "liftoff", "tof".

@@ -22,6 +22,7 @@ struct RunOptions {
   std::string integrator = "default";
   std::string csv_path;
   bool json = false;
+  bool truth = false;
 };
 
 int RunSequenceCommand(const clients::SequenceCommand& c, const RunOptions& o) {
@@ -51,10 +52,11 @@ int RunSequenceCommand(const clients::SequenceCommand& c, const RunOptions& o) {
     plant::WriteCsvHeader(csv);
   }
   const auto controller = c.spec->MakeController();
-  const control::SimulatedRun r =
-      control::RunOnSimulatedRobot(model, integrator, *controller, [&](const plant::PlantSample& s) {
-        if (csv.is_open()) plant::WriteCsvRow(csv, s);
-      });
+  const control::SimulatedRun r = control::RunOnSimulatedRobot(model, integrator, *controller,
+                                                               [&](const plant::PlantSample& s) {
+                                                                 if (csv.is_open())
+                                                                   plant::WriteCsvRow(csv, s);
+                                                               });
   if (r.run.end != control::RunResult::End::kCompleted) {
     std::cerr << name << ": " << control::RunEndName(r.run.end) << ": " << r.run.message << "\n";
     return clients::kExitError;
@@ -63,6 +65,11 @@ int RunSequenceCommand(const clients::SequenceCommand& c, const RunOptions& o) {
   report.kind = c.kind->name;
   server::SpecToProto(*c.kind, *c.spec, &report.spec);
   report.result = server::ResultToProto(*c.kind, r.run, *controller, integrator.name);
+  if (o.truth) {
+    report.has_true_events = true;
+    for (const control::HopEvent& e : r.true_events)
+      report.true_events.push_back(server::ToProto(e));
+  }
   if (o.json) {
     std::cout << clients::SequenceJson(report) << "\n";
   } else {
@@ -88,6 +95,9 @@ int main(int argc, char** argv) {
     cmd.add_option("--csv", options[i].csv_path,
                    "Write the ground-truth trajectory (one row per ms) to this file");
     cmd.add_flag("--json", options[i].json, "Machine-readable output");
+    cmd.add_flag("--truth", options[i].truth,
+                 "Also detect the events from the simulator's state (the host's come from its "
+                 "sensors), to compare");
   }
 
   sim_cli::BenchOptions bench;
