@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <complex>
+#include <cstdio>
 #include <numbers>
 
 #include "control/drop.hpp"
@@ -185,6 +185,16 @@ Comparison CompareWithGroundTruth(Controller& controller) {
   const RunResult r = RunController(robot, *model, controller, hooks);
   EXPECT_EQ(r.end, RunResult::End::kCompleted) << r.message;
   c.host = r.events;
+  // The figures of docs/CONTROL.md.
+  std::printf(
+      "  worst height error %.2f mm, worst flight velocity error %.3f m/s (against the "
+      "truth %ld ms earlier)\n",
+      1e3 * c.worst_height_m, c.worst_flight_velocity_m_s, delay_ticks);
+  for (std::size_t i = 0; i < c.host.size() && i < c.truth.size(); ++i) {
+    std::printf("  %-9s host - truth: %+5.1f ms, %+6.2f mm\n",
+                EventKindName(c.host[i].kind).c_str(), 1e3 * (c.host[i].t_s - c.truth[i].t_s),
+                1e3 * (c.host[i].torso_height_m - c.truth[i].torso_height_m));
+  }
   return c;
 }
 
