@@ -234,28 +234,27 @@ void ExpectEventsMatchTheTruth(const Comparison& c, double q_height_m) {
   }
 }
 
-TEST(HostEstimator, MatchesTheGroundTruthOnTheDrop) {
+// The whole comparison for one run: every tick's height within half a boom count, the
+// flight velocity within the filter's noise, and the host's events those of the truth.
+void ExpectHostMatchesTheTruth(Controller& controller, std::size_t true_events) {
   const auto model = NominalModel();
   const double q_height_m = 0.5 * 2 * kPi / model->parameters.sensors.boom_encoder_counts_per_rev *
                             model->torso_centre_radius_m;
-  DropController drop(DropSpec{});
-  const Comparison c = CompareWithGroundTruth(drop);
+  const Comparison c = CompareWithGroundTruth(controller);
   EXPECT_LE(c.worst_height_m, q_height_m + 1e-12);
   EXPECT_LT(c.worst_flight_velocity_m_s, 0.1);
-  ASSERT_GE(c.truth.size(), 4u) << "touchdown, lift-off, TOF, touchdown";
+  ASSERT_EQ(c.truth.size(), true_events);
   ExpectEventsMatchTheTruth(c, q_height_m);
 }
 
+TEST(HostEstimator, MatchesTheGroundTruthOnTheDrop) {
+  DropController drop(DropSpec{});
+  ExpectHostMatchesTheTruth(drop, 4);  // touchdown, lift-off, TOF, touchdown
+}
+
 TEST(HostEstimator, MatchesTheGroundTruthOnTheScriptedHop) {
-  const auto model = NominalModel();
-  const double q_height_m = 0.5 * 2 * kPi / model->parameters.sensors.boom_encoder_counts_per_rev *
-                            model->torso_centre_radius_m;
   ScriptedHopController hop(ScriptedHopSpec{});
-  const Comparison c = CompareWithGroundTruth(hop);
-  EXPECT_LE(c.worst_height_m, q_height_m + 1e-12);
-  EXPECT_LT(c.worst_flight_velocity_m_s, 0.1);
-  ASSERT_EQ(c.truth.size(), 3u) << "touchdown, lift-off, TOF";
-  ExpectEventsMatchTheTruth(c, q_height_m);
+  ExpectHostMatchesTheTruth(hop, 3);  // touchdown, lift-off, TOF
 }
 
 }  // namespace
