@@ -26,6 +26,7 @@ kurmet_sim_test(drop_json fast drop-json)
 kurmet_sim_test(drop_table fast drop-table)
 kurmet_sim_test(drop_csv fast drop-csv ${CMAKE_CURRENT_BINARY_DIR}/drop_trajectory.csv)
 kurmet_sim_test(drop_pose_sweep fast drop-sweep)
+kurmet_sim_test(scripted_hop_json fast scripted-hop-json)
 
 # Bad input exits with code 2 and names the field at fault.
 kurmet_sim_test(drop_rejects_nan_height fast bad-input height -- drop --height nan)
@@ -38,6 +39,8 @@ kurmet_sim_test(drop_rejects_out_of_range_plant_value fast
                 bad-input ground.kinetic_friction -- drop --plant-set ground.kinetic_friction=-0.5)
 kurmet_sim_test(drop_rejects_unknown_integrator fast bad-input integrator -- drop --integrator rk99)
 kurmet_sim_test(bench_rejects_unknown_scenario fast bad-input scenario -- bench --scenario jump)
+kurmet_sim_test(scripted_hop_rejects_zero_thrust_time fast
+                bad-input thrust_time_s -- scripted-hop --thrust-time 0)
 
 # kurmet-sim bench: measures (a few seconds: the reference and baseline runs included).
 kurmet_sim_test(bench_json long bench-json)

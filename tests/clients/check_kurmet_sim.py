@@ -7,6 +7,8 @@ Checks:
   drop-table                 drop prints the readable event table
   drop-csv FILE              drop --csv FILE writes one row per ms with a header carrying units
   drop-sweep                 drop succeeds from a sweep of leg poses (thigh -20..-5 deg)
+  scripted-hop-json          scripted-hop --json --truth: the same document shape as drop's,
+                             the host's and the true events in the same order
   bad-input FIELD -- ARGS    kurmet-sim ARGS exits with code 2 and names FIELD on stderr
   bench-json                 bench ... --json prints the runs array
 
@@ -140,6 +142,26 @@ def check_drop_sweep(binary):
     print(f"drop: all {len(poses)} poses ran")
 
 
+def check_scripted_hop_json(binary):
+    proc = run(binary, ["scripted-hop", "--json", "--truth"])
+    doc = parse_json(proc.stdout, "scripted-hop --json output")
+    for key in ("kind", "spec", "events", "duration_s", "integrator", "hop_tof_height_m",
+                "true_events"):
+        require(key in doc, f"missing key {key!r}")
+    require(doc["kind"] == "scripted_hop", f"kind = {doc['kind']!r}")
+    require(doc["spec"]["hold_s"] == 0.06 and doc["spec"]["thigh_thrust_motor_rad"] == 60,
+            f"the spec as run, defaults resolved: {doc['spec']}")
+    kinds = [e["kind"] for e in doc["events"]]
+    require(kinds == ["touchdown", "liftoff", "tof"], f"events {kinds}")
+    require(kinds == [e["kind"] for e in doc["true_events"]], "host and truth differ in events")
+    # The thrust lifts the torso above its release height (only it can inject energy).
+    require(is_number(doc["hop_tof_height_m"]) and doc["hop_tof_height_m"] > 0.60,
+            f"hop_tof_height_m = {doc['hop_tof_height_m']}")
+    require(doc["hop_tof_height_m"] == doc["events"][2]["torso_height_m"],
+            "the result is the host's TOF")
+    print(f"scripted-hop --json: TOF {doc['hop_tof_height_m']:.4f} m")
+
+
 def check_bad_input(binary, field, args):
     proc = run(binary, args, expect_code=2)
     require(field in proc.stderr,
@@ -186,6 +208,8 @@ def main(argv):
             check_drop_csv(binary, rest[0])
         elif check == "drop-sweep":
             check_drop_sweep(binary)
+        elif check == "scripted-hop-json":
+            check_scripted_hop_json(binary)
         elif check == "bad-input" and len(rest) >= 3 and rest[1] == "--":
             check_bad_input(binary, rest[0], rest[2:])
         elif check == "bench-json":
