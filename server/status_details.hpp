@@ -49,7 +49,7 @@ grpc::Status ToGrpcStatus(const ServiceError& error);
 /// Reads back what ToRpcStatus wrote (an Operation loaded from disk, a client's view).
 ServiceError FromRpcStatus(const google::rpc::Status& status);
 
-/// INVALID_ARGUMENT / FIELD_OUT_OF_RANGE from plant::CheckDropSettings-style problems
+/// INVALID_ARGUMENT / FIELD_OUT_OF_RANGE from SequenceSpec::Check-style problems
 /// ("field: value is outside the allowed range [lo, hi] unit"): metadata "field" is the
 /// first field at fault, "fields" all of them; the message lists every problem.
 std::optional<ServiceError> InvalidArgumentFromProblems(const std::vector<std::string>& problems);
