@@ -54,12 +54,27 @@ find_package(Protobuf 3.21 REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 find_package(spdlog REQUIRED)
 
+# The install layout (README "Installing"); the build tree mirrors it (build/bin,
+# build/share/kurmet/configs), and programs find their configs relative to themselves.
+set(KURMET_INSTALL_BIN_DIR bin)
+set(KURMET_INSTALL_CONFIG_DIR share/kurmet/configs)
+set(KURMET_INSTALL_PYTHON_DIR share/kurmet/python)
+
+add_subdirectory(configs)
 add_subdirectory(proto)
 add_subdirectory(plant)
 add_subdirectory(control)
 add_subdirectory(tuner)
 add_subdirectory(server)
 add_subdirectory(clients)
+
+# cmake --install build --prefix DIR: the programs, the configs (configs/CMakeLists.txt) and
+# the Python lab example with its generated stubs beside it. The programs link Debian's
+# shared libraries only and carry no RUNPATH once installed.
+install(TARGETS kurmetd kurmetctl kurmet-sim RUNTIME DESTINATION ${KURMET_INSTALL_BIN_DIR})
+install(PROGRAMS clients/python/kurmet_drop_to_csv.py DESTINATION ${KURMET_INSTALL_PYTHON_DIR})
+install(DIRECTORY ${CMAKE_BINARY_DIR}/python/ DESTINATION ${KURMET_INSTALL_PYTHON_DIR}
+        FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
 
 if(KURMET_BUILD_TESTS)
   enable_testing()

@@ -1,5 +1,6 @@
 # plant: the KURMET robot as a hybrid ODE (depends on nothing else of ours).
 add_library(kurmet_plant
+  config_location.cpp
   drop_test.cpp
   fixed_size_vector_ops.cpp
   ground_contact.cpp
@@ -16,7 +17,8 @@ add_library(kurmet_plant
   simulated_robot.cpp
 )
 target_include_directories(kurmet_plant PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(kurmet_plant PRIVATE KURMET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Every program and test finds its configs in build/share/kurmet/configs (configs/).
+add_dependencies(kurmet_plant kurmet_configs)
 target_link_libraries(kurmet_plant
   PUBLIC Eigen3::Eigen
   PRIVATE kurmet_warnings yaml-cpp

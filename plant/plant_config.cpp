@@ -10,11 +10,8 @@
 #include <set>
 #include <sstream>
 
+#include "plant/config_location.hpp"
 #include "plant/rigid_body_inertia.hpp"
-
-#ifndef KURMET_SOURCE_DIR
-#define KURMET_SOURCE_DIR "."
-#endif
 
 namespace kurmet::plant {
 namespace {
@@ -299,8 +296,8 @@ PlantParameters LoadPlantParameters(const std::string& path,
   return ParsePlantParameters(text.str(), path, overrides);
 }
 
-std::string DefaultPlantConfigPath() {
-  return std::string(KURMET_SOURCE_DIR) + "/configs/plant/kurmet.yaml";
+std::string DefaultPlantConfigPath(const std::filesystem::path& config_dir_flag) {
+  return FindConfigFile(kPlantConfigFile, config_dir_flag).string();
 }
 
 }  // namespace kurmet::plant

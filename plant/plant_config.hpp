@@ -1,6 +1,7 @@
 // Loading configs/plant/*.yaml into PlantParameters, with every problem reported at once.
 #pragma once
 
+#include <filesystem>
 #include <functional>
 #include <initializer_list>
 #include <stdexcept>
@@ -33,8 +34,13 @@ PlantParameters ParsePlantParameters(const std::string& yaml_text, const std::st
 PlantParameters LoadPlantParameters(const std::string& path,
                                     const std::vector<std::string>& overrides = {});
 
-/// The nominal configuration: configs/plant/kurmet.yaml of the source tree.
-std::string DefaultPlantConfigPath();
+/// The nominal plant configuration, relative to the configs directory.
+inline constexpr char kPlantConfigFile[] = "plant/kurmet.yaml";
+
+/// The path of the nominal configuration: kPlantConfigFile in the configs directory chosen by
+/// config_dir_flag (--config-dir), $KURMET_CONFIG_DIR or the program's location
+/// (plant/config_location.hpp). Throws ConfigNotFoundError if it does not exist.
+std::string DefaultPlantConfigPath(const std::filesystem::path& config_dir_flag = {});
 
 /// Cross-parameter checks (friction ordering, current limits, valid inertia tensors, ...).
 /// Returns one message per problem; empty when the parameters are consistent.

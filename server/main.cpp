@@ -10,6 +10,7 @@
 #include <csignal>
 #include <iostream>
 
+#include "plant/config_location.hpp"
 #include "server/server_runtime.hpp"
 
 namespace {
@@ -32,8 +33,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--robot", options.robot, "Robot backend: sim (the simulated KURMET)")
       ->capture_default_str();
+  app.add_option("--config-dir", options.config_dir,
+                 std::string("Directory of the configuration files ") +
+                     kurmet::plant::kConfigDirDefaultHelp)
+      ->type_name("DIR");
   app.add_option("--plant", options.plant_path,
-                 "Plant configuration for --robot sim (default: configs/plant/kurmet.yaml)");
+                 "Plant configuration for --robot sim (YAML; default: plant/kurmet.yaml in the "
+                 "configs directory)");
   app.add_option("--plant-set", options.plant_set,
                  "Override a plant parameter: dotted.key=value (repeatable)");
   app.add_option("--integrator", options.integrator,

@@ -48,8 +48,9 @@ std::unique_ptr<RobotBackend> MakeBackend(const ServerOptions& options) {
     std::shared_ptr<const plant::PlantModel> model;
     plant::IntegratorSettings integrator;
     try {
-      const std::string path =
-          options.plant_path.empty() ? plant::DefaultPlantConfigPath() : options.plant_path;
+      const std::string path = options.plant_path.empty()
+                                   ? plant::DefaultPlantConfigPath(options.config_dir)
+                                   : options.plant_path;
       model =
           std::make_shared<const plant::PlantModel>(plant::LoadPlantModel(path, options.plant_set));
       integrator = plant::NamedIntegrator(options.integrator);

@@ -21,7 +21,8 @@ namespace kurmet::server {
 struct ServerOptions {
   std::string listen_address = "127.0.0.1:50051";  // empty: in-process channel only
   std::string robot = "sim";
-  std::string plant_path;  // empty: the nominal configs/plant/kurmet.yaml
+  std::filesystem::path config_dir;  // empty: $KURMET_CONFIG_DIR, else beside the program
+  std::string plant_path;            // empty: plant/kurmet.yaml in the configs directory
   std::vector<std::string> plant_set;
   std::string integrator = "default";
   std::filesystem::path data_dir;  // empty: operations kept in memory only

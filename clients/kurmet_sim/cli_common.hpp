@@ -12,10 +12,11 @@
 namespace kurmet::sim_cli {
 
 struct PlantOptions {
-  std::string plant_path;
+  std::string config_dir;  // empty: $KURMET_CONFIG_DIR, else beside the program
+  std::string plant_path;  // empty: plant/kurmet.yaml in the configs directory
   std::vector<std::string> plant_set;
   void Add(CLI::App& app);
-  /// Loads and validates; throws plant::ConfigError.
+  /// Loads and validates; throws plant::ConfigError or plant::ConfigNotFoundError.
   std::shared_ptr<const plant::PlantModel> Load() const;
 };
 

@@ -17,6 +17,7 @@
 
 #include "clients/drop_pose_options.hpp"
 #include "clients/kurmetctl/commands.hpp"
+#include "plant/config_location.hpp"
 #include "server/server_runtime.hpp"
 
 namespace {
@@ -46,7 +47,13 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", global.timeout_s, "Deadline of short calls (s)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--plant", local.plant_path, "With --local: plant configuration (YAML)");
+  app.add_option("--config-dir", local.config_dir,
+                 std::string("With --local: directory of the configuration files ") +
+                     plant::kConfigDirDefaultHelp)
+      ->type_name("DIR");
+  app.add_option("--plant", local.plant_path,
+                 "With --local: plant configuration (YAML; default: plant/kurmet.yaml in the "
+                 "configs directory)");
   app.add_option("--plant-set", local.plant_set,
                  "With --local: override a plant parameter, dotted.key=value (repeatable)");
   app.add_option("--integrator", local.integrator, "With --local: integrator configuration")

@@ -7,7 +7,8 @@
 It uses Debian's python3-grpcio and python3-protobuf, which belong to Debian's own
 interpreter (/usr/bin/python3; another python3 may come first on PATH), and the stubs that
 the build generates from proto/ with protoc and grpc_python_plugin into build/python
-(--stubs, or the KURMET_PYTHON_STUBS environment variable).
+(--stubs, or the KURMET_PYTHON_STUBS environment variable; an installed copy of this script
+finds them beside it, in PREFIX/share/kurmet/python).
 
 Exit codes: 0 success, 1 an error from the server (code, ErrorInfo reason and message are
 printed), 2 bad usage.
@@ -18,8 +19,11 @@ import csv
 import os
 import sys
 
-DEFAULT_STUBS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "build",
-                             "python")
+# Installed (share/kurmet/python), the stubs are beside the script; in the source tree they
+# are in build/python.
+HERE = os.path.dirname(os.path.abspath(__file__))
+DEFAULT_STUBS = (HERE if os.path.isdir(os.path.join(HERE, "kurmet", "v1")) else
+                 os.path.join(HERE, "..", "..", "build", "python"))
 
 
 def parse_args():
@@ -32,7 +36,8 @@ def parse_args():
     p.add_argument("--out", required=True, help="CSV file for the events")
     p.add_argument("--timeout", type=float, default=120.0, help="deadline of the call (s)")
     p.add_argument("--stubs", default=os.environ.get("KURMET_PYTHON_STUBS", DEFAULT_STUBS),
-                   help="directory of the generated Python stubs (build/python)")
+                   help="directory of the generated Python stubs (build/python, or beside an "
+                        "installed script)")
     return p.parse_args()
 
 
