@@ -242,12 +242,14 @@ def check_installed(args):
 
 
 def check_order(args):
-    gravity = {"install": NOMINAL_GRAVITY, "env": "9.0", "flag": "8.5", "plant": "8.0"}
+    # The installed file is edited too, so that no other copy of the nominal plant passes.
+    gravity = {"install": "9.3", "env": "9.0", "flag": "8.5", "plant": "8.0"}
     want = {k: reference_drop(args, g) for k, g in gravity.items()}
     results = [json.dumps(v, sort_keys=True) for v in want.values()]
     require(len(set(results)) == len(results), "the four gravities must give four drops")
     with Install(args) as inst:
         installed_yaml = os.path.join(inst.configs, PLANT)
+        config_with_gravity(installed_yaml, inst.configs, gravity["install"])
         env_dir = config_with_gravity(installed_yaml, os.path.join(inst.root, "env-configs"),
                                       gravity["env"])
         flag_dir = config_with_gravity(installed_yaml, os.path.join(inst.root, "flag-configs"),
