@@ -8,13 +8,30 @@ set(KURMET_BUILD_CONFIG_DIR ${KURMET_BUILD_CONFIG_DIR} PARENT_SCOPE)
 file(GLOB_RECURSE config_files CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *.yaml)
 
 # A config removed from the source tree goes from the build tree too (at the re-configure
-# that the glob triggers), so that build/ and an install never carry one that is gone.
-file(GLOB_RECURSE copied_files RELATIVE ${KURMET_BUILD_CONFIG_DIR} ${KURMET_BUILD_CONFIG_DIR}/*)
-foreach(file IN LISTS copied_files)
-  if(NOT file IN_LIST config_files)
-    file(REMOVE ${KURMET_BUILD_CONFIG_DIR}/${file})
+# that the glob triggers), so that build/ and an install never carry one that is gone: any
+# copied file or directory that is no longer in configs/ empties the copy, made again below.
+file(GLOB_RECURSE copied LIST_DIRECTORIES true RELATIVE ${KURMET_BUILD_CONFIG_DIR}
+     ${KURMET_BUILD_CONFIG_DIR}/*)
+set(stale FALSE)
+foreach(entry IN LISTS copied)
+  if(IS_DIRECTORY ${KURMET_BUILD_CONFIG_DIR}/${entry})
+    set(used FALSE)
+    foreach(file IN LISTS config_files)
+      string(FIND "${file}" "${entry}/" at)
+      if(at EQUAL 0)
+        set(used TRUE)
+      endif()
+    endforeach()
+    if(NOT used)
+      set(stale TRUE)
+    endif()
+  elseif(NOT entry IN_LIST config_files)
+    set(stale TRUE)
   endif()
 endforeach()
+if(stale)
+  file(REMOVE_RECURSE ${KURMET_BUILD_CONFIG_DIR})
+endif()
 
 set(outputs)
 foreach(file IN LISTS config_files)
