@@ -1,5 +1,5 @@
 // The plant options shared by kurmet-sim (every command) and kurmetctl (with --local): one
-// definition of --plant and --plant-set, their help and their defaults.
+// definition of --config-dir, --plant and --plant-set, their help and their defaults.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -12,11 +12,13 @@
 namespace kurmet::clients {
 
 struct PlantOptions {
-  std::string plant_path;  // empty: the nominal configs/plant/kurmet.yaml
+  std::string config_dir;  // empty: $KURMET_CONFIG_DIR, else beside the program
+  std::string plant_path;  // empty: plant/kurmet.yaml in the configs directory
   std::vector<std::string> plant_set;
-  /// Adds --plant and --plant-set; help_prefix ("With --local: ") leads their help.
+  /// Adds --config-dir, --plant and --plant-set; help_prefix ("With --local: ") leads their
+  /// help.
   void Add(CLI::App& app, const std::string& help_prefix = {});
-  /// Loads and validates; throws plant::ConfigError.
+  /// Loads and validates; throws plant::ConfigError or plant::ConfigNotFoundError.
   std::shared_ptr<const plant::PlantModel> Load() const;
 };
 

@@ -18,6 +18,7 @@
 #include "clients/common/plant_options.hpp"
 #include "clients/common/sequence_options.hpp"
 #include "clients/kurmetctl/commands.hpp"
+#include "plant/config_location.hpp"
 #include "server/server_runtime.hpp"
 
 namespace {
@@ -127,6 +128,7 @@ int main(int argc, char** argv) {
     spdlog::set_default_logger(spdlog::stderr_color_mt("kurmetctl"));
     spdlog::set_level(spdlog::level::from_str(local_log_level));
     spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %l kurmetctl --local: %v");
+    local.config_dir = local_plant.config_dir;
     local.plant_path = local_plant.plant_path;
     local.plant_set = local_plant.plant_set;
     try {
