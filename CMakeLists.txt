@@ -18,6 +18,8 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(KURMET_WERROR "Treat compiler warnings as errors" OFF)
 option(KURMET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(KURMET_BUILD_TESTS "Build the test suite" ON)
+option(KURMET_BUILD_LONG_TESTS "Build the long checks (CTest label long) with the test suite" ON)
+option(KURMET_BUILD_BENCHMARKS "Build the micro-benchmarks (plant/bench)" ON)
 # Off by default so that a build runs on any x86-64 machine (cluster nodes of the tuner may
 # differ); on for a box that runs its own builds (docs/PERFORMANCE.md: the hop about 15 %
 # faster). Results stay bit-identical: ISO C++ mode does not contract multiply-adds.

@@ -23,4 +23,6 @@ target_link_libraries(kurmet_plant
   PRIVATE kurmet_warnings yaml-cpp
           SUNDIALS::arkode_shared SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
-add_subdirectory(bench)
+if(KURMET_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -35,8 +35,10 @@ target_link_libraries(kurmet_plant_tests PRIVATE kurmet_control kurmet_plant kur
 gtest_discover_tests(kurmet_plant_tests TEST_PREFIX "plant." PROPERTIES LABELS fast
                      DISCOVERY_TIMEOUT 60)
 
-add_executable(kurmet_plant_long_tests long_physics_test.cpp)
-target_link_libraries(kurmet_plant_long_tests PRIVATE kurmet_control kurmet_plant kurmet_warnings
-                      GTest::gtest_main)
-gtest_discover_tests(kurmet_plant_long_tests TEST_PREFIX "plant." PROPERTIES LABELS long
-                     DISCOVERY_TIMEOUT 60)
+if(KURMET_BUILD_LONG_TESTS)
+  add_executable(kurmet_plant_long_tests long_physics_test.cpp)
+  target_link_libraries(kurmet_plant_long_tests PRIVATE kurmet_control kurmet_plant kurmet_warnings
+                        GTest::gtest_main)
+  gtest_discover_tests(kurmet_plant_long_tests TEST_PREFIX "plant." PROPERTIES LABELS long
+                       DISCOVERY_TIMEOUT 60)
+endif()

@@ -14,8 +14,14 @@ target_include_directories(kurmet_server_test_support PUBLIC ${PROJECT_SOURCE_DI
 target_link_libraries(kurmet_server_test_support PUBLIC kurmet_proto kurmet_control kurmet_plant
                       PRIVATE kurmet_warnings)
 
-add_executable(kurmet_server_loopback_tests service_contract_test.cpp loopback_target.cpp
-               loopback_test.cpp kurmetd_process.cpp)
+# The contract is compiled once and linked into both binaries (an object library keeps its
+# test registrations, which a static library would let the linker drop).
+add_library(kurmet_service_contract_tests OBJECT service_contract_test.cpp)
+target_link_libraries(kurmet_service_contract_tests PRIVATE kurmet_server_test_support
+                      kurmet_warnings GTest::gtest)
+
+add_executable(kurmet_server_loopback_tests loopback_target.cpp loopback_test.cpp
+               kurmetd_process.cpp $<TARGET_OBJECTS:kurmet_service_contract_tests>)
 target_compile_definitions(kurmet_server_loopback_tests PRIVATE
                            KURMET_KURMETD_PATH="$<TARGET_FILE:kurmetd>")
 add_dependencies(kurmet_server_loopback_tests kurmetd)
@@ -26,8 +32,8 @@ gtest_discover_tests(kurmet_server_loopback_tests
   PROPERTIES LABELS fast TIMEOUT 300
   DISCOVERY_TIMEOUT 60)
 
-add_executable(kurmet_server_tests service_contract_test.cpp in_process_target.cpp
-               in_process_test.cpp server_units_test.cpp)
+add_executable(kurmet_server_tests in_process_target.cpp in_process_test.cpp server_units_test.cpp
+               $<TARGET_OBJECTS:kurmet_service_contract_tests>)
 target_link_libraries(kurmet_server_tests PRIVATE kurmet_server_test_support kurmet_server
                       kurmet_warnings GTest::gtest_main)
 gtest_discover_tests(kurmet_server_tests
