@@ -470,24 +470,24 @@ void DerivativesFromEvaluation(const StateVector& y, const PlantEvaluation& eval
 
 void RootsFromEvaluation(const PlantModel& model, const HybridState& hybrid, const StateVector& y,
                          const PlantEvaluation& eval, double* g) {
-  int r = 0;
+  const RootLayout roots(model.num_contact_points);
   for (int c = 0; c < model.num_contact_points; ++c) {
-    g[r++] = eval.kinematics.p_W_point[c].z();
+    g[roots.ContactHeight(c)] = eval.kinematics.p_W_point[c].z();
     // Selects rather than a switch: the modes along the feet follow no pattern a branch
     // predictor learns, and the guards are evaluated after every step.
     const ContactMode mode = hybrid.contact[c].mode;
     const double stick_or_slip = mode == ContactMode::kStick ? eval.contact[c].stick_margin_n
                                                              : eval.contact[c].slip_speed_m_s;
-    g[r++] = mode == ContactMode::kAir ? 1.0 : stick_or_slip;
+    g[roots.StickSlip(c)] = mode == ContactMode::kAir ? 1.0 : stick_or_slip;
   }
-  for (int a = 0; a < kNumActuators; ++a) g[r++] = eval.usea[a].hardstop_gap_rad;
+  for (int a = 0; a < kNumActuators; ++a) g[roots.Hardstop(a)] = eval.usea[a].hardstop_gap_rad;
   const auto& lim = model.parameters.joint_limits;
   for (int leg = 0; leg < kNumLegs; ++leg) {
-    const double hip = y[kHipJoint[leg]], knee = y[kKneeJoint[leg]];
-    g[r++] = hip - lim.hip_min_rad;
-    g[r++] = lim.hip_max_rad - hip;
-    g[r++] = knee - lim.knee_min_rad;
-    g[r++] = lim.knee_max_rad - knee;
+    const int h = kHipJoint[leg], k = kKneeJoint[leg];
+    g[roots.LowerJointLimit(h)] = y[h] - lim.hip_min_rad;
+    g[roots.UpperJointLimit(h)] = lim.hip_max_rad - y[h];
+    g[roots.LowerJointLimit(k)] = y[k] - lim.knee_min_rad;
+    g[roots.UpperJointLimit(k)] = lim.knee_max_rad - y[k];
   }
 }
 

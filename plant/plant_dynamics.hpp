@@ -120,9 +120,10 @@ void DerivativesFromEvaluation(const StateVector& y, const PlantEvaluation& eval
 void CalcDerivatives(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
                      const StateVector& y, PlantEvaluation& eval, StateVector& ydot);
 
-/// Root functions (model.num_roots of them) from the forces already in eval (CalcForces at
-/// the same y and hybrid): per contact point its height and its stick/slip guard, per USEA
-/// its hardstop gap, per leg joint its distance to each limit.
+/// The guards (RootLayout(model.num_contact_points).size() of them, laid out as RootLayout
+/// says) from the forces already in eval (CalcForces at the same y and hybrid): per contact
+/// point its height and its stick/slip guard, per USEA its hardstop gap, per leg joint its
+/// distance to each limit.
 void RootsFromEvaluation(const PlantModel& model, const HybridState& hybrid, const StateVector& y,
                          const PlantEvaluation& eval, double* g);
 

@@ -121,10 +121,6 @@ PlantModel BuildPlantModel(const PlantParameters& p) {
   m.usea = MakeUseaConstants(p.usea, p.gearbox.ratio);
   m.gearbox = MakeGearboxConstants(p.gearbox);
   m.motor = MakeMotorConstants(p.motor, p.supply);
-
-  // Two roots per contact point (height; stick/slip), one per USEA hardstop, two per joint
-  // limit pair on the four leg joints.
-  m.num_roots = 2 * m.num_contact_points + kNumActuators + 2 * 4;
   return m;
 }
 

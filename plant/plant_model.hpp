@@ -65,8 +65,6 @@ struct PlantModel {
   UseaConstants usea;
   GearboxConstants gearbox;
   MotorConstants motor;
-
-  int num_roots = 0;  // root functions of the hybrid system (see plant_dynamics.hpp)
 };
 
 /// Builds the model; parameters must already be validated (LoadPlantParameters does that).

@@ -79,6 +79,7 @@ PlantSimulator::PlantSimulator(std::shared_ptr<const PlantModel> model,
       control_period_s_(model_->parameters.integration.control_period_s),
       servo_samples_per_tick_(static_cast<int>(
           std::lround(control_period_s_ / model_->parameters.position_loop.servo_period_s))),
+      roots_(model_->num_contact_points),
       y_(initial_state),
       hybrid_(initial_hybrid) {
   if (static_cast<int>(hybrid_.contact.size()) != model_->num_contact_points) {
@@ -168,18 +169,27 @@ SimulationStatus PlantSimulator::TickWithCurrents(
 
 namespace {
 
-/// Names root function r (see RootsFromEvaluation) for messages.
-std::string RootName(const PlantModel& model, int r) {
+/// Names guard r (RootLayout) for messages.
+std::string RootName(const PlantModel& model, const RootLayout& roots, int r) {
+  static constexpr const char* kJointName[kNumJoints] = {
+      "boom yaw", "boom elevation", "right hip", "right knee", "left hip", "left knee"};
   const int per_foot = model.parameters.foot.contact_points;
+  const RootLayout::Guard guard = roots.Decode(r);
   std::ostringstream s;
-  if (r < 2 * model.num_contact_points) {
-    const int c = r / 2;
-    s << (c < per_foot ? "right" : "left") << " foot point " << c % per_foot
-      << (r % 2 == 0 ? " height" : " stick/slip guard");
-  } else if (r < 2 * model.num_contact_points + kNumActuators) {
-    s << "USEA hardstop " << r - 2 * model.num_contact_points;
-  } else {
-    s << "joint limit " << r - 2 * model.num_contact_points - kNumActuators;
+  switch (guard.kind) {
+    case RootLayout::Kind::kContactHeight:
+    case RootLayout::Kind::kStickSlip:
+      s << (guard.index < per_foot ? "right" : "left") << " foot point " << guard.index % per_foot
+        << (guard.kind == RootLayout::Kind::kContactHeight ? " height" : " stick/slip guard");
+      break;
+    case RootLayout::Kind::kHardstop:
+      s << "USEA hardstop " << guard.index;
+      break;
+    case RootLayout::Kind::kLowerJointLimit:
+    case RootLayout::Kind::kUpperJointLimit:
+      s << kJointName[guard.index]
+        << (guard.kind == RootLayout::Kind::kLowerJointLimit ? " lower" : " upper") << " limit";
+      break;
   }
   return s.str();
 }
@@ -189,7 +199,7 @@ std::string RootName(const PlantModel& model, int r) {
 SimulationStatus PlantSimulator::Integrate(double t_stop) {
   int roots = 0;
   std::vector<int>& fired = roots_fired_;
-  fired.assign(model_->num_roots, 0);
+  fired.assign(roots_.size(), 0);
   height_root_masked_.assign(model_->num_contact_points, 0);
   while (t_s_ < t_stop) {
     AdvanceResult r = integrator_->Advance(t_s_, y_, t_stop);
@@ -204,9 +214,11 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
     if (r.outcome == AdvanceResult::Outcome::kRoot) {
       t_s_ = r.t_s;
       ApplyRoots(r.root_direction);
-      for (int i = 0; i < model_->num_roots; ++i) fired[i] += r.root_direction[i] != 0;
+      for (int i = 0; i < roots_.size(); ++i) fired[i] += r.root_direction[i] != 0;
       for (int c = 0; c < model_->num_contact_points; ++c) {
-        if (fired[2 * c] >= kMaxHeightCrossingsPerInterval) height_root_masked_[c] = 1;
+        if (fired[roots_.ContactHeight(c)] >= kMaxHeightCrossingsPerInterval) {
+          height_root_masked_[c] = 1;
+        }
       }
       if (++roots > kMaxRootsPerInterval) {
         const int worst =
@@ -214,7 +226,7 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
         std::ostringstream s;
         s << "more than " << kMaxRootsPerInterval
           << " contact events in one servo period at t = " << t_s_
-          << " s (chattering hybrid state; most often: " << RootName(*model_, worst) << ", "
+          << " s (chattering hybrid state; most often: " << RootName(*model_, roots_, worst) << ", "
           << fired[worst] << " times)";
         return SimulationStatus{SimulationStatus::Reason::kChattering, t_s_, s.str()};
       }
@@ -247,8 +259,8 @@ void PlantSimulator::ApplyRoots(const std::vector<int>& direction) {
   for (int c = 0; c < model_->num_contact_points; ++c) {
     ContactPointState& s = hybrid_.contact[c];
     const Eigen::Vector3d& p = eval_.kinematics.p_W_point[c];
-    const int height = direction[2 * c];
-    const int guard = direction[2 * c + 1];
+    const int height = direction[roots_.ContactHeight(c)];
+    const int guard = direction[roots_.StickSlip(c)];
     if (height < 0 && s.mode == ContactMode::kAir) {
       s = Touchdown(p);
     } else if (height > 0 && s.mode != ContactMode::kAir) {
@@ -283,7 +295,8 @@ void PlantSimulator::Roots(const StateVector& y, double* g) {
   Forces(y);
   RootsFromEvaluation(*model_, hybrid_, y, eval_, g);
   for (int c = 0; c < model_->num_contact_points; ++c) {
-    if (height_root_masked_[c]) g[2 * c] = 1.0;  // Zeno guard: no crossings until the tick
+    // Zeno guard: no crossings until the tick.
+    if (height_root_masked_[c]) g[roots_.ContactHeight(c)] = 1.0;
   }
 }
 

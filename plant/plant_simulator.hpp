@@ -68,7 +68,7 @@ class PlantSimulator final : private OdeSystem {
 
   // OdeSystem
   void Derivatives(const StateVector& y, StateVector& ydot) override;
-  int num_roots() const override { return model_->num_roots; }
+  int num_roots() const override { return roots_.size(); }
   void Roots(const StateVector& y, double* g) override;
   void AfterFixedSubstep(const StateVector& y) override;
   void StiffLinearization(const StateVector& y, Eigen::Matrix<double, 6, 6>& M,
@@ -77,6 +77,7 @@ class PlantSimulator final : private OdeSystem {
   std::shared_ptr<const PlantModel> model_;
   double control_period_s_;
   int servo_samples_per_tick_;
+  RootLayout roots_;
   long tick_ = 0;
   double t_s_ = 0;
   StateVector y_;

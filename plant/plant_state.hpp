@@ -35,6 +35,44 @@ inline double& MotorRate(StateVector& y, int a) {
   return y[state_index::kMotorRate + a];
 }
 
+/// The guards (root functions) of the hybrid system, in the order the integrator sees them:
+/// for each contact point its height and its stick/slip guard, then each USEA's hardstop gap,
+/// then each leg joint's distance above its lower and below its upper limit (right hip, right
+/// knee, left hip, left knee). plant_dynamics.hpp RootsFromEvaluation computes them.
+class RootLayout {
+ public:
+  enum class Kind { kContactHeight, kStickSlip, kHardstop, kLowerJointLimit, kUpperJointLimit };
+  /// What one guard watches: its kind and its contact point, actuator or joint.
+  struct Guard {
+    Kind kind;
+    int index;
+  };
+
+  explicit constexpr RootLayout(int num_contact_points) : num_contact_points_(num_contact_points) {}
+
+  static constexpr int ContactHeight(int contact_point) { return 2 * contact_point; }
+  static constexpr int StickSlip(int contact_point) { return 2 * contact_point + 1; }
+  constexpr int Hardstop(int actuator) const { return 2 * num_contact_points_ + actuator; }
+  /// joint: a leg joint, kRightHip to kLeftKnee.
+  constexpr int LowerJointLimit(int joint) const {
+    return Hardstop(kNumActuators) + 2 * (joint - kRightHip);
+  }
+  constexpr int UpperJointLimit(int joint) const { return LowerJointLimit(joint) + 1; }
+  constexpr int size() const { return UpperJointLimit(kLeftKnee) + 1; }
+
+  constexpr Guard Decode(int root) const {
+    if (root < Hardstop(0))
+      return {root % 2 == 0 ? Kind::kContactHeight : Kind::kStickSlip, root / 2};
+    if (root < LowerJointLimit(kRightHip)) return {Kind::kHardstop, root - Hardstop(0)};
+    const int offset = root - LowerJointLimit(kRightHip);
+    return {offset % 2 == 0 ? Kind::kLowerJointLimit : Kind::kUpperJointLimit,
+            kRightHip + offset / 2};
+  }
+
+ private:
+  int num_contact_points_;
+};
+
 /// Discrete state: contact modes and anchors, and the test fixtures that lock joints
 /// (the drop-test holder, "legs locked" physics checks).
 struct HybridState {
