@@ -89,4 +89,33 @@ ContactPointState Touchdown(const Eigen::Vector3d& p_W_m);
 ContactPointState BreakAway(const ContactForce& f, const Eigen::Vector3d& v_W_m_s);
 ContactPointState Stick(const Eigen::Vector3d& p_W_m);
 
+/// On frictionless ground the static cone is a line: nothing can stick (a margin of exactly
+/// zero at zero force would otherwise hold a point until the next check).
+inline bool IsFrictionless(const GroundParameters& g) {
+  return g.static_friction == 0.0;
+}
+
+/// How a contact point's two guards (RootLayout: its height and its stick/slip guard) crossed
+/// zero in the step that ended at a located root: -1 fell through zero, +1 rose, 0 did not
+/// cross. A commit at a servo sample has no crossings.
+struct GuardCrossings {
+  int height = 0;
+  int stick_slip = 0;
+};
+
+/// The reset map of one contact point: its next state from its state s, its position p and
+/// velocity v, the force f it feels in state s, and its guard crossings. A point
+///  - in the air touches down (sticks, anchored where it is) below the ground or when its
+///    height fell through zero;
+///  - on the ground lifts off above the ground or when its height rose through zero;
+///  - sticking breaks away (slides against the force it held) when that force left the
+///    static cone or its guard fell through zero, and at once on frictionless ground;
+///  - sliding sticks again, anchored where it stands, when its slip velocity reversed or its
+///    guard fell through zero, except on frictionless ground.
+/// Otherwise it keeps s. One change per call: a point that touched down outside the friction
+/// cone breaks away at the next call, with the force of its new mode.
+ContactPointState NextContactPointState(const ContactPointState& s, const Eigen::Vector3d& p_W_m,
+                                        const Eigen::Vector3d& v_W_m_s, const ContactForce& f,
+                                        bool frictionless, GuardCrossings crossings = {});
+
 }  // namespace kurmet::plant

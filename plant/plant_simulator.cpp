@@ -34,34 +34,29 @@ constexpr int kMaxHeightCrossingsPerInterval = 8;
 }  // namespace
 
 bool CommitContactModes(const PlantModel& model, const StateVector& y, HybridState& hybrid,
-                        PlantEvaluation& eval, bool forces_current) {
+                        PlantEvaluation& eval, bool forces_current,
+                        const std::vector<int>* root_direction) {
   const PlantInput no_input;  // contact forces do not depend on the motor input
+  const RootLayout roots(model.num_contact_points);
+  const bool frictionless = IsFrictionless(model.parameters.ground);
   bool any_change = false;
-  // On frictionless ground the static cone is a line: nothing can stick (a margin of exactly
-  // zero at zero force would otherwise hold a point until the next check).
-  const bool frictionless = model.parameters.ground.static_friction == 0.0;
-  // Two passes reach a fixed point: air -> stick -> slip, or slip -> stick.
+  // A fixed point is reached within three passes: touchdown (or a crossing) -> stick -> slip,
+  // then no change.
   for (int pass = 0; pass < 3; ++pass) {
     if (pass > 0 || !forces_current) CalcForces(model, hybrid, no_input, y, eval);
     bool changed = false;
     for (int c = 0; c < model.num_contact_points; ++c) {
+      GuardCrossings crossings;
+      if (pass == 0 && root_direction != nullptr) {
+        crossings = {(*root_direction)[roots.ContactHeight(c)],
+                     (*root_direction)[roots.StickSlip(c)]};
+      }
       ContactPointState& s = hybrid.contact[c];
-      const Eigen::Vector3d& p = eval.kinematics.p_W_point[c];
-      const Eigen::Vector3d& v = eval.kinematics.v_W_point[c];
-      const ContactForce& f = eval.contact[c];
-      if (s.mode == ContactMode::kAir) {
-        if (p.z() < 0.0) {
-          s = Touchdown(p);
-          changed = true;
-        }
-      } else if (p.z() > 0.0) {
-        s = ContactPointState{};
-        changed = true;
-      } else if (s.mode == ContactMode::kStick && (f.stick_margin_n < 0.0 || frictionless)) {
-        s = BreakAway(f, v);
-        changed = true;
-      } else if (s.mode == ContactMode::kSlip && f.slip_speed_m_s < 0.0 && !frictionless) {
-        s = Stick(p);
+      const ContactPointState next =
+          NextContactPointState(s, eval.kinematics.p_W_point[c], eval.kinematics.v_W_point[c],
+                                eval.contact[c], frictionless, crossings);
+      if (next.mode != s.mode) {
+        s = next;
         changed = true;
       }
     }
@@ -86,7 +81,7 @@ PlantSimulator::PlantSimulator(std::shared_ptr<const PlantModel> model,
     hybrid_ = InitialHybridState(*model_);
     hybrid_.joint_locked = initial_hybrid.joint_locked;
   }
-  CommitContactModes(*model_, y_, hybrid_, eval_, false);
+  CommitContactModes(*model_, y_, hybrid_, eval_, false, nullptr);
   ContactModesChanged();
   height_root_masked_.assign(model_->num_contact_points, 0);
   integrator_ = MakeIntegrator(integrator, *this);
@@ -118,7 +113,7 @@ void PlantSimulator::Commit(const StateVector& y) {
   Forces(y);
   // CommitContactModes leaves the forces of the committed modes in eval_, evaluated
   // without input: only the motor terms need recomputing.
-  if (CommitContactModes(*model_, y, hybrid_, eval_, true)) {
+  if (CommitContactModes(*model_, y, hybrid_, eval_, true, nullptr)) {
     motor_terms_valid_ = false;
     ContactModesChanged();
   }
@@ -255,26 +250,8 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
 
 void PlantSimulator::ApplyRoots(const std::vector<int>& direction) {
   Forces(y_);
-  forces_valid_ = false;  // modes may change below
-  for (int c = 0; c < model_->num_contact_points; ++c) {
-    ContactPointState& s = hybrid_.contact[c];
-    const Eigen::Vector3d& p = eval_.kinematics.p_W_point[c];
-    const int height = direction[roots_.ContactHeight(c)];
-    const int guard = direction[roots_.StickSlip(c)];
-    if (height < 0 && s.mode == ContactMode::kAir) {
-      s = Touchdown(p);
-    } else if (height > 0 && s.mode != ContactMode::kAir) {
-      s = ContactPointState{};
-    } else if (guard < 0 && s.mode == ContactMode::kStick) {
-      s = BreakAway(eval_.contact[c], eval_.kinematics.v_W_point[c]);
-    } else if (guard < 0 && s.mode == ContactMode::kSlip &&
-               model_->parameters.ground.static_friction > 0.0) {
-      s = Stick(p);
-    }
-  }
-  // A point that touched down outside the friction cone slides at once, and so on. The
-  // forces of the final modes are left in eval_ (without input).
-  CommitContactModes(*model_, y_, hybrid_, eval_, false);
+  // The forces of the final modes are left in eval_ (without input).
+  CommitContactModes(*model_, y_, hybrid_, eval_, true, &direction);
   ContactModesChanged();
   forces_y_ = y_;
   forces_valid_ = true;

@@ -22,7 +22,8 @@ namespace kurmet::plant {
 /// scratch already holds CalcForces at (y, hybrid). On return scratch holds CalcForces at
 /// y for the committed modes, evaluated without input. Returns true if any mode changed.
 bool CommitContactModes(const PlantModel& model, const StateVector& y, HybridState& hybrid,
-                        PlantEvaluation& scratch, bool forces_current);
+                        PlantEvaluation& scratch, bool forces_current,
+                        const std::vector<int>* root_direction);
 
 class PlantSimulator final : private OdeSystem {
  public:

@@ -11,6 +11,7 @@ set(KURMET_PLANT_FAST_TESTS
   boom_pendulum_test.cpp
   config_test.cpp
   conservation_test.cpp
+  contact_reset_test.cpp
   dc_motor_test.cpp
   drop_convergence_test.cpp
   drop_setup_test.cpp
