@@ -2,6 +2,7 @@
 add_library(kurmet_plant
   drop_test.cpp
   fixed_size_vector_ops.cpp
+  force_cache.cpp
   ground_contact.cpp
   hop_events.cpp
   integrator.cpp

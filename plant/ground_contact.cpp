@@ -26,21 +26,4 @@ ContactPointState Stick(const Eigen::Vector3d& p) {
   return Touchdown(p);  // anchored where it stands, the tangential spring relaxed
 }
 
-ContactPointState NextContactPointState(const ContactPointState& s, const Eigen::Vector3d& p,
-                                        const Eigen::Vector3d& v, const ContactForce& f,
-                                        bool frictionless, GuardCrossings crossings) {
-  if (s.mode == ContactMode::kAir) {
-    return crossings.height < 0 || p.z() < 0.0 ? Touchdown(p) : s;
-  }
-  if (crossings.height > 0 || p.z() > 0.0) return ContactPointState{};
-  const bool guard_fell = crossings.stick_slip < 0;
-  if (s.mode == ContactMode::kStick && (guard_fell || f.stick_margin_n < 0.0 || frictionless)) {
-    return BreakAway(f, v);
-  }
-  if (s.mode == ContactMode::kSlip && !frictionless && (guard_fell || f.slip_speed_m_s < 0.0)) {
-    return Stick(p);
-  }
-  return s;
-}
-
 }  // namespace kurmet::plant

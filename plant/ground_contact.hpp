@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <optional>
 
 #include "plant/plant_parameters.hpp"
 
@@ -103,8 +104,9 @@ struct GuardCrossings {
   int stick_slip = 0;
 };
 
-/// The reset map of one contact point: its next state from its state s, its position p and
-/// velocity v, the force f it feels in state s, and its guard crossings. A point
+/// The reset map of one contact point: the state it changes to, from its state s, its
+/// position p and velocity v, the force f it feels in state s, and its guard crossings; none
+/// if it keeps s. A point
 ///  - in the air touches down (sticks, anchored where it is) below the ground or when its
 ///    height fell through zero;
 ///  - on the ground lifts off above the ground or when its height rose through zero;
@@ -112,10 +114,25 @@ struct GuardCrossings {
 ///    static cone or its guard fell through zero, and at once on frictionless ground;
 ///  - sliding sticks again, anchored where it stands, when its slip velocity reversed or its
 ///    guard fell through zero, except on frictionless ground.
-/// Otherwise it keeps s. One change per call: a point that touched down outside the friction
-/// cone breaks away at the next call, with the force of its new mode.
-ContactPointState NextContactPointState(const ContactPointState& s, const Eigen::Vector3d& p_W_m,
-                                        const Eigen::Vector3d& v_W_m_s, const ContactForce& f,
-                                        bool frictionless, GuardCrossings crossings = {});
+/// Every change changes the mode. One change per call: a point that touched down outside the
+/// friction cone breaks away at the next call, with the force of its new mode. (Inline: every
+/// commit calls it for every point.)
+inline std::optional<ContactPointState> NextContactPointState(
+    const ContactPointState& s, const Eigen::Vector3d& p_W_m, const Eigen::Vector3d& v_W_m_s,
+    const ContactForce& f, bool frictionless, GuardCrossings crossings = {}) {
+  if (s.mode == ContactMode::kAir) {
+    if (crossings.height < 0 || p_W_m.z() < 0.0) return Touchdown(p_W_m);
+    return std::nullopt;
+  }
+  if (crossings.height > 0 || p_W_m.z() > 0.0) return ContactPointState{};
+  const bool guard_fell = crossings.stick_slip < 0;
+  if (s.mode == ContactMode::kStick && (guard_fell || f.stick_margin_n < 0.0 || frictionless)) {
+    return BreakAway(f, v_W_m_s);
+  }
+  if (s.mode == ContactMode::kSlip && !frictionless && (guard_fell || f.slip_speed_m_s < 0.0)) {
+    return Stick(p_W_m);
+  }
+  return std::nullopt;
+}
 
 }  // namespace kurmet::plant

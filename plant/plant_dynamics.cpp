@@ -493,9 +493,12 @@ void RootsFromEvaluation(const PlantModel& model, const HybridState& hybrid, con
 
 EnergyBreakdown CalcEnergy(const PlantModel& model, const HybridState& hybrid, const StateVector& y,
                            PlantEvaluation& eval) {
-  PlantInput no_input;
-  CalcForces(model, hybrid, no_input, y, eval);
-  CalcKinematics(model, y, eval.kinematics);  // all point velocities
+  CalcForces(model, hybrid, PlantInput{}, y, eval);
+  return CalcEnergy(model, y, eval);
+}
+
+EnergyBreakdown CalcEnergy(const PlantModel& model, const StateVector& y,
+                           const PlantEvaluation& eval) {
   const Kinematics& kin = eval.kinematics;
   const PlantParameters& p = model.parameters;
   EnergyBreakdown e;
@@ -528,7 +531,6 @@ EnergyBreakdown CalcEnergy(const PlantModel& model, const HybridState& hybrid, c
   for (int c = 0; c < model.num_contact_points; ++c) {
     e.elastic_j += eval.contact[c].potential_energy_j;
   }
-  (void)hybrid;
   return e;
 }
 

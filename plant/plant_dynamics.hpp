@@ -148,6 +148,11 @@ struct EnergyBreakdown {
   double elastic_j = 0;  // USEA springs, hardstops, joint limits, ground springs
   double total_j() const { return kinetic_j + gravity_j + elastic_j; }
 };
+/// The energy at y from the forces in eval: CalcForces at y with every foot point visited
+/// (the ground springs' energy is summed over all points; the input does not matter).
+EnergyBreakdown CalcEnergy(const PlantModel& model, const StateVector& y,
+                           const PlantEvaluation& eval);
+/// The same, evaluating the forces into the workspace eval first.
 EnergyBreakdown CalcEnergy(const PlantModel& model, const HybridState& hybrid, const StateVector& y,
                            PlantEvaluation& eval);
 

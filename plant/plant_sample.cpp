@@ -25,10 +25,10 @@ TorsoObservation ObserveTorso(const PlantSimulator& sim) {
   return o;
 }
 
-PlantSample SamplePlant(PlantSimulator& sim) {
+PlantSample SamplePlant(const PlantSimulator& sim) {
   const PlantModel& m = sim.model();
   const StateVector& y = sim.state();
-  const PlantEvaluation& e = sim.Evaluate();
+  const PlantEvaluation& e = sim.EvalForces();
   PlantSample s;
   s.t_s = sim.time_s();
   const double elevation = y[kBoomElevation];

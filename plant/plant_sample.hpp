@@ -26,8 +26,9 @@ struct PlantSample {
   double mechanical_energy_j = 0;
 };
 
-/// Samples the simulator's current state (evaluates the plant once).
-PlantSample SamplePlant(PlantSimulator& sim);
+/// Samples the simulator's current state from its cached forces (PlantSimulator::EvalForces,
+/// already current after a tick); changes nothing in the simulator.
+PlantSample SamplePlant(const PlantSimulator& sim);
 
 /// The few quantities the event detector needs, read without evaluating the plant.
 struct TorsoObservation {

@@ -31,41 +31,18 @@ constexpr int kMaxRootsPerInterval = 500;
 // masked until the interval ends; its mode is then committed at the tick like any other.
 constexpr int kMaxHeightCrossingsPerInterval = 8;
 
-}  // namespace
-
-bool CommitContactModes(const PlantModel& model, const StateVector& y, HybridState& hybrid,
-                        PlantEvaluation& eval, bool forces_current,
-                        const std::vector<int>* root_direction) {
-  const PlantInput no_input;  // contact forces do not depend on the motor input
-  const RootLayout roots(model.num_contact_points);
-  const bool frictionless = IsFrictionless(model.parameters.ground);
-  bool any_change = false;
-  // A fixed point is reached within three passes: touchdown (or a crossing) -> stick -> slip,
-  // then no change.
-  for (int pass = 0; pass < 3; ++pass) {
-    if (pass > 0 || !forces_current) CalcForces(model, hybrid, no_input, y, eval);
-    bool changed = false;
-    for (int c = 0; c < model.num_contact_points; ++c) {
-      GuardCrossings crossings;
-      if (pass == 0 && root_direction != nullptr) {
-        crossings = {(*root_direction)[roots.ContactHeight(c)],
-                     (*root_direction)[roots.StickSlip(c)]};
-      }
-      ContactPointState& s = hybrid.contact[c];
-      const ContactPointState next =
-          NextContactPointState(s, eval.kinematics.p_W_point[c], eval.kinematics.v_W_point[c],
-                                eval.contact[c], frictionless, crossings);
-      if (next.mode != s.mode) {
-        s = next;
-        changed = true;
-      }
-    }
-    if (!changed) return any_change;
-    any_change = true;
+/// The initial discrete state: initial_hybrid, with every contact point in the air if it has
+/// none for this model.
+HybridState CheckedHybridState(const PlantModel& model, const HybridState& initial_hybrid) {
+  if (static_cast<int>(initial_hybrid.contact.size()) == model.num_contact_points) {
+    return initial_hybrid;
   }
-  CalcForces(model, hybrid, no_input, y, eval);  // scratch always ends current
-  return any_change;
+  HybridState h = InitialHybridState(model);
+  h.joint_locked = initial_hybrid.joint_locked;
+  return h;
 }
+
+}  // namespace
 
 PlantSimulator::PlantSimulator(std::shared_ptr<const PlantModel> model,
                                const IntegratorSettings& integrator,
@@ -76,58 +53,50 @@ PlantSimulator::PlantSimulator(std::shared_ptr<const PlantModel> model,
           std::lround(control_period_s_ / model_->parameters.position_loop.servo_period_s))),
       roots_(model_->num_contact_points),
       y_(initial_state),
-      hybrid_(initial_hybrid) {
-  if (static_cast<int>(hybrid_.contact.size()) != model_->num_contact_points) {
-    hybrid_ = InitialHybridState(*model_);
-    hybrid_.joint_locked = initial_hybrid.joint_locked;
-  }
-  CommitContactModes(*model_, y_, hybrid_, eval_, false, nullptr);
-  ContactModesChanged();
-  height_root_masked_.assign(model_->num_contact_points, 0);
+      cache_(*model_, CheckedHybridState(*model_, initial_hybrid)) {
+  CommitContactModes(y_, nullptr);
   integrator_ = MakeIntegrator(integrator, *this);
 }
 
 PlantSimulator::~PlantSimulator() = default;
 
 void PlantSimulator::SetJointLocked(int joint, bool locked) {
-  hybrid_.joint_locked[joint] = locked;
+  cache_.SetJointLocked(joint, locked);
   if (locked) JointRate(y_, joint) = 0.0;
-  forces_valid_ = false;
 }
 
-void PlantSimulator::Forces(const StateVector& y, bool grounded_points_only) {
-  const bool all_needed = !grounded_points_only;
-  if (forces_valid_ && y == forces_y_ && (forces_all_points_ || !all_needed)) {
-    if (!motor_terms_valid_) CalcMotorTerms(*model_, input_, y, eval_);
-    motor_terms_valid_ = true;
-    return;
+bool PlantSimulator::CommitContactModes(const StateVector& y,
+                                        const std::vector<int>* root_direction) {
+  const bool frictionless = IsFrictionless(model_->parameters.ground);
+  bool any_change = false;
+  // A fixed point is reached within three passes: touchdown (or a crossing) -> stick -> slip,
+  // then no change.
+  for (int pass = 0; pass < 3; ++pass) {
+    const PlantEvaluation& e = cache_.Forces(y);
+    bool changed = false;
+    for (int c = 0; c < model_->num_contact_points; ++c) {
+      GuardCrossings crossings;
+      if (pass == 0 && root_direction != nullptr) {
+        crossings = {(*root_direction)[roots_.ContactHeight(c)],
+                     (*root_direction)[roots_.StickSlip(c)]};
+      }
+      // The forces in e stay those of the modes at the pass's start: a point's force depends
+      // on its own state only, and the cache recomputes on its next access.
+      if (const auto next = NextContactPointState(
+              cache_.hybrid().contact[c], e.kinematics.p_W_point[c], e.kinematics.v_W_point[c],
+              e.contact[c], frictionless, crossings)) {
+        cache_.SetContactPoint(c, *next);
+        changed = true;
+      }
+    }
+    if (!changed) return any_change;
+    any_change = true;
   }
-  CalcForces(*model_, hybrid_, input_, y, eval_, all_needed ? nullptr : &grounded_);
-  forces_y_ = y;
-  forces_valid_ = true;
-  forces_all_points_ = all_needed;
-  motor_terms_valid_ = true;
+  return any_change;
 }
 
-void PlantSimulator::Commit(const StateVector& y) {
-  Forces(y);
-  // CommitContactModes leaves the forces of the committed modes in eval_, evaluated
-  // without input: only the motor terms need recomputing.
-  if (CommitContactModes(*model_, y, hybrid_, eval_, true, nullptr)) {
-    motor_terms_valid_ = false;
-    ContactModesChanged();
-  }
-}
-
-const PlantEvaluation& PlantSimulator::Evaluate() {
-  forces_valid_ = false;
-  EvaluatePlant(*model_, hybrid_, input_, y_, eval_);
-  return eval_;
-}
-
-EnergyBreakdown PlantSimulator::Energy() {
-  forces_valid_ = false;
-  return CalcEnergy(*model_, hybrid_, y_, eval_);
+EnergyBreakdown PlantSimulator::Energy() const {
+  return CalcEnergy(*model_, y_, EvalForces());
 }
 
 SimulationStatus PlantSimulator::Tick(const std::array<double, kNumActuators>& setpoints) {
@@ -135,13 +104,14 @@ SimulationStatus PlantSimulator::Tick(const std::array<double, kNumActuators>& s
   const double servo_period = p.position_loop.servo_period_s;
   for (int k = 0; k < servo_samples_per_tick_; ++k) {
     // The Galil samples the motor encoders and holds the current until the next sample.
+    PlantInput input;
     for (int a = 0; a < kNumActuators; ++a) {
       const double measured =
           QuantizeAngle(MotorAngle(y_, a), p.sensors.motor_encoder_counts_per_rev);
-      input_.commanded_current_a[a] =
+      input.commanded_current_a[a] =
           ServoSample(p.position_loop, p.amplifier, servo_[a], setpoints[a], measured);
     }
-    motor_terms_valid_ = false;  // the new command changes only the motor terms
+    cache_.SetInput(input);
     const double t_stop = static_cast<double>(tick_) * control_period_s_ + (k + 1) * servo_period;
     SimulationStatus status = Integrate(t_stop);
     if (!status.ok()) return status;
@@ -153,8 +123,7 @@ SimulationStatus PlantSimulator::Tick(const std::array<double, kNumActuators>& s
 
 SimulationStatus PlantSimulator::TickWithCurrents(
     const std::array<double, kNumActuators>& currents) {
-  input_.commanded_current_a = currents;
-  motor_terms_valid_ = false;
+  cache_.SetInput(PlantInput{currents});
   SimulationStatus status = Integrate(static_cast<double>(tick_ + 1) * control_period_s_);
   if (!status.ok()) return status;
   ++tick_;
@@ -195,7 +164,7 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
   int roots = 0;
   std::vector<int>& fired = roots_fired_;
   fired.assign(roots_.size(), 0);
-  height_root_masked_.assign(model_->num_contact_points, 0);
+  height_masked_.clear();
   while (t_s_ < t_stop) {
     AdvanceResult r = integrator_->Advance(t_s_, y_, t_stop);
     if (r.outcome == AdvanceResult::Outcome::kFailed) {
@@ -208,11 +177,12 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
     }
     if (r.outcome == AdvanceResult::Outcome::kRoot) {
       t_s_ = r.t_s;
-      ApplyRoots(r.root_direction);
+      CommitContactModes(y_, &r.root_direction);
       for (int i = 0; i < roots_.size(); ++i) fired[i] += r.root_direction[i] != 0;
       for (int c = 0; c < model_->num_contact_points; ++c) {
-        if (fired[roots_.ContactHeight(c)] >= kMaxHeightCrossingsPerInterval) {
-          height_root_masked_[c] = 1;
+        const int height = roots_.ContactHeight(c);
+        if (r.root_direction[height] != 0 && fired[height] == kMaxHeightCrossingsPerInterval) {
+          height_masked_.push_back(c);
         }
       }
       if (++roots > kMaxRootsPerInterval) {
@@ -230,70 +200,51 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
     t_s_ = t_stop;
   }
   // Discrete state is committed at the sample: consistency, and a sliding point's slip
-  // direction follows its velocity.
-  Commit(y_);
-  bool slip_turned = false;
+  // direction follows its velocity (a change the cache answers with the contact forces only).
+  CommitContactModes(y_, nullptr);
+  const PlantEvaluation& e = cache_.Forces(y_);
   for (int c = 0; c < model_->num_contact_points; ++c) {
-    ContactPointState& s = hybrid_.contact[c];
+    ContactPointState s = cache_.hybrid().contact[c];
     if (s.mode != ContactMode::kSlip) continue;
-    const Eigen::Vector2d v = eval_.kinematics.v_W_point[c].head<2>();
+    const Eigen::Vector2d v = e.kinematics.v_W_point[c].head<2>();
     if (v.norm() > kSlipDirectionMinSpeed_m_s) {
       s.slip_direction = v.normalized();
-      slip_turned = true;
+      cache_.SetContactPoint(c, s);
     }
   }
-  // A new slip direction moves no body: only the contact forces change, and the cached
-  // evaluation at y_ stays valid once they are recomputed.
-  if (slip_turned) CalcContactForces(*model_, hybrid_, eval_);
+  cache_.Forces(y_);  // the next tick starts from them, and reading them now costs nothing
   return SimulationStatus{SimulationStatus::Reason::kReachedEnd, t_s_, {}};
 }
 
-void PlantSimulator::ApplyRoots(const std::vector<int>& direction) {
-  Forces(y_);
-  // The forces of the final modes are left in eval_ (without input).
-  CommitContactModes(*model_, y_, hybrid_, eval_, true, &direction);
-  ContactModesChanged();
-  forces_y_ = y_;
-  forces_valid_ = true;
-  forces_all_points_ = true;
-  motor_terms_valid_ = false;
-}
-
 void PlantSimulator::Derivatives(const StateVector& y, StateVector& ydot) {
-  Forces(y, /*grounded_points_only=*/true);
-  CalcAccelerations(*model_, hybrid_, y, eval_);
-  DerivativesFromEvaluation(y, eval_, ydot);
+  DerivativesFromEvaluation(y, cache_.Accelerations(y, FootPoints::kGrounded), ydot);
   for (int j = 0; j < kNumJoints; ++j) {
-    if (hybrid_.joint_locked[j]) ydot[state_index::kJointAngle + j] = 0.0;
+    if (cache_.hybrid().joint_locked[j]) ydot[state_index::kJointAngle + j] = 0.0;
   }
 }
 
 void PlantSimulator::Roots(const StateVector& y, double* g) {
-  Forces(y);
-  RootsFromEvaluation(*model_, hybrid_, y, eval_, g);
-  for (int c = 0; c < model_->num_contact_points; ++c) {
-    // Zeno guard: no crossings until the tick.
-    if (height_root_masked_[c]) g[roots_.ContactHeight(c)] = 1.0;
-  }
+  RootsFromEvaluation(*model_, cache_.hybrid(), y, cache_.Forces(y), g);
+  for (int c : height_masked_) g[roots_.ContactHeight(c)] = 1.0;  // no crossings until the tick
 }
 
 void PlantSimulator::AfterFixedSubstep(const StateVector& y) {
-  Commit(y);
+  CommitContactModes(y, nullptr);
 }
 
 void PlantSimulator::StiffLinearization(const StateVector& y, Eigen::Matrix<double, 6, 6>& M,
                                         Eigen::Matrix<double, 6, 6>& C) {
   const auto& g = model_->parameters.ground;
-  Forces(y);
-  const Kinematics& kin = eval_.kinematics;
+  const PlantEvaluation& e = cache_.Forces(y);
+  const Kinematics& kin = e.kinematics;
   std::array<SpatialInertia, kNumJoints> inertia_B;
   CalcBodyInertias(*model_, kin, inertia_B);
   CalcMassMatrix(*model_, kin, inertia_B, M);
   C.setZero();
   const int per_foot = model_->parameters.foot.contact_points;
   for (int c = 0; c < model_->num_contact_points; ++c) {
-    const ContactPointState& s = hybrid_.contact[c];
-    if (s.mode == ContactMode::kAir || eval_.contact[c].normal_n <= 0.0) continue;
+    const ContactPointState& s = cache_.hybrid().contact[c];
+    if (s.mode == ContactMode::kAir || e.contact[c].normal_n <= 0.0) continue;
     // Point Jacobian: joints from the base to this foot's shank.
     const int knee = c < per_foot ? kRightKnee : kLeftKnee;
     Eigen::Matrix<double, 3, 6> J = Eigen::Matrix<double, 3, 6>::Zero();
@@ -308,7 +259,7 @@ void PlantSimulator::StiffLinearization(const StateVector& y, Eigen::Matrix<doub
   }
   // Locked joints stay out of the implicit part, as they stay out of the dynamics.
   for (int j = 0; j < kNumJoints; ++j) {
-    if (!hybrid_.joint_locked[j]) continue;
+    if (!cache_.hybrid().joint_locked[j]) continue;
     C.row(j).setZero();
     C.col(j).setZero();
     M.row(j).setZero();

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "plant/force_cache.hpp"
 #include "plant/integrator.hpp"
 #include "plant/plant_dynamics.hpp"
 #include "plant/plant_model.hpp"
@@ -15,15 +16,6 @@
 #include "plant/simulation_status.hpp"
 
 namespace kurmet::plant {
-
-/// Brings the discrete contact state in line with the continuous state: touchdown below
-/// the ground, lift-off above it, break-away outside the static friction cone, sticking
-/// when a sliding point's slip velocity has reversed. Idempotent. forces_current says that
-/// scratch already holds CalcForces at (y, hybrid). On return scratch holds CalcForces at
-/// y for the committed modes, evaluated without input. Returns true if any mode changed.
-bool CommitContactModes(const PlantModel& model, const StateVector& y, HybridState& hybrid,
-                        PlantEvaluation& scratch, bool forces_current,
-                        const std::vector<int>* root_direction);
 
 class PlantSimulator final : private OdeSystem {
  public:
@@ -44,28 +36,31 @@ class PlantSimulator final : private OdeSystem {
   double time_s() const { return static_cast<double>(tick_) * control_period_s_; }
   long tick_count() const { return tick_; }
   const StateVector& state() const { return y_; }
-  const HybridState& hybrid() const { return hybrid_; }
-  const PlantInput& input() const { return input_; }
+  const HybridState& hybrid() const { return cache_.hybrid(); }
+  const PlantInput& input() const { return cache_.input(); }
   const PlantModel& model() const { return *model_; }
   const std::array<ServoState, kNumActuators>& servo() const { return servo_; }
   IntegratorStats integrator_stats() const { return integrator_->stats(); }
+  const ForceCacheStats& force_cache_stats() const { return cache_.stats(); }
 
-  /// Evaluates forces and accelerations at the current state and input.
-  const PlantEvaluation& Evaluate();
-  EnergyBreakdown Energy();
+  /// The forces at the current state and input, every foot point visited (ForceCache::Forces):
+  /// after a tick already computed, so reading them costs a comparison. joint_acceleration
+  /// is not current; EvalAccelerations() is.
+  const PlantEvaluation& EvalForces() const { return cache_.Forces(y_); }
+  /// EvalForces() and the joint accelerations at the current state.
+  const PlantEvaluation& EvalAccelerations() const { return cache_.Accelerations(y_); }
+  /// The mechanical energy at the current state, from EvalForces().
+  EnergyBreakdown Energy() const;
 
   /// Test fixtures: lock or release a joint (a locked joint keeps its angle, zero rate).
   void SetJointLocked(int joint, bool locked);
 
  private:
   SimulationStatus Integrate(double t_stop);
-  // Forces at y, reused while neither y nor the modes changed; a new input recomputes only
-  // the motor terms.
-  void Forces(const StateVector& y, bool grounded_points_only = false);
-  // Call after any contact mode may have changed.
-  void ContactModesChanged() { grounded_ = FindGroundedFootPoints(*model_, hybrid_); }
-  void Commit(const StateVector& y);
-  void ApplyRoots(const std::vector<int>& direction);
+  // Brings every contact point in line with the state y by NextContactPointState, repeated
+  // until no point changes; after a located root its first pass also takes the guards'
+  // crossings (root_direction, by RootLayout). Returns true if any point changed.
+  bool CommitContactModes(const StateVector& y, const std::vector<int>* root_direction);
 
   // OdeSystem
   void Derivatives(const StateVector& y, StateVector& ydot) override;
@@ -82,17 +77,12 @@ class PlantSimulator final : private OdeSystem {
   long tick_ = 0;
   double t_s_ = 0;
   StateVector y_;
-  HybridState hybrid_;
-  PlantInput input_;
   std::array<ServoState, kNumActuators> servo_{};
-  PlantEvaluation eval_;
-  StateVector forces_y_ = StateVector::Zero();
-  bool forces_valid_ = false;             // eval_ holds CalcForces at forces_y_ and hybrid_
-  bool motor_terms_valid_ = false;        // ... and its motor terms are for input_
-  bool forces_all_points_ = false;        // ... and every foot point moved, not only those down
-  GroundedFootPoints grounded_;           // of hybrid_
-  std::vector<char> height_root_masked_;  // Zeno guard, per contact point, per servo interval
-  std::vector<int> roots_fired_;          // per root, in the current servo interval
+  // The discrete state, the input and the forces evaluated from them; reading the forces
+  // updates what is stale, hence mutable.
+  mutable ForceCache cache_;
+  std::vector<int> height_masked_;  // Zeno guard: points whose height root is masked until the tick
+  std::vector<int> roots_fired_;    // per root, in the current servo interval
   std::unique_ptr<Integrator> integrator_;
 };
 

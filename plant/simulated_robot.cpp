@@ -16,8 +16,9 @@ double SimulatedRobot::control_period_s() const {
 }
 
 SensorReadings SimulatedRobot::Read() {
-  const PlantEvaluation& eval = simulator_.Evaluate();
-  return EncodeSensors(simulator_.model(), simulator_.time_s(), simulator_.state(), eval);
+  // The forces at the current state are in the simulator's cache after every tick.
+  return EncodeSensors(simulator_.model(), simulator_.time_s(), simulator_.state(),
+                       simulator_.EvalForces());
 }
 
 RobotStatus SimulatedRobot::Tick(const MotorCommand& command) {

@@ -16,6 +16,7 @@ set(KURMET_PLANT_FAST_TESTS
   drop_convergence_test.cpp
   drop_setup_test.cpp
   dynamics_oracle_test.cpp
+  force_cache_test.cpp
   gearbox_test.cpp
   ground_contact_test.cpp
   hop_events_test.cpp

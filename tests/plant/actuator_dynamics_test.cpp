@@ -182,7 +182,7 @@ TEST(ActuatorDynamics, MotorSpinUpAtTheVoltageLimit) {
     const double t = sim.time_s();
     const double w = sim.state()[state_index::kMotorRate + kRightThigh];
     EXPECT_NEAR(w, w_nl * (1.0 - std::exp(-t / tau)), spring_tol + 1e-6) << "t = " << t;
-    EXPECT_NEAR(sim.Evaluate().armature_current_a[kRightThigh], (V - k * w) / R, 1e-9);
+    EXPECT_NEAR(sim.EvalAccelerations().armature_current_a[kRightThigh], (V - k * w) / R, 1e-9);
   }
   // After 8 time constants the motor runs at its no-load speed (Table A.4: 16500 rpm at 48 V
   // with the no-load current; ours has no friction current, hence slightly faster).
@@ -203,7 +203,7 @@ TEST(ActuatorDynamics, StallTorqueIsLimitedByTheAmplifierCurrent) {
   set[kRightThigh] += 1e4;  // far away: the PD saturates
   ASSERT_TRUE(sim.Tick(set).ok());
   EXPECT_EQ(sim.input().commanded_current_a[kRightThigh], p.amplifier.peak_current_a);
-  const PlantEvaluation& e = sim.Evaluate();
+  const PlantEvaluation& e = sim.EvalAccelerations();
   EXPECT_EQ(e.armature_current_a[kRightThigh], p.amplifier.peak_current_a);
   const double w = sim.state()[state_index::kMotorRate + kRightThigh];
   EXPECT_LT(p.amplifier.peak_current_a,

@@ -40,7 +40,7 @@ TEST(BoomPendulum, AngularAccelerationIsGravityMomentOverPitchInertia) {
     const double x_com = HandWorld(p, e, robot.com_B).x();
     const double expected =
         -robot.mass_kg * p.gravity_m_s2 * x_com / robot.inertia_about_pivot_B(1, 1);
-    EXPECT_NEAR(sim.Evaluate().joint_acceleration[kBoomElevation], expected,
+    EXPECT_NEAR(sim.EvalAccelerations().joint_acceleration[kBoomElevation], expected,
                 kAccelRelTol * std::abs(expected))
         << "elevation " << e;
   }
@@ -55,7 +55,7 @@ TEST(BoomPendulum, EffectiveGravityAtTheTorsoIsBelowG) {
   PlantSimulator sim =
       MakeLockedLegSimulator(model, RestState(*model, 0.0, 0.0), "reference", true);
   const double g_eff =
-      -sim.Evaluate().joint_acceleration[kBoomElevation] * model->torso_centre_radius_m;
+      -sim.EvalAccelerations().joint_acceleration[kBoomElevation] * model->torso_centre_radius_m;
   EXPECT_NEAR(g_eff,
               model->torso_centre_radius_m * robot.mass_kg * p.gravity_m_s2 * robot.com_B.x() /
                   robot.inertia_about_pivot_B(1, 1),

@@ -67,7 +67,7 @@ TEST(Stance, StaticSettlingOnTheElevenPointFeet) {
   EXPECT_NEAR(Elevation(sim), e_star, kElevationTol_rad);
   // Penetration of every foot point, against the hand geometry at the hand equilibrium.
   const auto hand_points = HandFootPointsB(p);
-  const PlantEvaluation& eval = sim.Evaluate();
+  const PlantEvaluation& eval = sim.EvalAccelerations();
   int in_contact = 0;
   for (std::size_t c = 0; c < hand_points.size(); ++c) {
     const double hand_z = HandWorld(p, e_star, hand_points[c]).z();
