@@ -2,6 +2,7 @@
 add_library(kurmet_plant
   config_location.cpp
   fixed_size_vector_ops.cpp
+  force_cache.cpp
   ground_contact.cpp
   held_pose.cpp
   integrator.cpp

@@ -120,9 +120,10 @@ void DerivativesFromEvaluation(const StateVector& y, const PlantEvaluation& eval
 void CalcDerivatives(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,
                      const StateVector& y, PlantEvaluation& eval, StateVector& ydot);
 
-/// Root functions (model.num_roots of them) from the forces already in eval (CalcForces at
-/// the same y and hybrid): per contact point its height and its stick/slip guard, per USEA
-/// its hardstop gap, per leg joint its distance to each limit.
+/// The guards (RootLayout(model.num_contact_points).size() of them, laid out as RootLayout
+/// says) from the forces already in eval (CalcForces at the same y and hybrid): per contact
+/// point its height and its stick/slip guard, per USEA its hardstop gap, per leg joint its
+/// distance to each limit.
 void RootsFromEvaluation(const PlantModel& model, const HybridState& hybrid, const StateVector& y,
                          const PlantEvaluation& eval, double* g);
 
@@ -147,6 +148,11 @@ struct EnergyBreakdown {
   double elastic_j = 0;  // USEA springs, hardstops, joint limits, ground springs
   double total_j() const { return kinetic_j + gravity_j + elastic_j; }
 };
+/// The energy at y from the forces in eval: CalcForces at y with every foot point visited
+/// (the ground springs' energy is summed over all points; the input does not matter).
+EnergyBreakdown CalcEnergy(const PlantModel& model, const StateVector& y,
+                           const PlantEvaluation& eval);
+/// The same, evaluating the forces into the workspace eval first.
 EnergyBreakdown CalcEnergy(const PlantModel& model, const HybridState& hybrid, const StateVector& y,
                            PlantEvaluation& eval);
 

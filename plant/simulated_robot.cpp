@@ -40,8 +40,9 @@ RobotStatus SimulatedRobot::Prepare(const StartPose& pose, MotorCommand* holding
 
 SensorReadings SimulatedRobot::Read() {
   if (!simulator_) return SensorReadings{};
-  const PlantEvaluation& eval = simulator_->Evaluate();
-  return EncodeSensors(*model_, simulator_->time_s(), simulator_->state(), eval);
+  // The forces at the current state are in the simulator's cache after every tick.
+  return EncodeSensors(*model_, simulator_->time_s(), simulator_->state(),
+                       simulator_->EvalForces());
 }
 
 RobotStatus SimulatedRobot::Tick(const MotorCommand& command) {

@@ -11,10 +11,12 @@ set(KURMET_PLANT_FAST_TESTS
   boom_pendulum_test.cpp
   config_test.cpp
   conservation_test.cpp
+  contact_reset_test.cpp
   dc_motor_test.cpp
   drop_convergence_test.cpp
   drop_setup_test.cpp
   dynamics_oracle_test.cpp
+  force_cache_test.cpp
   gearbox_test.cpp
   ground_contact_test.cpp
   incremental_sincos_test.cpp
