@@ -15,14 +15,14 @@ namespace kurmet::control {
 /// The estimators' choices (the thesis gives none of these values; docs/CONTROL.md).
 struct EstimatorSettings {
   // Cut-off of the second-order Butterworth filter on the differenced boom angles. One boom
-  // encoder count per 1 ms tick is 1.36 m/s at the torso: the raw difference is noise, and
-  // the filter's group delay at low frequency is sqrt(2) / (2 pi f_c) = 7.5 ms at 30 Hz.
+  // encoder count per 1 ms tick is 1.36 m/s at the torso, so the raw difference is noise;
+  // the filter delays by sqrt(2) / (2 pi f_c) at low frequency, 7.5 ms at 30 Hz.
   double velocity_cutoff_hz = 30.0;
   // A foot switch closes after this many consecutive closed readings (touchdown) ...
   int touchdown_debounce_ticks = 2;
   // ... and opens after this many open ones (lift-off). Longer, because near lift-off a
-  // lightly loaded foot drops below the switch threshold for a few ticks while it still
-  // stands (3 ticks in the nominal drop), and a flight is always far longer.
+  // lightly loaded foot can drop below the switch threshold for a few ticks while it still
+  // stands (docs/CONTROL.md), and a flight is always far longer.
   int liftoff_debounce_ticks = 5;
 };
 

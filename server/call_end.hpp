@@ -6,7 +6,7 @@
 // system clock). When the client's deadline passes, its library cancels the call, and the
 // server sees the same HTTP/2 RST_STREAM (CANCEL) as for a deliberate cancel; gRPC itself
 // tells the two apart by the server's deadline alone, and so calls a deadline a cancel
-// whenever the cancel outruns the request's latency (seen on a loaded machine). A call that
+// whenever the cancel outruns the request's latency, as it can on a loaded machine. A call that
 // goes away within a short window before the server's deadline has therefore reached its
 // deadline. The window is the shorter of kMaxDeadlineSkew and kDeadlineSkewFraction of the
 // call's timeout, so that a cancel early in a short call stays a cancel.
