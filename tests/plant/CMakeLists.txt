@@ -13,6 +13,7 @@ set(KURMET_PLANT_FAST_TESTS
   conservation_test.cpp
   dc_motor_test.cpp
   drop_convergence_test.cpp
+  drop_physics_test.cpp
   drop_setup_test.cpp
   dynamics_oracle_test.cpp
   gearbox_test.cpp
