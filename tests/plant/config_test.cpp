@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <numbers>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -85,14 +88,150 @@ void ExpectNamesKeyAndRange(const std::string& message, const std::string& key) 
       << "range [" << Num(r.min) << ", " << Num(r.max) << "] not in: " << message;
 }
 
-TEST(PlantConfig, NominalFileLoadsWithThesisValues) {
+/// Every value of a parameter set by key, vector components as key[i], with the table the
+/// parameter list cites for it.
+struct ValueCollector {
+  std::map<std::string, double> value;
+  std::map<std::string, std::string> source;
+  void Scalar(const std::string& k, double& v, Range, const char* doc) { Take(k, v, doc); }
+  void Integer(const std::string& k, int& v, Range, const char* doc) { Take(k, v, doc); }
+  void Vector(const std::string& k, Vec3Param& v, Range, const char* doc) {
+    for (int i = 0; i < 3; ++i) Take(k + "[" + std::to_string(i) + "]", v[i], doc);
+  }
+  void Take(const std::string& k, double v, const char* doc) {
+    value[k] = v;
+    source[k] = doc;
+  }
+};
+
+struct ThesisValue {
+  const char* key;
+  double value;
+  const char* table;
+};
+
+// Appendix A of the thesis, table by table, as printed (NOTES.md's one correction marked).
+const std::vector<ThesisValue> kAppendixA = {
+    {"boom.boom2.mass_kg", 2.70, "Table A.1"},
+    {"torso.mass_kg", 12.1, "Table A.1"},
+    {"legs.thigh_mass_kg", 0.81, "Table A.1"},
+    {"legs.shank.mass_kg", 0.63, "Table A.1"},
+    {"boom.boom2.com_m[0]", 0.00, "Table A.2"},
+    {"boom.boom2.com_m[1]", -1.0, "Table A.2"},
+    {"boom.boom2.com_m[2]", 0.00, "Table A.2"},
+    {"torso.com_m[0]", 0.138, "Table A.2"},
+    {"torso.com_m[1]", 0.0008, "Table A.2"},
+    {"torso.com_m[2]", 0.0849, "Table A.2"},
+    {"legs.right_thigh_com_m[0]", 0.0784, "Table A.2"},
+    {"legs.right_thigh_com_m[1]", -0.0001, "Table A.2"},
+    {"legs.right_thigh_com_m[2]", -0.0037, "Table A.2"},
+    {"legs.left_thigh_com_m[0]", 0.0784, "Table A.2"},
+    {"legs.left_thigh_com_m[1]", -0.0001, "Table A.2"},
+    {"legs.left_thigh_com_m[2]", 0.0015, "Table A.2"},
+    {"legs.shank.com_m[0]", 0.0964, "Table A.2"},
+    {"legs.shank.com_m[1]", -0.0003, "Table A.2"},
+    {"legs.shank.com_m[2]", -0.0002, "Table A.2"},
+    {"boom.boom2.inertia_kg_m2.xx", 3.60, "Table A.3"},
+    {"boom.boom2.inertia_kg_m2.yy", 4.10e-3, "Table A.3"},
+    {"boom.boom2.inertia_kg_m2.zz", 3.60, "Table A.3"},
+    {"boom.boom2.inertia_kg_m2.xy", 0.00, "Table A.3"},
+    {"boom.boom2.inertia_kg_m2.xz", 0.00, "Table A.3"},
+    {"boom.boom2.inertia_kg_m2.yz", 0.00, "Table A.3"},
+    {"torso.inertia_kg_m2.xx", 0.218, "Table A.3"},
+    {"torso.inertia_kg_m2.yy", 0.470, "Table A.3"},
+    {"torso.inertia_kg_m2.zz", 0.334, "Table A.3"},
+    {"torso.inertia_kg_m2.xy", 1.76e-3, "Table A.3"},
+    {"torso.inertia_kg_m2.xz", 0.159, "Table A.3"},
+    {"torso.inertia_kg_m2.yz", 4.82e-3, "Table A.3"},
+    {"legs.thigh_inertia_kg_m2.xx", 3.90e-4, "Table A.3"},
+    {"legs.thigh_inertia_kg_m2.yy", 1.27e-2, "Table A.3"},
+    {"legs.thigh_inertia_kg_m2.zz", 1.27e-2, "Table A.3"},
+    {"legs.thigh_inertia_kg_m2.xy", -1.60e-5, "Table A.3"},
+    {"legs.thigh_inertia_kg_m2.xz", -2.10e-4, "Table A.3 (printed -2.10 x 10^4, NOTES.md)"},
+    {"legs.thigh_inertia_kg_m2.yz", 0.00, "Table A.3"},
+    {"legs.shank.inertia_kg_m2.xx", 2.38e-4, "Table A.3"},
+    {"legs.shank.inertia_kg_m2.yy", 1.16e-2, "Table A.3"},
+    {"legs.shank.inertia_kg_m2.zz", 1.16e-2, "Table A.3"},
+    {"legs.shank.inertia_kg_m2.xy", -2.0e-6, "Table A.3"},
+    {"legs.shank.inertia_kg_m2.xz", -1.00e-6, "Table A.3"},
+    {"legs.shank.inertia_kg_m2.yz", 0.00, "Table A.3"},
+    {"motor.torque_constant_nm_a", 0.0276, "Table A.4"},
+    {"motor.back_emf_constant_v_s_rad", 0.0276, "Table A.4"},
+    {"motor.winding_resistance_ohm", 0.386, "Table A.4"},
+    {"motor.inertia_kg_m2", 4.73e-6, "Table A.4 (combined rotor and gearbox)"},
+    {"motor.damping_nm_s_rad", 3.5e-6, "Table A.4 (Eq. A.2)"},
+    {"gearbox.ratio", 126.0, "Table A.5"},
+    {"gearbox.forward_efficiency", 0.72, "Table A.5"},
+    {"gearbox.backward_efficiency", 0.55, "Table A.5"},
+    {"joint_limits.hip_min_rad", -1.232, "Table A.6"},
+    {"joint_limits.hip_max_rad", 1.232, "Table A.6"},
+    {"joint_limits.knee_min_rad", 0.0, "Table A.6"},
+    {"joint_limits.knee_max_rad", 2.175, "Table A.6"},
+    {"usea.spring_stiffness_nm_rad", 30.0, "Table A.7"},
+    {"usea.pretension_torque_nm", 2.0, "Table A.7"},
+    {"usea.hardstop_stiffness_nm_rad", 300.0, "Table A.7"},
+    {"usea.hardstop_damping_nm_s_rad2", 60.0, "Table A.7"},
+    {"amplifier.peak_current_a", 20.0, "Table A.8 (AZBDC20A8, Sec. 2.2.2)"},
+    {"amplifier.continuous_current_a", 12.0, "Table A.8 (AZBDC20A8)"},
+    {"amplifier.peak_duration_s", 2.0, "Table A.8 (AZBDC20A8)"},
+    {"supply.voltage_v", 48.0, "Table A.9 (and Table A.4's nominal voltage)"},
+    {"ground.normal_stiffness_n_m", 17500.0, "Table A.10"},
+    {"ground.tangential_stiffness_n_m", 17500.0, "Table A.10"},
+    {"ground.normal_damping_n_s_m", 250.0, "Table A.10"},
+    {"ground.tangential_damping_n_s_m", 250.0, "Table A.10"},
+    {"ground.static_friction", 0.4, "Table A.10"},
+    {"ground.kinetic_friction", 0.3, "Table A.10"},
+};
+
+// The geometry and timing of Table 2.1 and Secs. 2.2.1-2.2.2 (NOTES.md: L = 2.08 m).
+const std::vector<ThesisValue> kChapter2 = {
+    {"boom.pivot_height_m", 0.5, "Table 2.1 Boom1 d"},
+    {"boom.pivot_to_torso_frame_m", 2.08, "Table 2.1 Torso d"},
+    {"legs.zscrew_offset_m", 0.09, "Table 2.1 ZScrew d"},
+    {"legs.hip_offset_m", 0.09, "Table 2.1 thigh d"},
+    {"legs.thigh_length_m", 0.25, "Sec. 2.2.1"},
+    {"legs.shank_length_m", 0.25, "Sec. 2.2.1"},
+    {"torso.width_m", 0.18, "Sec. 2.2.1"},
+    {"torso.locked_pitch_rad", 0.0, "Sec. 2.2.1"},
+    {"sensors.adc_bits", 12.0, "Sec. 2.2.2"},
+    {"integration.control_period_s", 0.001, "Sec. 2.2.2"},
+    {"position_loop.servo_period_s", 0.001, "App. B"},
+};
+
+ValueCollector NominalValues() {
+  PlantParameters p = LoadPlantParameters(DefaultPlantConfigPath());
+  ValueCollector c;
+  VisitParameters(p, c);
+  return c;
+}
+
+TEST(PlantConfig, EveryAppendixAValueMatchesItsTable) {
+  const ValueCollector nominal = NominalValues();
+  std::set<std::string> pinned;
+  for (const auto* list : {&kAppendixA, &kChapter2}) {
+    for (const ThesisValue& t : *list) {
+      ASSERT_TRUE(nominal.value.count(t.key)) << t.key << " is no parameter";
+      EXPECT_EQ(nominal.value.at(t.key), t.value) << t.key << ", " << t.table;
+      pinned.insert(t.key);
+    }
+  }
+  // Every parameter the list attributes to an Appendix A table is pinned above.
+  for (const auto& [key, doc] : nominal.source) {
+    if (doc.find("A.") != std::string::npos) {
+      EXPECT_TRUE(pinned.count(key)) << key << " (" << doc << ") is not pinned to its table";
+    }
+  }
+}
+
+TEST(PlantConfig, AppendixAIsConsistentWithItself) {
   const PlantParameters p = LoadPlantParameters(DefaultPlantConfigPath());
-  // A few values straight from the thesis tables, to be sure the file is the one we think.
-  EXPECT_EQ(p.usea.spring_stiffness_nm_rad, 30.0);     // Table A.7
-  EXPECT_EQ(p.gearbox.ratio, 126.0);                   // Table A.5
-  EXPECT_EQ(p.ground.normal_stiffness_n_m, 17500.0);   // Table A.10
-  EXPECT_EQ(p.boom.pivot_to_torso_frame_m, 2.08);      // NOTES.md: L = 2.08 m
-  EXPECT_EQ(p.legs.thigh_inertia_kg_m2.xz, -2.10e-4);  // NOTES.md typo fix
+  // Table A.1: "Total Biped 14.98 kg" is the torso and two legs.
+  EXPECT_NEAR(p.torso.link.mass_kg + 2.0 * (p.legs.thigh_mass_kg + p.legs.shank.mass_kg), 14.98,
+              1e-12);
+  // Table A.4: k_b = 0.00289 V/rpm = 0.0276 V s/rad, to the table's three digits.
+  EXPECT_NEAR(p.motor.back_emf_constant_v_s_rad, 0.00289 * 60.0 / (2.0 * std::numbers::pi), 0.5e-4);
+  // Tables A.4-A.5: J_m is the rotor (3.33e-6 kg m^2) plus the gearbox (1.4e-6).
+  EXPECT_NEAR(p.motor.inertia_kg_m2, 3.33e-6 + 1.4e-6, 1e-15);
   EXPECT_TRUE(CheckPlantParameters(p).empty());
   EXPECT_NO_THROW(BuildPlantModel(p));
 }
