@@ -206,13 +206,32 @@ TEST(ActuatorDynamics, StallTorqueIsLimitedByTheAmplifierCurrent) {
   const PlantEvaluation& e = sim.Evaluate();
   EXPECT_EQ(e.armature_current_a[kRightThigh], p.amplifier.peak_current_a);
   const double w = sim.state()[state_index::kMotorRate + kRightThigh];
-  EXPECT_LT(p.amplifier.peak_current_a,
-            (p.supply.voltage_v - p.motor.back_emf_constant_v_s_rad * w) /
-                p.motor.winding_resistance_ohm);
-  // Motor torque balance (Eq. 2.13): J w' + B w + tau_gear = k i.
-  EXPECT_NEAR(p.motor.inertia_kg_m2 * e.motor_acceleration_rad_s2[kRightThigh] +
-                  p.motor.damping_nm_s_rad * w + e.gearbox_torque_nm[kRightThigh],
-              p.motor.torque_constant_nm_a * p.amplifier.peak_current_a, 1e-12);
+  ASSERT_LT(
+      p.amplifier.peak_current_a,
+      (p.supply.voltage_v - p.motor.back_emf_constant_v_s_rad * w) / p.motor.winding_resistance_ohm)
+      << "set-up: the supply must not limit the current within the first tick";
+  // From rest under the 20 A the rotor (link locked) spins up at k i / J_m (Eq. 2.13), slowed
+  // only by B_m w and by the USEA it winds up. The thigh motor starts where its spring rests on
+  // the pretensioned hardstop, pressed in by tau_p / (K_s + K_c); turning it by theta
+  // (link side) stretches the spring and unloads the hardstop, (K_s + K_c) theta, and the
+  // hardstop's damper adds lambda_c * penetration * theta' while it stays engaged (Eq. 2.9),
+  // all at most 1 / eta_f larger at the motor (Eq. 2.21). Those loads at their largest over the
+  // tick bound how far short of k i t / J_m the speed falls.
+  const double k = p.motor.torque_constant_nm_a, J = p.motor.inertia_kg_m2;
+  const double t = p.integration.control_period_s, n = p.gearbox.ratio;
+  const auto& u = p.usea;
+  const double drive_nm = k * p.amplifier.peak_current_a;
+  const double w_free = drive_nm * t / J;
+  const double turned_link_rad = 0.5 * w_free * t / n;
+  const double penetration_rad =  // theta_p K_s / (K_s + K_c)
+      u.pretension_torque_nm / (u.spring_stiffness_nm_rad + u.hardstop_stiffness_nm_rad);
+  const double link_load_nm =
+      (u.spring_stiffness_nm_rad + u.hardstop_stiffness_nm_rad) * turned_link_rad +
+      u.hardstop_damping_nm_s_rad2 * penetration_rad * w_free / n;
+  const double load_nm =
+      link_load_nm / (n * p.gearbox.forward_efficiency) + p.motor.damping_nm_s_rad * w_free;
+  EXPECT_LT(w, w_free);
+  EXPECT_GT(w, w_free * (1.0 - load_nm / drive_nm));
   const long peak_ticks = std::lround(p.amplifier.peak_duration_s / p.integration.control_period_s);
   while (sim.tick_count() < peak_ticks + 5) ASSERT_TRUE(sim.Tick(set).ok());
   EXPECT_EQ(std::abs(sim.input().commanded_current_a[kRightThigh]),

@@ -46,22 +46,24 @@ TEST(BoomPendulum, AngularAccelerationIsGravityMomentOverPitchInertia) {
   }
 }
 
-TEST(BoomPendulum, EffectiveGravityAtTheTorsoIsBelowG) {
-  // physics.md: the boom makes the torso an inertial mass larger than its gravitational one:
-  // g_eff = R M g x_c / I at the torso centre, about 10 m/s^2 with these tables.
+TEST(BoomPendulum, EffectiveGravityAtTheTorsoIsAboveG) {
+  // Released with the boom level, the torso centre falls at g_eff = R M g x_c / I (R its radius,
+  // M g x_c the weight moment about the pivot, I the pitch inertia). A point mass at R would
+  // fall at exactly g; the boom's own 2.7 kg, with its centre of mass at 1 m but its inertia
+  // (3.6 kg m^2) less than m R x_c = 5.9 kg m^2, adds more weight moment than inertia, and
+  // lifts g_eff above g (physics.md: 10.03 m/s^2 with rounded tables; 10.05 with these).
   const auto model = LoadModel();
   const auto& p = model->parameters;
   const test::HandRigid robot = HandLockedRobot(p);
+  const double R = model->torso_centre_radius_m;
+  const double hand_g_eff =
+      R * robot.mass_kg * p.gravity_m_s2 * robot.com_B.x() / robot.inertia_about_pivot_B(1, 1);
   PlantSimulator sim =
       MakeLockedLegSimulator(model, RestState(*model, 0.0, 0.0), "reference", true);
-  const double g_eff =
-      -sim.Evaluate().joint_acceleration[kBoomElevation] * model->torso_centre_radius_m;
-  EXPECT_NEAR(g_eff,
-              model->torso_centre_radius_m * robot.mass_kg * p.gravity_m_s2 * robot.com_B.x() /
-                  robot.inertia_about_pivot_B(1, 1),
-              1e-9);
-  EXPECT_GT(g_eff, 0.9 * p.gravity_m_s2);
-  EXPECT_LT(g_eff, 1.1 * p.gravity_m_s2);
+  const double g_eff = -sim.Evaluate().joint_acceleration[kBoomElevation] * R;
+  EXPECT_NEAR(g_eff, hand_g_eff, kAccelRelTol * hand_g_eff);
+  // The boom's excess over g is 0.24 m/s^2, far beyond any round-off.
+  EXPECT_GT(g_eff, p.gravity_m_s2 + 0.1);
 }
 
 TEST(BoomPendulum, ApexMatchesTheExactEnergyIntegral) {

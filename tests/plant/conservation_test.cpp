@@ -94,9 +94,11 @@ TEST(EnergyConservation, DriftShrinksWithTheTolerance) {
   const DriftResult loose = LockedLegBounce(ReferenceWithTolerance(1e-7), e0, 600);
   const DriftResult tight = LockedLegBounce(ReferenceWithTolerance(1e-10), e0, 600);
   ASSERT_TRUE(loose.ok && tight.ok);
-  EXPECT_GT(loose.max_drift_j, 0.0);
   EXPECT_LT(tight.max_drift_j * kDriftShrinkFactor, loose.max_drift_j)
       << "tight " << tight.max_drift_j << " J, loose " << loose.max_drift_j << " J";
+  // And the loose drift is bounded like the tight one, scaled by its tolerance.
+  EXPECT_LT(loose.max_drift_j, 1e-7 / 1e-10 * kEnergyDriftRel * LockedDropEnergy(e0))
+      << "loose " << loose.max_drift_j << " J";
 }
 
 TEST(EnergyConservation, RestartingFromAReStepBeatsTheDenseOutputAtEvents) {
