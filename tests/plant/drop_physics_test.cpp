@@ -47,6 +47,8 @@ constexpr double kShank_rad = 10.0 * std::numbers::pi / 180.0;
 // Held pose: the hand's gravity torques are central differences good to ~1e-9 N m, which
 // moves a motor by ~4e-10 rad; a hundred times that (one encoder count is 3e-3 rad).
 constexpr double kHeldMotorTol_rad = 1e-8;
+// The same torques as the simulator's USEAs carry them: the hand's 1e-9 N m, x100.
+constexpr double kHeldTorqueTol_nm = 1e-7;
 
 // Settled stance. Frictionless ground makes the stance a minimum of the potential energy (with
 // friction the sticking feet keep whatever sideways force the last slide left, ~10 N, and the
@@ -64,9 +66,9 @@ constexpr long kSettleTicks = 30000;  // 30 s
 // through the gearbox's direction-dependent efficiency leaves the links within 6e-5 rad of the
 // minimum (measured); x3.
 constexpr double kSettledAngleTol_rad = 2e-4;
-// The boom carries the legs' folding to the torso at a tenth of the angle (r = 2.2 m against
-// 0.25 m links): 1e-5 rad, 0.02 mm of torso height.
-constexpr double kSettledElevationTol_rad = 1e-5;
+// The legs' folding reaches the boom scaled by 2 l sin(theta) / r = 0.06 (0.25 m links at
+// 0.27 rad, r = 2.2 m): that tolerance at the links is 1.2e-5 rad, 0.03 mm of torso height.
+constexpr double kSettledElevationTol_rad = 0.06 * kSettledAngleTol_rad;
 // The hand's equilibrium: Newton stops on the finite-difference gradient's own error (~1e-6
 // N m); a residual torque of 1e-4 N m would move a link by 1e-4 / 30 = 3e-6 rad.
 constexpr double kEquilibriumResidual_nm = 1e-4;
@@ -85,12 +87,28 @@ constexpr double kContactClearance_m = 0.2e-3;
 constexpr long kBounceTicks = 3000;  // ~6 periods
 
 // Friction: a step of the test (mu_k halved or doubled around Table A.10's) moves the TOF
-// height by 12 to 24 mm by the hand estimate at the test; it must move it by at least 2 mm,
+// height by 12 to 24 mm by the hand estimate in TofHeightFallsAsGroundFrictionRises; it must
+// move it by at least 2 mm,
 // four times the default integrator's TOF accuracy (0.5 mm, drop_convergence_test.cpp) and
 // twenty times the TOF's scatter under friction.
 constexpr double kMinTofStep_m = 2e-3;
 // A flight must last this long to count: a real flight phase, not a foot point grazing.
 constexpr double kMinFlight_s = 5e-3;
+
+// Sliding feet (FeetSlideThroughTheStanceAgainstKineticFriction). A foot counts as loaded above
+// 20 N (a quarter of its share of the weight): below, it is touching down or lifting off.
+constexpr double kLoadedFoot_n = 20.0;
+// A foot slides when its points move at more than 3 cm/s: the kinematic slide averages 14 cm/s,
+// and a sticking foot moves only as its anchor springs stretch (the stance's sideways force
+// changes by ~600 N/s on 52 kN/m of springs: ~1 cm/s).
+constexpr double kSlidingSpeed_m_s = 0.03;
+// The effective friction coefficient: the feet strike with some points sticking (up to mu_s
+// for the first ~3 ms, +0.7 % on the sum, measured) and a rolling foot's points slide in
+// slightly different directions (their forces add to less than mu_k f_n): 3 %.
+constexpr double kFrictionCoefficientTol = 0.03;
+// The share of the stance the feet slide: all but the reversal at the bottom of the stance
+// and the strike (90 %, measured); at least half.
+constexpr double kSlidingShare = 0.5;
 
 std::string Num(double v) {
   std::ostringstream s;
@@ -174,6 +192,14 @@ TEST(DropPhysics, HeldPoseFollowsFromTheLegWeightAndThePretension) {
     EXPECT_NEAR(pose.state[state_index::kMotorAngle + a], hand.motor_rad[a], kHeldMotorTol_rad)
         << "actuator " << a;
     EXPECT_NEAR(pose.motor_setpoints_rad[a], hand.motor_setpoint_rad[a], kHeldMotorTol_rad)
+        << "actuator " << a;
+  }
+  // And in the simulator, at that state, each USEA carries exactly its link's weight torque:
+  // the hardstop engaged where Eq. 2.9-2.10 put it, the pose an equilibrium of the hold.
+  PlantSimulator sim(model, NamedIntegrator("default"), pose.state, InitialHybridState(*model));
+  const PlantEvaluation& e = sim.Evaluate();
+  for (int a = 0; a < kNumActuators; ++a) {
+    EXPECT_NEAR(e.usea[a].link_torque_nm, hand.link_torque_nm[a], kHeldTorqueTol_nm)
         << "actuator " << a;
   }
 }
@@ -405,6 +431,63 @@ TEST(DropPhysics, TofHeightFallsAsGroundFrictionRises) {
   }
   EXPECT_GT(drops.front().tof_height_m.size(), drops.back().tof_height_m.size())
       << "halving the friction should add a flight (three or four on slippery ground)";
+}
+
+TEST(DropPhysics, FeetSlideThroughTheStanceAgainstKineticFriction) {
+  // Sec. 2.5.2's own check: "the feet are always sliding on the ground, no matter how large the
+  // ground friction coefficients are set ... the tangential contact force (f_t) is equal to the
+  // normal contact force multiplied by the kinetic coefficient (mu_k f_n), which indicates
+  // sliding". The slide is kinematic (TofHeightFallsAsGroundFrictionRises: 2.7 cm in and out
+  // per stance, ~14 cm/s on average); a foot can stick only where that slide reverses, at the
+  // bottom of the stance, and as its points strike at touchdown. So through most of the first
+  // stance each loaded foot slides, the ground's sideways force never pushes a slide along, and
+  // the power it takes from the slide is mu_k f_n |v| (Table A.10's mu_k): the effective
+  // friction coefficient sum(-f_t . v) / sum(f_n |v|) over the sliding is mu_k.
+  const auto model = LoadModel();
+  const auto& p = model->parameters;
+  const HeldPose pose = MakeHeldPose(*model, kDropHeight_m, kThigh_rad, kShank_rad);
+  PlantSimulator sim(model, NamedIntegrator("default"), pose.state, InitialHybridState(*model));
+  const int per_foot = p.foot.contact_points;
+  bool touched = false;
+  int stance_ticks = 0, sliding_ticks = 0;
+  double friction_power_w = 0, normal_power_w = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const SimulationStatus status = sim.Tick(pose.motor_setpoints_rad);
+    ASSERT_TRUE(status.ok()) << status.message;
+    const PlantEvaluation& e = sim.Evaluate();
+    bool ground = false;
+    for (const auto& c : sim.hybrid().contact) ground |= c.mode != ContactMode::kAir;
+    if (!ground && touched) break;  // lift-off: the first stance is over
+    if (!ground) continue;
+    touched = true;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const Eigen::Vector3d f = e.foot_force_W_n[leg];
+      if (f.z() < kLoadedFoot_n) continue;  // touching down or lifting off
+      ++stance_ticks;
+      // The foot's slide: the mean horizontal velocity of its points on the ground.
+      Eigen::Vector2d v = Eigen::Vector2d::Zero();
+      int on_ground = 0;
+      for (int c = leg * per_foot; c < (leg + 1) * per_foot; ++c) {
+        if (sim.hybrid().contact[c].mode == ContactMode::kAir) continue;
+        v += e.kinematics.v_W_point[c].head<2>();
+        ++on_ground;
+      }
+      v /= on_ground;
+      if (v.norm() < kSlidingSpeed_m_s) continue;
+      ++sliding_ticks;
+      const double power_w = f.head<2>().dot(v);
+      EXPECT_LT(power_w, 0.0) << "leg " << leg << " at " << sim.time_s()
+                              << " s: the ground's sideways force pushes the slide along";
+      friction_power_w -= power_w;
+      normal_power_w += f.z() * v.norm();
+    }
+  }
+  ASSERT_GT(stance_ticks, 100) << "set-up: no stance";
+  EXPECT_GT(sliding_ticks, kSlidingShare * stance_ticks)
+      << sliding_ticks << " of " << stance_ticks << " foot-ticks of the stance slide";
+  EXPECT_NEAR(friction_power_w / normal_power_w, p.ground.kinetic_friction,
+              kFrictionCoefficientTol * p.ground.kinetic_friction)
+      << "the sliding feet's effective friction coefficient";
 }
 
 }  // namespace
