@@ -94,9 +94,11 @@ TEST(EnergyConservation, DriftShrinksWithTheTolerance) {
   const DriftResult loose = LockedLegBounce(ReferenceWithTolerance(1e-7), e0, 600);
   const DriftResult tight = LockedLegBounce(ReferenceWithTolerance(1e-10), e0, 600);
   ASSERT_TRUE(loose.ok && tight.ok);
-  EXPECT_GT(loose.max_drift_j, 0.0);
   EXPECT_LT(tight.max_drift_j * kDriftShrinkFactor, loose.max_drift_j)
       << "tight " << tight.max_drift_j << " J, loose " << loose.max_drift_j << " J";
+  // And the loose drift is bounded like the tight one, scaled by its tolerance.
+  EXPECT_LT(loose.max_drift_j, 1e-7 / 1e-10 * kEnergyDriftRel * LockedDropEnergy(e0))
+      << "loose " << loose.max_drift_j << " J";
 }
 
 TEST(EnergyConservation, RestartingFromAReStepBeatsTheDenseOutputAtEvents) {
@@ -121,8 +123,8 @@ TEST(EnergyConservation, WholeRobotWithFreeMotorsSpringsAndStops) {
   // Every joint free, motors unpowered: the legs fold under gravity against the USEA springs,
   // pretensioned hardstops and joint limits, and the feet land on the ground springs.
   const auto model = LoadModel(NoDissipation());
-  const HeldPose pose =
-      MakeHeldPose(*model, StartPose{0.56, -10.0 * std::numbers::pi / 180.0, 10.0 * std::numbers::pi / 180.0});
+  const HeldPose pose = MakeHeldPose(
+      *model, StartPose{0.56, -10.0 * std::numbers::pi / 180.0, 10.0 * std::numbers::pi / 180.0});
   PlantSimulator sim(model, NamedIntegrator("reference"), pose.state, InitialHybridState(*model));
   const DriftResult r = RunAndMeasureDrift(sim, 700);
   ASSERT_TRUE(r.ok);
@@ -135,8 +137,8 @@ TEST(EnergyConservation, WholeRobotWithFreeMotorsSpringsAndStops) {
 /// Largest energy gain over one tick of the unpowered robot dropped onto the ground.
 double MaxEnergyGainPerTick(const std::vector<std::string>& overrides, int ticks) {
   const auto model = LoadModel(overrides);
-  const HeldPose pose =
-      MakeHeldPose(*model, StartPose{0.56, -10.0 * std::numbers::pi / 180.0, 10.0 * std::numbers::pi / 180.0});
+  const HeldPose pose = MakeHeldPose(
+      *model, StartPose{0.56, -10.0 * std::numbers::pi / 180.0, 10.0 * std::numbers::pi / 180.0});
   PlantSimulator sim(model, NamedIntegrator("reference"), pose.state, InitialHybridState(*model));
   double previous = sim.Energy().total_j(), max_gain = -1e9;
   for (int k = 0; k < ticks; ++k) {
