@@ -39,6 +39,17 @@ constexpr std::array<int, kNumLegs> kKneeJoint = {kRightKnee, kLeftKnee};
 constexpr std::array<int, kNumLegs> kThighActuator = {kRightThigh, kLeftThigh};
 constexpr std::array<int, kNumLegs> kShankActuator = {kRightShank, kLeftShank};
 
+/// Scales one leg's two armature currents by LegSupplyScale, each kept inside its voltage
+/// window. Rarely needed; out of line so that the motor terms' loop keeps its registers.
+[[gnu::noinline]] void LimitLegSupply(const MotorConstants& motor, double rate_t, double rate_s,
+                                      double& i_t, double& i_s) {
+  const double scale = LegSupplyScale(motor, {i_t, i_s}, {rate_t, rate_s});
+  if (scale < 1.0) {
+    i_t = ArmatureCurrent(motor, scale * i_t, rate_t);
+    i_s = ArmatureCurrent(motor, scale * i_s, rate_s);
+  }
+}
+
 }  // namespace
 
 HybridState InitialHybridState(const PlantModel& model) {
@@ -263,13 +274,33 @@ void CalcContactForces(const PlantModel& model, const HybridState& hybrid, Plant
 
 void CalcMotorTerms(const PlantModel& model, const PlantInput& input, const StateVector& y,
                     PlantEvaluation& eval) {
-  for (int a = 0; a < kNumActuators; ++a) {
-    const double motor_rate = y[state_index::kMotorRate + a];
-    eval.armature_current_a[a] =
-        ArmatureCurrent(model.motor, input.commanded_current_a[a], motor_rate);
-    eval.motor_acceleration_rad_s2[a] = MotorAcceleration(model.motor, eval.armature_current_a[a],
-                                                          motor_rate, eval.gearbox_torque_nm[a]);
+  const MotorConstants& motor = model.motor;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const int t = kThighActuator[leg], s = kShankActuator[leg];
+    const double rate_t = y[state_index::kMotorRate + t], rate_s = y[state_index::kMotorRate + s];
+    double i_t = ArmatureCurrent(motor, input.commanded_current_a[t], rate_t);
+    double i_s = ArmatureCurrent(motor, input.commanded_current_a[s], rate_s);
+    // The leg's supply limit (dc_motor.hpp): both currents scaled by one factor, each kept
+    // within what the supply voltage can drive. No terminal voltage exceeds the supply's, so
+    // currents summing to at most limit / V in magnitude cannot reach the limit.
+    if (std::abs(i_t) + std::abs(i_s) > motor.leg_supply_current_bound_a) {
+      LimitLegSupply(motor, rate_t, rate_s, i_t, i_s);
+    }
+    eval.armature_current_a[t] = i_t;
+    eval.armature_current_a[s] = i_s;
+    eval.motor_acceleration_rad_s2[t] =
+        MotorAcceleration(motor, i_t, rate_t, eval.gearbox_torque_nm[t]);
+    eval.motor_acceleration_rad_s2[s] =
+        MotorAcceleration(motor, i_s, rate_s, eval.gearbox_torque_nm[s]);
   }
+}
+
+double LegSupplyPower(const PlantModel& model, const StateVector& y, const PlantEvaluation& eval,
+                      int leg) {
+  const int thigh = kThighActuator[leg], shank = kShankActuator[leg];
+  return LegSupplyPower(model.motor,
+                        {eval.armature_current_a[thigh], eval.armature_current_a[shank]},
+                        {y[state_index::kMotorRate + thigh], y[state_index::kMotorRate + shank]});
 }
 
 void CalcBodyInertias(const PlantModel& model, const Kinematics& kin,

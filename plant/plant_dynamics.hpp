@@ -51,8 +51,8 @@ struct PlantEvaluation {
   std::array<double, kNumActuators> link_angle_rad{};  // theta_t = theta_h, theta_s = h + k
   std::array<double, kNumActuators> link_rate_rad_s{};
   std::array<UseaTorques, kNumActuators> usea{};
-  std::array<double, kNumActuators> armature_current_a{};
-  std::array<double, kNumActuators> gearbox_torque_nm{};  // motor side
+  std::array<double, kNumActuators> armature_current_a{};  // within the supply's limits
+  std::array<double, kNumActuators> gearbox_torque_nm{};   // motor side
   std::array<double, kNumActuators> motor_acceleration_rad_s2{};
   std::array<double, kNumJoints> joint_limit_torque_nm{};
   std::array<ContactForce, kMaxContactPoints> contact{};
@@ -100,11 +100,17 @@ void CalcForces(const PlantModel& model, const HybridState& hybrid, const PlantI
 void CalcContactForces(const PlantModel& model, const HybridState& hybrid, PlantEvaluation& eval,
                        const GroundedFootPoints* only = nullptr);
 
-/// The input-dependent part of CalcForces: armature currents and motor accelerations, from
-/// the gearbox torques already in eval. Everything else CalcForces computes does not depend
-/// on the input, so a new amplifier command needs only this.
+/// The input-dependent part of CalcForces: armature currents (within the supply's voltage
+/// and each leg's current and power limit, dc_motor.hpp) and motor accelerations, from the
+/// gearbox torques already in eval. Everything else CalcForces computes
+/// does not depend on the input, so a new amplifier command needs only this.
 void CalcMotorTerms(const PlantModel& model, const PlantInput& input, const StateVector& y,
                     PlantEvaluation& eval);
+
+/// The power leg's supply gives its two motors at the armature currents in eval (CalcForces
+/// at y): at most the leg's limit.
+double LegSupplyPower(const PlantModel& model, const StateVector& y, const PlantEvaluation& eval,
+                      int leg);
 
 /// Full evaluation including accelerations.
 void EvaluatePlant(const PlantModel& model, const HybridState& hybrid, const PlantInput& input,

@@ -89,8 +89,13 @@ struct AmplifierParameters {
   double peak_duration_s = 0;       // Table A.8 "max. duration 2 s"
 };
 
+/// The DC supply (Table A.9): TDK-Lambda SWS600L-48 units, six in two arrays of three, each
+/// array powering one leg's two amplifiers.
 struct SupplyParameters {
-  double voltage_v = 0;  // V_max, Table A.9
+  double voltage_v = 0;            // V_max, the output voltage
+  double unit_peak_current_a = 0;  // peak output current of one unit
+  double unit_peak_power_w = 0;    // peak output power of one unit
+  int units_per_leg = 0;           // units in parallel on one leg's amplifiers
 };
 
 struct PositionLoopParameters {
@@ -231,7 +236,11 @@ void VisitParameters(PlantParameters& p, Visitor& v) {
   v.Scalar("amplifier.peak_current_a", A.peak_current_a, Range{0.1, 1000.0}, "A.8");
   v.Scalar("amplifier.continuous_current_a", A.continuous_current_a, Range{0.1, 1000.0}, "A.8");
   v.Scalar("amplifier.peak_duration_s", A.peak_duration_s, Range{0.0, 3600.0}, "A.8");
-  v.Scalar("supply.voltage_v", p.supply.voltage_v, Range{1.0, 1000.0}, "A.9");
+  auto& Su = p.supply;
+  v.Scalar("supply.voltage_v", Su.voltage_v, Range{1.0, 1000.0}, "A.9");
+  v.Scalar("supply.unit_peak_current_a", Su.unit_peak_current_a, Range{0.1, 1e4}, "A.9");
+  v.Scalar("supply.unit_peak_power_w", Su.unit_peak_power_w, Range{1.0, 1e6}, "A.9");
+  v.Integer("supply.units_per_leg", Su.units_per_leg, Range{1, 100}, "A.9");
 
   auto& P = p.position_loop;
   v.Scalar("position_loop.servo_period_s", P.servo_period_s, Range{1e-5, 0.1}, "App. B");

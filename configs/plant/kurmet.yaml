@@ -93,8 +93,11 @@ amplifier:                              # AMC AZBDC20A8, Table A.8 / Sec. 2.2.2
   continuous_current_a: 12.0
   peak_duration_s: 2.0
 
-supply:
-  voltage_v: 48.0                       # V_max, Table A.9
+supply:                                 # TDK-Lambda SWS600L-48 units, Table A.9
+  voltage_v: 48.0                       # V_max, the output voltage
+  unit_peak_current_a: 13.0             # peak output current of one unit
+  unit_peak_power_w: 624.0              # peak output power of one unit
+  units_per_leg: 3                      # six units in two arrays of three, one array per leg
 
 position_loop:                          # the Galil's motor position loop (App. B)
   servo_period_s: 0.001                 # App. B: encoder sampled at 10^3 Hz

@@ -27,6 +27,7 @@ set(KURMET_PLANT_FAST_TESTS
   sensors_test.cpp
   servo_test.cpp
   stance_test.cpp
+  supply_limit_test.cpp
   usea_test.cpp
 )
 

@@ -155,9 +155,11 @@ TEST(ActuatorDynamics, MotorSpinUpAtTheVoltageLimit) {
   // Link locked, USEA made negligible: with the command far above what the supply can drive,
   // i_a = (V - k_b w) / R and J w' = k (V - k w) / R - B w (Eq. 2.18), so
   // w(t) = w_nl (1 - exp(-t / tau)), tau = J / (B + k^2 / R), w_nl = k V / (R B + k^2).
+  // The supply's power limit is lifted: from standstill V / R = 124 A would take 6 kW.
   const auto model = LoadModel({"usea.spring_stiffness_nm_rad=0.1",
                                 "usea.hardstop_stiffness_nm_rad=0.1", "usea.pretension_torque_nm=0",
-                                "gearbox.forward_efficiency=1", "gearbox.backward_efficiency=1"});
+                                "gearbox.forward_efficiency=1", "gearbox.backward_efficiency=1",
+                                "supply.unit_peak_current_a=1e4", "supply.unit_peak_power_w=1e6"});
   const auto& p = model->parameters;
   const auto& m = p.motor;
   const double k = m.torque_constant_nm_a, R = m.winding_resistance_ohm, V = p.supply.voltage_v;
