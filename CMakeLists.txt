@@ -37,7 +37,7 @@ endif()
 # Eigen's explicit SSE2 code for 3-vectors writes a result as one packet plus one scalar and
 # reads it back as packets straddling the two stores; every such read stalls on failed
 # store-to-load forwarding. The plant is all 3- and 6-vectors: scalar Eigen code, left to
-# GCC's own vectoriser, ran the hop 7 % faster (docs/PERFORMANCE.md) with identical results.
+# GCC's own vectoriser, runs the hop faster (docs/PERFORMANCE.md) with identical results.
 # It also drops Eigen's static alignment, so it is set for every target alike (one ABI).
 add_compile_definitions(EIGEN_DONT_VECTORIZE)
 if(KURMET_SANITIZE)

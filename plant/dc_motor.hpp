@@ -21,6 +21,13 @@
 // state; a sagging bus voltage fed back into Eq. 2.15, which would starve the faster motor
 // first, needs the amplifiers' behaviour under sag, which the thesis does not give. The
 // ratings are peak values; they are applied at every instant, without a duration.
+//
+// Friction: Eq. 2.13 has the viscous B_m. The no-load current (Table A.4: 0.422 A at
+// 16500 rpm) also gives a Coulomb part, k_t 0.422 A - B_m w_0 = 0.01165 - 0.00605 =
+// 0.0056 N m; it is a parameter, 0 by default because the thesis' model and its
+// calibration have none (docs/ARCHITECTURE.md section 5). Its sign is smoothed over a band
+// of motor speed with the algebraic sigmoid the gearbox uses, so the right-hand side stays
+// smooth through standstill; the smoothed torque always opposes the motion.
 #pragma once
 
 #include <algorithm>
@@ -41,6 +48,8 @@ struct MotorConstants {
   double torque_constant_nm_a = 0;
   double damping_nm_s_rad = 0;
   double inverse_inertia_kg_m2 = 0;  // 1 / J_m, in 1/(kg m^2)
+  double coulomb_friction_nm = 0;
+  double inverse_coulomb_band_s_rad = 0;  // 1 / coulomb_friction_band_rad_s
   // units_per_leg * min(unit peak power, V * unit peak current)
   double leg_supply_power_limit_w = 0;
   // leg_supply_power_limit_w / V: legs whose currents sum to at most this in magnitude draw
@@ -58,6 +67,8 @@ inline MotorConstants MakeMotorConstants(const MotorParameters& m, const SupplyP
           m.torque_constant_nm_a,
           m.damping_nm_s_rad,
           1.0 / m.inertia_kg_m2,
+          m.coulomb_friction_nm,
+          1.0 / m.coulomb_friction_band_rad_s,
           leg_limit_w,
           leg_limit_w / s.voltage_v};
 }
@@ -127,12 +138,22 @@ inline double LegSupplyScale(const MotorConstants& m, const std::array<double, 2
   return s;
 }
 
-/// Motor acceleration (Eq. 2.13): J_m theta_m'' = k_t i_a - B_m theta_m' - tau_gearbox.
+/// The motor's Coulomb friction torque, smoothed: tau_c u with u = x / sqrt(1 + x^2),
+/// x = motor rate / band (odd, |u| < 1, within 0.5 % of 1 beyond ten bands).
+inline double MotorFrictionTorque(const MotorConstants& m, double motor_rate_rad_s) {
+  const double x = motor_rate_rad_s * m.inverse_coulomb_band_s_rad;
+  return m.coulomb_friction_nm * x / std::sqrt(1.0 + x * x);
+}
+
+/// Motor acceleration (Eq. 2.13 with the Coulomb friction):
+/// J_m theta_m'' = k_t i_a - B_m theta_m' - tau_c u(theta_m') - tau_gearbox.
+/// Without friction (the default) the expression is Eq. 2.13's alone.
 inline double MotorAcceleration(const MotorConstants& m, double armature_current_a,
                                 double motor_rate_rad_s, double gearbox_input_torque_nm) {
-  return (m.torque_constant_nm_a * armature_current_a - m.damping_nm_s_rad * motor_rate_rad_s -
-          gearbox_input_torque_nm) *
-         m.inverse_inertia_kg_m2;
+  const double drive_nm = m.torque_constant_nm_a * armature_current_a -
+                          m.damping_nm_s_rad * motor_rate_rad_s - gearbox_input_torque_nm;
+  if (m.coulomb_friction_nm == 0.0) return drive_nm * m.inverse_inertia_kg_m2;
+  return (drive_nm - MotorFrictionTorque(m, motor_rate_rad_s)) * m.inverse_inertia_kg_m2;
 }
 
 inline double ArmatureCurrent(const MotorParameters& m, const SupplyParameters& s,

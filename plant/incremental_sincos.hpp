@@ -1,8 +1,8 @@
 // Sine and cosine of joint angles that move little between evaluations.
 //
 // The integrator evaluates the plant at angles that differ from one evaluation to the next
-// by at most a few hundredths of a radian; six libm sincos calls were a twelfth of the
-// default integrator's instructions. An anchor keeps the exact sine and cosine of one
+// by at most a few hundredths of a radian, and six libm sincos calls per evaluation are a
+// large share of its cost (docs/PERFORMANCE.md). An anchor keeps the exact sine and cosine of one
 // angle; a nearby angle a = anchor + d uses the angle-sum identities with sin d and cos d
 // from their Taylor series (truncation below 1e-20 for |d| <= kMaxStepRad). The anchor
 // moves only when an angle leaves that range, and then to an exact libm evaluation, so

@@ -52,11 +52,10 @@ struct IntegratorSettings {
   double root_time_tolerance_s = 1e-10;
   // Restart at a root from a step integrated again to the root's time instead of from the
   // dense output there. The dense output's error (O(h^5) for Dormand-Prince's quartic
-  // interpolant) otherwise enters the state at every event: for the reference that was the
-  // largest part of its energy error with dissipation off (1.2e-5 J over 30 s of bouncing,
-  // 2.5e-7 J re-stepped). It costs a step per event, and for RK4 at a fixed 1 ms the short
-  // re-step lands the events differently without making the hop more accurate, so only
-  // the reference does it.
+  // interpolant) otherwise enters the state at every event and dominates the reference's
+  // energy error with dissipation off (figures in docs/PERFORMANCE.md). It costs a step per
+  // event, and for RK4 at a fixed 1 ms the short re-step lands the events differently without
+  // making the hop more accurate, so only the reference does it.
   bool restep_to_roots = false;
   int max_order = 5;  // CVODE
 };

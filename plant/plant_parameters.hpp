@@ -69,11 +69,13 @@ struct UseaParameters {
 };
 
 struct MotorParameters {
-  double torque_constant_nm_a = 0;       // k_τm, Table A.4
-  double back_emf_constant_v_s_rad = 0;  // k_b, Table A.4
-  double winding_resistance_ohm = 0;     // R, Table A.4
-  double inertia_kg_m2 = 0;              // J_m rotor + gearbox, motor side, Table A.4
-  double damping_nm_s_rad = 0;           // B_m, Table A.4 (Eq. A.2)
+  double torque_constant_nm_a = 0;         // k_τm, Table A.4
+  double back_emf_constant_v_s_rad = 0;    // k_b, Table A.4
+  double winding_resistance_ohm = 0;       // R, Table A.4
+  double inertia_kg_m2 = 0;                // J_m rotor + gearbox, motor side, Table A.4
+  double damping_nm_s_rad = 0;             // B_m, Table A.4 (Eq. A.2)
+  double coulomb_friction_nm = 0;          // choice: from the no-load current, Table A.4 (docs)
+  double coulomb_friction_band_rad_s = 0;  // choice: smoothing of its sign, motor side
 };
 
 struct GearboxParameters {
@@ -224,6 +226,9 @@ void VisitParameters(PlantParameters& p, Visitor& v) {
   v.Scalar("motor.winding_resistance_ohm", M.winding_resistance_ohm, Range{1e-3, 1e3}, "A.4");
   v.Scalar("motor.inertia_kg_m2", M.inertia_kg_m2, Range{1e-9, 1.0}, "A.4");
   v.Scalar("motor.damping_nm_s_rad", M.damping_nm_s_rad, Range{0.0, 1.0}, "A.4");
+  v.Scalar("motor.coulomb_friction_nm", M.coulomb_friction_nm, Range{0.0, 1.0}, "choice");
+  v.Scalar("motor.coulomb_friction_band_rad_s", M.coulomb_friction_band_rad_s, Range{1e-6, 1e3},
+           "choice");
 
   auto& G = p.gearbox;
   v.Scalar("gearbox.ratio", G.ratio, Range{1.0, 1e4}, "A.5");

@@ -81,6 +81,9 @@ motor:                                  # Maxon Powermax EC-30, Table A.4
   winding_resistance_ohm: 0.386         # R
   inertia_kg_m2: 4.73e-6                # J_m, rotor + gearbox, motor side
   damping_nm_s_rad: 3.5e-6              # B_m (Eq. A.2)
+  coulomb_friction_nm: 0.0              # choice: the no-load current's Coulomb part would be
+                                        #   0.0056 (docs/ARCHITECTURE.md); 0 as in Eq. 2.13
+  coulomb_friction_band_rad_s: 1.0      # choice: smoothing of the friction's sign
 
 gearbox:
   ratio: 126.0                          # n_m, Table A.5

@@ -22,6 +22,7 @@ set(KURMET_PLANT_FAST_TESTS
   hop_events_test.cpp
   incremental_sincos_test.cpp
   joint_limits_test.cpp
+  motor_friction_test.cpp
   rigid_body_test.cpp
   root_locator_test.cpp
   sensors_test.cpp
