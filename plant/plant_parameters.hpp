@@ -69,11 +69,13 @@ struct UseaParameters {
 };
 
 struct MotorParameters {
-  double torque_constant_nm_a = 0;       // k_τm, Table A.4
-  double back_emf_constant_v_s_rad = 0;  // k_b, Table A.4
-  double winding_resistance_ohm = 0;     // R, Table A.4
-  double inertia_kg_m2 = 0;              // J_m rotor + gearbox, motor side, Table A.4
-  double damping_nm_s_rad = 0;           // B_m, Table A.4 (Eq. A.2)
+  double torque_constant_nm_a = 0;         // k_τm, Table A.4
+  double back_emf_constant_v_s_rad = 0;    // k_b, Table A.4
+  double winding_resistance_ohm = 0;       // R, Table A.4
+  double inertia_kg_m2 = 0;                // J_m rotor + gearbox, motor side, Table A.4
+  double damping_nm_s_rad = 0;             // B_m, Table A.4 (Eq. A.2)
+  double coulomb_friction_nm = 0;          // choice: from the no-load current, Table A.4 (docs)
+  double coulomb_friction_band_rad_s = 0;  // choice: smoothing of its sign, motor side
 };
 
 struct GearboxParameters {
@@ -89,8 +91,13 @@ struct AmplifierParameters {
   double peak_duration_s = 0;       // Table A.8 "max. duration 2 s"
 };
 
+/// The DC supply (Table A.9): TDK-Lambda SWS600L-48 units, six in two arrays of three, each
+/// array powering one leg's two amplifiers.
 struct SupplyParameters {
-  double voltage_v = 0;  // V_max, Table A.9
+  double voltage_v = 0;            // V_max, the output voltage
+  double unit_peak_current_a = 0;  // peak output current of one unit
+  double unit_peak_power_w = 0;    // peak output power of one unit
+  int units_per_leg = 0;           // units in parallel on one leg's amplifiers
 };
 
 struct PositionLoopParameters {
@@ -219,6 +226,9 @@ void VisitParameters(PlantParameters& p, Visitor& v) {
   v.Scalar("motor.winding_resistance_ohm", M.winding_resistance_ohm, Range{1e-3, 1e3}, "A.4");
   v.Scalar("motor.inertia_kg_m2", M.inertia_kg_m2, Range{1e-9, 1.0}, "A.4");
   v.Scalar("motor.damping_nm_s_rad", M.damping_nm_s_rad, Range{0.0, 1.0}, "A.4");
+  v.Scalar("motor.coulomb_friction_nm", M.coulomb_friction_nm, Range{0.0, 1.0}, "choice");
+  v.Scalar("motor.coulomb_friction_band_rad_s", M.coulomb_friction_band_rad_s, Range{1e-6, 1e3},
+           "choice");
 
   auto& G = p.gearbox;
   v.Scalar("gearbox.ratio", G.ratio, Range{1.0, 1e4}, "A.5");
@@ -231,7 +241,11 @@ void VisitParameters(PlantParameters& p, Visitor& v) {
   v.Scalar("amplifier.peak_current_a", A.peak_current_a, Range{0.1, 1000.0}, "A.8");
   v.Scalar("amplifier.continuous_current_a", A.continuous_current_a, Range{0.1, 1000.0}, "A.8");
   v.Scalar("amplifier.peak_duration_s", A.peak_duration_s, Range{0.0, 3600.0}, "A.8");
-  v.Scalar("supply.voltage_v", p.supply.voltage_v, Range{1.0, 1000.0}, "A.9");
+  auto& Su = p.supply;
+  v.Scalar("supply.voltage_v", Su.voltage_v, Range{1.0, 1000.0}, "A.9");
+  v.Scalar("supply.unit_peak_current_a", Su.unit_peak_current_a, Range{0.1, 1e4}, "A.9");
+  v.Scalar("supply.unit_peak_power_w", Su.unit_peak_power_w, Range{1.0, 1e6}, "A.9");
+  v.Integer("supply.units_per_leg", Su.units_per_leg, Range{1, 100}, "A.9");
 
   auto& P = p.position_loop;
   v.Scalar("position_loop.servo_period_s", P.servo_period_s, Range{1e-5, 0.1}, "App. B");

@@ -22,11 +22,13 @@ set(KURMET_PLANT_FAST_TESTS
   ground_contact_test.cpp
   incremental_sincos_test.cpp
   joint_limits_test.cpp
+  motor_friction_test.cpp
   rigid_body_test.cpp
   root_locator_test.cpp
   sensors_test.cpp
   servo_test.cpp
   stance_test.cpp
+  supply_limit_test.cpp
   usea_test.cpp
 )
 
