@@ -58,7 +58,8 @@ double LowestFootPointHeight(const PlantModel& model, const StartPose& pose) {
   Kinematics kin;
   CalcKinematics(model, held.state, kin);
   double lowest = kin.p_W_point[0].z();
-  for (int c = 1; c < model.num_contact_points; ++c) lowest = std::min(lowest, kin.p_W_point[c].z());
+  for (int c = 1; c < model.num_contact_points; ++c)
+    lowest = std::min(lowest, kin.p_W_point[c].z());
   return lowest;
 }
 

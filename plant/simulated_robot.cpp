@@ -12,8 +12,8 @@ SimulatedRobot::SimulatedRobot(std::shared_ptr<const PlantModel> model,
                                const StateVector& initial_state, const HybridState& initial_hybrid)
     : model_(std::move(model)),
       integrator_(integrator),
-      simulator_(std::make_unique<PlantSimulator>(model_, integrator_, initial_state,
-                                                  initial_hybrid)) {}
+      simulator_(
+          std::make_unique<PlantSimulator>(model_, integrator_, initial_state, initial_hybrid)) {}
 
 SimulatedRobot::SimulatedRobot(std::shared_ptr<const PlantModel> model,
                                const IntegratorSettings& integrator)

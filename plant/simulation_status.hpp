@@ -8,10 +8,10 @@ namespace kurmet::plant {
 
 struct SimulationStatus {
   enum class Reason {
-    kReachedEnd,       // the tick (or interval) was integrated to its end
-    kSolverFailed,     // the integrator reported an error (message says which)
-    kNonFiniteState,   // the state became NaN or infinite
-    kChattering,       // too many located events in one servo interval (Zeno)
+    kReachedEnd,      // the tick (or interval) was integrated to its end
+    kSolverFailed,    // the integrator reported an error (message says which)
+    kNonFiniteState,  // the state became NaN or infinite
+    kChattering,      // too many located events in one servo interval (Zeno)
   };
   Reason reason = Reason::kReachedEnd;
   double t_s = 0;       // time reached (s)

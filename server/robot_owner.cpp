@@ -237,8 +237,9 @@ void RobotOwner::RunSequence(const std::shared_ptr<SequenceJob>& job) {
       const bool robot = run.end == control::RunResult::End::kRobotFault;
       outcome.error = ServiceError{grpc::StatusCode::INTERNAL,
                                    robot ? reason::kRobotFault : reason::kControllerFault,
-                                   std::string(robot ? "the robot faulted: " : "the controller "
-                                                                              "faulted: ") +
+                                   std::string(robot ? "the robot faulted: "
+                                                     : "the controller "
+                                                       "faulted: ") +
                                        run.message + "; motors holding",
                                    {{"operation", name}, {"fault", run.message}}};
       v1::Fault record;

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "server/sequence_proto.hpp"
 #include "server/call_end.hpp"
 #include "server/request_log.hpp"
+#include "server/sequence_proto.hpp"
 #include "server/status_details.hpp"
 #include "server/telemetry_proto.hpp"
 

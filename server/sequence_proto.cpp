@@ -31,7 +31,8 @@ std::optional<ServiceError> SpecFromProto(const v1::SequenceSpec& proto, ParsedS
       proto, proto.GetDescriptor()->FindOneofByName(kKindOneof));
   if (!set) {
     std::string kinds;
-    for (const auto& kind : control::SequenceKinds()) kinds += (kinds.empty() ? "" : ", ") + std::string(kind.name);
+    for (const auto& kind : control::SequenceKinds())
+      kinds += (kinds.empty() ? "" : ", ") + std::string(kind.name);
     return InvalidField("spec", reason::kFieldOutOfRange,
                         "no sequence kind is set; set one of: " + kinds);
   }
@@ -57,7 +58,8 @@ std::optional<ServiceError> SpecFromProto(const v1::SequenceSpec& proto, ParsedS
 
 void SpecToProto(const control::SequenceKind& kind, control::SequenceSpec& spec,
                  v1::SequenceSpec* proto) {
-  Message* message = proto->GetReflection()->MutableMessage(proto, KindField(proto->GetDescriptor(), kind));
+  Message* message =
+      proto->GetReflection()->MutableMessage(proto, KindField(proto->GetDescriptor(), kind));
   const auto* fields = message->GetReflection();
   for (const control::SpecField& field : spec.Fields()) {
     const FieldDescriptor* f = message->GetDescriptor()->FindFieldByName(field.name);
@@ -79,9 +81,8 @@ v1::SequenceResult ResultToProto(const control::SequenceKind& kind, const contro
   Message* message =
       result.GetReflection()->MutableMessage(&result, KindField(result.GetDescriptor(), kind));
   for (const control::ResultField& field : controller.Result()) {
-    message->GetReflection()->SetDouble(message,
-                                        message->GetDescriptor()->FindFieldByName(field.name),
-                                        field.value);
+    message->GetReflection()->SetDouble(
+        message, message->GetDescriptor()->FindFieldByName(field.name), field.value);
   }
   return result;
 }
@@ -130,8 +131,8 @@ std::vector<std::string> CheckKindsAgainstProto() {
     const FieldDescriptor* spec_field = KindField(spec_message, kind);
     const FieldDescriptor* result_field = KindField(result_message, kind);
     if (!spec_field || !spec_field->message_type() || !spec_field->containing_oneof()) {
-      problems.push_back("kurmet.v1.SequenceSpec has no message field '" +
-                         std::string(kind.name) + "' in its oneof kind");
+      problems.push_back("kurmet.v1.SequenceSpec has no message field '" + std::string(kind.name) +
+                         "' in its oneof kind");
       continue;
     }
     if (!result_field || !result_field->message_type() || !result_field->containing_oneof()) {
@@ -166,8 +167,8 @@ std::vector<std::string> CheckKindsAgainstProto() {
       result_names.insert(field.name);
       const FieldDescriptor* f = result_field->message_type()->FindFieldByName(field.name);
       if (!f || f->cpp_type() != FieldDescriptor::CPPTYPE_DOUBLE || f->is_repeated()) {
-        problems.push_back(result_field->message_type()->full_name() +
-                           " lacks the double field " + field.name);
+        problems.push_back(result_field->message_type()->full_name() + " lacks the double field " +
+                           field.name);
       }
     }
     for (int i = 0; i < result_field->message_type()->field_count(); ++i) {

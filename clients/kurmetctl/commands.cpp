@@ -96,8 +96,7 @@ int RunStatus(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions
     j["current_sequence"] = nullptr;
     if (status.has_current_sequence()) {
       const auto& s = status.current_sequence();
-      j["current_sequence"] = {
-          {"operation", s.operation()}, {"kind", s.kind()}, {"t_s", s.t_s()}};
+      j["current_sequence"] = {{"operation", s.operation()}, {"kind", s.kind()}, {"t_s", s.t_s()}};
     }
     j["last_fault"] = nullptr;
     if (status.has_last_fault()) {
@@ -116,8 +115,8 @@ int RunStatus(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions
   std::cout << "motion state: " << StateName(status.motion_state()) << "\n";
   if (status.has_current_sequence()) {
     const auto& s = status.current_sequence();
-    std::cout << "sequence:     " << s.operation() << " (" << s.kind()
-              << ") at t = " << std::fixed << std::setprecision(3) << s.t_s() << " s\n";
+    std::cout << "sequence:     " << s.operation() << " (" << s.kind() << ") at t = " << std::fixed
+              << std::setprecision(3) << s.t_s() << " s\n";
   }
   if (status.has_last_fault()) {
     const auto& f = status.last_fault();

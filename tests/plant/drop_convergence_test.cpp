@@ -64,8 +64,7 @@ TofErrors DropTofErrors(const std::shared_ptr<const PlantModel>& model) {
   const DropResult e1 = Drop(model, Euler(1e-4));
   const DropResult e05 = Drop(model, Euler(0.5e-4));
   const DropResult def = Drop(model, NamedIntegrator("default"));
-  for (const DropResult* r : {&ref, &e1, &e05, &def})
-    EXPECT_TRUE(r->ok) << r->message;
+  for (const DropResult* r : {&ref, &e1, &e05, &def}) EXPECT_TRUE(r->ok) << r->message;
   const auto tof_ref = FirstTof(ref), tof_e1 = FirstTof(e1), tof_e05 = FirstTof(e05),
              tof_def = FirstTof(def);
   EXPECT_TRUE(tof_ref && tof_e1 && tof_e05 && tof_def)

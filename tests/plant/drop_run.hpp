@@ -20,11 +20,11 @@ struct TrueDrop {
   IntegratorStats integrator_stats;
 };
 
-inline TrueDrop RunTrueDrop(std::shared_ptr<const PlantModel> model,
-                            const control::DropSpec& spec, const IntegratorSettings& integrator) {
+inline TrueDrop RunTrueDrop(std::shared_ptr<const PlantModel> model, const control::DropSpec& spec,
+                            const IntegratorSettings& integrator) {
   control::DropController controller(spec);
-  const control::SimulatedRun r = control::RunOnSimulatedRobot(std::move(model), integrator,
-                                                               controller);
+  const control::SimulatedRun r =
+      control::RunOnSimulatedRobot(std::move(model), integrator, controller);
   return TrueDrop{r.run.end == control::RunResult::End::kCompleted, r.run.message, r.true_events,
                   r.true_torso_height_m, r.integrator_stats};
 }

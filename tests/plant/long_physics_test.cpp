@@ -78,8 +78,8 @@ TEST(LongEnergyConservation, LockedLegsBounceForThirtySeconds) {
 
 TEST(LongEnergyConservation, WholeRobotForTenSeconds) {
   const auto model = LoadModel(NoDissipation());
-  const HeldPose pose =
-      MakeHeldPose(*model, StartPose{0.56, -10 * std::numbers::pi / 180, 10 * std::numbers::pi / 180});
+  const HeldPose pose = MakeHeldPose(
+      *model, StartPose{0.56, -10 * std::numbers::pi / 180, 10 * std::numbers::pi / 180});
   PlantSimulator sim(model, NamedIntegrator("reference"), pose.state, InitialHybridState(*model));
   const double E0 = sim.Energy().total_j();
   double drift = 0;

@@ -11,7 +11,7 @@
 #include <cmath>
 
 #include "plant/dc_motor.hpp"
-#include "plant/drop_test.hpp"
+#include "plant/held_pose.hpp"
 #include "plant/plant_dynamics.hpp"
 #include "plant/plant_simulator.hpp"
 #include "tests/plant/plant_test_support.hpp"
@@ -207,7 +207,7 @@ TEST_F(SupplyLimitTest, TheSimulatorAppliesItToTheMotorsOfTheLegDrivenHard) {
 TEST_F(SupplyLimitTest, TheDropStaysFarBelowIt) {
   // The drop of Sec. 2.5.2 with the motors holding: the servo's currents at low speed draw
   // a few tens of watts per leg at most.
-  const HeldPose pose = MakeHeldPose(*model, 0.60, -10 * M_PI / 180, 10 * M_PI / 180);
+  const HeldPose pose = MakeHeldPose(*model, StartPose{0.60, -10 * M_PI / 180, 10 * M_PI / 180});
   PlantSimulator sim(model, NamedIntegrator("default"), pose.state, InitialHybridState(*model));
   double peak_w = 0;
   for (int k = 0; k < 3000; ++k) {

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <thread>
 
-#include "google/rpc/error_info.pb.h"
 #include "control/drop.hpp"
+#include "google/rpc/error_info.pb.h"
 #include "plant/plant_config.hpp"
 #include "server/call_end.hpp"
 #include "server/operations.hpp"
@@ -196,8 +196,8 @@ TEST(RobotOwner, StartReturnsTheOperationAsAcceptedWhateverTheControlThreadDoesN
       plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
   OperationStore store({});
   TelemetryHub hub;
-  RobotOwner owner(std::make_unique<SimRobotBackend>(model, plant::NamedIntegrator("default")),
-                   hub, store, RobotOwnerOptions{});
+  RobotOwner owner(std::make_unique<SimRobotBackend>(model, plant::NamedIntegrator("default")), hub,
+                   store, RobotOwnerOptions{});
   auto job = std::make_shared<SequenceJob>();
   job->operation = store.NewName("drop");
   job->kind = control::FindSequenceKind("drop");
