@@ -10,8 +10,9 @@
 //    (K_s) in the USEA, and the ground normal contact spring constant has little effect": the
 //    stance bounce about that equilibrium against the hand's linearised model;
 //  - "decreasing the ground friction coefficients will increase the TOF height".
-// The simulator is driven tick by tick here (PlantSimulator::Tick with the held setpoints); the
-// events the tests need are detected by the small helpers below.
+// The held pose, the settled stance and the bounce drive the simulator tick by tick
+// (PlantSimulator::Tick with the held setpoints); the friction checks run the drop through the
+// one runner and take its flights from the ground truth's events.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "drop_run.hpp"
 #include "plant/held_pose.hpp"
 #include "plant/plant_simulator.hpp"
 #include "plant_test_support.hpp"
@@ -92,8 +94,6 @@ constexpr long kBounceTicks = 3000;  // ~6 periods
 // four times the default integrator's TOF accuracy (0.5 mm, drop_convergence_test.cpp) and
 // twenty times the TOF's scatter under friction.
 constexpr double kMinTofStep_m = 2e-3;
-// A flight must last this long to count: a real flight phase, not a foot point grazing.
-constexpr double kMinFlight_s = 5e-3;
 
 // Sliding feet (FeetSlideThroughTheStanceAgainstKineticFriction). A foot counts as loaded above
 // 20 N (a quarter of its share of the weight): below, it is touching down or lifting off.
@@ -349,51 +349,27 @@ TEST(DropPhysics, StanceBounceFrequencyIsSetByTheUseaSprings) {
   EXPECT_NEAR(ground_ratio, 1.0, 0.02) << "f(K_g,n / 2) / f(K_g,n)";
 }
 
-/// The flights of a drop after its first touchdown, each with its TOF height (the apex of the
-/// torso height, interpolated by the parabola through the three ticks around it).
+/// The flights of a drop after its first touchdown, each with its TOF height: the drop run
+/// through the one runner, its TOF events detected from the ground truth (one per flight, the
+/// apex of the true torso height).
 struct DropFlights {
   std::vector<double> tof_height_m;
 };
 
 DropFlights RunDropFlights(const std::shared_ptr<const PlantModel>& model, double duration_s) {
-  const HeldPose pose = MakeHeldPose(*model, StartPose{kDropHeight_m, kThigh_rad, kShank_rad});
-  PlantSimulator sim(model, NamedIntegrator("default"), pose.state, InitialHybridState(*model));
-  const double dt = model->parameters.integration.control_period_s;
-  const auto on_ground = [&] {
-    for (const auto& c : sim.hybrid().contact) {
-      if (c.mode != ContactMode::kAir) return true;
-    }
-    return false;
-  };
-  const auto height = [&] { return TorsoHeight(*model, sim.state()[kBoomElevation]); };
+  control::DropSpec spec;
+  spec.torso_height_m = kDropHeight_m;
+  spec.thigh_deg = kThigh_rad * 180.0 / std::numbers::pi;
+  spec.shank_deg = kShank_rad * 180.0 / std::numbers::pi;
+  spec.duration_s = duration_s;
+  const test::TrueDrop drop = test::RunTrueDrop(model, spec, NamedIntegrator("default"));
+  EXPECT_TRUE(drop.ok) << drop.message;
   DropFlights flights;
-  bool touched = false, flying = false;
-  double lift_off_s = 0, apex = NAN, h_prev2 = NAN, h_prev = NAN;
-  for (long k = 0; k < std::lround(duration_s / dt); ++k) {
-    const SimulationStatus status = sim.Tick(pose.motor_setpoints_rad);
-    EXPECT_TRUE(status.ok()) << status.message;
-    if (!status.ok()) break;
-    const bool ground = on_ground();
-    const double h = height();
-    if (ground) {
-      if (flying && sim.time_s() - lift_off_s >= kMinFlight_s && !std::isnan(apex)) {
-        flights.tof_height_m.push_back(apex);
-      }
-      touched = true;
-      flying = false;
-    } else if (touched && !flying) {
-      flying = true;
-      lift_off_s = sim.time_s();
-      apex = NAN;
-      h_prev2 = h_prev = NAN;
-    }
-    if (flying) {
-      if (std::isnan(apex) && h_prev > h_prev2 && h_prev >= h) {
-        const double a = 0.5 * (h_prev2 + h) - h_prev, b = 0.5 * (h - h_prev2);
-        apex = h_prev - b * b / (4.0 * a);
-      }
-      h_prev2 = h_prev;
-      h_prev = h;
+  bool touched = false;
+  for (const control::HopEvent& e : drop.events) {
+    touched |= e.kind == control::HopEvent::Kind::kTouchdown;
+    if (touched && e.kind == control::HopEvent::Kind::kTof) {
+      flights.tof_height_m.push_back(e.torso_height_m);
     }
   }
   return flights;
