@@ -106,14 +106,16 @@ inline double LegSupplyPower(const MotorConstants& m, const std::array<double, 2
 inline double LegSupplyScale(const MotorConstants& m, const std::array<double, 2>& current_a,
                              const std::array<double, 2>& motor_rate_rad_s) {
   const double limit_w = m.leg_supply_power_limit_w;
-  if (LegSupplyPower(m, current_a, motor_rate_rad_s) <= limit_w) return 1.0;
   std::array<double, 2> a{}, b{};  // the draw of motor k at s is s (a_k s + b_k)
   std::array<bool, 2> drawing{};
+  double draw_w = 0;  // LegSupplyPower, from the same terms
   for (int k = 0; k < 2; ++k) {
     a[k] = current_a[k] * current_a[k] * m.resistance_ohm;
     b[k] = current_a[k] * m.back_emf_constant_v_s_rad * motor_rate_rad_s[k];
     drawing[k] = a[k] + b[k] > 0.0;
+    if (drawing[k]) draw_w += a[k] + b[k];
   }
+  if (draw_w <= limit_w) return 1.0;
   double s = 1.0;
   for (int round = 0; round < 2; ++round) {
     double A = 0, B = 0;
