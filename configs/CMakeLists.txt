@@ -1,11 +1,12 @@
-# configs: the configuration files (every *.yaml under configs/). Programs find them at run
+# configs: the configuration files (every *.yaml and *.json under configs/). Programs find them at run
 # time in <directory of the program>/../share/kurmet/configs (plant/config_location.hpp), so
 # the build tree mirrors the install layout: build/bin/ and build/share/kurmet/configs/,
 # where each file is copied again whenever it changes. No path is compiled into a program.
 set(KURMET_BUILD_CONFIG_DIR ${CMAKE_BINARY_DIR}/share/kurmet/configs)
 set(KURMET_BUILD_CONFIG_DIR ${KURMET_BUILD_CONFIG_DIR} PARENT_SCOPE)
 
-file(GLOB_RECURSE config_files CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *.yaml)
+file(GLOB_RECURSE config_files CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *.yaml
+     *.json)
 
 # A config removed from the source tree goes from the build tree too (at the re-configure
 # that the glob triggers), so that build/ and an install never carry one that is gone: any

@@ -15,6 +15,7 @@ add_library(kurmet_plant
   root_locator.cpp
   sensors.cpp
   simulated_robot.cpp
+  yaml_fields.cpp
 )
 target_include_directories(kurmet_plant PUBLIC ${PROJECT_SOURCE_DIR})
 # Every program and test finds its configs in build/share/kurmet/configs (configs/).

@@ -12,6 +12,7 @@
 
 #include "plant/config_location.hpp"
 #include "plant/rigid_body_inertia.hpp"
+#include "plant/yaml_fields.hpp"
 
 namespace kurmet::plant {
 namespace {
@@ -21,122 +22,6 @@ std::string JoinLines(const std::vector<std::string>& lines) {
   for (const auto& l : lines) out += "\n  " + l;
   return out;
 }
-
-std::string RangeText(const Range& r) {
-  std::ostringstream s;
-  s << "[" << r.min << ", " << r.max << "]";
-  return s.str();
-}
-
-/// Flattens nested YAML maps into dotted keys; sequences and scalars are leaves.
-void Flatten(const YAML::Node& node, const std::string& prefix,
-             std::map<std::string, YAML::Node>& out, std::vector<std::string>& problems) {
-  if (node.IsMap()) {
-    for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      Flatten(kv.second, prefix.empty() ? key : prefix + "." + key, out, problems);
-    }
-    return;
-  }
-  if (prefix.empty()) {
-    problems.push_back("the document must be a YAML mapping of parameter groups");
-    return;
-  }
-  out[prefix] = node;
-}
-
-/// Reads each visited parameter from the flat key map and records what it used.
-class Reader {
- public:
-  Reader(const std::map<std::string, YAML::Node>& values, std::vector<std::string>& problems)
-      : values_(values), problems_(problems) {}
-
-  void Scalar(const std::string& key, double& out, Range range, const char*) {
-    const YAML::Node* node = Find(key);
-    if (node == nullptr) return;
-    double v = 0;
-    if (!node->IsScalar() || !YAML::convert<double>::decode(*node, v)) {
-      problems_.push_back(key + ": expected a number, allowed range " + RangeText(range));
-      bad_.insert(key);
-      return;
-    }
-    CheckRange(key, v, range);
-    out = v;
-  }
-
-  void Integer(const std::string& key, int& out, Range range, const char*) {
-    const YAML::Node* node = Find(key);
-    if (node == nullptr) return;
-    int v = 0;
-    if (!node->IsScalar() || !YAML::convert<int>::decode(*node, v)) {
-      problems_.push_back(key + ": expected an integer, allowed range " + RangeText(range));
-      bad_.insert(key);
-      return;
-    }
-    CheckRange(key, v, range);
-    out = v;
-  }
-
-  void Vector(const std::string& key, Vec3Param& out, Range range, const char*) {
-    const YAML::Node* node = Find(key);
-    if (node == nullptr) return;
-    if (!node->IsSequence() || node->size() != 3) {
-      problems_.push_back(key + ": expected a sequence of 3 numbers [x, y, z], each in " +
-                          RangeText(range));
-      bad_.insert(key);
-      return;
-    }
-    for (std::size_t i = 0; i < 3; ++i) {
-      double v = 0;
-      if (!(*node)[i].IsScalar() || !YAML::convert<double>::decode((*node)[i], v)) {
-        problems_.push_back(key + "[" + std::to_string(i) + "]: expected a number in " +
-                            RangeText(range));
-        bad_.insert(key);
-        return;
-      }
-      CheckRange(key + "[" + std::to_string(i) + "]", v, range);
-      out[i] = v;
-    }
-  }
-
-  const std::set<std::string>& used() const { return used_; }
-  /// Keys that are missing or could not be read as valid values.
-  const std::set<std::string>& bad() const { return bad_; }
-
- private:
-  const YAML::Node* Find(const std::string& key) {
-    used_.insert(key);
-    const auto it = values_.find(key);
-    if (it == values_.end()) {
-      problems_.push_back(key + ": missing");
-      bad_.insert(key);
-      return nullptr;
-    }
-    return &it->second;
-  }
-
-  void CheckRange(const std::string& key, double v, Range range) {
-    if (!std::isfinite(v) || v < range.min || v > range.max) {
-      bad_.insert(key.substr(0, key.find('[')));
-      std::ostringstream s;
-      s << key << ": " << v << " is outside the allowed range " << RangeText(range);
-      problems_.push_back(s.str());
-    }
-  }
-
-  const std::map<std::string, YAML::Node>& values_;
-  std::vector<std::string>& problems_;
-  std::set<std::string> used_;
-  std::set<std::string> bad_;
-};
-
-/// Collects the set of known keys without reading anything.
-struct KeyLister {
-  std::set<std::string> keys;
-  void Scalar(const std::string& k, double&, Range, const char*) { keys.insert(k); }
-  void Integer(const std::string& k, int&, Range, const char*) { keys.insert(k); }
-  void Vector(const std::string& k, Vec3Param&, Range, const char*) { keys.insert(k); }
-};
 
 /// inertia_key and com_key are the config keys the tensor and the centre of mass come from.
 void CheckLink(const std::string& inertia_key, const std::string& com_key, double mass,
@@ -233,46 +118,19 @@ std::vector<std::string> CheckPlantParameters(
 
 PlantParameters ParsePlantParameters(const std::string& yaml_text, const std::string& source_name,
                                      const std::vector<std::string>& overrides) {
-  std::vector<std::string> problems;
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     throw ConfigError({source_name + ": not valid YAML: " + e.what()});
   }
-  std::map<std::string, YAML::Node> flat;
-  Flatten(root, "", flat, problems);
-
+  std::vector<std::string> problems;
   PlantParameters params;
-  KeyLister lister;
-  VisitParameters(params, lister);
-
-  for (const auto& o : overrides) {
-    const auto eq = o.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      problems.push_back("--plant-set " + o + ": expected dotted.key=value");
-      continue;
-    }
-    const std::string key = o.substr(0, eq);
-    if (!lister.keys.contains(key)) {
-      problems.push_back("--plant-set " + key + ": unknown key");
-      continue;
-    }
-    try {
-      flat[key] = YAML::Load(o.substr(eq + 1));
-    } catch (const YAML::Exception& e) {
-      problems.push_back("--plant-set " + key + ": value is not valid YAML: " + e.what());
-    }
-  }
-
-  Reader reader(flat, problems);
-  VisitParameters(params, reader);
-  for (const auto& kv : flat) {
-    if (!reader.used().contains(kv.first)) problems.push_back(kv.first + ": unknown key");
-  }
+  const std::set<std::string> bad = ReadFlatYaml(
+      root, overrides, "--plant-set", params,
+      [](PlantParameters& p, auto& visitor) { VisitParameters(p, visitor); }, &problems);
   // Cross-checks run on every combination whose keys were all read validly, so they are
   // reported together with the other problems.
-  const auto& bad = reader.bad();
   auto consistency = CheckPlantParameters(params, [&](std::initializer_list<const char*> keys) {
     for (const char* k : keys) {
       if (bad.contains(k)) return false;

@@ -9,10 +9,11 @@
 #include <array>
 #include <string>
 
+#include "plant/parameter_range.hpp"
+
 namespace kurmet::plant {
 
 /// A 3-vector read from the config as a YAML sequence [x, y, z].
-using Vec3Param = std::array<double, 3>;
 
 /// Inertia about a link frame's origin, in that frame (thesis Table A.3 convention).
 /// The products are P_xy = ∫xy dm etc.; the inertia tensor holds their negatives. The loader
@@ -155,11 +156,6 @@ struct PlantParameters {
   IntegrationParameters integration;
 };
 
-/// Allowed closed range of a scalar parameter.
-struct Range {
-  double min;
-  double max;
-};
 
 /// Calls v.Scalar(key, double&, Range, doc), v.Integer(key, int&, Range, doc),
 /// v.Vector(key, Vec3Param&, Range, doc) for every parameter. Keys are dotted paths.

@@ -35,11 +35,14 @@ struct RobotStatus {
 
 /// Where a sequence starts: the torso held in the air at a height (App. C) with both legs
 /// posed at these link angles (relative to the torso), the motors holding them. The drop of
-/// Sec. 2.5.2 starts so; the robot is let go at the first tick of the sequence.
+/// Sec. 2.5.2 starts so; the robot is let go at the first tick of the sequence. A start with
+/// a horizontal velocity is a top of flight in motion, the start of a training hop (Table 3.4):
+/// only a simulated robot can be prepared so (a robot on its boom is held still by hand).
 struct StartPose {
   double torso_height_m = 0.60;
-  double thigh_rad = 0;  // theta_t, both legs
-  double shank_rad = 0;  // theta_s, both legs
+  double thigh_rad = 0;                // theta_t, both legs
+  double shank_rad = 0;                // theta_s, both legs
+  double horizontal_velocity_m_s = 0;  // of the torso along the boom's circle (Eq. C.2)
 };
 
 class RobotInterface {

@@ -1,0 +1,116 @@
+// The parameters of fuzzy-controlled hopping (configs/control/hopping.yaml): the hopping state
+// machine of Sec. 3.2 (Tables 3.1-3.2), the safety limits it checks every tick, the rate limit
+// of the fuzzy reference (Sec. 4.3), the on-line adaptation gains (Sec. 3.6) and the training
+// settings (Sec. 3.5, Table 3.4). Every value the thesis left open is here with its reason.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace kurmet::control {
+
+/// A value given separately for the thigh and the shank (Table 5.1 does so; hopping uses one).
+struct ThighShank {
+  double thigh = 0;
+  double shank = 0;
+};
+
+/// theta_vl = (v / velocity_scale) * angle_scale * (1 - (h - height_ref) / height_scale),
+/// Table 3.2's heuristic under the reading of docs/CONTROL.md, clamped to +-max_angle.
+struct VirtualLegHeuristic {
+  double angle_scale_rad = 0.12;
+  double velocity_scale_m_s = 0.8;
+  double height_ref_m = 0.58;
+  double height_scale_m = 0.08;
+  double max_angle_rad = 0.3;
+};
+
+/// The hopping state machine (Tables 3.1-3.2); the high jump runs the same machine with the
+/// values of Table 5.1.
+struct StateMachineParameters {
+  // Touchdown link deflections: measured from the commanded virtual leg (hopping, Fig. 3.4)
+  // or from the vertical (the high jump, Table 5.1).
+  bool deflection_from_vertical = false;
+  ThighShank touchdown_deflection_rad{0.26, 0.26};  // theta_defl
+  double pre_touchdown_time_s = 0.080;              // T_pr_td
+  ThighShank hold_time_s{0.060, 0.060};             // T_hd
+  double thrust_time_s = 0.150;                     // T_thr
+  double pre_liftoff_fraction = 0.85;               // p: THRUST ends below p x max deflection
+  double pre_liftoff_angle_rad = 0.09;              // theta_pr_lo
+  // PRE_LO sends the shank motors to factor x theta_pr_lo: 2 in Table 3.1, 1 in the text of
+  // Sec. 3.2.1. Table 3.1's 2 leaves the knee 0.27 rad from the singularity, not 0.18.
+  double pre_liftoff_shank_factor = 2.0;
+  double pre_liftoff_time_s = 0.050;  // T_pr_lo
+  double pre_tof_time_s = 0.200;      // T_pr_tof
+  // PRE_LO ends when every USEA deflection |theta_m / n_m - theta_link| is below this: the
+  // potentiometers resolve 0.005 rad; the link settles on its motor within a few of those.
+  double zero_usea_deflection_rad = 0.03;
+  VirtualLegHeuristic virtual_leg;
+};
+
+/// Limits checked every tick from the host's sensors; a fall ends the sequence.
+struct HopSafetyParameters {
+  // A torso below this is a fall: the lowest bottom of flight of the hopping range is about
+  // 0.42 m (docs/CONTROL.md), and the torso stands at 0.5 m on straight legs.
+  double fall_torso_height_m = 0.35;
+  // A joint this close to its limit (Table A.6) counts as joint-limit contact.
+  double joint_limit_margin_rad = 0.01;
+};
+
+/// How far the fuzzy reference moves toward the desired profile per hop (Sec. 4.3). The
+/// thesis prints 15 cm and 15 cm/s; Delta h_d's membership functions span +-2 cm, so the
+/// height step is the 2 cm the rulebase covers (NOTES.md).
+struct ReferenceParameters {
+  double max_height_step_m = 0.02;
+  double max_velocity_step_m_s = 0.15;
+};
+
+/// On-line adaptation (Eq. 3.7-3.8): the comm output of each active rule moves by
+/// height_gain x certainty x e_h, the diff output by -velocity_gain x certainty x e_v (the
+/// minus: Table 3.4's heuristic lowers theta_thr,diff for a velocity short of the desired).
+struct AdaptationParameters {
+  double height_gain_rad_m = 15.0;     // K1
+  double velocity_gain_rad_m_s = 0.4;  // K2 (the sign is in the update, above)
+};
+
+/// Training of one rule (Table 3.4).
+struct TrainingParameters {
+  double height_tolerance_m = 0.001;     // delta_h
+  double velocity_tolerance_m_s = 0.01;  // delta_v
+  double height_weight_rad_m = 30.0;     // w_h
+  double velocity_weight_rad_m_s = 0.8;  // w_v
+  int max_iterations = 400;              // a rule not trained by then is reported unconverged
+  // The seed of the first rule trained (2422): the thesis' simulation-trained result (Sec. 3.4).
+  double first_rule_comm_motor_rad = 61.8;
+  double first_rule_diff_motor_rad = 7.4;
+};
+
+struct HoppingParameters {
+  StateMachineParameters state_machine;
+  HopSafetyParameters safety;
+  ReferenceParameters reference;
+  AdaptationParameters adaptation;
+  TrainingParameters training;
+  // Membership function centres of h_o, v_o, dh_d, dv_d (Table 3.3), for training a rulebase
+  // (a trained rulebase carries its own).
+  std::array<std::vector<double>, 4> centres = {{{0.54, 0.58, 0.62},
+                                                 {-0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6},
+                                                 {-0.02, 0.0, 0.02},
+                                                 {-0.2, 0.0, 0.2}}};
+};
+
+/// Parses YAML text and applies overrides ("dotted.key=value"). Every problem is reported at
+/// once (plant::ConfigError), each naming the key and its allowed range.
+HoppingParameters ParseHoppingParameters(const std::string& yaml_text,
+                                         const std::string& source_name,
+                                         const std::vector<std::string>& overrides = {});
+HoppingParameters LoadHoppingParameters(const std::filesystem::path& path,
+                                        const std::vector<std::string>& overrides = {});
+
+/// The shipped hopping configuration, relative to the configs directory.
+inline constexpr char kHoppingConfigFile[] = "control/hopping.yaml";
+std::filesystem::path DefaultHoppingConfigPath(const std::filesystem::path& config_dir_flag = {});
+
+}  // namespace kurmet::control

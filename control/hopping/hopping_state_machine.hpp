@@ -1,0 +1,111 @@
+// The hopping state machine of Sec. 3.2 (Fig. 3.1, Table 3.1) as a per-tick function of the
+// host's observation: DROP, PRE_TD, HOLD, THRUST, PRE_LO, PRE_TOF, both legs as one. It only
+// commands motor positions, through cubic-spline trajectories (App. B) that a new command
+// cuts short. The thigh and shank motors share every state except where Table 3.1 splits
+// them: each leaves HOLD after its own hold time (Table 5.1) and THRUST when its own link
+// deflection falls below p % of its maximum. At every TOF the hop just made is reported
+// (its height and velocity, and the safety flags of its ticks); its owner (the fuzzy hop,
+// a training hop, the high jump) gives the thrust of the next hop before that hop's THRUST.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include "control/controller.hpp"
+#include "control/cubic_spline.hpp"
+#include "control/hopping/hopping_parameters.hpp"
+#include "plant/plant_model.hpp"
+
+namespace kurmet::control {
+
+enum class HopState { kDrop, kPreTouchdown, kHold, kThrust, kPreLiftoff, kPreTof };
+const char* HopStateName(HopState state);  // "DROP", "PRE_TD", ... as in Table 3.1
+
+/// Thrust angles of one hop, motor side (Sec. 3.3: theta_thr,t and theta_thr,s).
+struct HopThrust {
+  double thigh_motor_rad = 0;
+  double shank_motor_rad = 0;
+};
+
+/// One hop from TOF to TOF as the host measured it (Sec. 3.1).
+struct HopOutcome {
+  int index = 0;            // 1 for the first hop after the start
+  double tof_t_s = 0;       // the ending TOF
+  double height_m = 0;      // torso height at the ending TOF
+  double velocity_m_s = 0;  // mean horizontal torso velocity from lift-off to that TOF
+  double touchdown_t_s = 0;
+  double liftoff_t_s = 0;
+  HopThrust thrust;                  // what the hop used
+  double virtual_leg_rad = 0;        // its touchdown virtual leg angle
+  double bottom_height_m = 0;        // the lowest torso height of the stance (bottom of flight)
+  double peak_current_a = 0;         // of the PD's current command, the largest over the motors
+  bool current_saturated = false;    // the PD asked for the amplifier's peak or more
+  bool joint_limit_contact = false;  // a joint came within the margin of a Table A.6 limit
+  // At lift-off the shank motor was not back on the safe side of the knee singularity
+  // (Fig. 3.6): the shank motor's link-side position at or behind the thigh motor's.
+  bool shank_unsafe_at_liftoff = false;
+};
+
+struct HopTick {
+  ControlStatus status;                 // kFault: a fall (torso below the configured height)
+  std::optional<HopOutcome> completed;  // set at the tick of a TOF that ends a hop
+};
+
+class HoppingStateMachine {
+ public:
+  HoppingStateMachine(const StateMachineParameters& parameters, const HopSafetyParameters& safety,
+                      const plant::PlantModel& model);
+
+  /// The robot holds its start pose at a motionless (or, simulated, moving) TOF of this
+  /// height and velocity: the "last hop" of the first PRE_TD (Sec. 3.2.1 footnote 2).
+  void Start(const plant::MotorCommand& holding, double control_period_s, double start_height_m,
+             double start_velocity_m_s);
+  /// The thrust of the coming hop; must be set before its THRUST begins (at Start, and at the
+  /// tick a hop is reported).
+  void SetThrust(const HopThrust& thrust) { thrust_ = thrust; }
+
+  HopTick Update(const Observation& observation, plant::MotorCommand* command);
+
+  /// The touchdown virtual leg angle Table 3.2 gives after a hop of this height and velocity.
+  double VirtualLegAngle(double height_m, double velocity_m_s) const;
+  /// The touchdown pose (link-side thigh and shank angles) for a virtual leg angle.
+  ThighShank TouchdownPose(double virtual_leg_rad) const;
+
+  HopState thigh_state() const { return state_[kThigh]; }
+  HopState shank_state() const { return state_[kShank]; }
+  int hops_completed() const { return hops_completed_; }
+
+ private:
+  static constexpr int kThigh = 0;
+  static constexpr int kShank = 1;
+
+  void Enter(int joint, HopState state, double t_s, const Observation& o);
+  void MoveJoint(int joint, double target_link_rad, double duration_s, double t_s);
+  void TrackSafety(const Observation& o, const plant::MotorCommand& command);
+  double LinkDeflection(int joint, const Observation& o) const;
+
+  const StateMachineParameters p_;
+  const HopSafetyParameters safety_;
+  const plant::PlantModel& model_;
+  double period_s_ = 0.001;
+  std::array<HopState, 2> state_{HopState::kDrop, HopState::kDrop};
+  std::array<double, 2> state_start_s_{};
+  std::array<double, 2> max_deflection_rad_{};
+  std::array<CubicSpline, plant::kNumMotors> motor_ = {CubicSpline::Hold(0), CubicSpline::Hold(0),
+                                                       CubicSpline::Hold(0), CubicSpline::Hold(0)};
+  HopThrust thrust_;
+  double virtual_leg_rad_ = 0;  // of the hop under way
+  ThighShank pre_touchdown_link_rad_;
+  HopOutcome hop_;  // the hop under way
+  int hops_completed_ = 0;
+  bool in_flight_after_liftoff_ = false;
+  double flight_velocity_sum_ = 0;
+  int flight_velocity_ticks_ = 0;
+  bool has_previous_ = false;
+  double previous_yaw_rad_ = 0;
+  std::array<double, plant::kNumMotors> previous_motor_rad_{};
+  std::array<double, plant::kNumMotors> previous_setpoint_rad_{};
+};
+
+}  // namespace kurmet::control
