@@ -1,7 +1,16 @@
-# control: controllers and the one runner on top of the robot interface (depends on plant).
+# control: controllers and the one runner on top of the robot interface (depends on plant);
+# fuzzy/ is the fuzzy controller of Sec. 3.4-3.6 (rulebase, inference, files, adaptation).
 add_library(kurmet_control
   cubic_spline.cpp
   drop.cpp
+  fuzzy/adaptation.cpp
+  fuzzy/adaptation_file.cpp
+  fuzzy/atomic_file.cpp
+  fuzzy/fll.cpp
+  fuzzy/json_support.cpp
+  fuzzy/membership.cpp
+  fuzzy/rulebase.cpp
+  fuzzy/rulebase_file.cpp
   hop_events.cpp
   host_estimator.cpp
   runner.cpp
@@ -10,4 +19,5 @@ add_library(kurmet_control
   simulated_run.cpp
 )
 target_include_directories(kurmet_control PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(kurmet_control PUBLIC kurmet_plant PRIVATE kurmet_warnings)
+target_link_libraries(kurmet_control PUBLIC kurmet_plant PRIVATE kurmet_warnings
+                      nlohmann_json::nlohmann_json)
