@@ -1,11 +1,23 @@
-# control: controllers and the one runner on top of the robot interface (depends on plant).
+# control: controllers and the one runner on top of the robot interface (depends on plant);
+# fuzzy/ is the fuzzy controller of Sec. 3.4-3.6 (rulebase, inference, files, adaptation).
 add_library(kurmet_control
   cubic_spline.cpp
   drop.cpp
+  fuzzy/adaptation.cpp
+  fuzzy/adaptation_file.cpp
+  fuzzy/atomic_file.cpp
+  fuzzy/fll.cpp
+  fuzzy/json_support.cpp
+  fuzzy/membership.cpp
+  fuzzy/rulebase.cpp
+  fuzzy/rulebase_file.cpp
   hop_events.cpp
   host_estimator.cpp
+  hopping/fuzzy_hop.cpp
+  hopping/hop_profile.cpp
   hopping/hopping_parameters.cpp
   hopping/hopping_state_machine.cpp
+  hopping/rulebase_training.cpp
   hopping/test_hop.cpp
   runner.cpp
   scripted_hop.cpp
@@ -13,4 +25,5 @@ add_library(kurmet_control
   simulated_run.cpp
 )
 target_include_directories(kurmet_control PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(kurmet_control PUBLIC kurmet_plant PRIVATE kurmet_warnings yaml-cpp)
+target_link_libraries(kurmet_control PUBLIC kurmet_plant PRIVATE kurmet_warnings
+                      nlohmann_json::nlohmann_json yaml-cpp)
