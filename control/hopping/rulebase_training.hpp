@@ -1,0 +1,66 @@
+// Training the fuzzy rulebase in simulation (Sec. 3.5, Table 3.4). Each rule is trained by
+// single-cycle test hops from a TOF at its premise's h_o and v_o, updating the estimated
+// outputs from the errors of the next TOF (comm += w_h e_h, diff -= w_v e_v) until both
+// errors are inside delta_h and delta_v. Training starts at the centre rule (2422) from the
+// configured seed; every other rule is seeded from an adjacent trained rule, its parent in a
+// fixed breadth-first plan (Fig. 3.11). A rule depends only on its parent, so rules whose
+// parents are trained run in parallel on all threads, and the result is the same for any
+// thread count.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "control/fuzzy/rulebase.hpp"
+#include "control/hopping/hopping_parameters.hpp"
+#include "plant/integrator.hpp"
+#include "plant/plant_model.hpp"
+
+namespace kurmet::control {
+
+/// The training plan: rules in breadth-first order from the centre rule, each with the rule
+/// it is seeded from (-1 for the centre rule).
+struct TrainingPlan {
+  std::vector<int> order;   // flat rule indices
+  std::vector<int> parent;  // by flat index
+};
+TrainingPlan MakeTrainingPlan(const fuzzy::Rulebase& rulebase);
+
+struct TrainingProgress {
+  int rules_done = 0;
+  int rules_total = 0;
+  int test_hops = 0;
+  double elapsed_s = 0;
+  double eta_s = 0;  // from the mean time per rule so far
+};
+
+struct TrainingOptions {
+  int threads = 0;  // 0: every hardware thread
+  /// After every rule trained (from the training's threads, one call at a time).
+  std::function<void(const TrainingProgress&)> on_progress;
+};
+
+struct TrainingSummary {
+  int rules = 0;
+  int converged = 0;
+  int test_hops = 0;
+  double elapsed_s = 0;
+  std::vector<int> unconverged;  // flat indices, in flat order
+};
+
+/// Trains one rule from seed; returns its training record and sets *outputs to the last
+/// estimate (the trained outputs if it converged).
+fuzzy::RuleTraining TrainRule(const std::shared_ptr<const plant::PlantModel>& model,
+                              const plant::IntegratorSettings& integrator,
+                              const HoppingParameters& parameters,
+                              const fuzzy::FuzzyInputs& premise, const fuzzy::FuzzyOutputs& seed,
+                              fuzzy::FuzzyOutputs* outputs);
+
+/// Trains every rule of a rulebase over the configured centres.
+fuzzy::Rulebase TrainRulebase(const std::shared_ptr<const plant::PlantModel>& model,
+                              const plant::IntegratorSettings& integrator,
+                              const HoppingParameters& parameters, const TrainingOptions& options,
+                              TrainingSummary* summary);
+
+}  // namespace kurmet::control
