@@ -31,14 +31,17 @@ reference:                              # Sec. 4.3 rate limit of the fuzzy refer
   max_height_step_m: 0.02               # choice: the thesis' "15 cm" is beyond dh_d's +-2 cm
   max_velocity_step_m_s: 0.15           # Sec. 4.3
 adaptation:                             # Eq. 3.7-3.8
-  height_gain_rad_m: 15.0               # choice: K1
-  velocity_gain_rad_m_s: 0.4            # choice: K2
+  height_gain_rad_m: 150.0             # choice: K1 (docs/CONTROL.md)
+  velocity_gain_rad_m_s: 5.0           # choice: K2 (docs/CONTROL.md)
 training:                               # Table 3.4
   height_tolerance_m: 0.001             # delta_h
   velocity_tolerance_m_s: 0.01          # delta_v
   height_weight_rad_m: 30.0             # w_h
   velocity_weight_rad_m_s: 0.8          # w_v
   max_iterations: 400                   # choice
+  accelerated: false                    # choice: Table 3.4 (true: Newton steps on finite differences)
+  finite_difference_motor_rad: 1.0      # choice: output step of the finite differences
+  max_step_motor_rad: 20.0              # choice: largest change of an output per accelerated step
   first_rule_comm_motor_rad: 61.8       # Sec. 3.4, the seed of rule 2422
   first_rule_diff_motor_rad: 7.4
 fuzzy:

@@ -74,6 +74,10 @@ void VisitHoppingParameters(HoppingParameters& p, Visitor& v) {
   v.Scalar("training.velocity_weight_rad_m_s", t.velocity_weight_rad_m_s, Range{0.0, 1e4},
            "Table 3.4 w_v");
   v.Integer("training.max_iterations", t.max_iterations, Range{1, 100000}, "choice");
+  v.Flag("training.accelerated", t.accelerated, "choice: Broyden update (true), Table 3.4 (false)");
+  v.Scalar("training.finite_difference_motor_rad", t.finite_difference_motor_rad, Range{1e-3, 20.0},
+           "choice");
+  v.Scalar("training.max_step_motor_rad", t.max_step_motor_rad, Range{0.01, 150.0}, "choice");
   v.Scalar("training.first_rule_comm_motor_rad", t.first_rule_comm_motor_rad, Range{0.0, 150.0},
            "Sec. 3.4");
   v.Scalar("training.first_rule_diff_motor_rad", t.first_rule_diff_motor_rad, Range{-150.0, 150.0},

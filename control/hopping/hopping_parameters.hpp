@@ -71,8 +71,8 @@ struct ReferenceParameters {
 /// height_gain x certainty x e_h, the diff output by -velocity_gain x certainty x e_v (the
 /// minus: Table 3.4's heuristic lowers theta_thr,diff for a velocity short of the desired).
 struct AdaptationParameters {
-  double height_gain_rad_m = 15.0;     // K1
-  double velocity_gain_rad_m_s = 0.4;  // K2 (the sign is in the update, above)
+  double height_gain_rad_m = 150.0;    // K1
+  double velocity_gain_rad_m_s = 5.0;  // K2 (the sign is in the update, above)
 };
 
 /// Training of one rule (Table 3.4).
@@ -82,6 +82,13 @@ struct TrainingParameters {
   double height_weight_rad_m = 30.0;     // w_h
   double velocity_weight_rad_m_s = 0.8;  // w_v
   int max_iterations = 400;              // a rule not trained by then is reported unconverged
+  // false: Table 3.4's update, fixed weights w_h and w_v. true: Newton steps on how height
+  // and velocity answer the two outputs, measured by finite differences (two extra test
+  // hops) where a rule starts and again after a large step; the same tolerances decide
+  // convergence.
+  bool accelerated = false;
+  double finite_difference_motor_rad = 1.0;  // the output step of the finite differences
+  double max_step_motor_rad = 20.0;  // the largest change of an output in one accelerated step
   // The seed of the first rule trained (2422): the thesis' simulation-trained result (Sec. 3.4).
   double first_rule_comm_motor_rad = 61.8;
   double first_rule_diff_motor_rad = 7.4;

@@ -8,6 +8,7 @@
 // thread count.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -49,13 +50,21 @@ struct TrainingSummary {
   std::vector<int> unconverged;  // flat indices, in flat order
 };
 
+/// How the height and velocity of the next TOF answer the outputs (comm, diff), row-major
+/// [dh/dcomm, dh/ddiff, dv/dcomm, dv/ddiff]: learnt by the accelerated update.
+using OutputSensitivity = std::array<double, 4>;
+
+/// The sensitivity Table 3.4's weights stand for: its update is a Newton step on it.
+OutputSensitivity ThesisSensitivity(const TrainingParameters& training);
+
 /// Trains one rule from seed; returns its training record and sets *outputs to the last
-/// estimate (the trained outputs if it converged).
+/// estimate (the trained outputs if it converged). *sensitivity (accelerated update) is the
+/// starting estimate and receives the learnt one.
 fuzzy::RuleTraining TrainRule(const std::shared_ptr<const plant::PlantModel>& model,
                               const plant::IntegratorSettings& integrator,
                               const HoppingParameters& parameters,
                               const fuzzy::FuzzyInputs& premise, const fuzzy::FuzzyOutputs& seed,
-                              fuzzy::FuzzyOutputs* outputs);
+                              fuzzy::FuzzyOutputs* outputs, OutputSensitivity* sensitivity);
 
 /// Trains every rule of a rulebase over the configured centres.
 fuzzy::Rulebase TrainRulebase(const std::shared_ptr<const plant::PlantModel>& model,

@@ -1,0 +1,120 @@
+// Fuzzy-controlled hopping with the shipped rulebase on the nominal simulated robot, the
+// profile files' validation and the training's independence of the thread count.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "control/fuzzy/rulebase_file.hpp"
+#include "control/hopping/fuzzy_hop.hpp"
+#include "control/hopping/rulebase_training.hpp"
+#include "control/runner.hpp"
+#include "plant/config_location.hpp"
+#include "plant/plant_config.hpp"
+#include "plant/simulated_robot.hpp"
+
+namespace kurmet::control {
+namespace {
+
+std::shared_ptr<const plant::PlantModel> NominalModel() {
+  return std::make_shared<const plant::PlantModel>(
+      plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
+}
+
+TEST(FuzzyHopping, Table41HopsWithoutAFallAndFollowsTheVelocityStep) {
+  const auto model = NominalModel();
+  const HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
+  const fuzzy::Rulebase rulebase =
+      fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
+  FuzzyHopSettings settings;
+  settings.profile = LoadHopProfile(plant::FindConfigFile("profiles/table-4-1.yaml"), {});
+  settings.adapt = true;
+  // The second adapted run, as the thesis measured Table 4.2.
+  FuzzyHopController first(params, *model, rulebase, fuzzy::Adaptation(rulebase.centres()),
+                           settings);
+  plant::SimulatedRobot robot(model, plant::NamedIntegrator("default"));
+  ASSERT_EQ(RunController(robot, *model, first).end, RunResult::End::kCompleted);
+  FuzzyHopController hop(params, *model, rulebase, first.adaptation(), settings);
+  const RunResult run = RunController(robot, *model, hop);
+  ASSERT_EQ(run.end, RunResult::End::kCompleted) << run.message;
+  ASSERT_EQ(hop.hops().size(), 30u);
+  // Table 4.1: 15 hops at 0.58 m / 0 m/s, then 15 at -0.2 m/s. Every hop stays inside the
+  // rulebase's range (0.54-0.62 m), and the last five hops of each segment average within
+  // 5 cm/s of its velocity (the thesis' transition bound).
+  for (const HopRecord& h : hop.hops()) {
+    EXPECT_GT(h.height_m, 0.54) << "hop " << h.index;
+    EXPECT_LT(h.height_m, 0.62) << "hop " << h.index;
+  }
+  for (int end : {15, 30}) {
+    double mean = 0;
+    for (int i = end - 5; i < end; ++i) mean += hop.hops()[i].velocity_m_s / 5;
+    const double desired = end == 15 ? 0.0 : -0.20;
+    EXPECT_NEAR(mean, desired, 0.05) << "segment ending at hop " << end;
+  }
+}
+
+TEST(HopProfile, ErrorsNameTheSegmentTheFieldAndTheRange) {
+  const ProfileRange range;
+  try {
+    ParseHopProfile(
+        "segments:\n  - {hops: 5, height_m: 0.58, velocity_m_s: 0}\n"
+        "  - {hops: 0, height_m: .nan, velocity_m_s: 0.9}\n  - {hops: 2, height_m: 0.58, "
+        "velocity_m_s: 0, speed: 1}\n",
+        "p.yaml", range);
+    FAIL() << "accepted a bad profile";
+  } catch (const plant::ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("p.yaml: segments[1].hops: 0 is outside the allowed range [1, 10000]"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("segments[1].height_m: nan is outside the allowed range [0.54, 0.62]"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("segments[1].velocity_m_s: 0.9 is outside the allowed range [-0.6, 0.6]"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("segments[2].speed: unknown key"), std::string::npos) << what;
+  }
+  const HopProfile table43 =
+      LoadHopProfile(plant::FindConfigFile("profiles/table-4-3.yaml"), range);
+  EXPECT_EQ(table43.total_hops(), 55);  // Table 4.3: hops 1-55
+  EXPECT_DOUBLE_EQ(table43.SegmentOfHop(16).velocity_m_s, -0.40);
+  EXPECT_DOUBLE_EQ(table43.SegmentOfHop(46).height_m, 0.60);
+}
+
+TEST(RulebaseTraining, ThePlanSeedsEveryRuleFromAnAdjacentOne) {
+  const fuzzy::Rulebase rulebase{fuzzy::MembershipCentres{}};
+  const TrainingPlan plan = MakeTrainingPlan(rulebase);
+  ASSERT_EQ(plan.order.size(), 189u);
+  EXPECT_EQ(fuzzy::ToString(rulebase.Index(plan.order.front())), "2422");
+  for (int rule : plan.order) {
+    if (plan.parent[rule] < 0) continue;
+    const auto a = rulebase.Index(rule).digit, b = rulebase.Index(plan.parent[rule]).digit;
+    int differing = 0, distance = 0;
+    for (int i = 0; i < 4; ++i) {
+      differing += a[i] != b[i];
+      distance += std::abs(a[i] - b[i]);
+    }
+    EXPECT_EQ(differing, 1);
+    EXPECT_EQ(distance, 1);
+  }
+}
+
+TEST(RulebaseTraining, TheResultIsTheSameForAnyThreadCount) {
+  const auto model = NominalModel();
+  HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
+  // A small grid (16 rules) keeps this fast; the plan and the threads are the same code.
+  params.centres = {{{0.56, 0.60}, {0.0, 0.2}, {-0.01, 0.01}, {-0.05, 0.05}}};
+  params.training.max_iterations = 30;
+  TrainingSummary one, two;
+  const fuzzy::Rulebase a =
+      TrainRulebase(model, plant::NamedIntegrator("default"), params, {1, {}}, &one);
+  const fuzzy::Rulebase b =
+      TrainRulebase(model, plant::NamedIntegrator("default"), params, {2, {}}, &two);
+  EXPECT_EQ(one.rules, 16);
+  EXPECT_EQ(fuzzy::RulebaseToJson(a), fuzzy::RulebaseToJson(b));
+  EXPECT_EQ(one.test_hops, two.test_hops);
+}
+
+}  // namespace
+}  // namespace kurmet::control

@@ -1,0 +1,216 @@
+// Every transition of the hopping state machine (Table 3.1), driven by hand-made host
+// observations, with the commanded trajectories checked against Table 3.1's targets computed
+// here from Table 3.2's values (n_m = 126 from Table A.5).
+#include "control/hopping/hopping_state_machine.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "control/hopping/hopping_parameters.hpp"
+#include "plant/plant_config.hpp"
+#include "plant/plant_dynamics.hpp"
+
+namespace kurmet::control {
+namespace {
+
+constexpr double kPeriod = 0.001;
+constexpr double kGear = 126.0;  // Table A.5
+
+class StateMachineTest : public ::testing::Test {
+ protected:
+  StateMachineTest()
+      : model_(plant::LoadPlantModel(plant::DefaultPlantConfigPath())),
+        params_(LoadHoppingParameters(DefaultHoppingConfigPath())),
+        machine_(params_.state_machine, params_.safety, model_) {}
+
+  void StartAt(double height_m, double velocity_m_s, const ThighShank& pose) {
+    plant::MotorCommand hold;
+    for (int a = 0; a < plant::kNumMotors; ++a) {
+      hold.motor_setpoint_rad[a] = kGear * (a % 2 == 0 ? pose.thigh : pose.shank);
+    }
+    machine_.Start(hold, kPeriod, height_m, velocity_m_s);
+    machine_.SetThrust({60.0, 50.0});
+    obs_ = Observation{};
+    obs_.torso.height_m = height_m;
+    obs_.sensors.boom_pitch_rad = std::numbers::pi / 2;
+    SetLinks(pose.thigh, pose.shank);
+    SetMotors(pose.thigh, pose.shank);
+  }
+  // Link angles of both legs (thigh, shank absolute, as the potentiometers give hip, knee).
+  void SetLinks(double thigh, double shank) {
+    for (int leg = 0; leg < 2; ++leg) {
+      obs_.sensors.joint_angle_rad[2 * leg] = thigh;
+      obs_.sensors.joint_angle_rad[2 * leg + 1] = shank - thigh;
+    }
+  }
+  // Motor angles of both legs, given link side.
+  void SetMotors(double thigh, double shank) {
+    for (int leg = 0; leg < 2; ++leg) {
+      obs_.sensors.motor_angle_rad[2 * leg] = kGear * thigh;
+      obs_.sensors.motor_angle_rad[2 * leg + 1] = kGear * shank;
+    }
+  }
+  HopTick Tick(std::optional<HopEvent::Kind> event = {}) {
+    obs_.event.reset();
+    if (event) obs_.event = HopEvent{*event, obs_.t_s, obs_.torso.height_m};
+    HopTick tick = machine_.Update(obs_, &command_);
+    obs_.t_s += kPeriod;
+    return tick;
+  }
+  void RunFor(double duration_s) {
+    const double end = obs_.t_s + duration_s;
+    while (obs_.t_s < end - 1e-9) Tick();
+  }
+
+  const plant::PlantModel model_;
+  const HoppingParameters params_;
+  HoppingStateMachine machine_;
+  Observation obs_;
+  plant::MotorCommand command_;
+};
+
+TEST_F(StateMachineTest, VirtualLegHeuristicAsDocumented) {
+  // theta_vl = v / 0.8 * 0.12 * (1 - (h - 0.58) / 0.08), by hand.
+  EXPECT_NEAR(machine_.VirtualLegAngle(0.58, 0.4), 0.06, 1e-12);
+  EXPECT_NEAR(machine_.VirtualLegAngle(0.62, 0.4), 0.03, 1e-12);
+  EXPECT_NEAR(machine_.VirtualLegAngle(0.58, -0.2), -0.03, 1e-12);
+  EXPECT_NEAR(machine_.VirtualLegAngle(0.40, 5.0), 0.3, 1e-12);  // clamped at max_angle_rad
+  const ThighShank pose = machine_.TouchdownPose(0.06);
+  EXPECT_NEAR(pose.thigh, 0.06 - 0.26, 1e-12);
+  EXPECT_NEAR(pose.shank, 0.06 + 0.26, 1e-12);
+}
+
+TEST_F(StateMachineTest, DropHoldsUntilTheTorsoFallsThenServoesToTheTouchdownPose) {
+  const ThighShank start{-0.1, 0.1};
+  StartAt(0.58, 0.4, start);
+  obs_.torso.vertical_velocity_m_s = 0.0;
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_EQ(Tick().status.state, ControlStatus::State::kRunning);
+    EXPECT_EQ(machine_.thigh_state(), HopState::kDrop);
+    EXPECT_NEAR(command_.motor_setpoint_rad[0], kGear * -0.1, 1e-9);
+  }
+  obs_.torso.vertical_velocity_m_s = -0.01;
+  Tick();
+  EXPECT_EQ(machine_.thigh_state(), HopState::kPreTouchdown);
+  EXPECT_EQ(machine_.shank_state(), HopState::kPreTouchdown);
+  // After T_pr_td = 80 ms every motor is at Table 3.1's touchdown target for theta_vl = 0.06.
+  RunFor(0.080);
+  EXPECT_NEAR(command_.motor_setpoint_rad[plant::kLeftThigh], kGear * (0.06 - 0.26), 1e-9);
+  EXPECT_NEAR(command_.motor_setpoint_rad[plant::kRightShank], kGear * (0.06 + 0.26), 1e-9);
+}
+
+TEST_F(StateMachineTest, StanceRunsHoldThrustAndPreLiftoffPerJoint) {
+  const ThighShank pose{-0.26, 0.26};
+  StartAt(0.58, 0.0, pose);
+  obs_.torso.vertical_velocity_m_s = -0.5;
+  Tick();
+  RunFor(0.1);
+  obs_.torso.feet_on_ground = true;
+  Tick(HopEvent::Kind::kTouchdown);
+  EXPECT_EQ(machine_.thigh_state(), HopState::kHold);
+  const double held = command_.motor_setpoint_rad[0];
+  // HOLD: the legs deflect, the motors do not move for T_hd = 60 ms.
+  SetLinks(-0.40, 0.40);
+  RunFor(0.058);
+  EXPECT_EQ(machine_.thigh_state(), HopState::kHold);
+  EXPECT_NEAR(command_.motor_setpoint_rad[0], held, 1e-9);
+  RunFor(0.003);
+  ASSERT_EQ(machine_.thigh_state(), HopState::kThrust);
+  ASSERT_EQ(machine_.shank_state(), HopState::kThrust);
+  // THRUST: from the measured motor positions, thigh +60, shank -50 motor rad in T_thr.
+  RunFor(0.150);
+  EXPECT_NEAR(command_.motor_setpoint_rad[plant::kLeftThigh], kGear * -0.26 + 60.0, 1e-6);
+  EXPECT_NEAR(command_.motor_setpoint_rad[plant::kLeftShank], kGear * 0.26 - 50.0, 1e-6);
+  // The maximum deflection from the virtual leg (0 here) is 0.40; the thigh link falls
+  // below 85 % of it (0.34) first, and only the thigh motors leave THRUST.
+  SetLinks(-0.339, 0.36);
+  Tick();
+  EXPECT_EQ(machine_.thigh_state(), HopState::kPreLiftoff);
+  EXPECT_EQ(machine_.shank_state(), HopState::kThrust);
+  SetLinks(-0.30, 0.339);
+  Tick();
+  EXPECT_EQ(machine_.shank_state(), HopState::kPreLiftoff);
+  // PRE_LO: thigh to -theta_pr_lo n_m, shank to 2 theta_pr_lo n_m, in T_pr_lo = 50 ms.
+  RunFor(0.050);
+  EXPECT_NEAR(command_.motor_setpoint_rad[plant::kRightThigh], -0.09 * kGear, 1e-9);
+  EXPECT_NEAR(command_.motor_setpoint_rad[plant::kRightShank], 0.18 * kGear, 1e-9);
+}
+
+TEST_F(StateMachineTest, LiftoffDuringThrustGoesToPreLiftoffAtOnce) {
+  StartAt(0.58, 0.0, {-0.26, 0.26});
+  obs_.torso.vertical_velocity_m_s = -0.5;
+  Tick();
+  obs_.torso.feet_on_ground = true;
+  Tick(HopEvent::Kind::kTouchdown);
+  RunFor(0.061);
+  ASSERT_EQ(machine_.thigh_state(), HopState::kThrust);
+  obs_.torso.feet_on_ground = false;
+  SetMotors(0.0, 0.0);  // the USEAs still open: PRE_LO must not end yet
+  Tick(HopEvent::Kind::kLiftoff);
+  EXPECT_EQ(machine_.thigh_state(), HopState::kPreLiftoff);
+  EXPECT_EQ(machine_.shank_state(), HopState::kPreLiftoff);
+}
+
+TEST_F(StateMachineTest, PreTofWaitsForEveryUseaToCloseThenTofEndsTheHop) {
+  StartAt(0.58, 0.0, {-0.26, 0.26});
+  obs_.torso.vertical_velocity_m_s = -0.5;
+  Tick();
+  obs_.torso.feet_on_ground = true;
+  Tick(HopEvent::Kind::kTouchdown);
+  RunFor(0.061);
+  obs_.torso.feet_on_ground = false;
+  SetLinks(-0.09, 0.18);
+  SetMotors(-0.09, 0.18 + 0.05);  // the shank USEA still 0.05 rad open
+  const double yaw0 = 0.1;
+  obs_.sensors.boom_yaw_rad = yaw0;
+  Tick(HopEvent::Kind::kLiftoff);
+  ASSERT_EQ(machine_.thigh_state(), HopState::kPreLiftoff);
+  RunFor(0.010);
+  EXPECT_EQ(machine_.thigh_state(), HopState::kPreLiftoff) << "a USEA is still open";
+  SetMotors(-0.09, 0.18 + 0.01);
+  // The flight moves the boom at a constant yaw rate: 0.1 rad/s at a level boom is
+  // 0.1 x 2.17 m = 0.217 m/s (Eq. C.2, L + l/2 = 2.08 + 0.09 m).
+  const double yaw_rate = 0.1;
+  Tick();
+  ASSERT_EQ(machine_.thigh_state(), HopState::kPreTof);
+  // PRE_TOF sends the motors back to the last touchdown pose in T_pr_tof.
+  for (int i = 0; i < 100; ++i) {
+    obs_.sensors.boom_yaw_rad += yaw_rate * kPeriod;
+    Tick();
+  }
+  obs_.sensors.boom_yaw_rad += yaw_rate * kPeriod;
+  obs_.torso.height_m = 0.6;
+  const HopTick tof = Tick(HopEvent::Kind::kTof);
+  ASSERT_TRUE(tof.completed.has_value());
+  EXPECT_EQ(tof.completed->index, 1);
+  EXPECT_NEAR(tof.completed->height_m, 0.6, 1e-12);
+  // The mean over the flight from lift-off: 112 ticks, the yaw moving in the last 101.
+  EXPECT_NEAR(tof.completed->velocity_m_s, 0.1 * (2.08 + 0.09) * 101.0 / 112.0, 1e-6);
+  EXPECT_EQ(machine_.thigh_state(), HopState::kPreTouchdown);
+  EXPECT_EQ(machine_.hops_completed(), 1);
+}
+
+TEST_F(StateMachineTest, AFallIsAFault) {
+  StartAt(0.58, 0.0, {-0.26, 0.26});
+  obs_.torso.height_m = params_.safety.fall_torso_height_m - 0.001;
+  const HopTick tick = Tick();
+  EXPECT_EQ(tick.status.state, ControlStatus::State::kFault);
+  EXPECT_NE(tick.status.message.find("fall"), std::string::npos) << tick.status.message;
+}
+
+TEST_F(StateMachineTest, NoSetpointBeyondTheJointLimits) {
+  StartAt(0.58, 0.0, {-0.26, 0.26});
+  machine_.SetThrust({1000.0, 0.0});  // far beyond any hop: 7.9 rad at the link
+  obs_.torso.vertical_velocity_m_s = -0.5;
+  Tick();
+  obs_.torso.feet_on_ground = true;
+  Tick(HopEvent::Kind::kTouchdown);
+  RunFor(0.3);
+  const double hip_max = model_.parameters.joint_limits.hip_max_rad;
+  EXPECT_LE(command_.motor_setpoint_rad[plant::kLeftThigh], kGear * hip_max + 1e-9);
+}
+
+}  // namespace
+}  // namespace kurmet::control
