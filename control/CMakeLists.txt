@@ -1,6 +1,7 @@
 # control: controllers and the one runner on top of the robot interface (depends on plant);
 # fuzzy/ is the fuzzy controller of Sec. 3.4-3.6 (rulebase, inference, files, adaptation).
 add_library(kurmet_control
+  ballistic_apex.cpp
   cubic_spline.cpp
   drop.cpp
   fuzzy/adaptation.cpp

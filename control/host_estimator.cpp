@@ -32,6 +32,17 @@ std::vector<std::string> CheckEstimatorSettings(const EstimatorSettings& s,
       problems.push_back(m.str());
     }
   }
+  if (!(s.tof.fit_skip_s >= 0.0 && s.tof.fit_skip_s <= 0.2)) {
+    std::ostringstream m;
+    m << "tof.fit_skip_s: " << s.tof.fit_skip_s << " is outside the allowed range [0, 0.2] s";
+    problems.push_back(m.str());
+  }
+  if (!(s.tof.min_fit_samples >= 3 && s.tof.min_fit_samples <= 1000)) {
+    std::ostringstream m;
+    m << "tof.min_fit_samples: " << s.tof.min_fit_samples
+      << " is outside the allowed range [3, 1000]";
+    problems.push_back(m.str());
+  }
   return problems;
 }
 
@@ -40,7 +51,8 @@ HostEstimator::HostEstimator(const plant::PlantModel& model, const EstimatorSett
       settings_(settings),
       period_s_(model.parameters.integration.control_period_s),
       elevation_rate_filter_(settings.velocity_cutoff_hz, 1.0 / period_s_),
-      yaw_rate_filter_(settings.velocity_cutoff_hz, 1.0 / period_s_) {}
+      yaw_rate_filter_(settings.velocity_cutoff_hz, 1.0 / period_s_),
+      events_(settings.tof) {}
 
 Observation HostEstimator::Update(const plant::SensorReadings& readings) {
   Observation o;

@@ -24,6 +24,8 @@ struct EstimatorSettings {
   // lightly loaded foot can drop below the switch threshold for a few ticks while it still
   // stands (docs/CONTROL.md), and a flight is always far longer.
   int liftoff_debounce_ticks = 5;
+  // How the top of flight is found (control/hop_events.hpp; docs/CONTROL.md compares them).
+  TofDetection tof;
 };
 
 /// Problems with the settings, each naming the field and its allowed range.

@@ -13,7 +13,8 @@ SimulatedRun RunOnSimulatedRobot(std::shared_ptr<const plant::PlantModel> model,
                                  const RunSettings& settings) {
   plant::SimulatedRobot robot(model, integrator);
   SimulatedRun result;
-  HopEventDetector truth;
+  HopEventDetector truth(
+      TofDetection{.ballistic_fit = false});  // exact velocities: the sign change
   RunHooks hooks;
   hooks.on_observation = [&](const Observation&, bool holding) {
     if (holding) return;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace kurmet::control {
@@ -18,8 +19,9 @@ struct Sample {
   bool loaded;
 };
 
-std::vector<HopEvent> Detect(const std::vector<Sample>& samples) {
-  HopEventDetector d;
+std::vector<HopEvent> Detect(const std::vector<Sample>& samples,
+                             TofDetection tof = TofDetection{.ballistic_fit = false}) {
+  HopEventDetector d(tof);
   std::vector<HopEvent> events;
   for (const auto& s : samples) {
     HopEvent e;
@@ -112,6 +114,35 @@ TEST(HopEvents, KindNames) {
   EXPECT_EQ(EventKindName(HopEvent::Kind::kTouchdown), "touchdown");
   EXPECT_EQ(EventKindName(HopEvent::Kind::kLiftoff), "liftoff");
   EXPECT_EQ(EventKindName(HopEvent::Kind::kTof), "tof");
+}
+
+// The ballistic fit (Sec. 6.2): a flight of constant deceleration a (not g: the boom's
+// inertia), heights quantised like the boom encoder's 1.36 mm, velocities withheld (zero):
+// the apex comes from the heights alone, at the tick it happens.
+TEST(HopEvents, BallisticFitFindsTheApexOfAQuantisedFlight) {
+  const double a = 7.9, v0 = 1.1, h0 = 0.5, t_lo = 0.2, quantum = 0.00136;
+  std::vector<Sample> samples;
+  for (int k = 0; k <= 100; ++k) samples.push_back({0.001 * k, 0.45, 0.0, true});
+  for (int k = 1; k <= 300; ++k) {
+    const double tau = 0.001 * k;
+    const double h = h0 + v0 * tau - 0.5 * a * tau * tau;
+    samples.push_back({t_lo + tau, quantum * std::round(h / quantum), 0.0, false});
+  }
+  const std::vector<HopEvent> events = Detect(samples, TofDetection{});
+  ASSERT_EQ(events.size(), 2u);  // lift-off, TOF (velocities are 0: only the fit can fire)
+  EXPECT_EQ(events[1].kind, HopEvent::Kind::kTof);
+  const double apex_t = t_lo + v0 / a, apex_h = h0 + v0 * v0 / (2 * a);
+  EXPECT_NEAR(events[1].t_s, apex_t, 0.001);
+  EXPECT_NEAR(events[1].torso_height_m, apex_h, 0.0005);
+}
+
+TEST(HopEvents, BallisticFitSeesNoApexInAReleaseFromRest) {
+  std::vector<Sample> samples;
+  for (int k = 0; k <= 200; ++k) {
+    const double t = 0.001 * k;
+    samples.push_back({t, 0.6 - 0.5 * 7.9 * t * t, -7.9 * t, false});
+  }
+  EXPECT_TRUE(Detect(samples, TofDetection{}).empty());
 }
 
 }  // namespace

@@ -161,7 +161,8 @@ Comparison CompareWithGroundTruth(Controller& controller) {
   const double delay_s = std::sqrt(2.0) / (2 * kPi * kCutoffHz) + 0.5 * kDt;
   const long delay_ticks = std::lround(delay_s / kDt);
   Comparison c;
-  HopEventDetector truth;
+  HopEventDetector truth(
+      TofDetection{.ballistic_fit = false});  // exact velocities: the sign change
   std::vector<double> true_velocity;
   long flight_ticks = 0;  // consecutive ticks of true flight
   RunHooks hooks;
