@@ -128,7 +128,7 @@ TEST(HopEvents, BallisticFitFindsTheApexOfAQuantisedFlight) {
     const double h = h0 + v0 * tau - 0.5 * a * tau * tau;
     samples.push_back({t_lo + tau, quantum * std::round(h / quantum), 0.0, false});
   }
-  const std::vector<HopEvent> events = Detect(samples, TofDetection{});
+  const std::vector<HopEvent> events = Detect(samples, TofDetection{.ballistic_fit = true});
   ASSERT_EQ(events.size(), 2u);  // lift-off, TOF (velocities are 0: only the fit can fire)
   EXPECT_EQ(events[1].kind, HopEvent::Kind::kTof);
   const double apex_t = t_lo + v0 / a, apex_h = h0 + v0 * v0 / (2 * a);
@@ -142,7 +142,7 @@ TEST(HopEvents, BallisticFitSeesNoApexInAReleaseFromRest) {
     const double t = 0.001 * k;
     samples.push_back({t, 0.6 - 0.5 * 7.9 * t * t, -7.9 * t, false});
   }
-  EXPECT_TRUE(Detect(samples, TofDetection{}).empty());
+  EXPECT_TRUE(Detect(samples, TofDetection{.ballistic_fit = true}).empty());
 }
 
 }  // namespace
