@@ -28,3 +28,6 @@ add_library(kurmet_control
 target_include_directories(kurmet_control PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kurmet_control PUBLIC kurmet_plant PRIVATE kurmet_warnings
                       nlohmann_json::nlohmann_json yaml-cpp)
+if(KURMET_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,279 @@
+// kurmet-hop-figures: the figures of fuzzy-controlled hopping (docs/CONTROL.md) on the
+// simulated robot, printed as Markdown: the training of the rulebase, Table 4.2's statistics
+// for Table 4.1 before and after adaptation, Table 4.3 after two adapted runs, the range of
+// heights and velocities held for 30 hops, and adaptation on perturbed plants.
+//
+//   kurmet-hop-figures [--section training|table-4-1|table-4-3|range|robustness]... [--threads N]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "control/fuzzy/rulebase_file.hpp"
+#include "control/hopping/fuzzy_hop.hpp"
+#include "control/hopping/rulebase_training.hpp"
+#include "control/runner.hpp"
+#include "plant/config_location.hpp"
+#include "plant/plant_config.hpp"
+#include "plant/simulated_robot.hpp"
+
+namespace {
+
+using namespace kurmet;
+using control::FuzzyHopController;
+using control::HopProfile;
+using control::HopRecord;
+
+struct Setup {
+  control::HoppingParameters params;
+  control::fuzzy::Rulebase rulebase{control::fuzzy::MembershipCentres{}};
+};
+
+std::shared_ptr<const plant::PlantModel> Model(const std::vector<std::string>& overrides = {}) {
+  return std::make_shared<const plant::PlantModel>(
+      plant::LoadPlantModel(plant::DefaultPlantConfigPath(), overrides));
+}
+
+struct Run {
+  bool completed = false;
+  std::string message;
+  std::vector<HopRecord> hops;
+  control::fuzzy::Adaptation adaptation{control::fuzzy::MembershipCentres{}};
+};
+
+Run HopProfileOnce(const std::shared_ptr<const plant::PlantModel>& model, const Setup& setup,
+                   const HopProfile& profile, const control::fuzzy::Adaptation& adaptation,
+                   bool adapt) {
+  control::FuzzyHopSettings settings;
+  settings.profile = profile;
+  settings.adapt = adapt;
+  FuzzyHopController hop(setup.params, *model, setup.rulebase, adaptation, settings);
+  plant::SimulatedRobot robot(model, plant::NamedIntegrator("default"));
+  const control::RunResult r = control::RunController(robot, *model, hop);
+  return {r.end == control::RunResult::End::kCompleted, r.message, hop.hops(), hop.adaptation()};
+}
+
+HopProfile Profile(const char* name) {
+  return control::LoadHopProfile(plant::FindConfigFile(std::string("profiles/") + name), {});
+}
+
+void PrintSummaryRow(const char* label, const Run& run) {
+  const control::HopRunSummary s = control::SummarizeHops(run.hops);
+  std::printf("| %s | %s | %d | %.1f | %.1f | %.1f | %.1f |\n", label,
+              run.completed ? "yes" : ("**no**: " + run.message).c_str(), s.hops,
+              100 * s.steady_max_height_error_m, 100 * s.steady_max_velocity_error_m_s,
+              100 * s.transition_max_height_error_m, 100 * s.transition_max_velocity_error_m_s);
+}
+
+void SummaryHeader() {
+  std::printf(
+      "| run | completed | hops | steady max \\|e_h\\| (cm) | steady max \\|e_v\\| (cm/s) | "
+      "transition max \\|e_h\\| (cm) | transition max \\|e_v\\| (cm/s) "
+      "|\n|---|---|---|---|---|---|---|\n");
+}
+
+void Training(const Setup& setup, int threads) {
+  std::printf("## Training (Table 3.4) on %d threads\n\n", threads);
+  for (bool accelerated : {false, true}) {
+    control::HoppingParameters p = setup.params;
+    p.training.accelerated = accelerated;
+    control::TrainingSummary s;
+    const control::fuzzy::Rulebase rb =
+        control::TrainRulebase(Model(), plant::NamedIntegrator("default"), p, {threads, {}}, &s);
+    const auto& centre = rb.rule(rb.Flat(rb.CentreRule()));
+    std::printf(
+        "- %s: %.1f s wall, %d test hops, %d of %d rules converged; rule 2422: comm %.2f, diff "
+        "%.2f motor rad in %d test hops (thesis: 61.8 / 7.4)\n",
+        accelerated ? "Newton steps on finite differences" : "Table 3.4's update", s.elapsed_s,
+        s.test_hops, s.converged, s.rules, centre.outputs.thrust_comm_motor_rad,
+        centre.outputs.thrust_diff_motor_rad, centre.training->iterations);
+  }
+  std::printf("\n");
+}
+
+void Table41(const Setup& setup) {
+  std::printf("## Table 4.1 before and after adaptation (Table 4.2's statistics)\n\n");
+  const auto model = Model();
+  const HopProfile profile = Profile("table-4-1.yaml");
+  control::fuzzy::Adaptation adaptation(setup.rulebase.centres());
+  std::map<int, Run> runs;
+  runs[0] = HopProfileOnce(model, setup, profile, adaptation, false);
+  for (int k = 1; k <= 5; ++k) {
+    runs[k] = HopProfileOnce(model, setup, profile, adaptation, true);
+    adaptation = runs[k].adaptation;
+  }
+  SummaryHeader();
+  for (const auto& [k, run] : runs) {
+    const std::string label = k == 0 ? "no adaptation" : "adapted run " + std::to_string(k);
+    PrintSummaryRow(label.c_str(), run);
+  }
+  std::printf(
+      "\n| run | h_d (cm) | mean h (cm) | sd h (cm) | v_d (cm/s) | mean v (cm/s) | sd v (cm/s) "
+      "|\n|---|---|---|---|---|---|---|\n");
+  for (int k : {0, 2, 5}) {
+    const control::HopRunSummary s = control::SummarizeHops(runs[k].hops);
+    for (const auto& st : s.steady_segments) {
+      std::printf("| %s | %.0f | %.3f | %.3f | %.0f | %.3f | %.3f |\n",
+                  k == 0 ? "no adaptation" : (std::to_string(k) + (k == 2 ? "nd" : "th")).c_str(),
+                  100 * st.desired_height_m, 100 * st.mean_height_m, 100 * st.sd_height_m,
+                  100 * st.desired_velocity_m_s, 100 * st.mean_velocity_m_s,
+                  100 * st.sd_velocity_m_s);
+    }
+  }
+  std::printf("\n");
+}
+
+void Table43(const Setup& setup) {
+  std::printf("## Table 4.3\n\n");
+  const auto model = Model();
+  const HopProfile profile = Profile("table-4-3.yaml");
+  control::fuzzy::Adaptation adaptation(setup.rulebase.centres());
+  SummaryHeader();
+  PrintSummaryRow("no adaptation", HopProfileOnce(model, setup, profile, adaptation, false));
+  for (int k = 1; k <= 2; ++k) {
+    const Run run = HopProfileOnce(model, setup, profile, adaptation, true);
+    PrintSummaryRow(("adapted run " + std::to_string(k)).c_str(), run);
+    adaptation = run.adaptation;
+  }
+  std::printf("\n");
+}
+
+void Range(const Setup& setup) {
+  std::printf(
+      "## Range: 30 hops at each height and velocity (reference ramped from 0.58 m, 0 m/s), "
+      "adaptation on\n\nCell: steady max |e_h| cm / max |e_v| cm/s over the last 20 hops; "
+      "FALL if it fell.\n\n| h (m) \\ v (m/s) |");
+  const std::vector<double> velocities = {-0.6, -0.5, -0.4, -0.2, 0.0, 0.2, 0.4, 0.5, 0.6};
+  const std::vector<double> heights = {0.50, 0.52, 0.54, 0.58, 0.62, 0.64, 0.66};
+  for (double v : velocities) std::printf(" %.1f |", v);
+  std::printf("\n|---|");
+  for (std::size_t i = 0; i < velocities.size(); ++i) std::printf("---|");
+  std::printf("\n");
+  const auto model = Model();
+  control::ProfileRange wide;
+  wide.min_height_m = 0.4;
+  wide.max_height_m = 0.8;
+  wide.min_velocity_m_s = -1;
+  wide.max_velocity_m_s = 1;
+  for (double h : heights) {
+    std::printf("| %.2f |", h);
+    for (double v : velocities) {
+      HopProfile profile;
+      profile.segments = {{30, h, v}};
+      const Run run = HopProfileOnce(model, setup, profile,
+                                     control::fuzzy::Adaptation(setup.rulebase.centres()), true);
+      if (!run.completed) {
+        std::printf(" FALL@%zu |", run.hops.size() + 1);
+        continue;
+      }
+      double eh = 0, ev = 0;
+      for (std::size_t i = 10; i < run.hops.size(); ++i) {
+        eh = std::max(eh, std::abs(run.hops[i].height_error_m));
+        ev = std::max(ev, std::abs(run.hops[i].velocity_error_m_s));
+      }
+      std::printf(" %.1f / %.1f |", 100 * eh, 100 * ev);
+    }
+    std::printf("\n");
+  }
+  std::printf("\n");
+}
+
+void Robustness(const Setup& setup) {
+  std::printf(
+      "## Adaptation on perturbed plants: Table 4.1, two adapted runs from the shipped "
+      "rulebase\n\n");
+  struct Case {
+    const char* label;
+    std::vector<std::string> overrides;
+  };
+  const std::vector<Case> cases = {
+      {"nominal", {}},
+      {"torso mass +15 %", {"torso.mass_kg=13.915"}},
+      {"torso mass -15 %", {"torso.mass_kg=10.285"}},
+      {"spring stiffness +15 %", {"usea.spring_stiffness_nm_rad=34.5"}},
+      {"spring stiffness -15 %", {"usea.spring_stiffness_nm_rad=25.5"}},
+      {"gear efficiencies -10 %",
+       {"gearbox.forward_efficiency=0.648", "gearbox.backward_efficiency=0.495"}},
+      {"gear efficiencies +10 %",
+       {"gearbox.forward_efficiency=0.792", "gearbox.backward_efficiency=0.605"}},
+      {"ground stiffness +15 %", {"ground.normal_stiffness_n_m=20125"}},
+      {"ground stiffness -15 %", {"ground.normal_stiffness_n_m=14875"}},
+      {"friction -15 %", {"ground.static_friction=0.34", "ground.kinetic_friction=0.255"}},
+      {"friction +15 %", {"ground.static_friction=0.46", "ground.kinetic_friction=0.345"}},
+      {"motor constant -10 %", {"motor.torque_constant_nm_a=0.02484"}},
+      {"motor constant +10 %", {"motor.torque_constant_nm_a=0.03036"}},
+      {"boom damping 0.5 N m s/rad",
+       {"boom.yaw_damping_nm_s_rad=0.5", "boom.pitch_damping_nm_s_rad=0.5"}},
+      {"combined: torso +15 %, springs -15 %, gears -10 %, friction -15 %",
+       {"torso.mass_kg=13.915", "usea.spring_stiffness_nm_rad=25.5",
+        "gearbox.forward_efficiency=0.648", "gearbox.backward_efficiency=0.495",
+        "ground.static_friction=0.34", "ground.kinetic_friction=0.255"}},
+  };
+  std::printf(
+      "| plant | 1st run completed | 2nd run completed | 2nd: steady max \\|e_h\\| (cm) | 2nd: "
+      "steady max \\|e_v\\| (cm/s) | 2nd: transition max \\|e_v\\| (cm/s) "
+      "|\n|---|---|---|---|---|---|\n");
+  const HopProfile profile = Profile("table-4-1.yaml");
+  for (const Case& c : cases) {
+    const auto model = Model(c.overrides);
+    const Run first = HopProfileOnce(model, setup, profile,
+                                     control::fuzzy::Adaptation(setup.rulebase.centres()), true);
+    const Run second = HopProfileOnce(model, setup, profile, first.adaptation, true);
+    const control::HopRunSummary s = control::SummarizeHops(second.hops);
+    std::printf(
+        "| %s | %s | %s | %.1f | %.1f | %.1f |\n", c.label,
+        first.completed ? "yes"
+                        : ("**no** (hop " + std::to_string(first.hops.size() + 1) + ")").c_str(),
+        second.completed ? "yes"
+                         : ("**no** (hop " + std::to_string(second.hops.size() + 1) + ")").c_str(),
+        100 * s.steady_max_height_error_m, 100 * s.steady_max_velocity_error_m_s,
+        100 * s.transition_max_velocity_error_m_s);
+  }
+  std::printf("\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> sections;
+  int threads = 2;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--section") == 0 && i + 1 < argc) {
+      sections.emplace_back(argv[++i]);
+    } else if (std::strcmp(argv[i], "--threads") == 0 && i + 1 < argc) {
+      threads = std::atoi(argv[++i]);
+    } else {
+      std::fprintf(stderr, "usage: kurmet-hop-figures [--section NAME]... [--threads N]\n");
+      return 2;
+    }
+  }
+  if (sections.empty()) sections = {"training", "table-4-1", "table-4-3", "range", "robustness"};
+  Setup setup;
+  setup.params = control::LoadHoppingParameters(control::DefaultHoppingConfigPath());
+  setup.rulebase = control::fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
+  for (const std::string& s : sections) {
+    const auto start = std::chrono::steady_clock::now();
+    if (s == "training")
+      Training(setup, threads);
+    else if (s == "table-4-1")
+      Table41(setup);
+    else if (s == "table-4-3")
+      Table43(setup);
+    else if (s == "range")
+      Range(setup);
+    else if (s == "robustness")
+      Robustness(setup);
+    else {
+      std::fprintf(stderr, "unknown section %s\n", s.c_str());
+      return 2;
+    }
+    std::fprintf(stderr, "%s: %.1f s\n", s.c_str(),
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    std::fflush(stdout);
+  }
+  return 0;
+}
