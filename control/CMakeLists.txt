@@ -12,6 +12,7 @@ add_library(kurmet_control
   fuzzy/rulebase.cpp
   fuzzy/rulebase_file.cpp
   hop_events.cpp
+  hop_sequence.cpp
   host_estimator.cpp
   hopping/fuzzy_hop.cpp
   hopping/hop_profile.cpp

@@ -7,6 +7,9 @@
 // field names, and one line in SequenceKinds().
 #pragma once
 
+#include <cstddef>
+#include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -18,25 +21,65 @@
 
 namespace kurmet::control {
 
+struct SpecField;
+
+/// A repeated message field of a specification (the hop profile's segments): a list the
+/// conversions size and then fill element by element through each element's fields.
+struct SpecList {
+  std::function<std::size_t()> size;
+  std::function<void(std::size_t)> resize;
+  std::function<std::vector<SpecField>(std::size_t)> element;  // the fields of element i
+};
+
 /// One field of a specification: its name (as in the proto message, unit in the name), where
-/// it lives, and its command-line option (without the dashes; nullptr: not an option).
+/// it lives, and its command-line option (without the dashes; nullptr: not an option). A
+/// string field's option names a file whose contents become the value (--rulebase FILE).
+/// Scalars and strings have presence in the proto (unset: the default); a list unset is empty.
 struct SpecField {
   const char* name;
-  std::variant<double*, bool*> value;
+  std::variant<double*, bool*, int*, std::string*, SpecList> value;
   const char* option = nullptr;
   const char* help = "";
+};
+
+/// The SpecList of a std::vector<T>, each element's fields given by fields(element).
+template <class T>
+SpecList ListOf(std::vector<T>& list, std::vector<SpecField> (*fields)(T&)) {
+  return {[&list] { return list.size(); }, [&list](std::size_t n) { list.resize(n); },
+          [&list, fields](std::size_t i) { return fields(list.at(i)); }};
+}
+
+struct ResultField;
+/// A message field of a result: rows of fields, one per message of a repeated field (the
+/// hop records), exactly one for a singular message field (the hop summary).
+struct ResultRecords {
+  std::vector<std::vector<ResultField>> rows;
 };
 
 /// One field of a result: name (as in the proto message) and value.
 struct ResultField {
   const char* name;
-  double value;
+  std::variant<double, int, bool, std::string, ResultRecords> value;
 };
 
 /// A controller of a sequence kind: runs, then reports its result fields.
 class SequenceController : public Controller {
  public:
   virtual std::vector<ResultField> Result() const = 0;
+  /// The records of the steps completed since the last call (one per hop for the hop kind),
+  /// each the fields of the kind's step message: the server polls it after every tick and
+  /// streams each record as it comes. Kinds without steps return none.
+  virtual std::vector<std::vector<ResultField>> TakeSteps() { return {}; }
+  /// The fields of one step record (values arbitrary), for checking them against the proto;
+  /// empty for kinds without steps.
+  virtual std::vector<ResultField> StepFields() const { return {}; }
+};
+
+/// Where a spec runs: the host's model of the robot and the configs directory (the hopping
+/// configuration, the shipped rulebase).
+struct SequenceEnvironment {
+  const plant::PlantModel* model = nullptr;
+  std::filesystem::path config_dir;  // plant::FindConfigDir's flag: empty = the usual lookup
 };
 
 /// A kind's settings, with its defaults until changed through Fields().
@@ -45,6 +88,12 @@ class SequenceSpec {
   virtual ~SequenceSpec() = default;
   /// Every field, pointing into this object.
   virtual std::vector<SpecField> Fields() = 0;
+  /// Loads what the spec needs from where it runs (files of the configs directory, the
+  /// parsed JSON of string fields), before Check; problems in Check's wording. Most kinds
+  /// need nothing.
+  virtual std::vector<std::string> Prepare(const SequenceEnvironment& /*environment*/) {
+    return {};
+  }
   /// Problems on this robot, each "field: value is outside the allowed range [lo, hi] unit"
   /// (or naming the field first in another way); empty if valid.
   virtual std::vector<std::string> Check(const plant::PlantModel& model) const = 0;
@@ -58,6 +107,7 @@ struct SequenceKind {
   const char* command;  // "drop": the command-line subcommand
   const char* summary;  // one line of help
   std::unique_ptr<SequenceSpec> (*make_spec)();  // a spec with the defaults
+  const char* step = nullptr;  // "hop": its SequenceUpdate field of step records; nullptr: none
 };
 
 /// Every kind, in the order the programs list them.

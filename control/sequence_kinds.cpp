@@ -2,6 +2,7 @@
 #include <sstream>
 
 #include "control/drop.hpp"
+#include "control/hop_sequence.hpp"
 #include "control/scripted_hop.hpp"
 #include "control/sequence_kind.hpp"
 
@@ -22,6 +23,9 @@ const std::vector<SequenceKind>& SequenceKinds() {
       {"scripted_hop", "scripted-hop",
        "One hop with fixed thrusts (Table 3.2 timings): the plant's benchmark scenario",
        &Make<ScriptedHopSpec>},
+      {"hop", "hop",
+       "Fuzzy-controlled hopping along a profile (Sec. 4.3), one record streamed per hop",
+       &Make<HopSpec>, "hop"},
   };
   return kinds;
 }

@@ -166,6 +166,14 @@ void RobotOwner::RunSequence(const std::shared_ptr<SequenceJob>& job) {
   const auto period = std::chrono::duration<double>(control_period_s_);
   long sequence_tick = 0;  // ticks since the sequence started
   bool stopping = false;
+  std::unique_ptr<control::SequenceController> controller;
+  // The kind's step records completed so far, onto the stream (after every tick and at the end).
+  const auto push_steps = [&] {
+    if (!controller) return;
+    for (const auto& step : controller->TakeSteps()) {
+      job->stream->PushStep(std::make_shared<const v1::SequenceUpdate>(StepToProto(*job->kind, step)));
+    }
+  };
 
   control::RunHooks hooks;
   hooks.on_observation = [&](const control::Observation& o, bool holding) {
@@ -198,6 +206,7 @@ void RobotOwner::RunSequence(const std::shared_ptr<SequenceJob>& job) {
   hooks.after_tick = [&](double t_s) {
     ++sequence_tick;
     ++tick_;
+    push_steps();
     sequence_t_s_.store(t_s);
     if (options_.realtime) {
       std::this_thread::sleep_until(wall_start +
@@ -208,11 +217,11 @@ void RobotOwner::RunSequence(const std::shared_ptr<SequenceJob>& job) {
   control::RunSettings settings;
   settings.hold_s = options_.hold_s;
 
-  std::unique_ptr<control::SequenceController> controller;
   control::RunResult run;
   try {
     controller = job->spec->MakeController();
     run = control::RunController(backend_->robot(), model_, *controller, hooks, settings);
+    push_steps();  // the last step may complete at the tick that ends the run
   } catch (const std::exception& e) {
     // Nothing may take the control thread down; the robot is told to hold.
     run.end = control::RunResult::End::kRobotFault;
@@ -235,6 +244,12 @@ void RobotOwner::RunSequence(const std::shared_ptr<SequenceJob>& job) {
     case control::RunResult::End::kControllerFault:
     case control::RunResult::End::kRobotFault: {
       const bool robot = run.end == control::RunResult::End::kRobotFault;
+      if (!robot && controller) {
+        // What the controller reached before its fault (the hops before a fall) still counts.
+        v1::SequenceResult result = ResultToProto(*job->kind, run, *controller, integrator_);
+        result.set_samples_dropped(job->stream->samples_dropped());
+        outcome.partial_response.emplace().PackFrom(result);
+      }
       outcome.error = ServiceError{grpc::StatusCode::INTERNAL,
                                    robot ? reason::kRobotFault : reason::kControllerFault,
                                    std::string(robot ? "the robot faulted: "

@@ -122,6 +122,8 @@ grpc::Status RobotServiceImpl::StreamSequence(grpc::ServerContext* context,
   }
   ParsedSpec parsed;
   if (auto error = SpecFromProto(request.spec(), &parsed)) return ToGrpcStatus(*error);
+  // Prepare's problems (files, JSON) come again from Check, with its own.
+  parsed.spec->Prepare({&owner_.model(), config_dir_});
   if (auto error = SpecProblems(*parsed.kind, parsed.spec->Check(owner_.model()))) {
     return ToGrpcStatus(*error);
   }
@@ -160,6 +162,8 @@ grpc::Status RobotServiceImpl::StreamSequence(grpc::ServerContext* context,
       v1::SequenceUpdate update;
       if (const auto* event = std::get_if<control::HopEvent>(&item)) {
         *update.mutable_event() = ToProto(*event);
+      } else if (const auto* step = std::get_if<StepUpdate>(&item)) {
+        update = **step;
       } else {
         *update.mutable_sample() =
             ToProto(*std::get<SharedSample>(item), source, job->stream->samples_dropped());
@@ -176,7 +180,14 @@ grpc::Status RobotServiceImpl::StreamSequence(grpc::ServerContext* context,
       call_gone = true;
     }
   }
-  if (outcome.error) return ToGrpcStatus(*outcome.error);
+  if (outcome.error) {
+    if (outcome.partial_response && !call_gone) {
+      v1::SequenceUpdate partial;
+      outcome.partial_response->UnpackTo(partial.mutable_result());
+      writer->Write(partial);
+    }
+    return ToGrpcStatus(*outcome.error);
+  }
   v1::SequenceUpdate last;
   outcome.response.UnpackTo(last.mutable_result());
   writer->Write(last);

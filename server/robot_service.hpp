@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <filesystem>
 #include <mutex>
 
 #include "kurmet/v1/robot_service.grpc.pb.h"
@@ -16,8 +17,11 @@ namespace kurmet::server {
 
 class RobotServiceImpl final : public v1::RobotService::Service {
  public:
-  RobotServiceImpl(RobotOwner& owner, TelemetryHub& hub, OperationStore& operations)
-      : owner_(owner), hub_(hub), operations_(operations) {}
+  /// config_dir: where specs find their files (the hopping configuration, the shipped
+  /// rulebase); empty: the usual lookup (plant/config_location.hpp).
+  RobotServiceImpl(RobotOwner& owner, TelemetryHub& hub, OperationStore& operations,
+                   std::filesystem::path config_dir = {})
+      : owner_(owner), hub_(hub), operations_(operations), config_dir_(std::move(config_dir)) {}
 
   grpc::Status GetStatus(grpc::ServerContext* context, const v1::GetStatusRequest* request,
                          v1::RobotStatus* response) override;
@@ -46,6 +50,7 @@ class RobotServiceImpl final : public v1::RobotService::Service {
   RobotOwner& owner_;
   TelemetryHub& hub_;
   OperationStore& operations_;
+  const std::filesystem::path config_dir_;
   std::mutex streams_mutex_;
   std::condition_variable streams_ended_;
   int active_streams_ = 0;

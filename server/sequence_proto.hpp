@@ -36,6 +36,11 @@ v1::SequenceResult ResultToProto(const control::SequenceKind& kind, const contro
                                  const control::SequenceController& controller,
                                  const std::string& integrator);
 
+/// A step record of a kind (SequenceController::TakeSteps) as the update of the kind's step
+/// field (SequenceUpdate.hop).
+v1::SequenceUpdate StepToProto(const control::SequenceKind& kind,
+                               const std::vector<control::ResultField>& step);
+
 /// The spec's problems (SequenceSpec::Check style) as INVALID_ARGUMENT / FIELD_OUT_OF_RANGE,
 /// each field named by its path in RunSequenceRequest ("spec.drop.torso_height_m").
 std::optional<ServiceError> SpecProblems(const control::SequenceKind& kind,

@@ -24,6 +24,14 @@ void SequenceStream::PushSample(SharedSample sample) {
   ready_.notify_one();
 }
 
+void SequenceStream::PushStep(StepUpdate step) {
+  {
+    std::lock_guard lock(mutex_);
+    items_.emplace_back(std::move(step));
+  }
+  ready_.notify_one();
+}
+
 void SequenceStream::Finish(SequenceOutcome outcome) {
   {
     std::lock_guard lock(mutex_);

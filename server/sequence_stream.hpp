@@ -1,5 +1,5 @@
 // The stream of one running sequence, from the control thread to the RPC thread that
-// started it: hop events (never dropped), the sequence's own telemetry samples (bounded:
+// started it: hop events and the kind's step records (never dropped), the sequence's own telemetry samples (bounded:
 // when the reader falls behind, new samples are dropped and counted, so the control thread
 // never waits) and, last, the outcome.
 #pragma once
@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "control/hop_events.hpp"
+#include "kurmet/v1/robot_service.pb.h"
 #include "server/robot_sample.hpp"
 #include "server/status_details.hpp"
 
@@ -25,16 +26,23 @@ namespace kurmet::server {
 struct SequenceOutcome {
   std::optional<ServiceError> error;  // unset: it ran to its end
   google::protobuf::Any response;     // the sequence's summary, when it ran to its end
+  // A controller fault: the SequenceResult of what was reached (the hops made before a fall),
+  // sent before the error; empty otherwise.
+  std::optional<google::protobuf::Any> partial_response;
 };
+
+/// A kind's step record (one per hop), ready to send.
+using StepUpdate = std::shared_ptr<const v1::SequenceUpdate>;
 
 class SequenceStream {
  public:
-  using Item = std::variant<control::HopEvent, SharedSample>;
+  using Item = std::variant<control::HopEvent, SharedSample, StepUpdate>;
 
   explicit SequenceStream(std::size_t sample_capacity) : sample_capacity_(sample_capacity) {}
 
   void PushEvent(const control::HopEvent& event);
   void PushSample(SharedSample sample);
+  void PushStep(StepUpdate step);
   void Finish(SequenceOutcome outcome);
 
   /// Waits up to timeout for news; appends what is queued to *items. Returns true once the

@@ -28,8 +28,9 @@ constexpr std::chrono::milliseconds kStatusLinger{200};
 }  // namespace
 
 struct ServerRuntime::Services {
-  Services(RobotOwner& owner, TelemetryHub& hub, OperationStore& operations)
-      : robot(owner, hub, operations), operations_service(operations, owner) {}
+  Services(RobotOwner& owner, TelemetryHub& hub, OperationStore& operations,
+           const std::filesystem::path& config_dir)
+      : robot(owner, hub, operations, config_dir), operations_service(operations, owner) {}
   RobotServiceImpl robot;
   OperationsServiceImpl operations_service;
 };
@@ -83,7 +84,7 @@ ServerRuntime::ServerRuntime(const ServerOptions& options, std::unique_ptr<Robot
   hub_ = std::make_unique<TelemetryHub>();
   owner_ = std::make_unique<RobotOwner>(std::move(backend), *hub_, *operations_,
                                         RobotOwnerOptions{options.realtime, options.hold_s});
-  services_ = std::make_unique<Services>(*owner_, *hub_, *operations_);
+  services_ = std::make_unique<Services>(*owner_, *hub_, *operations_, options.config_dir);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();

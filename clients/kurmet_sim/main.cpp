@@ -6,7 +6,9 @@
 #include <iomanip>
 #include <iostream>
 
+#include "clients/common/hop_files.hpp"
 #include "clients/common/plant_options.hpp"
+#include "clients/common/rulebase_train.hpp"
 #include "clients/common/sequence_options.hpp"
 #include "clients/common/sequence_output.hpp"
 #include "clients/kurmet_sim/bench.hpp"
@@ -23,9 +25,10 @@ struct RunOptions {
   std::string csv_path;
   bool json = false;
   bool truth = false;
+  clients::HopFiles hop;  // the hop command only
 };
 
-int RunSequenceCommand(const clients::SequenceCommand& c, const RunOptions& o) {
+int RunSequenceCommand(clients::SequenceCommand& c, const RunOptions& o) {
   const std::string name = std::string("kurmet-sim ") + c.kind->command;
   std::shared_ptr<const plant::PlantModel> model;
   plant::IntegratorSettings integrator;
@@ -36,6 +39,13 @@ int RunSequenceCommand(const clients::SequenceCommand& c, const RunOptions& o) {
     std::cerr << name << ": " << e.what() << "\n";
     return clients::kExitUsage;
   }
+  std::optional<std::string> file_error = clients::ReadFileOptions(c);
+  if (!file_error && clients::IsHopCommand(c)) file_error = clients::LoadHopFiles(o.hop, c);
+  if (file_error) {
+    std::cerr << name << ": " << *file_error << "\n";
+    return clients::kExitUsage;
+  }
+  c.spec->Prepare({model.get(), o.plant.config_dir});
   if (const auto problems = c.spec->Check(*model); !problems.empty()) {
     std::cerr << name << ": invalid arguments:\n";
     for (const auto& p : problems) std::cerr << "  " << p << "\n";
@@ -57,7 +67,9 @@ int RunSequenceCommand(const clients::SequenceCommand& c, const RunOptions& o) {
                                                                  if (csv.is_open())
                                                                    plant::WriteCsvRow(csv, s);
                                                                });
-  if (r.run.end != control::RunResult::End::kCompleted) {
+  // A controller fault (a fall) still reports what was reached, as the server does.
+  const bool completed = r.run.end == control::RunResult::End::kCompleted;
+  if (!completed && r.run.end != control::RunResult::End::kControllerFault) {
     std::cerr << name << ": " << control::RunEndName(r.run.end) << ": " << r.run.message << "\n";
     return clients::kExitError;
   }
@@ -65,6 +77,8 @@ int RunSequenceCommand(const clients::SequenceCommand& c, const RunOptions& o) {
   report.kind = c.kind->name;
   server::SpecToProto(*c.kind, *c.spec, &report.spec);
   report.result = server::ResultToProto(*c.kind, r.run, *controller, integrator.name);
+  std::vector<std::string> notes;
+  if (clients::IsHopCommand(c)) file_error = clients::SaveHopFiles(o.hop, c, report.result, &notes);
   if (o.truth) {
     report.has_true_events = true;
     for (const control::HopEvent& e : r.true_events)
@@ -75,8 +89,13 @@ int RunSequenceCommand(const clients::SequenceCommand& c, const RunOptions& o) {
   } else {
     clients::PrintSequenceTable(std::cout, report);
     if (csv.is_open()) std::cout << "trajectory written to " << o.csv_path << "\n";
+    for (const std::string& note : notes) std::cout << note << "\n";
   }
-  return clients::kExitOk;
+  if (!completed) {
+    std::cerr << name << ": " << control::RunEndName(r.run.end) << ": " << r.run.message << "\n";
+  }
+  if (file_error) std::cerr << name << ": " << *file_error << "\n";
+  return completed && !file_error ? clients::kExitOk : clients::kExitError;
 }
 
 }  // namespace
@@ -100,6 +119,13 @@ int main(int argc, char** argv) {
                  "sensors), to compare");
   }
 
+  clients::TrainOptions train;
+  clients::PlantOptions train_plant;
+  CLI::App* train_cmd =
+      app.add_subcommand("train", "Train every rule of the fuzzy rulebase in simulation (Sec. 3.5)");
+  clients::AddTrainOptions(*train_cmd, train, true);
+  train_plant.Add(*train_cmd);
+
   sim_cli::BenchOptions bench;
   sim_cli::AddBenchCommand(app, bench);
 
@@ -112,5 +138,6 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < sequences.size(); ++i) {
     if (sequences[i].command->parsed()) return RunSequenceCommand(sequences[i], options[i]);
   }
+  if (train_cmd->parsed()) return clients::RunTrain("kurmet-sim train", train, train_plant);
   return sim_cli::RunBench(bench);
 }

@@ -14,6 +14,7 @@
 #include "clients/common/plant_options.hpp"
 #include "clients/common/sequence_output.hpp"
 #include "clients/kurmetctl/client_errors.hpp"
+#include "clients/common/hop_files.hpp"
 #include "clients/kurmetctl/telemetry_csv.hpp"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "kurmet/v1/robot_service.grpc.pb.h"
@@ -147,8 +148,15 @@ int RunHealth(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions
 }
 
 int RunSequence(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
-                const clients::SequenceCommand& c, const SequenceCommandOptions& o) {
+                clients::SequenceCommand& c, const SequenceCommandOptions& o) {
   const char* command = c.kind->command;
+  std::optional<std::string> file_error = clients::ReadFileOptions(c);
+  const bool hop = clients::IsHopCommand(c);
+  if (!file_error && hop) file_error = clients::LoadHopFiles(o.hop, c);
+  if (file_error) {
+    std::cerr << "kurmetctl " << command << ": " << *file_error << "\n";
+    return clients::kExitUsage;
+  }
   v1::RunSequenceRequest request;
   // Only what the user gave: the server fills in the defaults (the same as kurmet-sim's).
   clients::GivenFieldsToProto(c, request.mutable_spec());
@@ -194,12 +202,29 @@ int RunSequence(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptio
         report.result = update.result();
         has_result = true;
         break;
+      case v1::SequenceUpdate::kHop:
+        // Live progress; the records arrive again in the result.
+        if (!g.json) {
+          const v1::HopRecord& h = update.hop();
+          std::cerr << "hop " << h.index() << ": height " << std::fixed << std::setprecision(3)
+                    << h.height_m() << " m (reference " << h.reference_height_m()
+                    << "), velocity " << h.velocity_m_s() << " m/s (reference "
+                    << h.reference_velocity_m_s() << ")\n";
+          std::cerr.unsetf(std::ios::floatfield);
+        }
+        break;
       default:
         break;  // events arrive again in the result
     }
   }
   const grpc::Status rpc = reader->Finish();
   Interrupt::Unregister();
+  // A hop run that ended in a fall still sent what it reached: the adaptation of the hops
+  // made is written back, the plot drawn, before the error is reported.
+  std::vector<std::string> notes;
+  if (hop && has_result) file_error = clients::SaveHopFiles(o.hop, c, report.result, &notes);
+  if (file_error) std::cerr << "kurmetctl " << command << ": " << *file_error << "\n";
+  for (const std::string& note : notes) std::cerr << note << "\n";
   if (!rpc.ok()) return ReportError(command, g, rpc);
   if (!has_result) {
     std::cerr << "kurmetctl " << command << ": the server ended the call without a result\n";
@@ -211,11 +236,11 @@ int RunSequence(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptio
   }
   if (g.json) {
     std::cout << clients::SequenceJson(report) << "\n";
-    return kExitOk;
+    return file_error ? kExitError : kExitOk;
   }
   clients::PrintSequenceTable(std::cout, report);
   if (csv.is_open()) std::cout << "trajectory written to " << o.csv_path << "\n";
-  return kExitOk;
+  return file_error ? kExitError : kExitOk;
 }
 
 int RunTelemetry(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,

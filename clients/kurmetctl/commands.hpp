@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "clients/common/hop_files.hpp"
 #include "clients/common/sequence_options.hpp"
 
 namespace kurmet::ctl {
@@ -37,10 +38,11 @@ int RunHealth(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions
 struct SequenceCommandOptions {
   std::string csv_path;   // the ground-truth trajectory, one row per tick
   double deadline_s = 0;  // 0: 60 s + 4 x the kind's longest robot time
+  clients::HopFiles hop;  // the hop command only
 };
 /// Any sequence kind: RunSequence with the options the user gave, streamed to its end.
 int RunSequence(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
-                const clients::SequenceCommand& command, const SequenceCommandOptions& o);
+                clients::SequenceCommand& command, const SequenceCommandOptions& o);
 
 struct TelemetryCommandOptions {
   double rate_hz = 100;

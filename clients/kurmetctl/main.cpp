@@ -15,7 +15,9 @@
 #include <iostream>
 #include <thread>
 
+#include "clients/common/hop_files.hpp"
 #include "clients/common/plant_options.hpp"
+#include "clients/common/rulebase_train.hpp"
 #include "clients/common/sequence_options.hpp"
 #include "clients/kurmetctl/commands.hpp"
 #include "plant/config_location.hpp"
@@ -76,7 +78,18 @@ int main(int argc, char** argv) {
                    "this file");
     cmd.add_option("--deadline", sequence_options[i].deadline_s,
                    "Deadline of the call (s; default 60 + 4 x the longest robot time)");
+    if (clients::IsHopCommand(sequences[i])) {
+      clients::AddHopFileOptions(cmd, sequence_options[i].hop);
+    }
   }
+
+  // The rulebase commands (in process, no server).
+  CLI::App* rulebase_cmd = app.add_subcommand("rulebase", "The fuzzy rulebase (no server)");
+  rulebase_cmd->require_subcommand(1);
+  clients::TrainOptions train;
+  CLI::App* train_cmd = rulebase_cmd->add_subcommand(
+      "train", "Train every rule in simulation (Sec. 3.5) on the --plant model");
+  clients::AddTrainOptions(*train_cmd, train, false);
 
   ctl::TelemetryCommandOptions telemetry;
   CLI::App* telemetry_cmd = app.add_subcommand(
@@ -107,6 +120,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitUsage;
+  }
+
+  if (train_cmd->parsed()) {
+    train.json = global.json;
+    return clients::RunTrain("kurmetctl rulebase train", train, local_plant);
   }
 
   // Ctrl-C cancels the call in flight (a sequence then ends with the motors holding).
