@@ -290,7 +290,8 @@ std::string SequenceJson(const SequenceReport& r) {
   j["spec"] = nlohmann::json::object();
   if (const Message* spec = KindMessage(r.spec)) {
     // Every field but the JSON documents a spec carries (a rulebase is given as a file).
-    for (auto& [name, value] : MessageJson(*spec).items()) {
+    const nlohmann::json fields = MessageJson(*spec);
+    for (const auto& [name, value] : fields.items()) {
       if (!name.ends_with("_json")) j["spec"][name] = value;
     }
   }
@@ -298,7 +299,8 @@ std::string SequenceJson(const SequenceReport& r) {
   j["duration_s"] = Number(r.result.duration_s());
   j["integrator"] = r.result.integrator();
   if (const Message* result = KindMessage(r.result)) {
-    for (auto& [name, value] : MessageJson(*result).items()) j[name] = value;
+    const nlohmann::json fields = MessageJson(*result);
+    for (const auto& [name, value] : fields.items()) j[name] = value;
   }
   if (r.has_true_events) j["true_events"] = EventsJson(r.true_events);
   return j.dump(2);

@@ -117,6 +117,7 @@ int main(int argc, char** argv) {
     cmd.add_flag("--truth", options[i].truth,
                  "Also detect the events from the simulator's state (the host's come from its "
                  "sensors), to compare");
+    if (clients::IsHopCommand(sequences[i])) clients::AddHopFileOptions(cmd, options[i].hop);
   }
 
   clients::TrainOptions train;

@@ -228,6 +228,17 @@ TEST(SequenceKinds, EveryRegisteredKindMatchesItsProtoMessagesField_by_field) {
     double value = 0.125;
     for (const control::SpecField& field : spec->Fields()) {
       if (auto* d = std::get_if<double*>(&field.value)) **d = (value += 1.0);
+      if (auto* t = std::get_if<std::string*>(&field.value)) **t = field.name;
+      if (auto* list = std::get_if<control::SpecList>(&field.value)) {
+        // Two elements, their doubles changed too: lists survive the trip element by element.
+        list->resize(2);
+        for (std::size_t e = 0; e < 2; ++e) {
+          for (const control::SpecField& inner : list->element(e)) {
+            if (auto* d = std::get_if<double*>(&inner.value)) **d = (value += 1.0);
+            if (auto* n = std::get_if<int*>(&inner.value)) **n = static_cast<int>(e) + 7;
+          }
+        }
+      }
     }
     v1::SequenceSpec proto;
     SpecToProto(kind, *spec, &proto);
@@ -238,8 +249,20 @@ TEST(SequenceKinds, EveryRegisteredKindMatchesItsProtoMessagesField_by_field) {
     auto got = parsed.spec->Fields();
     ASSERT_EQ(want.size(), got.size());
     for (std::size_t i = 0; i < want.size(); ++i) {
-      EXPECT_EQ(*std::get<double*>(got[i].value), *std::get<double*>(want[i].value))
-          << want[i].name;
+      ASSERT_EQ(got[i].value.index(), want[i].value.index()) << want[i].name;
+      if (auto* d = std::get_if<double*>(&want[i].value)) {
+        EXPECT_EQ(*std::get<double*>(got[i].value), **d) << want[i].name;
+      } else if (auto* b = std::get_if<bool*>(&want[i].value)) {
+        EXPECT_EQ(*std::get<bool*>(got[i].value), **b) << want[i].name;
+      } else if (auto* n = std::get_if<int*>(&want[i].value)) {
+        EXPECT_EQ(*std::get<int*>(got[i].value), **n) << want[i].name;
+      } else if (auto* t = std::get_if<std::string*>(&want[i].value)) {
+        EXPECT_EQ(*std::get<std::string*>(got[i].value), **t) << want[i].name;
+      } else {
+        EXPECT_EQ(std::get<control::SpecList>(got[i].value).size(),
+                  std::get<control::SpecList>(want[i].value).size())
+            << want[i].name;
+      }
     }
   }
 }
@@ -256,7 +279,7 @@ TEST(SequenceKinds, UnsetFieldsKeepTheKindsDefaults) {
   const auto error = SpecFromProto(v1::SequenceSpec{}, &parsed);
   ASSERT_TRUE(error);
   EXPECT_EQ(error->metadata.at("field"), "spec");
-  EXPECT_NE(error->message.find("drop, scripted_hop"), std::string::npos) << error->message;
+  EXPECT_NE(error->message.find("drop, scripted_hop, hop"), std::string::npos) << error->message;
 }
 
 }  // namespace
