@@ -58,8 +58,8 @@ std::vector<std::string> HopSpec::Prepare(const SequenceEnvironment& environment
       p->rulebase = std::make_shared<fuzzy::Rulebase>(fuzzy::ReadRulebaseFile(
           plant::FindConfigFile(kShippedRulebaseFile, environment.config_dir)));
     } else {
-      p->rulebase =
-          std::make_shared<fuzzy::Rulebase>(fuzzy::ParseRulebaseJson(rulebase_json, "rulebase_json"));
+      p->rulebase = std::make_shared<fuzzy::Rulebase>(
+          fuzzy::ParseRulebaseJson(rulebase_json, "rulebase_json"));
     }
   } catch (const std::exception& e) {
     p->problems.push_back(rulebase_json.empty()

@@ -171,7 +171,8 @@ void RobotOwner::RunSequence(const std::shared_ptr<SequenceJob>& job) {
   const auto push_steps = [&] {
     if (!controller) return;
     for (const auto& step : controller->TakeSteps()) {
-      job->stream->PushStep(std::make_shared<const v1::SequenceUpdate>(StepToProto(*job->kind, step)));
+      job->stream->PushStep(
+          std::make_shared<const v1::SequenceUpdate>(StepToProto(*job->kind, step)));
     }
   };
 

@@ -306,8 +306,7 @@ std::vector<std::string> CheckKindsAgainstProto() {
     } else if (!controller->StepFields().empty()) {
       problems.push_back(std::string("kind ") + kind.name + " has step fields but no step name");
     }
-    CheckResultFields(result_field->message_type(), controller->Result(), step_message,
-                      problems);
+    CheckResultFields(result_field->message_type(), controller->Result(), step_message, problems);
   }
   for (const Descriptor* message : {spec_message, result_message}) {
     const auto* oneof = message->FindOneofByName(kKindOneof);

@@ -1,7 +1,7 @@
 // The stream of one running sequence, from the control thread to the RPC thread that
-// started it: hop events and the kind's step records (never dropped), the sequence's own telemetry samples (bounded:
-// when the reader falls behind, new samples are dropped and counted, so the control thread
-// never waits) and, last, the outcome.
+// started it: hop events and the kind's step records (never dropped), the sequence's own telemetry
+// samples (bounded: when the reader falls behind, new samples are dropped and counted, so the
+// control thread never waits) and, last, the outcome.
 #pragma once
 
 #include <google/protobuf/any.pb.h>

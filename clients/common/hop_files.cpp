@@ -30,17 +30,20 @@ bool IsHopCommand(const SequenceCommand& command) {
 }
 
 void AddHopFileOptions(CLI::App& command, HopFiles& files) {
-  command.add_option("--profile", files.profile_path,
-                     "Hop profile (YAML: segments of hops, height_m, velocity_m_s; "
-                     "configs/profiles/table-4-1.yaml)")
+  command
+      .add_option("--profile", files.profile_path,
+                  "Hop profile (YAML: segments of hops, height_m, velocity_m_s; "
+                  "configs/profiles/table-4-1.yaml)")
       ->required()
       ->type_name("FILE");
-  command.add_option("--adaptation", files.adaptation_path,
-                     "Adaptation to start from, read if it exists; with --adapt written back "
-                     "after the run (the previous one kept as FILE.bak)")
+  command
+      .add_option("--adaptation", files.adaptation_path,
+                  "Adaptation to start from, read if it exists; with --adapt written back "
+                  "after the run (the previous one kept as FILE.bak)")
       ->type_name("FILE");
-  command.add_option("--plot", files.plot_path,
-                     "Plot desired, reference and actual height and velocity per hop (PNG)")
+  command
+      .add_option("--plot", files.plot_path,
+                  "Plot desired, reference and actual height and velocity per hop (PNG)")
       ->type_name("FILE.png");
 }
 

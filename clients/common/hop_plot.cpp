@@ -34,17 +34,21 @@ std::optional<std::string> WriteHopPlot(const std::string& png_path, const v1::H
   const std::string d = Quoted(data.string());
   const std::string script =
       "set terminal pngcairo size 900,700 font ',10'\n"
-      "set output " + Quoted(png_path) + "\n"
+      "set output " +
+      Quoted(png_path) +
+      "\n"
       "set multiplot layout 2,1\n"
       "set grid\n"
       "set key outside right top\n"
       "set xlabel 'hop'\n"
       "set ylabel 'TOF height (m)'\n"
-      "plot " + d + " using 1:2 with steps lw 2 title 'desired', " + d +
+      "plot " +
+      d + " using 1:2 with steps lw 2 title 'desired', " + d +
       " using 1:3 with linespoints pt 6 title 'reference', " + d +
       " using 1:4 with linespoints pt 7 title 'actual'\n"
       "set ylabel 'TOF velocity (m/s)'\n"
-      "plot " + d + " using 1:5 with steps lw 2 title 'desired', " + d +
+      "plot " +
+      d + " using 1:5 with steps lw 2 title 'desired', " + d +
       " using 1:6 with linespoints pt 6 title 'reference', " + d +
       " using 1:7 with linespoints pt 7 title 'actual'\n"
       "unset multiplot\n";

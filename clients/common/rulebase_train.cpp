@@ -51,9 +51,9 @@ int RunTrain(const std::string& program, const TrainOptions& options, const Plan
   training.on_progress = [terminal](const control::TrainingProgress& p) {
     // One line rewritten on a terminal, a line per rule otherwise (a log).
     std::cerr << (terminal ? "\r" : "") << "rules " << p.rules_done << " of " << p.rules_total
-              << ", " << p.test_hops << " test hops, elapsed " << std::fixed
-              << std::setprecision(1) << p.elapsed_s << " s, ETA " << p.eta_s << " s"
-              << (terminal ? "   " : "\n") << std::flush;
+              << ", " << p.test_hops << " test hops, elapsed " << std::fixed << std::setprecision(1)
+              << p.elapsed_s << " s, ETA " << p.eta_s << " s" << (terminal ? "   " : "\n")
+              << std::flush;
     std::cerr.unsetf(std::ios::floatfield);
   };
   control::TrainingSummary summary;
@@ -86,8 +86,10 @@ int RunTrain(const std::string& program, const TrainOptions& options, const Plan
     for (int flat : summary.unconverged) {
       unconverged.push_back(control::fuzzy::ToString(rulebase.Index(flat)));
     }
-    j["summary"] = {{"rules", summary.rules},         {"converged", summary.converged},
-                    {"test_hops", summary.test_hops}, {"elapsed_s", summary.elapsed_s},
+    j["summary"] = {{"rules", summary.rules},
+                    {"converged", summary.converged},
+                    {"test_hops", summary.test_hops},
+                    {"elapsed_s", summary.elapsed_s},
                     {"unconverged", unconverged}};
     std::cout << j.dump(2) << "\n";
   } else {

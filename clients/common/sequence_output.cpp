@@ -127,9 +127,9 @@ nlohmann::json MessageJson(const Message& message) {
 // A column header from a field name: the label, shortened ("desired height" -> "des h").
 std::string ColumnHeader(const std::string& name) {
   static const std::pair<const char*, const char*> kShort[] = {
-      {"desired", "des"}, {"reference", "ref"}, {"velocity", "v"},   {"height", "h"},
-      {"error", "err"},   {"thrust", "thr"},    {"current", "cur"},  {"bottom", "bot"},
-      {"index", "hop"},   {"peak", "peak"},     {"thigh", "thigh"},  {"shank", "shank"}};
+      {"desired", "des"}, {"reference", "ref"}, {"velocity", "v"},  {"height", "h"},
+      {"error", "err"},   {"thrust", "thr"},    {"current", "cur"}, {"bottom", "bot"},
+      {"index", "hop"},   {"peak", "peak"},     {"thigh", "thigh"}, {"shank", "shank"}};
   std::istringstream words(LabelAndUnit(name).first);
   std::string header, word;
   while (words >> word) {
@@ -179,7 +179,8 @@ void PrintRecords(std::ostream& out, const Message& message, const FieldDescript
       if (numbers[c]->cpp_type() == FieldDescriptor::CPPTYPE_INT32) {
         out << row.GetReflection()->GetInt32(row, numbers[c]);
       } else {
-        out << std::fixed << std::setprecision(3) << row.GetReflection()->GetDouble(row, numbers[c]);
+        out << std::fixed << std::setprecision(3)
+            << row.GetReflection()->GetDouble(row, numbers[c]);
       }
     }
     std::string set;

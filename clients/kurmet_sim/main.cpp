@@ -122,8 +122,8 @@ int main(int argc, char** argv) {
 
   clients::TrainOptions train;
   clients::PlantOptions train_plant;
-  CLI::App* train_cmd =
-      app.add_subcommand("train", "Train every rule of the fuzzy rulebase in simulation (Sec. 3.5)");
+  CLI::App* train_cmd = app.add_subcommand(
+      "train", "Train every rule of the fuzzy rulebase in simulation (Sec. 3.5)");
   clients::AddTrainOptions(*train_cmd, train, true);
   train_plant.Add(*train_cmd);
 

@@ -11,10 +11,10 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "clients/common/hop_files.hpp"
 #include "clients/common/plant_options.hpp"
 #include "clients/common/sequence_output.hpp"
 #include "clients/kurmetctl/client_errors.hpp"
-#include "clients/common/hop_files.hpp"
 #include "clients/kurmetctl/telemetry_csv.hpp"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "kurmet/v1/robot_service.grpc.pb.h"
@@ -207,9 +207,9 @@ int RunSequence(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptio
         if (!g.json) {
           const v1::HopRecord& h = update.hop();
           std::cerr << "hop " << h.index() << ": height " << std::fixed << std::setprecision(3)
-                    << h.height_m() << " m (reference " << h.reference_height_m()
-                    << "), velocity " << h.velocity_m_s() << " m/s (reference "
-                    << h.reference_velocity_m_s() << ")\n";
+                    << h.height_m() << " m (reference " << h.reference_height_m() << "), velocity "
+                    << h.velocity_m_s() << " m/s (reference " << h.reference_velocity_m_s()
+                    << ")\n";
           std::cerr.unsetf(std::ios::floatfield);
         }
         break;

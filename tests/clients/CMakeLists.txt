@@ -56,3 +56,11 @@ foreach(check local-vs-server drop-csv exit-codes status-stop stop-mid-drop tele
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(clients.kurmetctl.${name} PROPERTIES LABELS fast TIMEOUT 300)
 endforeach()
+
+set(hop_check ${CMAKE_CURRENT_SOURCE_DIR}/check_hop.py)
+foreach(check json adaptation plot)
+  add_test(NAME clients.hop.${check}
+           COMMAND ${KURMET_SYSTEM_PYTHON3} ${hop_check} --bin $<TARGET_FILE_DIR:kurmetctl> ${check}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(clients.hop.${check} PROPERTIES LABELS fast TIMEOUT 300)
+endforeach()
