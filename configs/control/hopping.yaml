@@ -27,12 +27,13 @@ state_machine:
 safety:
   fall_torso_height_m: 0.20             # choice: a torso below this is a fall
   joint_limit_margin_rad: 0.01          # choice: this close to a Table A.6 limit is contact
+  max_hop_time_s: 2.0                   # choice: a longer hop (TOF to TOF) is a fault
 reference:                              # Sec. 4.3 rate limit of the fuzzy reference, per hop
   max_height_step_m: 0.02               # choice: the thesis' "15 cm" is beyond dh_d's +-2 cm
   max_velocity_step_m_s: 0.15           # Sec. 4.3
 adaptation:                             # Eq. 3.7-3.8
-  height_gain_rad_m: 150.0             # choice: K1 (docs/CONTROL.md)
-  velocity_gain_rad_m_s: 5.0           # choice: K2 (docs/CONTROL.md)
+  height_gain_rad_m: 300.0             # choice: K1 (docs/CONTROL.md)
+  velocity_gain_rad_m_s: 30.0           # choice: K2 (docs/CONTROL.md)
 training:                               # Table 3.4
   height_tolerance_m: 0.001             # delta_h
   velocity_tolerance_m_s: 0.01          # delta_v

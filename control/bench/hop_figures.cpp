@@ -176,6 +176,7 @@ void Range(const Setup& setup) {
         ev = std::max(ev, std::abs(run.hops[i].velocity_error_m_s));
       }
       std::printf(" %.1f / %.1f |", 100 * eh, 100 * ev);
+      std::fflush(stdout);
     }
     std::printf("\n");
   }

@@ -57,6 +57,9 @@ struct HopSafetyParameters {
   double fall_torso_height_m = 0.35;
   // A joint this close to its limit (Table A.6) counts as joint-limit contact.
   double joint_limit_margin_rad = 0.01;
+  // A hop (TOF to TOF) longer than this means the robot stopped hopping: a fault, motors
+  // holding. A hop of the range takes 0.5-0.7 s.
+  double max_hop_time_s = 2.0;
 };
 
 /// How far the fuzzy reference moves toward the desired profile per hop (Sec. 4.3). The
@@ -71,8 +74,8 @@ struct ReferenceParameters {
 /// height_gain x certainty x e_h, the diff output by -velocity_gain x certainty x e_v (the
 /// minus: Table 3.4's heuristic lowers theta_thr,diff for a velocity short of the desired).
 struct AdaptationParameters {
-  double height_gain_rad_m = 150.0;    // K1
-  double velocity_gain_rad_m_s = 5.0;  // K2 (the sign is in the update, above)
+  double height_gain_rad_m = 300.0;     // K1
+  double velocity_gain_rad_m_s = 30.0;  // K2 (the sign is in the update, above)
 };
 
 /// Training of one rule (Table 3.4).

@@ -67,6 +67,7 @@ void HoppingStateMachine::Start(const plant::MotorCommand& holding, double contr
   max_deflection_rad_ = {0.0, 0.0};
   hop_ = HopOutcome{};
   hop_.index = 1;
+  hop_start_s_ = 0;
   hop_.bottom_height_m = start_height_m;
   hops_completed_ = 0;
   in_flight_after_liftoff_ = false;
@@ -183,6 +184,13 @@ HopTick HoppingStateMachine::Update(const Observation& o, plant::MotorCommand* c
     tick.status = ControlStatus::Fault(s.str());
     return tick;
   }
+  if (t - hop_start_s_ > safety_.max_hop_time_s) {
+    std::ostringstream s;
+    s << "hop " << hop_.index << " has not reached its TOF within safety.max_hop_time_s "
+      << safety_.max_hop_time_s << " s (" << HopStateName(state_[kThigh]) << ")";
+    tick.status = ControlStatus::Fault(s.str());
+    return tick;
+  }
   const double n = model_.parameters.gearbox.ratio;
   const auto both = [&](HopState s) {
     Enter(kThigh, s, t, o);
@@ -264,6 +272,7 @@ HopTick HoppingStateMachine::Update(const Observation& o, plant::MotorCommand* c
     virtual_leg_rad_ = VirtualLegAngle(hop_.height_m, hop_.velocity_m_s);
     hop_ = HopOutcome{};
     hop_.index = hops_completed_ + 1;
+    hop_start_s_ = t;
     hop_.bottom_height_m = o.torso.height_m;
     in_flight_after_liftoff_ = false;
     both(HopState::kPreTouchdown);

@@ -98,6 +98,7 @@ class HoppingStateMachine {
   double virtual_leg_rad_ = 0;  // of the hop under way
   ThighShank pre_touchdown_link_rad_;
   HopOutcome hop_;  // the hop under way
+  double hop_start_s_ = 0;
   int hops_completed_ = 0;
   bool in_flight_after_liftoff_ = false;
   double flight_velocity_sum_ = 0;
