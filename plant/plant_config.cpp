@@ -17,8 +17,8 @@
 namespace kurmet::plant {
 namespace {
 
-std::string JoinLines(const std::vector<std::string>& lines) {
-  std::string out = "invalid plant configuration:";
+std::string JoinLines(const std::string& what, const std::vector<std::string>& lines) {
+  std::string out = "invalid " + what + ":";
   for (const auto& l : lines) out += "\n  " + l;
   return out;
 }
@@ -37,8 +37,8 @@ void CheckLink(const std::string& inertia_key, const std::string& com_key, doubl
 
 }  // namespace
 
-ConfigError::ConfigError(std::vector<std::string> problems)
-    : std::runtime_error(JoinLines(problems)), problems_(std::move(problems)) {}
+ConfigError::ConfigError(std::vector<std::string> problems, const std::string& what)
+    : std::runtime_error(JoinLines(what, problems)), problems_(std::move(problems)) {}
 
 std::vector<std::string> CheckPlantParameters(const PlantParameters& p) {
   return CheckPlantParameters(p, [](std::initializer_list<const char*>) { return true; });

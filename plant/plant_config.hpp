@@ -16,7 +16,9 @@ namespace kurmet::plant {
 /// line, each naming the key and, where it applies, the allowed range.
 class ConfigError : public std::runtime_error {
  public:
-  explicit ConfigError(std::vector<std::string> problems);
+  /// what: the kind of document, "plant configuration" unless said ("hop profile", ...).
+  explicit ConfigError(std::vector<std::string> problems,
+                       const std::string& what = "plant configuration");
   const std::vector<std::string>& problems() const { return problems_; }
 
  private:

@@ -51,7 +51,7 @@ HopProfile ParseHopProfile(const std::string& yaml_text, const std::string& sour
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    throw plant::ConfigError({source_name + ": not valid YAML: " + e.what()});
+    throw plant::ConfigError({source_name + ": not valid YAML: " + e.what()}, "hop profile");
   }
   std::vector<std::string> problems;
   HopProfile profile;
@@ -104,14 +104,14 @@ HopProfile ParseHopProfile(const std::string& yaml_text, const std::string& sour
   }
   if (!problems.empty()) {
     for (auto& p : problems) p = source_name + ": " + p;
-    throw plant::ConfigError(std::move(problems));
+    throw plant::ConfigError(std::move(problems), "hop profile");
   }
   return profile;
 }
 
 HopProfile LoadHopProfile(const std::filesystem::path& path, const ProfileRange& range) {
   std::ifstream in(path);
-  if (!in) throw plant::ConfigError({path.string() + ": cannot be read"});
+  if (!in) throw plant::ConfigError({path.string() + ": cannot be read"}, "hop profile");
   std::stringstream text;
   text << in.rdbuf();
   return ParseHopProfile(text.str(), path.string(), range);

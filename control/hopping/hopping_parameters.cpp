@@ -116,7 +116,8 @@ HoppingParameters ParseHoppingParameters(const std::string& yaml_text,
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    throw plant::ConfigError({source_name + ": not valid YAML: " + e.what()});
+    throw plant::ConfigError({source_name + ": not valid YAML: " + e.what()},
+                             "hopping configuration");
   }
   std::vector<std::string> problems;
   HoppingParameters params;
@@ -126,7 +127,7 @@ HoppingParameters ParseHoppingParameters(const std::string& yaml_text,
   CheckCentresIncrease(params, bad, problems);
   if (!problems.empty()) {
     for (auto& p : problems) p = source_name + ": " + p;
-    throw plant::ConfigError(std::move(problems));
+    throw plant::ConfigError(std::move(problems), "hopping configuration");
   }
   return params;
 }
@@ -134,7 +135,7 @@ HoppingParameters ParseHoppingParameters(const std::string& yaml_text,
 HoppingParameters LoadHoppingParameters(const std::filesystem::path& path,
                                         const std::vector<std::string>& overrides) {
   std::ifstream in(path);
-  if (!in) throw plant::ConfigError({path.string() + ": cannot be read"});
+  if (!in) throw plant::ConfigError({path.string() + ": cannot be read"}, "hopping configuration");
   std::stringstream text;
   text << in.rdbuf();
   return ParseHoppingParameters(text.str(), path.string(), overrides);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -78,19 +79,29 @@ fuzzy::RuleTraining TrainRule(const std::shared_ptr<const plant::PlantModel>& mo
     return true;
   };
   fuzzy::FuzzyOutputs estimate = seed;
+  // A rule that does not converge keeps the outputs of its best test hop (the errors in units
+  // of the tolerances), not wherever the last update left them.
+  fuzzy::FuzzyOutputs best = seed;
+  double best_score = std::numeric_limits<double>::infinity();
   bool sensitivity_fresh = false;  // measured at this estimate's neighbourhood
   while (record.iterations < t.max_iterations) {
     double h = 0, v = 0;
     if (!hop_at(estimate, &h, &v)) break;  // a failed hop ends the rule's training
-    record.height_error_m = desired_height_m - h;
-    record.velocity_error_m_s = desired_velocity_m_s - v;
-    if (std::abs(record.height_error_m) < t.height_tolerance_m &&
-        std::abs(record.velocity_error_m_s) < t.velocity_tolerance_m_s) {
+    const double eh = desired_height_m - h;
+    const double ev = desired_velocity_m_s - v;
+    const double score = std::hypot(eh / t.height_tolerance_m, ev / t.velocity_tolerance_m_s);
+    if (score < best_score) {
+      best_score = score;
+      best = estimate;
+      record.height_error_m = eh;
+      record.velocity_error_m_s = ev;
+    }
+    if (std::abs(eh) < t.height_tolerance_m && std::abs(ev) < t.velocity_tolerance_m_s) {
       record.converged = true;
       break;
     }
-    double d_comm = t.height_weight_rad_m * record.height_error_m;
-    double d_diff = -t.velocity_weight_rad_m_s * record.velocity_error_m_s;
+    double d_comm = t.height_weight_rad_m * eh;
+    double d_diff = -t.velocity_weight_rad_m_s * ev;
     if (t.accelerated) {
       if (!sensitivity_fresh && record.iterations + 2 <= t.max_iterations) {
         // The sensitivity by finite differences: one test hop per output, a small step off.
@@ -105,8 +116,7 @@ fuzzy::RuleTraining TrainRule(const std::shared_ptr<const plant::PlantModel>& mo
         }
       }
       double step_comm = 0, step_diff = 0;
-      if (NewtonStep(j, record.height_error_m, record.velocity_error_m_s, t.max_step_motor_rad,
-                     &step_comm, &step_diff)) {
+      if (NewtonStep(j, eh, ev, t.max_step_motor_rad, &step_comm, &step_diff)) {
         d_comm = step_comm;
         d_diff = step_diff;
       }
@@ -118,7 +128,7 @@ fuzzy::RuleTraining TrainRule(const std::shared_ptr<const plant::PlantModel>& mo
     estimate.thrust_comm_motor_rad += d_comm;
     estimate.thrust_diff_motor_rad += d_diff;
   }
-  *outputs = estimate;
+  *outputs = record.converged ? estimate : best;
   return record;
 }
 

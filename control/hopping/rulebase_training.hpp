@@ -57,8 +57,9 @@ using OutputSensitivity = std::array<double, 4>;
 /// The sensitivity Table 3.4's weights stand for: its update is a Newton step on it.
 OutputSensitivity ThesisSensitivity(const TrainingParameters& training);
 
-/// Trains one rule from seed; returns its training record and sets *outputs to the last
-/// estimate (the trained outputs if it converged). *sensitivity (accelerated update) is the
+/// Trains one rule from seed; returns its training record and sets *outputs to the trained
+/// outputs, or, if it did not converge, to those of its best test hop (the record's errors
+/// are that hop's). *sensitivity (accelerated update) is the
 /// starting estimate and receives the learnt one.
 fuzzy::RuleTraining TrainRule(const std::shared_ptr<const plant::PlantModel>& model,
                               const plant::IntegratorSettings& integrator,

@@ -9,3 +9,12 @@ gtest_discover_tests(kurmet_control_tests
   TEST_PREFIX "control."
   PROPERTIES LABELS fast TIMEOUT 300
   DISCOVERY_TIMEOUT 60)
+
+# The long check (label "long"): the full rulebase training against the shipped one.
+add_executable(kurmet_control_long_tests long_training_test.cpp)
+target_link_libraries(kurmet_control_long_tests PRIVATE kurmet_control kurmet_plant
+                      kurmet_warnings GTest::gtest_main)
+gtest_discover_tests(kurmet_control_long_tests
+  TEST_PREFIX "control."
+  PROPERTIES LABELS long TIMEOUT 900
+  DISCOVERY_TIMEOUT 60)

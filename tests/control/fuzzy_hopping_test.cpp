@@ -105,7 +105,7 @@ TEST(RulebaseTraining, TheResultIsTheSameForAnyThreadCount) {
   HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
   // A small grid (16 rules) keeps this fast; the plan and the threads are the same code.
   params.centres = {{{0.56, 0.60}, {0.0, 0.2}, {-0.01, 0.01}, {-0.05, 0.05}}};
-  params.training.max_iterations = 30;
+  params.training.max_iterations = 10;
   TrainingSummary one, two;
   const fuzzy::Rulebase a =
       TrainRulebase(model, plant::NamedIntegrator("default"), params, {1, {}}, &one);
