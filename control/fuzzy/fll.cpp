@@ -178,7 +178,8 @@ struct Term {
 };
 
 struct InputBlock {
-  int line = 0;  // 0: not seen
+  int line = 0;         // 0: not seen
+  bool broken = false;  // a term line was reported: its grid is not derived
   std::vector<Term> terms;
 };
 
@@ -347,7 +348,12 @@ void FllReader::ReadInputKey(int number, std::string_view key, std::string_view 
     return;
   }
   if (key == "term") {
-    if (auto term = ParseTerm(number, value)) inputs_[current_].terms.push_back(std::move(*term));
+    auto term = ParseTerm(number, value);
+    if (term) {
+      inputs_[current_].terms.push_back(std::move(*term));
+    } else {
+      inputs_[current_].broken = true;
+    }
     return;
   }
   Problem(number, "unknown InputVariable key \"" + std::string(key) + "\"");
@@ -520,6 +526,7 @@ MembershipCentres FllReader::CentresFromTerms() {
       problems_.Add(std::string("input variable ") + name + " is missing");
       continue;
     }
+    if (block.broken) continue;
     const int n = static_cast<int>(block.terms.size());
     if (n < 2 || n > kMaxCentres) {
       Problem(block.line, name + " has " + std::to_string(n) + " terms, need 2 to 9");

@@ -8,3 +8,24 @@ gtest_discover_tests(kurmet_control_tests
   TEST_PREFIX "control."
   PROPERTIES LABELS fast TIMEOUT 300
   DISCOVERY_TIMEOUT 60)
+
+# The fuzzy controller (control/fuzzy): membership, inference, files, FLL, adaptation.
+add_executable(kurmet_fuzzy_tests fuzzy_adaptation_test.cpp fuzzy_fll_test.cpp
+               fuzzy_membership_test.cpp fuzzy_rulebase_file_test.cpp fuzzy_rulebase_test.cpp)
+target_link_libraries(kurmet_fuzzy_tests PRIVATE kurmet_control kurmet_warnings GTest::gtest_main)
+gtest_discover_tests(kurmet_fuzzy_tests
+  TEST_PREFIX "control."
+  PROPERTIES LABELS fast TIMEOUT 120
+  DISCOVERY_TIMEOUT 60)
+
+# The inference against fuzzylite 6.0 (test only: the controller does not depend on it).
+# Debian ships no CMake package for it, only pkg-config (whose Version field is empty).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
+add_executable(kurmet_fuzzylite_check fuzzylite_check_test.cpp)
+target_link_libraries(kurmet_fuzzylite_check PRIVATE kurmet_control kurmet_warnings
+                      PkgConfig::FUZZYLITE GTest::gtest_main)
+gtest_discover_tests(kurmet_fuzzylite_check
+  TEST_PREFIX "control."
+  PROPERTIES LABELS fast TIMEOUT 120
+  DISCOVERY_TIMEOUT 60)

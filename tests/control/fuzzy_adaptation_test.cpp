@@ -1,0 +1,184 @@
+// On-line adaptation (Sec. 3.6, Eq. 3.5-3.8) and its file: backup, atomic write, errors.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "control/fuzzy/adaptation.hpp"
+#include "control/fuzzy/atomic_file.hpp"
+#include "tests/control/fuzzy_test_support.hpp"
+
+namespace kurmet::control::fuzzy {
+namespace {
+
+using testing::ErrorOf;
+
+constexpr double kTol = 1e-15;
+
+bool Has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// Two active rules as at v_o = 0.1 (mu = 0.5 each), then 0.3 / 0.7. By hand, with K1 = 20
+// rad/m, K2 = 2 rad/(m/s):
+//   hop 1: e_h = 0.01, e_v = -0.05 -> comm += 20 * 0.5 * 0.01 = 0.1, diff -= 2 * 0.5 * -0.05
+//          = +0.05 for both rules;
+//   hop 2: e_h = -0.02, e_v = 0.1 -> rule A: comm += 20 * 0.3 * -0.02 = -0.12,
+//          diff -= 2 * 0.3 * 0.1 = -0.06; rule B: comm += -0.28, diff -= 0.14.
+TEST(FuzzyAdaptation, EquationsThreeSevenAndEightByHand) {
+  Adaptation a{MembershipCentres{}};
+  const int rule_a = 94, rule_b = 103;  // 2422 and 2522
+  const AdaptationGains gains{20.0, 2.0};
+  ASSERT_TRUE(a.Update({{rule_a, 0.5}, {rule_b, 0.5}}, 0.01, -0.05, gains));
+  EXPECT_NEAR(a.offset(rule_a).thrust_comm_motor_rad, 0.1, kTol);
+  EXPECT_NEAR(a.offset(rule_a).thrust_diff_motor_rad, 0.05, kTol);
+  EXPECT_NEAR(a.offset(rule_b).thrust_comm_motor_rad, 0.1, kTol);
+  EXPECT_NEAR(a.offset(rule_b).thrust_diff_motor_rad, 0.05, kTol);
+  ASSERT_TRUE(a.Update({{rule_a, 0.3}, {rule_b, 0.7}}, -0.02, 0.1, gains));
+  EXPECT_NEAR(a.offset(rule_a).thrust_comm_motor_rad, 0.1 - 0.12, kTol);
+  EXPECT_NEAR(a.offset(rule_a).thrust_diff_motor_rad, 0.05 - 0.06, kTol);
+  EXPECT_NEAR(a.offset(rule_b).thrust_comm_motor_rad, 0.1 - 0.28, kTol);
+  EXPECT_NEAR(a.offset(rule_b).thrust_diff_motor_rad, 0.05 - 0.14, kTol);
+  EXPECT_EQ(a.updates(rule_a), 2);
+  EXPECT_EQ(a.updates(rule_b), 2);
+  EXPECT_EQ(a.adapted_rules(), 2);
+  for (int flat = 0; flat < a.size(); ++flat) {
+    if (flat == rule_a || flat == rule_b) continue;
+    EXPECT_EQ(a.offset(flat), FuzzyOutputs{});
+    EXPECT_EQ(a.updates(flat), 0);
+  }
+}
+
+TEST(FuzzyAdaptation, LostMeasurementChangesNothing) {
+  Adaptation a{MembershipCentres{}};
+  EXPECT_FALSE(a.Update({{94, 1.0}}, NAN, 0.0, {20, 2}));
+  EXPECT_FALSE(a.Update({{94, 1.0}}, 0.0, INFINITY, {20, 2}));
+  EXPECT_EQ(a.adapted_rules(), 0);
+  EXPECT_THROW(a.Update({{189, 1.0}}, 0.0, 0.0, {20, 2}), std::out_of_range);
+}
+
+TEST(FuzzyAdaptation, GainsAreChecked) {
+  EXPECT_TRUE(CheckGains({20, 2}).empty());
+  EXPECT_EQ(CheckGains({-1, 2}).size(), 1u);
+  EXPECT_EQ(CheckGains({1, NAN}).size(), 1u);
+}
+
+TEST(FuzzyAdaptation, ApplyAddsTheOffsets) {
+  Rulebase trained = testing::RandomRulebase(2);
+  Adaptation a{MembershipCentres{}};
+  a.Set(94, {0.25, -0.5}, 3);
+  const Rulebase adapted = a.Apply(trained);
+  EXPECT_EQ(adapted.rule(94).outputs.thrust_comm_motor_rad,
+            trained.rule(94).outputs.thrust_comm_motor_rad + 0.25);
+  EXPECT_EQ(adapted.rule(94).outputs.thrust_diff_motor_rad,
+            trained.rule(94).outputs.thrust_diff_motor_rad - 0.5);
+  EXPECT_EQ(adapted.rule(93).outputs, trained.rule(93).outputs);
+  EXPECT_EQ(adapted.metadata_json(), trained.metadata_json());
+  MembershipCentres other;
+  other.centres[0] = {0.5, 0.6};
+  EXPECT_THROW((void)Adaptation(other).Apply(trained), std::invalid_argument);
+}
+
+TEST(FuzzyAdaptationFile, RoundTripListsOnlyAdaptedRules) {
+  Adaptation a{MembershipCentres{}};
+  a.Set(94, {0.1 + 0.2, -1.0 / 3.0}, 5);
+  a.Set(0, {1e-17, 0}, 1);
+  const std::string text = AdaptationToJson(a);
+  EXPECT_TRUE(Has(text, R"({"index": "2422", "thrust_comm_offset_motor_rad": 0.30000000000000004, )"
+                        R"("thrust_diff_offset_motor_rad": -0.3333333333333333, "updates": 5})"))
+      << text;
+  EXPECT_TRUE(Has(text, R"("index": "1111")"));
+  EXPECT_FALSE(Has(text, R"("index": "1112")"));
+  const Adaptation back = ParseAdaptationJson(text, "a.json");
+  for (int flat = 0; flat < a.size(); ++flat) {
+    EXPECT_EQ(back.offset(flat), a.offset(flat));
+    EXPECT_EQ(back.updates(flat), a.updates(flat));
+  }
+  EXPECT_EQ(AdaptationToJson(Adaptation{MembershipCentres{}}).find("\"index\""), std::string::npos);
+}
+
+TEST(FuzzyAdaptationFile, ParseErrorsNameTheRule) {
+  Adaptation a{MembershipCentres{}};
+  a.Set(94, {0.5, 0.25}, 2);
+  const std::string text = AdaptationToJson(a);
+  const auto error = [](const std::string& t) {
+    return ErrorOf([&] { (void)ParseAdaptationJson(t, "a.json"); });
+  };
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    t.replace(t.find(from), from.size(), to);
+    return t;
+  };
+  std::string e = error(replaced(R"("updates": 2)", R"("updates": 0)"));
+  EXPECT_TRUE(Has(e, "a.json: /rules/0 (rule 2422): \"updates\" must be an integer >= 1")) << e;
+  e = error(replaced(R"("thrust_diff_offset_motor_rad": 0.25)",
+                     R"("thrust_diff_offset_motor_rad": null)"));
+  EXPECT_TRUE(Has(e, "(rule 2422): \"thrust_diff_offset_motor_rad\" is null")) << e;
+  e = error(replaced(R"("version": 1)", R"("version": 3)"));
+  EXPECT_TRUE(Has(e, "a.json: \"version\" 3 is not supported")) << e;
+  const std::size_t start = text.find("    {\"index\"");
+  const std::size_t end = text.find('}', start);
+  const std::string rule = text.substr(start, end - start + 1);
+  e = error(replaced(rule, rule + ",\n" + rule));
+  EXPECT_TRUE(Has(e, "/rules/1 (rule 2422): rule 2422 appears twice")) << e;
+}
+
+TEST(FuzzyAdaptationFile, MissingFileIsEmptyCorruptFileIsAnError) {
+  const auto dir = testing::MakeTemporaryDirectory("adaptation");
+  const MembershipCentres centres;
+  EXPECT_EQ(ReadAdaptationFile(dir / "none.json", centres).adapted_rules(), 0);
+  std::ofstream(dir / "corrupt.json") << "{\"format\": \"kurmet.adaptation\", \"vers";
+  std::string e = ErrorOf([&] { (void)ReadAdaptationFile(dir / "corrupt.json", centres); });
+  EXPECT_TRUE(Has(e, (dir / "corrupt.json").string() + ": not valid JSON")) << e;
+  std::ofstream(dir / "empty.json");
+  e = ErrorOf([&] { (void)ReadAdaptationFile(dir / "empty.json", centres); });
+  EXPECT_TRUE(Has(e, (dir / "empty.json").string() + ": not valid JSON")) << e;
+  MembershipCentres other = centres;
+  other.centres[3] = {-0.3, 0.0, 0.3};
+  WriteAdaptationFile(dir / "other.json", Adaptation(other));
+  e = ErrorOf([&] { (void)ReadAdaptationFile(dir / "other.json", centres); });
+  EXPECT_TRUE(Has(e, (dir / "other.json").string() + ": its membership centres differ")) << e;
+  std::filesystem::create_directory(dir / "a_directory.json");
+  e = ErrorOf([&] { (void)ReadAdaptationFile(dir / "a_directory.json", centres); });
+  EXPECT_TRUE(Has(e, "a_directory.json: is a directory")) << e;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(FuzzyAdaptationFile, EachWriteBacksUpThePreviousFile) {
+  const auto dir = testing::MakeTemporaryDirectory("adaptation-backup");
+  const auto path = dir / "adaptation.json";
+  const MembershipCentres centres;
+  Adaptation first{centres}, second{centres};
+  first.Set(94, {0.5, 0.25}, 1);
+  second.Set(95, {-0.5, 0.75}, 2);
+  WriteAdaptationFile(path, first);
+  EXPECT_FALSE(std::filesystem::exists(AdaptationBackupPath(path)));  // nothing to back up
+  WriteAdaptationFile(path, second);
+  EXPECT_EQ(ReadWholeFile(path), AdaptationToJson(second));
+  EXPECT_EQ(ReadWholeFile(AdaptationBackupPath(path)), AdaptationToJson(first));
+  EXPECT_EQ(AdaptationBackupPath(path).string(), path.string() + ".bak");
+  EXPECT_FALSE(std::filesystem::exists(TemporaryPathFor(path)));
+  EXPECT_EQ(ReadAdaptationFile(path, centres).updates(95), 2);
+  std::filesystem::remove_all(dir);
+}
+
+// A write that fails after the backup (here: a directory where the temporary file goes, which
+// fails even for root) leaves the old file as it was.
+TEST(FuzzyAdaptationFile, FailedWriteLeavesTheOldFileIntact) {
+  const auto dir = testing::MakeTemporaryDirectory("adaptation-crash");
+  const auto path = dir / "adaptation.json";
+  const MembershipCentres centres;
+  Adaptation old{centres}, next{centres};
+  old.Set(94, {0.5, 0.25}, 1);
+  next.Set(94, {9.0, 9.0}, 7);
+  WriteAdaptationFile(path, old);
+  std::filesystem::create_directory(TemporaryPathFor(path));
+  const std::string e = ErrorOf([&] { WriteAdaptationFile(path, next); });
+  EXPECT_TRUE(Has(e, TemporaryPathFor(path).string() + ": cannot create the temporary file")) << e;
+  EXPECT_EQ(ReadWholeFile(path), AdaptationToJson(old));
+  EXPECT_EQ(ReadAdaptationFile(path, centres).offset(94), (FuzzyOutputs{0.5, 0.25}));
+  EXPECT_EQ(ReadWholeFile(AdaptationBackupPath(path)), AdaptationToJson(old));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace kurmet::control::fuzzy
