@@ -1,9 +1,9 @@
 # clients: command-line programs (depend on everything below them).
 
 # What both programs share: the plant options, the sequence commands made from the kinds,
-# the output of a sequence.
-add_library(kurmet_clients_common common/plant_options.cpp common/sequence_options.cpp
-            common/sequence_output.cpp)
+# the output of a sequence, PNG plots by gnuplot.
+add_library(kurmet_clients_common common/plant_options.cpp common/plot.cpp
+            common/sequence_options.cpp common/sequence_output.cpp)
 target_include_directories(kurmet_clients_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kurmet_clients_common PUBLIC kurmet_server kurmet_control kurmet_proto
                       CLI11::CLI11 PRIVATE kurmet_warnings nlohmann_json::nlohmann_json)
@@ -14,6 +14,7 @@ target_link_libraries(kurmet-sim PRIVATE kurmet_clients_common kurmet_warnings
 
 # kurmetctl: the gRPC client of kurmetd; links the server library too, for --local.
 add_library(kurmet_ctl kurmetctl/client_errors.cpp kurmetctl/commands.cpp
+            kurmetctl/rulebase_commands.cpp kurmetctl/rulebase_curves.cpp
             kurmetctl/telemetry_csv.cpp)
 target_include_directories(kurmet_ctl PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kurmet_ctl PUBLIC kurmet_clients_common kurmet_server kurmet_proto

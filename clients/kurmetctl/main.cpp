@@ -2,8 +2,10 @@
 // is needed: the same services run in this process behind an in-process channel, on the
 // simulated robot, so every command also works offline and in tests.
 //
+// `rulebase ...` works on files only and never connects.
+//
 // Exit codes: 0 success, 1 an error from the server (its code, reason and message are
-// printed), 2 bad usage.
+// printed) or a failure to write, 2 bad usage or a bad input file.
 #include <grpcpp/create_channel.h>
 #include <grpcpp/security/credentials.h>
 #include <pthread.h>
@@ -18,6 +20,7 @@
 #include "clients/common/plant_options.hpp"
 #include "clients/common/sequence_options.hpp"
 #include "clients/kurmetctl/commands.hpp"
+#include "clients/kurmetctl/rulebase_commands.hpp"
 #include "plant/config_location.hpp"
 #include "server/server_runtime.hpp"
 
@@ -102,11 +105,17 @@ int main(int argc, char** argv) {
   operations_cmd->add_option("name", operation_name, "operations/...: show this one");
   operations_cmd->add_flag("--wait", operation_wait, "Wait (up to --timeout) until it is done");
 
+  ctl::RulebaseCommands rulebase;
+  ctl::AddRulebaseCommands(app, rulebase);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitUsage;
+  }
+  if (rulebase.group->parsed()) {
+    return ctl::RunRulebase(rulebase, global.json, std::cin, std::cout, std::cerr);
   }
 
   // Ctrl-C cancels the call in flight (a sequence then ends with the motors holding).

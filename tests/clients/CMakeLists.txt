@@ -56,3 +56,12 @@ foreach(check local-vs-server drop-csv exit-codes status-stop stop-mid-drop tele
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(clients.kurmetctl.${name} PROPERTIES LABELS fast TIMEOUT 300)
 endforeach()
+
+# kurmetctl rulebase: files only, no server (check_kurmetctl_rulebase.py).
+foreach(check eval show fll curves errors)
+  add_test(NAME clients.kurmetctl.rulebase_${check}
+           COMMAND ${KURMET_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_kurmetctl_rulebase.py
+                   --kurmetctl $<TARGET_FILE:kurmetctl> ${check}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(clients.kurmetctl.rulebase_${check} PROPERTIES LABELS fast TIMEOUT 120)
+endforeach()
