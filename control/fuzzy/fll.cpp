@@ -98,8 +98,14 @@ std::string ExportFll(const Rulebase& rulebase, std::string_view engine_name) {
     }
   }
   if (!rulebase.metadata_json().empty()) {
-    t += std::string(kMetadataTag) + " " + detail::Json::parse(rulebase.metadata_json()).dump() +
-         "\n";
+    detail::Json metadata;
+    try {
+      metadata = detail::Json::parse(rulebase.metadata_json());
+    } catch (const detail::Json::parse_error& e) {
+      throw std::invalid_argument(std::string("rulebase metadata is not JSON: ") + e.what());
+    }
+    if (!metadata.is_object()) throw std::invalid_argument("rulebase metadata is not an object");
+    t += std::string(kMetadataTag) + " " + metadata.dump() + "\n";  // one line: \n is escaped
   }
   t += "Engine: " + std::string(engine_name) + "\n";
   t += "description: zero-order Takagi-Sugeno, product inference (Eq. 3.3), weighted average "

@@ -23,8 +23,8 @@
 
 namespace kurmet::control::fuzzy {
 
-/// Throws std::invalid_argument if engine_name is empty or holds '#' or a line break, or if
-/// an output is not finite.
+/// Throws std::invalid_argument if engine_name is empty or holds '#' or a line break, if an
+/// output is not finite, or if the metadata is not a JSON object.
 std::string ExportFll(const Rulebase& rulebase, std::string_view engine_name = "kurmet");
 
 /// The project's own reader of the FLL that ExportFll writes (and that fuzzylite's

@@ -78,12 +78,12 @@ RuleIndex Rulebase::Index(int flat) const {
 }
 
 const Rule& Rulebase::rule(int flat) const {
-  (void)Index(flat);  // the range check
+  if (flat < 0 || flat >= size()) (void)Index(flat);  // throws, naming the range
   return rules_[static_cast<std::size_t>(flat)];
 }
 
 Rule& Rulebase::mutable_rule(int flat) {
-  (void)Index(flat);
+  if (flat < 0 || flat >= size()) (void)Index(flat);
   return rules_[static_cast<std::size_t>(flat)];
 }
 
