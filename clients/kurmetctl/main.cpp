@@ -81,6 +81,15 @@ int main(int argc, char** argv) {
                    "Deadline of the call (s; default 60 + 4 x the longest robot time)");
   }
 
+  // The rulebase commands (files only, no server).
+  CLI::App* rulebase_cmd = app.add_subcommand(
+      "rulebase",
+      "Fuzzy rulebase files (thesis Sec. 3.4): show, FLL export/import, eval, curves; "
+      "no server needed");
+  rulebase_cmd->require_subcommand(1);
+  ctl::RulebaseCommands rulebase;
+  ctl::AddRulebaseCommands(*rulebase_cmd, rulebase);
+
   ctl::TelemetryCommandOptions telemetry;
   CLI::App* telemetry_cmd = app.add_subcommand(
       "telemetry", "Stream samples of the robot while anything runs, as CSV, until Ctrl-C");
@@ -105,16 +114,13 @@ int main(int argc, char** argv) {
   operations_cmd->add_option("name", operation_name, "operations/...: show this one");
   operations_cmd->add_flag("--wait", operation_wait, "Wait (up to --timeout) until it is done");
 
-  ctl::RulebaseCommands rulebase;
-  ctl::AddRulebaseCommands(app, rulebase);
-
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitUsage;
   }
-  if (rulebase.group->parsed()) {
+  if (ctl::RulebaseCommandParsed(rulebase)) {
     return ctl::RunRulebase(rulebase, global.json, std::cin, std::cout, std::cerr);
   }
 

@@ -23,44 +23,43 @@ using clients::kExitError;
 using clients::kExitOk;
 using clients::kExitUsage;
 
-void AddRulebaseCommands(CLI::App& app, RulebaseCommands& c) {
-  c.group =
-      app.add_subcommand("rulebase",
-                         "Fuzzy rulebase files (thesis Sec. 3.4): show, FLL export/import, eval, "
-                         "curves; no server needed");
-  c.group->require_subcommand(1);
-
-  c.show = c.group->add_subcommand(
+void AddRulebaseCommands(CLI::App& group, RulebaseCommands& c) {
+  c.show = group.add_subcommand(
       "show", "Summary of a rulebase (centres, rules, training), or one rule with --rule");
   c.show->add_option("file", c.file, "Rulebase file (JSON)")->required();
   c.show->add_option("--rule", c.rule, "One rule by index, e.g. 2422");
 
-  c.export_fll = c.group->add_subcommand(
+  c.export_fll = group.add_subcommand(
       "export", "Write the rulebase in the FuzzyLite Language (fuzzylite 6.0)");
   c.export_fll->add_option("file", c.file, "Rulebase file (JSON)")->required();
   c.export_fll->add_option("--fll", c.fll_path, "FLL file to write")->required();
   c.export_fll->add_option("--name", c.engine_name, "Engine name in the FLL")
       ->capture_default_str();
 
-  c.import_fll = c.group->add_subcommand(
+  c.import_fll = group.add_subcommand(
       "import", "Read an FLL file (as `rulebase export` writes it) into a rulebase file");
   c.import_fll->add_option("--fll", c.fll_path, "FLL file to read")->required();
   c.import_fll->add_option("--out", c.out_path, "Rulebase file (JSON) to write")->required();
 
-  c.eval = c.group->add_subcommand(
+  c.eval = group.add_subcommand(
       "eval",
       "Controller outputs: reads rows 'h_o v_o dh_d dv_d' (SI) from stdin, prints "
       "'theta_thr_comm theta_thr_diff' (motor-side rad) per row");
   c.eval->add_option("file", c.file, "Rulebase file (JSON)")->required();
   c.eval->add_option("--at", c.at, "One state instead of stdin: h_o,v_o,dh_d,dv_d");
 
-  c.curves = c.group->add_subcommand(
+  c.curves = group.add_subcommand(
       "curves",
       "Plot the fuzzy curves of thesis Figs. 4.1-4.4 (outputs against v_o) with "
       "gnuplot");
   c.curves->add_option("file", c.file, "Rulebase file (JSON)")->required();
   c.curves->add_option("--plot", c.plot_path, "PNG file to write")->required();
   c.curves->add_option("--data", c.data_path, "Also write the curves as a text table here");
+}
+
+bool RulebaseCommandParsed(const RulebaseCommands& c) {
+  return c.show->parsed() || c.export_fll->parsed() || c.import_fll->parsed() || c.eval->parsed() ||
+         c.curves->parsed();
 }
 
 namespace {

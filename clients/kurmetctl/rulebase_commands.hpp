@@ -8,9 +8,8 @@
 
 namespace kurmet::ctl {
 
-/// The rulebase command group and what its options fill in.
+/// The file commands of the `rulebase` group and what their options fill in.
 struct RulebaseCommands {
-  CLI::App* group = nullptr;
   CLI::App* show = nullptr;
   CLI::App* export_fll = nullptr;
   CLI::App* import_fll = nullptr;
@@ -26,12 +25,16 @@ struct RulebaseCommands {
   std::string data_path;               // curves --data
 };
 
-/// Adds `rulebase` and its commands to app; commands must outlive app's parsing.
-void AddRulebaseCommands(CLI::App& app, RulebaseCommands& commands);
+/// Adds show, export, import, eval and curves to group, the `rulebase` command (made by the
+/// caller, so that other rulebase commands can join it); commands must outlive the parsing.
+void AddRulebaseCommands(CLI::App& group, RulebaseCommands& commands);
 
-/// Runs the parsed command: output on out (JSON with json), errors on err naming the file
-/// and the problem. Returns the exit code: 0, 1 (cannot write, gnuplot failed), 2 (a
-/// missing or malformed input file or row, a bad option value).
+/// Whether one of these commands was given.
+bool RulebaseCommandParsed(const RulebaseCommands& commands);
+
+/// Runs the parsed command (RulebaseCommandParsed must hold): output on out (JSON with json),
+/// errors on err naming the file and the problem. Returns the exit code: 0, 1 (cannot write,
+/// gnuplot failed), 2 (a missing or malformed input file or row, a bad option value).
 int RunRulebase(const RulebaseCommands& commands, bool json, std::istream& in, std::ostream& out,
                 std::ostream& err);
 
