@@ -1,6 +1,7 @@
 # control: controllers and the one runner on top of the robot interface (depends on plant);
 # fuzzy/ is the fuzzy controller of Sec. 3.4-3.6 (rulebase, inference, files, adaptation).
 add_library(kurmet_control
+  ballistic_apex.cpp
   cubic_spline.cpp
   drop.cpp
   fuzzy/adaptation.cpp
@@ -12,7 +13,14 @@ add_library(kurmet_control
   fuzzy/rulebase.cpp
   fuzzy/rulebase_file.cpp
   hop_events.cpp
+  hop_sequence.cpp
   host_estimator.cpp
+  hopping/fuzzy_hop.cpp
+  hopping/hop_profile.cpp
+  hopping/hopping_parameters.cpp
+  hopping/hopping_state_machine.cpp
+  hopping/rulebase_training.cpp
+  hopping/test_hop.cpp
   runner.cpp
   scripted_hop.cpp
   sequence_kinds.cpp
@@ -20,4 +28,7 @@ add_library(kurmet_control
 )
 target_include_directories(kurmet_control PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kurmet_control PUBLIC kurmet_plant PRIVATE kurmet_warnings
-                      nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json yaml-cpp)
+if(KURMET_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -17,7 +17,9 @@
 #include <iostream>
 #include <thread>
 
+#include "clients/common/hop_files.hpp"
 #include "clients/common/plant_options.hpp"
+#include "clients/common/rulebase_train.hpp"
 #include "clients/common/sequence_options.hpp"
 #include "clients/kurmetctl/commands.hpp"
 #include "clients/kurmetctl/rulebase_commands.hpp"
@@ -79,14 +81,21 @@ int main(int argc, char** argv) {
                    "this file");
     cmd.add_option("--deadline", sequence_options[i].deadline_s,
                    "Deadline of the call (s; default 60 + 4 x the longest robot time)");
+    if (clients::IsHopCommand(sequences[i])) {
+      clients::AddHopFileOptions(cmd, sequence_options[i].hop);
+    }
   }
 
-  // The rulebase commands (files only, no server).
+  // The rulebase commands (in process, no server): training, and the file commands.
   CLI::App* rulebase_cmd = app.add_subcommand(
       "rulebase",
-      "Fuzzy rulebase files (thesis Sec. 3.4): show, FLL export/import, eval, curves; "
+      "The fuzzy rulebase (thesis Sec. 3.4-3.5): train, show, FLL export/import, eval, curves; "
       "no server needed");
   rulebase_cmd->require_subcommand(1);
+  clients::TrainOptions train;
+  CLI::App* train_cmd = rulebase_cmd->add_subcommand(
+      "train", "Train every rule in simulation (Sec. 3.5) on the --plant model");
+  clients::AddTrainOptions(*train_cmd, train, false);
   ctl::RulebaseCommands rulebase;
   ctl::AddRulebaseCommands(*rulebase_cmd, rulebase);
 
@@ -122,6 +131,11 @@ int main(int argc, char** argv) {
   }
   if (ctl::RulebaseCommandParsed(rulebase)) {
     return ctl::RunRulebase(rulebase, global.json, std::cin, std::cout, std::cerr);
+  }
+
+  if (train_cmd->parsed()) {
+    train.json = global.json;
+    return clients::RunTrain("kurmetctl rulebase train", train, local_plant);
   }
 
   // Ctrl-C cancels the call in flight (a sequence then ends with the motors holding).
