@@ -101,9 +101,10 @@ nlohmann::ordered_json TrainingJson(const std::optional<fuzzy::RuleTraining>& t)
 }
 
 std::string TrainingText(const fuzzy::RuleTraining& t) {
+  char errors[96];
+  std::snprintf(errors, sizeof errors, "%.4g m, %.4g m/s", t.height_error_m, t.velocity_error_m_s);
   return std::to_string(t.iterations) + " iterations, " +
-         (t.converged ? "converged" : "NOT converged") + ", last errors " +
-         Readable(t.height_error_m) + " m, " + Readable(t.velocity_error_m_s) + " m/s";
+         (t.converged ? "converged" : "NOT converged") + ", last errors " + errors;
 }
 
 std::string GridDigits(const fuzzy::Rulebase& rb) {
