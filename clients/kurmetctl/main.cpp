@@ -2,8 +2,10 @@
 // is needed: the same services run in this process behind an in-process channel, on the
 // simulated robot, so every command also works offline and in tests.
 //
+// `rulebase ...` works on files only and never connects.
+//
 // Exit codes: 0 success, 1 an error from the server (its code, reason and message are
-// printed), 2 bad usage.
+// printed) or a failure to write, 2 bad usage or a bad input file.
 #include <grpcpp/create_channel.h>
 #include <grpcpp/security/credentials.h>
 #include <pthread.h>
@@ -20,6 +22,7 @@
 #include "clients/common/rulebase_train.hpp"
 #include "clients/common/sequence_options.hpp"
 #include "clients/kurmetctl/commands.hpp"
+#include "clients/kurmetctl/rulebase_commands.hpp"
 #include "plant/config_location.hpp"
 #include "server/server_runtime.hpp"
 
@@ -83,13 +86,18 @@ int main(int argc, char** argv) {
     }
   }
 
-  // The rulebase commands (in process, no server).
-  CLI::App* rulebase_cmd = app.add_subcommand("rulebase", "The fuzzy rulebase (no server)");
+  // The rulebase commands (in process, no server): training, and the file commands.
+  CLI::App* rulebase_cmd = app.add_subcommand(
+      "rulebase",
+      "The fuzzy rulebase (thesis Sec. 3.4-3.5): train, show, FLL export/import, eval, curves; "
+      "no server needed");
   rulebase_cmd->require_subcommand(1);
   clients::TrainOptions train;
   CLI::App* train_cmd = rulebase_cmd->add_subcommand(
       "train", "Train every rule in simulation (Sec. 3.5) on the --plant model");
   clients::AddTrainOptions(*train_cmd, train, false);
+  ctl::RulebaseCommands rulebase;
+  ctl::AddRulebaseCommands(*rulebase_cmd, rulebase);
 
   ctl::TelemetryCommandOptions telemetry;
   CLI::App* telemetry_cmd = app.add_subcommand(
@@ -120,6 +128,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitUsage;
+  }
+  if (ctl::RulebaseCommandParsed(rulebase)) {
+    return ctl::RunRulebase(rulebase, global.json, std::cin, std::cout, std::cerr);
   }
 
   if (train_cmd->parsed()) {

@@ -98,8 +98,14 @@ std::string ExportFll(const Rulebase& rulebase, std::string_view engine_name) {
     }
   }
   if (!rulebase.metadata_json().empty()) {
-    t += std::string(kMetadataTag) + " " + detail::Json::parse(rulebase.metadata_json()).dump() +
-         "\n";
+    detail::Json metadata;
+    try {
+      metadata = detail::Json::parse(rulebase.metadata_json());
+    } catch (const detail::Json::parse_error& e) {
+      throw std::invalid_argument(std::string("rulebase metadata is not JSON: ") + e.what());
+    }
+    if (!metadata.is_object()) throw std::invalid_argument("rulebase metadata is not an object");
+    t += std::string(kMetadataTag) + " " + metadata.dump() + "\n";  // one line: \n is escaped
   }
   t += "Engine: " + std::string(engine_name) + "\n";
   t += "description: zero-order Takagi-Sugeno, product inference (Eq. 3.3), weighted average "
@@ -178,7 +184,8 @@ struct Term {
 };
 
 struct InputBlock {
-  int line = 0;  // 0: not seen
+  int line = 0;         // 0: not seen
+  bool broken = false;  // a term line was reported: its grid is not derived
   std::vector<Term> terms;
 };
 
@@ -347,7 +354,12 @@ void FllReader::ReadInputKey(int number, std::string_view key, std::string_view 
     return;
   }
   if (key == "term") {
-    if (auto term = ParseTerm(number, value)) inputs_[current_].terms.push_back(std::move(*term));
+    auto term = ParseTerm(number, value);
+    if (term) {
+      inputs_[current_].terms.push_back(std::move(*term));
+    } else {
+      inputs_[current_].broken = true;
+    }
     return;
   }
   Problem(number, "unknown InputVariable key \"" + std::string(key) + "\"");
@@ -520,6 +532,7 @@ MembershipCentres FllReader::CentresFromTerms() {
       problems_.Add(std::string("input variable ") + name + " is missing");
       continue;
     }
+    if (block.broken) continue;
     const int n = static_cast<int>(block.terms.size());
     if (n < 2 || n > kMaxCentres) {
       Problem(block.line, name + " has " + std::to_string(n) + " terms, need 2 to 9");
