@@ -34,7 +34,7 @@ struct TofDetection {
   // it, with the velocity's sign change as the fallback for a flight too short to fit.
   bool ballistic_fit = false;
   double fit_skip_s = 0.03;  // heights this soon after lift-off are left out (legs settling)
-  int min_fit_samples = 30;   // the fit is trusted from this many heights on
+  int min_fit_samples = 30;  // the fit is trusted from this many heights on
 };
 
 class HopEventDetector {

@@ -24,8 +24,8 @@ HeldPose MakeHeldPose(const PlantModel& model, const StartPose& start) {
   y[kBoomElevation] =
       std::asin((start.torso_height_m - p.boom.pivot_height_m) / model.torso_centre_radius_m);
   // Eq. C.2 inverted: the yaw rate that carries the torso at the horizontal velocity.
-  y[state_index::kJointRate + kBoomYaw] = start.horizontal_velocity_m_s /
-                             (model.torso_centre_radius_m * std::cos(y[kBoomElevation]));
+  y[state_index::kJointRate + kBoomYaw] =
+      start.horizontal_velocity_m_s / (model.torso_centre_radius_m * std::cos(y[kBoomElevation]));
   for (int hip : {kRightHip, kLeftHip}) {
     y[hip] = start.thigh_rad;
     y[hip + 1] = start.shank_rad - start.thigh_rad;  // theta_k = theta_s - theta_h (Eq. 2.4)

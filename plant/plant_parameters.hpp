@@ -156,7 +156,6 @@ struct PlantParameters {
   IntegrationParameters integration;
 };
 
-
 /// Calls v.Scalar(key, double&, Range, doc), v.Integer(key, int&, Range, doc),
 /// v.Vector(key, Vec3Param&, Range, doc) for every parameter. Keys are dotted paths.
 template <class Visitor>

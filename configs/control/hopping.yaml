@@ -41,7 +41,7 @@ training:                               # Table 3.4
   velocity_weight_rad_m_s: 0.8          # w_v
   max_iterations: 400                   # choice
   accelerated: false                    # choice: Table 3.4 (true: Newton steps on finite differences)
-  finite_difference_motor_rad: 1.0      # choice: output step of the finite differences
+  finite_difference_motor_rad: 8.0      # choice: output step of the finite differences
   max_step_motor_rad: 20.0              # choice: largest change of an output per accelerated step
   first_rule_comm_motor_rad: 61.8       # Sec. 3.4, the seed of rule 2422
   first_rule_diff_motor_rad: 7.4
