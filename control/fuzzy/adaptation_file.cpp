@@ -17,51 +17,22 @@ Adaptation ParseAdaptationJson(std::string_view text, const std::string& source_
   detail::CheckHeader(doc, kAdaptationFormat, {"format", "version", "centres", "rules"}, problems);
   Adaptation adaptation(detail::ParseCentres(doc, problems));
   const Rulebase grid(adaptation.centres());  // for the rule indices
-  const auto rules = doc.find("rules");
-  if (rules == doc.end() || !rules->is_array()) {
-    problems.Throw("\"rules\" must be an array (of the adapted rules only)");
-  }
-  std::vector<int> seen_at(static_cast<std::size_t>(grid.size()), -1);
-  for (std::size_t p = 0; p < rules->size(); ++p) {
-    const Json& r = (*rules)[p];
-    if (!r.is_object()) {
-      problems.Add(detail::RuleWhere(p, "") + ": a rule must be an object");
-      continue;
-    }
-    const auto index_value = r.find("index");
-    const std::string index_text =
-        index_value != r.end() && index_value->is_string() ? index_value->get<std::string>() : "";
-    const std::string where = detail::RuleWhere(p, index_text);
-    detail::CheckKeys(
-        r, where,
-        {"index", "thrust_comm_offset_motor_rad", "thrust_diff_offset_motor_rad", "updates"},
-        problems);
-    const std::optional<RuleIndex> index = ParseRuleIndex(index_text, grid.centres());
-    if (!index) {
-      problems.Add(where + ": \"index\" " +
-                   (index_value == r.end() ? std::string("is missing") : index_value->dump()) +
-                   " is not a rule of this grid");
-      continue;
-    }
-    const int flat = grid.Flat(*index);
-    if (seen_at[flat] >= 0) {
-      problems.Add(where + ": rule " + index_text + " appears twice (first at /rules/" +
-                   std::to_string(seen_at[flat]) + ")");
-      continue;
-    }
-    seen_at[flat] = static_cast<int>(p);
-    const auto comm = detail::FiniteNumber(r, "thrust_comm_offset_motor_rad", where, problems);
-    const auto diff = detail::FiniteNumber(r, "thrust_diff_offset_motor_rad", where, problems);
-    const auto updates = r.find("updates");
-    if (updates == r.end() || !updates->is_number_integer() || updates->get<long long>() < 1 ||
-        updates->get<long long>() > 1'000'000'000) {
-      problems.Add(where +
-                   ": \"updates\" must be an integer >= 1 (only adapted rules are "
-                   "listed)");
-      continue;
-    }
-    if (comm && diff) adaptation.Set(flat, {*comm, *diff}, updates->get<int>());
-  }
+  detail::ForEachRule(
+      doc, grid, "(of the adapted rules only)",
+      {"index", "thrust_comm_offset_motor_rad", "thrust_diff_offset_motor_rad", "updates"},
+      problems, [&](const detail::Json& r, int flat, const std::string& where) {
+        const auto comm = detail::FiniteNumber(r, "thrust_comm_offset_motor_rad", where, problems);
+        const auto diff = detail::FiniteNumber(r, "thrust_diff_offset_motor_rad", where, problems);
+        const auto updates = r.find("updates");
+        if (updates == r.end() || !updates->is_number_integer() || updates->get<long long>() < 1 ||
+            updates->get<long long>() > 1'000'000'000) {
+          problems.Add(where +
+                       ": \"updates\" must be an integer >= 1 (only adapted rules are "
+                       "listed)");
+          return;
+        }
+        if (comm && diff) adaptation.Set(flat, {*comm, *diff}, updates->get<int>());
+      });
   problems.ThrowIfAny();
   return adaptation;
 }

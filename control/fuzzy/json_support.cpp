@@ -181,4 +181,46 @@ std::string Quoted(std::string_view text) {
   return Json(std::string(text)).dump();
 }
 
+std::vector<int> ForEachRule(
+    const Json& doc, const Rulebase& grid, std::string_view rules_what,
+    std::initializer_list<std::string_view> allowed, Problems& problems,
+    const std::function<void(const Json& entry, int flat, const std::string& where)>& visit) {
+  const auto rules = doc.find("rules");
+  if (rules == doc.end() || !rules->is_array()) {
+    problems.Throw("\"rules\" must be an array " + std::string(rules_what));
+  }
+  std::vector<int> seen_at(static_cast<std::size_t>(grid.size()), -1);
+  for (std::size_t p = 0; p < rules->size(); ++p) {
+    const Json& r = (*rules)[p];
+    if (!r.is_object()) {
+      problems.Add(RuleWhere(p, "") + ": a rule must be an object");
+      continue;
+    }
+    const auto index_value = r.find("index");
+    const std::string index_text =
+        index_value != r.end() && index_value->is_string() ? index_value->get<std::string>() : "";
+    const std::string where = RuleWhere(p, index_text);
+    CheckKeys(r, where, allowed, problems);
+    const std::optional<RuleIndex> index = ParseRuleIndex(index_text, grid.centres());
+    if (!index) {
+      problems.Add(where + ": \"index\" " +
+                   (index_value == r.end() ? std::string("is missing") : index_value->dump()) +
+                   " is not a rule of this grid (one digit per input: h_o 1.." +
+                   std::to_string(grid.count(0)) + ", v_o 1.." + std::to_string(grid.count(1)) +
+                   ", dh_d 1.." + std::to_string(grid.count(2)) + ", dv_d 1.." +
+                   std::to_string(grid.count(3)) + ")");
+      continue;
+    }
+    const int flat = grid.Flat(*index);
+    if (seen_at[flat] >= 0) {
+      problems.Add(where + ": rule " + index_text + " appears twice (first at /rules/" +
+                   std::to_string(seen_at[flat]) + ")");
+      continue;
+    }
+    seen_at[flat] = static_cast<int>(p);
+    visit(r, flat, where);
+  }
+  return seen_at;
+}
+
 }  // namespace kurmet::control::fuzzy::detail

@@ -3,6 +3,7 @@
 // round-trips. Internal to control/fuzzy.
 #pragma once
 
+#include <functional>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -56,6 +57,15 @@ std::optional<double> FiniteNumber(const Json& object, const char* key, const st
 
 /// "/rules/3 (rule 2421)" or "/rules/3"
 std::string RuleWhere(std::size_t position, const std::string& index_text);
+
+/// Visits each entry of doc["rules"] (which must be an array; rules_what says of what, for
+/// the message): an object with only the allowed keys, whose "index" is a rule of grid,
+/// listed once. visit(entry, flat, where) reads each such entry. Returns, by flat index, the
+/// position each rule was listed at (-1: not listed).
+std::vector<int> ForEachRule(
+    const Json& doc, const Rulebase& grid, std::string_view rules_what,
+    std::initializer_list<std::string_view> allowed, Problems& problems,
+    const std::function<void(const Json& entry, int flat, const std::string& where)>& visit);
 
 /// Shortest text that reads back as the same double; NaN and infinities as null.
 std::string Number(double x);

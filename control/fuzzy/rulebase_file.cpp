@@ -67,48 +67,16 @@ Rulebase ParseRulebaseJson(std::string_view text, const std::string& source_name
       rulebase.set_metadata_json(m->dump());
     }
   }
-  const auto rules = doc.find("rules");
-  if (rules == doc.end() || !rules->is_array()) {
-    problems.Throw("\"rules\" must be an array of rules");
-  }
-  std::vector<int> seen_at(static_cast<std::size_t>(rulebase.size()), -1);
-  for (std::size_t p = 0; p < rules->size(); ++p) {
-    const Json& r = (*rules)[p];
-    if (!r.is_object()) {
-      problems.Add(detail::RuleWhere(p, "") + ": a rule must be an object");
-      continue;
-    }
-    const auto index_value = r.find("index");
-    const std::string index_text =
-        index_value != r.end() && index_value->is_string() ? index_value->get<std::string>() : "";
-    const std::string where = detail::RuleWhere(p, index_text);
-    detail::CheckKeys(r, where,
-                      {"index", "thrust_comm_motor_rad", "thrust_diff_motor_rad", "training"},
-                      problems);
-    const std::optional<RuleIndex> index = ParseRuleIndex(index_text, rulebase.centres());
-    if (!index) {
-      problems.Add(where + ": \"index\" " +
-                   (index_value == r.end() ? std::string("is missing") : index_value->dump()) +
-                   " is not a rule of this grid (one digit per input: h_o 1.." +
-                   std::to_string(rulebase.count(0)) + ", v_o 1.." +
-                   std::to_string(rulebase.count(1)) + ", dh_d 1.." +
-                   std::to_string(rulebase.count(2)) + ", dv_d 1.." +
-                   std::to_string(rulebase.count(3)) + ")");
-      continue;
-    }
-    const int flat = rulebase.Flat(*index);
-    if (seen_at[flat] >= 0) {
-      problems.Add(where + ": rule " + index_text + " appears twice (first at /rules/" +
-                   std::to_string(seen_at[flat]) + ")");
-      continue;
-    }
-    seen_at[flat] = static_cast<int>(p);
-    Rule& rule = rulebase.mutable_rule(flat);
-    const auto comm = detail::FiniteNumber(r, "thrust_comm_motor_rad", where, problems);
-    const auto diff = detail::FiniteNumber(r, "thrust_diff_motor_rad", where, problems);
-    if (comm && diff) rule.outputs = {*comm, *diff};
-    rule.training = ParseTraining(r, where, problems);
-  }
+  const std::vector<int> seen_at = detail::ForEachRule(
+      doc, rulebase, "of rules",
+      {"index", "thrust_comm_motor_rad", "thrust_diff_motor_rad", "training"}, problems,
+      [&](const detail::Json& r, int flat, const std::string& where) {
+        Rule& rule = rulebase.mutable_rule(flat);
+        const auto comm = detail::FiniteNumber(r, "thrust_comm_motor_rad", where, problems);
+        const auto diff = detail::FiniteNumber(r, "thrust_diff_motor_rad", where, problems);
+        if (comm && diff) rule.outputs = {*comm, *diff};
+        rule.training = ParseTraining(r, where, problems);
+      });
   std::vector<std::string> missing;
   for (int flat = 0; flat < rulebase.size(); ++flat) {
     if (seen_at[flat] < 0) missing.push_back(ToString(rulebase.Index(flat)));
