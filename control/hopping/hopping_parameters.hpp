@@ -43,7 +43,7 @@ struct StateMachineParameters {
   // Sec. 3.2.1. Table 3.1's 2 leaves the knee 0.27 rad from the singularity, not 0.18.
   double pre_liftoff_shank_factor = 2.0;
   double pre_liftoff_time_s = 0.050;  // T_pr_lo
-  double pre_tof_time_s = 0.500;  // T_pr_tof (Table 3.2: 0.200; docs/CONTROL.md §4)
+  double pre_tof_time_s = 0.500;      // T_pr_tof (Table 3.2: 0.200; docs/CONTROL.md §4)
   // PRE_LO ends when every USEA deflection |theta_m / n_m - theta_link| is below this: the
   // potentiometers resolve 0.005 rad; the link settles on its motor within a few of those.
   double zero_usea_deflection_rad = 0.03;
