@@ -8,10 +8,8 @@
 namespace kurmet::control {
 namespace {
 
-// A hop from TOF to TOF takes about 0.5 s in the hopping range; four times that bounds a
-// profile generously, plus the settling after the release from the held start.
-constexpr double kMaxHopTime_s = 2.0;
-constexpr double kStartAllowance_s = 2.0;
+// Before Prepare has loaded the hopping configuration, the shipped per-hop bound.
+constexpr double kDefaultMaxHopTime_s = HopSafetyParameters{}.max_hop_time_s;
 
 std::vector<SpecField> SegmentFields(HopSegment& s) {
   return {{"hops", &s.hops}, {"height_m", &s.height_m}, {"velocity_m_s", &s.velocity_m_s}};
@@ -112,7 +110,11 @@ std::unique_ptr<SequenceController> HopSpec::MakeController() const {
 }
 
 double HopSpec::max_robot_time_s() const {
-  return kStartAllowance_s + kMaxHopTime_s * std::max(0, TotalHops(segments));
+  // The state machine faults on any hop longer than safety.max_hop_time_s (the first hop
+  // counts from the release), so no profile runs longer than this.
+  const double per_hop =
+      prepared ? prepared->parameters.safety.max_hop_time_s : kDefaultMaxHopTime_s;
+  return per_hop * std::max(0, TotalHops(segments));
 }
 
 std::vector<ResultField> HopRecordFields(const HopRecord& r) {
@@ -137,8 +139,7 @@ std::vector<ResultField> HopRecordFields(const HopRecord& r) {
           {"steady", r.steady}};
 }
 
-HopSequenceController::HopSequenceController(const HopSpec& spec)
-    : max_robot_time_s_(spec.max_robot_time_s()) {
+HopSequenceController::HopSequenceController(const HopSpec& spec) {
   const auto& p = spec.prepared;
   if (!p || !p->model || !p->rulebase || !p->adaptation) return;
   FuzzyHopSettings settings;
@@ -161,10 +162,6 @@ void HopSequenceController::Start(const plant::MotorCommand& holding, double con
 }
 
 ControlStatus HopSequenceController::Update(const Observation& o, plant::MotorCommand* command) {
-  if (o.t_s > max_robot_time_s_) {
-    return ControlStatus::Fault("the profile did not finish within its time bound of " +
-                                std::to_string(max_robot_time_s_) + " s");
-  }
   return hop_->Update(o, command);
 }
 

@@ -35,7 +35,7 @@ struct HopSpec final : SequenceSpec {
   /// Prepare found.
   std::vector<std::string> Check(const plant::PlantModel& model) const override;
   std::unique_ptr<SequenceController> MakeController() const override;
-  /// A generous bound per hop plus the settling of the start.
+  /// safety.max_hop_time_s per hop: the state machine faults on any longer hop.
   double max_robot_time_s() const override;
 
   /// Set by Prepare.
@@ -60,7 +60,7 @@ class HopSequenceController final : public SequenceController {
 
   plant::StartPose start_pose() const override;
   void Start(const plant::MotorCommand& holding, double control_period_s) override;
-  /// FuzzyHopController's tick; a fault past the profile's time bound.
+  /// FuzzyHopController's tick.
   ControlStatus Update(const Observation& observation, plant::MotorCommand* command) override;
   /// summary (SummarizeHops), hops (every record), adaptation_json (the adaptation as it
   /// stands: updated by the hops made, also after a fall).
@@ -69,7 +69,6 @@ class HopSequenceController final : public SequenceController {
   std::vector<ResultField> StepFields() const override { return HopRecordFields({}); }
 
  private:
-  double max_robot_time_s_ = 0;
   std::unique_ptr<FuzzyHopController> hop_;
   std::size_t steps_taken_ = 0;
 };

@@ -154,11 +154,6 @@ void Range(const Setup& setup) {
   for (std::size_t i = 0; i < velocities.size(); ++i) std::printf("---|");
   std::printf("\n");
   const auto model = Model();
-  control::ProfileRange wide;
-  wide.min_height_m = 0.4;
-  wide.max_height_m = 0.8;
-  wide.min_velocity_m_s = -1;
-  wide.max_velocity_m_s = 1;
   for (double h : heights) {
     std::printf("| %.2f |", h);
     for (double v : velocities) {
