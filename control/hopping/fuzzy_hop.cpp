@@ -38,8 +38,6 @@ plant::StartPose FuzzyHopController::start_pose() const {
 void FuzzyHopController::Start(const plant::MotorCommand& holding, double control_period_s) {
   machine_.Start(holding, control_period_s, settings_.start_height_m, 0.0);
   hops_.clear();
-  desired_history_h_.clear();
-  desired_history_v_.clear();
   reference_height_m_ = settings_.start_height_m;
   reference_velocity_m_s_ = 0;
   PlanNextHop(settings_.start_height_m, 0.0);
@@ -68,14 +66,13 @@ void FuzzyHopController::PlanNextHop(double height_m, double velocity_m_s) {
   next_.thrust_diff_motor_rad = next_inference_.outputs.thrust_diff_motor_rad;
   next_.thigh_thrust_motor_rad = thrust.thigh_motor_rad;
   next_.shank_thrust_motor_rad = thrust.shank_motor_rad;
-  desired_history_h_.push_back(desired.height_m);
-  desired_history_v_.push_back(desired.velocity_m_s);
   bool steady = index > kSteadyAfterHops &&
                 std::abs(reference_height_m_ - desired.height_m) < kArrived &&
                 std::abs(reference_velocity_m_s_ - desired.velocity_m_s) < kArrived;
   for (int k = 1; steady && k <= kSteadyAfterHops; ++k) {
-    steady = desired_history_h_[index - 1 - k] == desired.height_m &&
-             desired_history_v_[index - 1 - k] == desired.velocity_m_s;
+    const HopRecord& before = hops_[index - 1 - k];  // hop index - k
+    steady = before.desired_height_m == desired.height_m &&
+             before.desired_velocity_m_s == desired.velocity_m_s;
   }
   next_.steady = steady;
 }

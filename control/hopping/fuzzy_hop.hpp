@@ -73,7 +73,6 @@ class FuzzyHopController final : public Controller {
   HopRecord next_;                   // the hop under way: its plan
   fuzzy::Inference next_inference_;  // and the rules it used
   double reference_height_m_ = 0, reference_velocity_m_s_ = 0;
-  std::vector<double> desired_history_h_, desired_history_v_;
 };
 
 /// Table 4.2's statistics of a run: per steady stretch of one desired value, the mean and
