@@ -24,6 +24,17 @@ option(KURMET_BUILD_BENCHMARKS "Build the micro-benchmarks (plant/bench)" ON)
 # differ); on for a box that runs its own builds (docs/PERFORMANCE.md: the hop about 15 %
 # faster). Results stay bit-identical: ISO C++ mode does not contract multiply-adds.
 option(KURMET_NATIVE_ARCH "Compile for this machine's CPU (-march=native)" OFF)
+# Compiles the sources of each target in batches, one translation unit per batch: the
+# sources share Eigen, gtest and gRPC, whose parsing and template instantiation are most of
+# each file's compile time, so a fresh build takes about half as long (docs/PERFORMANCE.md).
+# scripts/test builds this way; off by default, so that editing one file recompiles one
+# file. Names at namespace scope must therefore be unique within a target, also in
+# anonymous namespaces.
+option(KURMET_UNITY_BUILD "Compile each target's sources in batches (unity build)" OFF)
+if(KURMET_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 add_library(kurmet_warnings INTERFACE)
 target_compile_options(kurmet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

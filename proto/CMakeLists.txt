@@ -68,6 +68,9 @@ kurmet_protoc(kurmet/v1/robot_service.proto ${CMAKE_CURRENT_SOURCE_DIR} GRPC)
 # Generated code is not ours: no project warnings on it, and its headers are system headers
 # for the code that includes them.
 add_library(kurmet_proto STATIC ${kurmet_proto_sources})
+# protoc gives every generated file the same file-scope names (schemas, ...): one file per
+# translation unit.
+set_target_properties(kurmet_proto PROPERTIES UNITY_BUILD OFF)
 target_include_directories(kurmet_proto SYSTEM PUBLIC ${gen_dir})
 target_link_libraries(kurmet_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 
@@ -96,5 +99,6 @@ add_custom_command(
   VERBATIM)
 list(FILTER reflection_out INCLUDE REGEX "\\.cc$")
 add_library(kurmet_reflection_client_proto STATIC ${reflection_out})
+set_target_properties(kurmet_reflection_client_proto PROPERTIES UNITY_BUILD OFF)
 target_include_directories(kurmet_reflection_client_proto SYSTEM PUBLIC ${reflection_gen_dir})
 target_link_libraries(kurmet_reflection_client_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)

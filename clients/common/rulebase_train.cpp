@@ -8,20 +8,13 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "clients/common/sequence_output.hpp"
 #include "control/fuzzy/rulebase_file.hpp"
 #include "control/hopping/hopping_parameters.hpp"
 #include "control/hopping/rulebase_training.hpp"
 #include "plant/integrator.hpp"
 
 namespace kurmet::clients {
-namespace {
-
-nlohmann::json Number(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
-
-}  // namespace
-
 void AddTrainOptions(CLI::App& command, TrainOptions& options, bool add_json) {
   command.add_option("--out", options.out_path, "Write the trained rulebase here (JSON)")
       ->required()
@@ -77,8 +70,8 @@ int RunTrain(const std::string& program, const TrainOptions& options, const Plan
       j["rules"].push_back({{"index", control::fuzzy::ToString(rulebase.Index(flat))},
                             {"iterations", t.iterations},
                             {"converged", t.converged},
-                            {"height_error_m", Number(t.height_error_m)},
-                            {"velocity_error_m_s", Number(t.velocity_error_m_s)},
+                            {"height_error_m", JsonNumber(t.height_error_m)},
+                            {"velocity_error_m_s", JsonNumber(t.velocity_error_m_s)},
                             {"thrust_comm_motor_rad", rule.outputs.thrust_comm_motor_rad},
                             {"thrust_diff_motor_rad", rule.outputs.thrust_diff_motor_rad}});
     }

@@ -86,15 +86,11 @@ std::pair<std::string, std::string> LabelAndUnit(const std::string& name) {
   return {label, unit};
 }
 
-nlohmann::json Number(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
-
 nlohmann::json FieldJson(const Message& message, const FieldDescriptor* f, int i) {
   const auto* r = message.GetReflection();
   switch (f->cpp_type()) {
     case FieldDescriptor::CPPTYPE_DOUBLE:
-      return Number(i < 0 ? r->GetDouble(message, f) : r->GetRepeatedDouble(message, f, i));
+      return JsonNumber(i < 0 ? r->GetDouble(message, f) : r->GetRepeatedDouble(message, f, i));
     case FieldDescriptor::CPPTYPE_INT32:
       return i < 0 ? r->GetInt32(message, f) : r->GetRepeatedInt32(message, f, i);
     case FieldDescriptor::CPPTYPE_BOOL:
@@ -205,13 +201,17 @@ nlohmann::json EventsJson(const Events& events) {
   nlohmann::json j = nlohmann::json::array();
   for (const auto& e : events) {
     j.push_back({{"kind", EventName(e.kind())},
-                 {"t_s", Number(e.t_s())},
-                 {"torso_height_m", Number(e.torso_height_m())}});
+                 {"t_s", JsonNumber(e.t_s())},
+                 {"torso_height_m", JsonNumber(e.torso_height_m())}});
   }
   return j;
 }
 
 }  // namespace
+
+nlohmann::json JsonNumber(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
 
 std::string EventName(v1::HopEventKind kind) {
   switch (kind) {
@@ -297,7 +297,7 @@ std::string SequenceJson(const SequenceReport& r) {
     }
   }
   j["events"] = EventsJson(r.result.events());
-  j["duration_s"] = Number(r.result.duration_s());
+  j["duration_s"] = JsonNumber(r.result.duration_s());
   j["integrator"] = r.result.integrator();
   if (const Message* result = KindMessage(r.result)) {
     const nlohmann::json fields = MessageJson(*result);

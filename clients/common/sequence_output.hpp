@@ -2,6 +2,7 @@
 // JSON (--json). kurmet-sim and kurmetctl hand it the same messages, so they print the same.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -29,6 +30,9 @@ void PrintSequenceTable(std::ostream& out, const SequenceReport& report);
 /// "integrator", then the kind's result fields, and "true_events" when the report has
 /// them}: one document for every kind (NaN: null).
 std::string SequenceJson(const SequenceReport& report);
+
+/// A number for a JSON document: NaN and the infinities, which JSON lacks, as null.
+nlohmann::json JsonNumber(double v);
 
 /// "touchdown", "liftoff", "tof".
 std::string EventName(v1::HopEventKind kind);

@@ -13,7 +13,7 @@ namespace {
 
 // Round-off on motor-side values of order 100 rad (and rates of order 1e4 rad/s^2)
 // evaluated as a Horner polynomial is below 1e-11; this leaves a margin of 100.
-constexpr double kTol = 1e-9;
+constexpr double kSplineTol = 1e-9;
 
 struct SplineCase {
   const char* name;
@@ -46,10 +46,10 @@ TEST(CubicSpline, MeetsTheBoundaryConditions) {
   for (const SplineCase& c : kCases) {
     SCOPED_TRACE(c.name);
     const CubicSpline s = Make(c);
-    EXPECT_NEAR(s.Position(c.t0_s), c.start_rad, kTol);
-    EXPECT_NEAR(s.Rate(c.t0_s), c.start_rate_rad_s, kTol);
-    EXPECT_NEAR(s.Position(End(c)), c.target_rad, kTol);
-    EXPECT_NEAR(s.Rate(End(c)), 0.0, kTol);
+    EXPECT_NEAR(s.Position(c.t0_s), c.start_rad, kSplineTol);
+    EXPECT_NEAR(s.Rate(c.t0_s), c.start_rate_rad_s, kSplineTol);
+    EXPECT_NEAR(s.Position(End(c)), c.target_rad, kSplineTol);
+    EXPECT_NEAR(s.Rate(End(c)), 0.0, kSplineTol);
     EXPECT_DOUBLE_EQ(s.target_rad(), c.target_rad);
   }
 }
@@ -70,10 +70,11 @@ TEST(CubicSpline, FollowsEquationsB2AndB3) {
     for (int i = 0; i < 20; ++i) {  // t0 <= t < t0 + T: the polynomial branch
       const double tau = T * i / 20.0;
       const double t = c.t0_s + tau;
-      EXPECT_NEAR(s.Position(t), a0 + a1 * tau + a2 * tau * tau + a3 * tau * tau * tau, kTol)
+      EXPECT_NEAR(s.Position(t), a0 + a1 * tau + a2 * tau * tau + a3 * tau * tau * tau, kSplineTol)
           << "tau = " << tau;
-      EXPECT_NEAR(s.Rate(t), a1 + 2.0 * a2 * tau + 3.0 * a3 * tau * tau, kTol) << "tau = " << tau;
-      EXPECT_NEAR(s.Acceleration(t), 2.0 * a2 + 6.0 * a3 * tau, kTol) << "tau = " << tau;
+      EXPECT_NEAR(s.Rate(t), a1 + 2.0 * a2 * tau + 3.0 * a3 * tau * tau, kSplineTol)
+          << "tau = " << tau;
+      EXPECT_NEAR(s.Acceleration(t), 2.0 * a2 + 6.0 * a3 * tau, kSplineTol) << "tau = " << tau;
     }
   }
 }
@@ -99,7 +100,7 @@ TEST(CubicSpline, StaysAtTheStartBeforeT0) {
   for (const SplineCase& c : kCases) {
     SCOPED_TRACE(c.name);
     const CubicSpline s = Make(c);
-    EXPECT_NEAR(s.Position(c.t0_s - 0.25), c.start_rad, kTol);
+    EXPECT_NEAR(s.Position(c.t0_s - 0.25), c.start_rad, kSplineTol);
     EXPECT_FALSE(s.Finished(c.t0_s - 0.25));
   }
 }
@@ -121,15 +122,15 @@ TEST(CubicSpline, PositionAndRateAreContinuous) {
     }
     for (int i = 0; i < n; ++i) {
       const double t = t_begin + i * h;
-      ASSERT_LE(std::abs(s.Position(t + h) - s.Position(t)), 1.01 * max_rate * h + kTol)
+      ASSERT_LE(std::abs(s.Position(t + h) - s.Position(t)), 1.01 * max_rate * h + kSplineTol)
           << "position jumps at t = " << t;
-      ASSERT_LE(std::abs(s.Rate(t + h) - s.Rate(t)), 1.01 * max_acceleration * h + kTol)
+      ASSERT_LE(std::abs(s.Rate(t + h) - s.Rate(t)), 1.01 * max_acceleration * h + kSplineTol)
           << "rate jumps at t = " << t;
     }
     // Approaching the end from the left reaches the held values.
     const double eps = 1e-7;
-    EXPECT_NEAR(s.Position(End(c) - eps), c.target_rad, 1.01 * max_rate * eps + kTol);
-    EXPECT_NEAR(s.Rate(End(c) - eps), 0.0, 1.01 * max_acceleration * eps + kTol);
+    EXPECT_NEAR(s.Position(End(c) - eps), c.target_rad, 1.01 * max_rate * eps + kSplineTol);
+    EXPECT_NEAR(s.Rate(End(c) - eps), 0.0, 1.01 * max_acceleration * eps + kSplineTol);
   }
 }
 
@@ -157,7 +158,7 @@ TEST(CubicSpline, FromRestIsMonotonicWithPeakRateAtMidTime) {
   double previous = s.Position(t0);
   for (int i = 1; i <= 1000; ++i) {
     const double p = s.Position(t0 + T * i / 1000.0);
-    ASSERT_GE(p, previous - kTol) << "overshoot or reversal at step " << i;
+    ASSERT_GE(p, previous - kSplineTol) << "overshoot or reversal at step " << i;
     previous = p;
   }
   EXPECT_NEAR(s.Rate(t0 + 0.5 * T), 1.5 * (target - start) / T, 1e-6);

@@ -10,13 +10,11 @@
 namespace kurmet::control::fuzzy {
 namespace {
 
+using testing::Has;
+
 using testing::ErrorOf;
 
-constexpr double kTol = 1e-15;
-
-bool Has(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
+constexpr double kAdaptationTol = 1e-15;
 
 // Two active rules as at v_o = 0.1 (mu = 0.5 each), then 0.3 / 0.7. By hand, with K1 = 20
 // rad/m, K2 = 2 rad/(m/s):
@@ -29,15 +27,15 @@ TEST(FuzzyAdaptation, EquationsThreeSevenAndEightByHand) {
   const int rule_a = 94, rule_b = 103;  // 2422 and 2522
   const AdaptationGains gains{20.0, 2.0};
   ASSERT_TRUE(a.Update({{rule_a, 0.5}, {rule_b, 0.5}}, 0.01, -0.05, gains));
-  EXPECT_NEAR(a.offset(rule_a).thrust_comm_motor_rad, 0.1, kTol);
-  EXPECT_NEAR(a.offset(rule_a).thrust_diff_motor_rad, 0.05, kTol);
-  EXPECT_NEAR(a.offset(rule_b).thrust_comm_motor_rad, 0.1, kTol);
-  EXPECT_NEAR(a.offset(rule_b).thrust_diff_motor_rad, 0.05, kTol);
+  EXPECT_NEAR(a.offset(rule_a).thrust_comm_motor_rad, 0.1, kAdaptationTol);
+  EXPECT_NEAR(a.offset(rule_a).thrust_diff_motor_rad, 0.05, kAdaptationTol);
+  EXPECT_NEAR(a.offset(rule_b).thrust_comm_motor_rad, 0.1, kAdaptationTol);
+  EXPECT_NEAR(a.offset(rule_b).thrust_diff_motor_rad, 0.05, kAdaptationTol);
   ASSERT_TRUE(a.Update({{rule_a, 0.3}, {rule_b, 0.7}}, -0.02, 0.1, gains));
-  EXPECT_NEAR(a.offset(rule_a).thrust_comm_motor_rad, 0.1 - 0.12, kTol);
-  EXPECT_NEAR(a.offset(rule_a).thrust_diff_motor_rad, 0.05 - 0.06, kTol);
-  EXPECT_NEAR(a.offset(rule_b).thrust_comm_motor_rad, 0.1 - 0.28, kTol);
-  EXPECT_NEAR(a.offset(rule_b).thrust_diff_motor_rad, 0.05 - 0.14, kTol);
+  EXPECT_NEAR(a.offset(rule_a).thrust_comm_motor_rad, 0.1 - 0.12, kAdaptationTol);
+  EXPECT_NEAR(a.offset(rule_a).thrust_diff_motor_rad, 0.05 - 0.06, kAdaptationTol);
+  EXPECT_NEAR(a.offset(rule_b).thrust_comm_motor_rad, 0.1 - 0.28, kAdaptationTol);
+  EXPECT_NEAR(a.offset(rule_b).thrust_diff_motor_rad, 0.05 - 0.14, kAdaptationTol);
   EXPECT_EQ(a.updates(rule_a), 2);
   EXPECT_EQ(a.updates(rule_b), 2);
   EXPECT_EQ(a.adapted_rules(), 2);

@@ -8,13 +8,11 @@
 namespace kurmet::control::fuzzy {
 namespace {
 
+using testing::Has;
+
 using testing::ErrorOf;
 using testing::ExpectSameRulebase;
 using testing::RandomRulebase;
-
-bool Has(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
 
 // The lines the mapping of fll.hpp prescribes, written out by hand for Table 3.3.
 TEST(FuzzyFll, ExportHasTheDocumentedMapping) {

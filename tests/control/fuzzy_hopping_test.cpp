@@ -12,14 +12,12 @@
 #include "plant/config_location.hpp"
 #include "plant/plant_config.hpp"
 #include "plant/simulated_robot.hpp"
+#include "tests/control/nominal_model.hpp"
 
 namespace kurmet::control {
 namespace {
 
-std::shared_ptr<const plant::PlantModel> NominalModel() {
-  return std::make_shared<const plant::PlantModel>(
-      plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
-}
+using testing::NominalModel;
 
 TEST(FuzzyHopping, Table41HopsWithoutAFallAndFollowsTheVelocityStep) {
   const auto model = NominalModel();

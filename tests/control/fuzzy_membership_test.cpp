@@ -12,7 +12,7 @@ namespace {
 const std::vector<double> kVelocityCentres = {-0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6};
 
 // Round-off of one subtraction and one division of numbers of order 1.
-constexpr double kTol = 1e-15;
+constexpr double kMembershipTol = 1e-15;
 
 TEST(FuzzyMembership, TableThreeThreeIsTheDefault) {
   const MembershipCentres m;
@@ -31,17 +31,17 @@ TEST(FuzzyMembership, TableThreeThreeIsTheDefault) {
 TEST(FuzzyMembership, ThesisExampleHalfwayBetweenTwoCentres) {
   const Membership m = Fuzzify(kVelocityCentres, 0.1);
   EXPECT_EQ(m.lower, 3);  // the function centred at 0.0
-  EXPECT_NEAR(m.lower_certainty, 0.5, kTol);
+  EXPECT_NEAR(m.lower_certainty, 0.5, kMembershipTol);
 }
 
 // By hand: 0.25 lies a quarter of the way from 0.2 to 0.4, so mu_0.2 = 0.75, mu_0.4 = 0.25.
 TEST(FuzzyMembership, LinearBetweenCentres) {
   const Membership m = Fuzzify(kVelocityCentres, 0.25);
   EXPECT_EQ(m.lower, 4);
-  EXPECT_NEAR(m.lower_certainty, 0.75, kTol);
+  EXPECT_NEAR(m.lower_certainty, 0.75, kMembershipTol);
   const Membership n = Fuzzify(kVelocityCentres, -0.55);
   EXPECT_EQ(n.lower, 0);
-  EXPECT_NEAR(n.lower_certainty, 0.75, kTol);
+  EXPECT_NEAR(n.lower_certainty, 0.75, kMembershipTol);
 }
 
 TEST(FuzzyMembership, ExactlyAtACentreOnlyThatFunction) {
@@ -75,7 +75,7 @@ TEST(FuzzyMembership, UnequalSpacing) {
   const std::vector<double> c = {0.0, 1.0, 3.0};
   const Membership m = Fuzzify(c, 2.5);  // a quarter of the way back from 3 to 1
   EXPECT_EQ(m.lower, 1);
-  EXPECT_NEAR(m.lower_certainty, 0.25, kTol);
+  EXPECT_NEAR(m.lower_certainty, 0.25, kMembershipTol);
 }
 
 TEST(FuzzyMembership, CheckCentresNamesTheInputAndTheCentre) {

@@ -11,6 +11,8 @@
 namespace kurmet::control::fuzzy {
 namespace {
 
+using testing::Has;
+
 using testing::ErrorOf;
 using testing::ExpectSameRulebase;
 using testing::RandomRulebase;
@@ -89,10 +91,6 @@ std::string Replace(std::string text, const std::string& from, const std::string
 
 std::string ParseError(const std::string& text) {
   return ErrorOf([&] { (void)ParseRulebaseJson(text, "rb.json"); });
-}
-
-bool Has(const std::string& message, const std::string& part) {
-  return message.find(part) != std::string::npos;
 }
 
 TEST(FuzzyRulebaseFile, MissingRuleIsNamed) {

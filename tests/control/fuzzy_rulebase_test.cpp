@@ -12,7 +12,7 @@ namespace kurmet::control::fuzzy {
 namespace {
 
 // Sums and products of up to 16 terms of order 100 rad: round-off well below this.
-constexpr double kTol = 1e-12;
+constexpr double kInferenceTol = 1e-12;
 
 RuleIndex R(int h, int v, int dh, int dv) {
   return RuleIndex{{h, v, dh, dv}};
@@ -98,8 +98,8 @@ TEST(FuzzyRulebase, InvalidCentresAreRejectedWithTheProblem) {
 // Eq. 3.1-3.2 with rule 2422's outputs (Sec. 3.4): 61.8 + 7.4 and 61.8 - 7.4.
 TEST(FuzzyRulebase, ThrustAngles) {
   const ThrustAngles t = ToThrustAngles({61.8, 7.4});
-  EXPECT_NEAR(t.thigh_motor_rad, 69.2, kTol);
-  EXPECT_NEAR(t.shank_motor_rad, 54.4, kTol);
+  EXPECT_NEAR(t.thigh_motor_rad, 69.2, kInferenceTol);
+  EXPECT_NEAR(t.shank_motor_rad, 54.4, kInferenceTol);
 }
 
 TEST(FuzzyInference, AtARuleCentreOnlyThatRule) {
@@ -124,10 +124,10 @@ TEST(FuzzyInference, ThesisExample) {
   ASSERT_EQ(inf.active.size(), 2u);
   EXPECT_EQ(inf.active[0].flat, rb.Flat(R(2, 4, 2, 2)));
   EXPECT_EQ(inf.active[1].flat, rb.Flat(R(2, 5, 2, 2)));
-  EXPECT_NEAR(inf.active[0].certainty, 0.5, kTol);
-  EXPECT_NEAR(inf.active[1].certainty, 0.5, kTol);
-  EXPECT_NEAR(inf.outputs.thrust_comm_motor_rad, 30.9, kTol);
-  EXPECT_NEAR(inf.outputs.thrust_diff_motor_rad, 3.7, kTol);
+  EXPECT_NEAR(inf.active[0].certainty, 0.5, kInferenceTol);
+  EXPECT_NEAR(inf.active[1].certainty, 0.5, kInferenceTol);
+  EXPECT_NEAR(inf.outputs.thrust_comm_motor_rad, 30.9, kInferenceTol);
+  EXPECT_NEAR(inf.outputs.thrust_diff_motor_rad, 3.7, kInferenceTol);
 }
 
 // h_o = 0.55: mu_0.54 = 0.75, mu_0.58 = 0.25; v_o = 0.1: mu_0.0 = mu_0.2 = 0.5. Eq. 3.3 by
@@ -144,11 +144,11 @@ TEST(FuzzyInference, ProductOfCertaintiesByHand) {
   const RuleIndex rules[] = {R(1, 4, 2, 2), R(1, 5, 2, 2), R(2, 4, 2, 2), R(2, 5, 2, 2)};
   for (int k = 0; k < 4; ++k) {
     EXPECT_EQ(inf.active[k].flat, rb.Flat(rules[k]));
-    EXPECT_NEAR(inf.active[k].certainty, expected[k], kTol);
+    EXPECT_NEAR(inf.active[k].certainty, expected[k], kInferenceTol);
   }
   // Eq. 3.4: 0.375 * 10 + 0.375 * 20 + 0.125 * 30 + 0.125 * 40 = 20.
-  EXPECT_NEAR(inf.outputs.thrust_comm_motor_rad, 20.0, kTol);
-  EXPECT_NEAR(inf.outputs.thrust_diff_motor_rad, 2.0, kTol);
+  EXPECT_NEAR(inf.outputs.thrust_comm_motor_rad, 20.0, kInferenceTol);
+  EXPECT_NEAR(inf.outputs.thrust_diff_motor_rad, 2.0, kInferenceTol);
 }
 
 FuzzyInputs RandomInputs(std::mt19937_64& rng, double margin) {
@@ -182,7 +182,7 @@ TEST(FuzzyInference, AtMostSixteenRulesWithCertaintiesSummingToOne) {
       }
       sum += inf.active[k].certainty;
     }
-    ASSERT_NEAR(sum, 1.0, kTol);
+    ASSERT_NEAR(sum, 1.0, kInferenceTol);
   }
   // Inside the grid on all four inputs (0.4^... of the samples) all 16 fire.
   EXPECT_GT(sixteen, 10000);
@@ -214,8 +214,8 @@ TEST(FuzzyInference, ReproducesALinearFunctionOfTheCentres) {
       x[i] = std::clamp(x[i], m.centres[i].front(), m.centres[i].back());
     }
     const Inference inf = Infer(rb, in);
-    ASSERT_NEAR(inf.outputs.thrust_comm_motor_rad, linear(x, 2.0, b_comm), kTol);
-    ASSERT_NEAR(inf.outputs.thrust_diff_motor_rad, linear(x, 7.0, b_diff), kTol);
+    ASSERT_NEAR(inf.outputs.thrust_comm_motor_rad, linear(x, 2.0, b_comm), kInferenceTol);
+    ASSERT_NEAR(inf.outputs.thrust_diff_motor_rad, linear(x, 7.0, b_diff), kInferenceTol);
   }
 }
 

@@ -16,6 +16,11 @@
 
 namespace kurmet::control::fuzzy::testing {
 
+/// True if the text (an error message, a file) contains the part.
+inline bool Has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
 inline std::filesystem::path MakeTemporaryDirectory(const std::string& stem) {
   static std::atomic<int> counter{0};
   const auto path = std::filesystem::temp_directory_path() /

@@ -14,7 +14,7 @@ namespace {
 
 // Both sides sum at most 16 products of order-100 singletons; they differ in the order of
 // the operations only.
-constexpr double kTol = 1e-9;
+constexpr double kFuzzyliteTol = 1e-9;
 
 class FuzzyliteCheck : public ::testing::Test {
  protected:
@@ -79,9 +79,9 @@ void ExpectSameOutputs(const Rulebase& rb, fl::Engine& engine, std::uint64_t see
     const FuzzyOutputs ours = Infer(rb, FromArray(x)).outputs;
     const double comm = engine.getOutputValue("thrust_comm_motor_rad");
     const double diff = engine.getOutputValue("thrust_diff_motor_rad");
-    ASSERT_NEAR(comm, ours.thrust_comm_motor_rad, kTol)
+    ASSERT_NEAR(comm, ours.thrust_comm_motor_rad, kFuzzyliteTol)
         << "at " << x[0] << " " << x[1] << " " << x[2] << " " << x[3];
-    ASSERT_NEAR(diff, ours.thrust_diff_motor_rad, kTol)
+    ASSERT_NEAR(diff, ours.thrust_diff_motor_rad, kFuzzyliteTol)
         << "at " << x[0] << " " << x[1] << " " << x[2] << " " << x[3];
   }
   EXPECT_GT(inside, samples / 10);

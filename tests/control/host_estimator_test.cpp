@@ -3,6 +3,7 @@
 // quantised as the encoders would, and the simulator's ground truth on the drop and the
 // scripted hop (only the tests see it; the controllers never do).
 #include "control/host_estimator.hpp"
+#include "tests/control/nominal_model.hpp"
 
 #include <gtest/gtest.h>
 
@@ -22,14 +23,11 @@
 namespace kurmet::control {
 namespace {
 
+using testing::NominalModel;
+
 constexpr double kPi = std::numbers::pi;
 constexpr double kDt = 1e-3;      // the 1 kHz host tick
 constexpr double kCutoffHz = 30;  // EstimatorSettings' default
-
-std::shared_ptr<const plant::PlantModel> NominalModel() {
-  return std::make_shared<const plant::PlantModel>(
-      plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
-}
 
 // The steady-state gain of the filter for a sinusoid at f, measured by running it.
 double MeasuredGain(double f_hz) {

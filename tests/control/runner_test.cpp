@@ -13,14 +13,14 @@
 namespace kurmet::control {
 namespace {
 
-constexpr double kDt = 1e-3;
+constexpr double kTick_s = 1e-3;
 
 // A robot that does nothing physical: time advances by a tick per Write or HoldMotors, its
 // right foot switch closes from tick 3 on, and it can be told to fail.
 class ScriptedRobot final : public plant::RobotInterface {
  public:
   std::string backend() const override { return "scripted"; }
-  double control_period_s() const override { return kDt; }
+  double control_period_s() const override { return kTick_s; }
   plant::RobotStatus Prepare(const plant::StartPose& pose, plant::MotorCommand* holding) override {
     prepared.push_back(pose);
     ticks = 0;
@@ -29,7 +29,7 @@ class ScriptedRobot final : public plant::RobotInterface {
   }
   plant::SensorReadings Read() override {
     plant::SensorReadings r;
-    r.t_s = static_cast<double>(ticks) * kDt;
+    r.t_s = static_cast<double>(ticks) * kTick_s;
     r.boom_pitch_counts = 2500;  // the boom level (pi/2 at 10 000 counts per rev)
     r.foot_contact = {ticks >= 3, false};
     ++reads;
@@ -116,24 +116,24 @@ TEST(Runner, RunsTheControllerTickByTickUntilItIsDone) {
   ASSERT_EQ(robot.prepared.size(), 1u);
   EXPECT_DOUBLE_EQ(robot.prepared[0].torso_height_m, 0.55);
   EXPECT_DOUBLE_EQ(controller.holding_.motor_setpoint_rad[3], 4.0) << "Start got the holding";
-  EXPECT_DOUBLE_EQ(controller.period_, kDt);
+  EXPECT_DOUBLE_EQ(controller.period_, kTick_s);
   // Ticks 0..5 observed, the commands of ticks 0..4 sent, nothing after done; no hold.
   ASSERT_EQ(controller.seen.size(), 6u);
   ASSERT_EQ(robot.writes.size(), 5u);
   for (int k = 0; k < 5; ++k) {
-    EXPECT_DOUBLE_EQ(controller.seen[k], k * kDt);
+    EXPECT_DOUBLE_EQ(controller.seen[k], k * kTick_s);
     EXPECT_DOUBLE_EQ(robot.writes[k].motor_setpoint_rad[0], 10.0 + k);
   }
   EXPECT_EQ(robot.holds, 0);
   ASSERT_EQ(rec.observations.size(), 6u);
   for (const auto& [t, holding] : rec.observations) EXPECT_FALSE(holding);
   ASSERT_EQ(rec.after.size(), 5u);
-  EXPECT_DOUBLE_EQ(rec.after.back(), 5 * kDt);
-  EXPECT_DOUBLE_EQ(r.t_s, 5 * kDt);
+  EXPECT_DOUBLE_EQ(rec.after.back(), 5 * kTick_s);
+  EXPECT_DOUBLE_EQ(r.t_s, 5 * kTick_s);
   // The right switch closed at tick 3: the host's touchdown after the 2-tick debounce.
   ASSERT_EQ(r.events.size(), 1u);
   EXPECT_EQ(r.events[0].kind, HopEvent::Kind::kTouchdown);
-  EXPECT_DOUBLE_EQ(r.events[0].t_s, 4 * kDt);
+  EXPECT_DOUBLE_EQ(r.events[0].t_s, 4 * kTick_s);
 }
 
 TEST(Runner, AStopRequestEndsTheRunWithTheMotorsHolding) {
@@ -153,7 +153,7 @@ TEST(Runner, AStopRequestEndsTheRunWithTheMotorsHolding) {
   for (const auto& [t, h] : rec.observations) holding += h;
   EXPECT_EQ(holding, 11);
   EXPECT_TRUE(rec.observations.back().second);
-  EXPECT_DOUBLE_EQ(r.t_s, 3 * kDt) << "the time the controller's run ended";
+  EXPECT_DOUBLE_EQ(r.t_s, 3 * kTick_s) << "the time the controller's run ended";
 }
 
 TEST(Runner, AControllerFaultOrExceptionEndsTheRunHolding) {

@@ -2,6 +2,7 @@
 // flight is higher than the drop test's and than the height it was released from, because
 // only the thrust can inject energy; without thrust it stays below the release height.
 #include "control/scripted_hop.hpp"
+#include "tests/control/nominal_model.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,10 +18,7 @@
 namespace kurmet::control {
 namespace {
 
-std::shared_ptr<const plant::PlantModel> NominalModel() {
-  return std::make_shared<const plant::PlantModel>(
-      plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
-}
+using testing::NominalModel;
 
 TEST(ScriptedHop, ReachesAHigherTopOfFlightThanTheDrop) {
   const auto model = NominalModel();

@@ -55,7 +55,7 @@ Range RangeOf(const std::string& key) {
   return f.found.value_or(Range{0, 0});
 }
 
-std::string Num(double v) {
+std::string MessageNum(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
@@ -84,8 +84,9 @@ std::string OnlyProblem(const std::string& text, const std::vector<std::string>&
 void ExpectNamesKeyAndRange(const std::string& message, const std::string& key) {
   const Range r = RangeOf(key);
   EXPECT_NE(message.find(key), std::string::npos) << message;
-  EXPECT_NE(message.find("[" + Num(r.min) + ", " + Num(r.max) + "]"), std::string::npos)
-      << "range [" << Num(r.min) << ", " << Num(r.max) << "] not in: " << message;
+  EXPECT_NE(message.find("[" + MessageNum(r.min) + ", " + MessageNum(r.max) + "]"),
+            std::string::npos)
+      << "range [" << MessageNum(r.min) << ", " << MessageNum(r.max) << "] not in: " << message;
 }
 
 /// Every value of a parameter set by key, vector components as key[i], with the table the

@@ -29,6 +29,8 @@
 namespace kurmet::plant {
 namespace {
 
+using test::Num;
+
 using test::HandDirection;
 using test::HandHeldPose;
 using test::HandHold;
@@ -110,13 +112,6 @@ constexpr double kFrictionCoefficientTol = 0.03;
 // and the strike (90 %, measured); at least half.
 constexpr double kSlidingShare = 0.5;
 
-std::string Num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
 /// The state of the simulator for the hand stance coordinates x, at rest, each motor where its
 /// position loop holds it (HandStance::MotorAngle).
 StateVector StanceState(const HandStance& stance, const HandStanceVector& x) {
@@ -141,7 +136,7 @@ HandStanceVector StanceCoordinates(const StateVector& y) {
 
 /// USEA spring extension in the loading direction (Eq. 2.9-2.10, thesis directions) read from
 /// a state: direction * (theta_m / n - theta_link).
-double Extension(const PlantModel& m, const StateVector& y, int a) {
+double LoadingExtension(const PlantModel& m, const StateVector& y, int a) {
   const HandStanceVector x = StanceCoordinates(y);
   return HandDirection(a) *
          (y[state_index::kMotorAngle + a] / m.parameters.gearbox.ratio - x[1 + a]);
@@ -235,7 +230,7 @@ TEST(DropPhysics, SettledDeflectionIsSetByThePretension) {
     for (int a = 0; a < kNumActuators; ++a) {
       EXPECT_NEAR(settled[1 + a], x[1 + a], kSettledAngleTol_rad) << "link angle " << a;
       const double deflection =
-          Extension(*model, sim.state(), a) - Extension(*model, pose.state, a);
+          LoadingExtension(*model, sim.state(), a) - LoadingExtension(*model, pose.state, a);
       const double expected = stance.Extension(x, a) - hold.extension_rad[a];
       const double rule_of_thumb =
           (HandDirection(a) * stance.LinkTorque(x, a) - tau_p) / p.usea.spring_stiffness_nm_rad;

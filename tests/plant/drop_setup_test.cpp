@@ -14,18 +14,13 @@
 namespace kurmet::plant {
 namespace {
 
+using test::Num;
+
 using control::DropSpec;
 using control::HopEvent;
 using test::LoadModel;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
 
 bool Mentions(const std::vector<std::string>& problems, const std::string& what) {
   for (const auto& p : problems) {

@@ -15,6 +15,8 @@
 namespace kurmet::plant {
 namespace {
 
+using test::Num;
+
 using control::HopEvent;
 using DropResult = test::TrueDrop;
 using test::HandLockedRobot;
@@ -44,13 +46,6 @@ DropResult Drop(const std::shared_ptr<const PlantModel>& model, const Integrator
   d.torso_height_m = height;
   d.duration_s = duration;
   return test::RunTrueDrop(model, d, s);
-}
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
 }
 
 TEST(LongEnergyConservation, LockedLegsBounceForThirtySeconds) {

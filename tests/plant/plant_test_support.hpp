@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,14 @@
 #include "plant/plant_state.hpp"
 
 namespace kurmet::plant::test {
+
+/// A number as text with every digit of the double (for messages that name a value).
+inline std::string Num(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
 
 inline std::shared_ptr<const PlantModel> LoadModel(const std::vector<std::string>& overrides = {}) {
   return std::make_shared<const PlantModel>(LoadPlantModel(DefaultPlantConfigPath(), overrides));

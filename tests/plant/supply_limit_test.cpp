@@ -32,7 +32,7 @@ constexpr int kUnitsPerLeg = 3;  // six units in two arrays of three, one array 
 constexpr double kLegLimit_w = kUnitsPerLeg * kUnitPeakPower_w;  // = 3 x 48 V x 13 A = 1872 W
 
 // The currents are O(10 A) from a square root and a few products: well inside 1e-9 A.
-constexpr double kCurrentTol_a = 1e-9;
+constexpr double kSupplyCurrentTol_a = 1e-9;
 constexpr double kPowerTol_w = 1e-6;
 
 double HandMotorPower(double i_a, double w_rad_s) {
@@ -108,8 +108,8 @@ TEST_F(SupplyLimitTest, BothMotorsDrivenHardAtSpeedShareOneFactor) {
   const double s = HandScale(i, w);
   EXPECT_LT(s, 0.99);
   const auto [e, leg_power_w] = RightLeg(*model, i, w);
-  EXPECT_NEAR(e.armature_current_a[kRightThigh], s * i[0], kCurrentTol_a);
-  EXPECT_NEAR(e.armature_current_a[kRightShank], s * i[1], kCurrentTol_a);
+  EXPECT_NEAR(e.armature_current_a[kRightThigh], s * i[0], kSupplyCurrentTol_a);
+  EXPECT_NEAR(e.armature_current_a[kRightShank], s * i[1], kSupplyCurrentTol_a);
   EXPECT_NEAR(leg_power_w[kRightLeg], kLegLimit_w, kPowerTol_w);
   EXPECT_EQ(e.armature_current_a[kLeftThigh], 0.0);
   EXPECT_EQ(leg_power_w[kLeftLeg], 0.0);
@@ -159,8 +159,8 @@ TEST_F(SupplyLimitTest, ARegeneratingMotorDrawsNothingAndIsNotCredited) {
   }
   ASSERT_GT(lo - s, 1e-3);
   const auto [e, leg_power_w] = RightLeg(*model, i, w);
-  EXPECT_NEAR(e.armature_current_a[kRightThigh], s * i[0], kCurrentTol_a);
-  EXPECT_NEAR(e.armature_current_a[kRightShank], s * i[1], kCurrentTol_a);
+  EXPECT_NEAR(e.armature_current_a[kRightThigh], s * i[0], kSupplyCurrentTol_a);
+  EXPECT_NEAR(e.armature_current_a[kRightShank], s * i[1], kSupplyCurrentTol_a);
   EXPECT_NEAR(HandMotorPower(e.armature_current_a[kRightThigh], w[0]), kLegLimit_w, kPowerTol_w);
   EXPECT_NEAR(leg_power_w[kRightLeg], kLegLimit_w, kPowerTol_w);
 }
@@ -175,8 +175,8 @@ TEST_F(SupplyLimitTest, ABrakingMotorThatStopsDrawingLeavesTheSum) {
   const double s = HandScale(i, w);
   ASSERT_LT(HandMotorPower(s * i[1], w[1]), 0.0);
   const auto [e, leg_power_w] = RightLeg(*model, i, w);
-  EXPECT_NEAR(e.armature_current_a[kRightThigh], s * i[0], kCurrentTol_a);
-  EXPECT_NEAR(e.armature_current_a[kRightShank], s * i[1], kCurrentTol_a);
+  EXPECT_NEAR(e.armature_current_a[kRightThigh], s * i[0], kSupplyCurrentTol_a);
+  EXPECT_NEAR(e.armature_current_a[kRightShank], s * i[1], kSupplyCurrentTol_a);
   EXPECT_NEAR(leg_power_w[kRightLeg], kLegLimit_w, kPowerTol_w);
 }
 
@@ -198,8 +198,8 @@ TEST_F(SupplyLimitTest, TheSimulatorAppliesItToTheMotorsOfTheLegDrivenHard) {
   const double s = HandScale({20.0, -20.0}, w);
   ASSERT_LT(s, 1.0);
   const PlantEvaluation& e = sim.EvalForces();
-  EXPECT_NEAR(e.armature_current_a[kRightThigh], 20.0 * s, kCurrentTol_a);
-  EXPECT_NEAR(e.armature_current_a[kRightShank], -20.0 * s, kCurrentTol_a);
+  EXPECT_NEAR(e.armature_current_a[kRightThigh], 20.0 * s, kSupplyCurrentTol_a);
+  EXPECT_NEAR(e.armature_current_a[kRightShank], -20.0 * s, kSupplyCurrentTol_a);
   EXPECT_EQ(e.armature_current_a[kLeftThigh], 5.0);
   EXPECT_EQ(e.armature_current_a[kLeftShank], -5.0);
 }
