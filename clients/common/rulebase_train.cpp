@@ -43,10 +43,11 @@ int RunTrain(const std::string& program, const TrainOptions& options, const Plan
   training.threads = options.threads;
   training.on_progress = [terminal](const control::TrainingProgress& p) {
     // One line rewritten on a terminal, a line per rule otherwise (a log).
-    std::cerr << (terminal ? "\r" : "") << "rules " << p.rules_done << " of " << p.rules_total
-              << ", " << p.test_hops << " test hops, elapsed " << std::fixed << std::setprecision(1)
-              << p.elapsed_s << " s, ETA " << p.eta_s << " s" << (terminal ? "   " : "\n")
-              << std::flush;
+    std::cerr << (terminal ? "\r" : "");
+    if (p.passes > 1) std::cerr << "pass " << p.pass << " of " << p.passes << ", ";
+    std::cerr << "rules " << p.rules_done << " of " << p.rules_total << ", " << p.test_hops
+              << " test hops, elapsed " << std::fixed << std::setprecision(1) << p.elapsed_s
+              << " s, ETA " << p.eta_s << " s" << (terminal ? "   " : "\n") << std::flush;
     std::cerr.unsetf(std::ios::floatfield);
   };
   control::TrainingSummary summary;

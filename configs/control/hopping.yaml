@@ -41,6 +41,8 @@ training:                               # Table 3.4
   velocity_weight_rad_m_s: 0.8          # w_v
   max_iterations: 400                   # choice
   accelerated: false                    # choice: Table 3.4 (true: Newton steps on finite differences)
+  hopping_start_pass: true              # choice: a second pass from the TOF after a warm-up hop
+  hopping_start_max_iterations: 400     # choice: test hops a rule may take in that pass
   finite_difference_motor_rad: 8.0      # choice: output step of the finite differences
   max_step_motor_rad: 20.0              # choice: largest change of an output per accelerated step
   first_rule_comm_motor_rad: 61.8       # Sec. 3.4, the seed of rule 2422

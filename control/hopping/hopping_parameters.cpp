@@ -76,7 +76,12 @@ void VisitHoppingParameters(HoppingParameters& p, Visitor& v) {
   v.Scalar("training.velocity_weight_rad_m_s", t.velocity_weight_rad_m_s, Range{0.0, 1e4},
            "Table 3.4 w_v");
   v.Integer("training.max_iterations", t.max_iterations, Range{1, 100000}, "choice");
-  v.Flag("training.accelerated", t.accelerated, "choice: Broyden update (true), Table 3.4 (false)");
+  v.Flag("training.accelerated", t.accelerated,
+         "choice: Newton steps on finite differences (true), Table 3.4 (false)");
+  v.Flag("training.hopping_start_pass", t.hopping_start_pass,
+         "choice: a second pass from the TOF after a warm-up hop (true)");
+  v.Integer("training.hopping_start_max_iterations", t.hopping_start_max_iterations,
+            Range{1, 100000}, "choice");
   v.Scalar("training.finite_difference_motor_rad", t.finite_difference_motor_rad, Range{1e-3, 20.0},
            "choice");
   v.Scalar("training.max_step_motor_rad", t.max_step_motor_rad, Range{0.01, 150.0}, "choice");

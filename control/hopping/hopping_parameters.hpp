@@ -92,6 +92,12 @@ struct TrainingParameters {
   bool accelerated = false;
   double finite_difference_motor_rad = 1.0;  // the output step of the finite differences
   double max_step_motor_rad = 20.0;  // the largest change of an output in one accelerated step
+  // true: after the training from static starts, every rule is trained again, seeded with its
+  // first result, by test hops that start at the TOF ending one warm-up hop made with the
+  // first rulebase's thrust for (h_o, v_o, 0, 0): the state a rule meets in hopping. The
+  // targets are that TOF's height and velocity plus the rule's dh_d and dv_d.
+  bool hopping_start_pass = true;
+  int hopping_start_max_iterations = 400;  // test hops a rule may take in that pass
   // The seed of the first rule trained (2422): the thesis' simulation-trained result (Sec. 3.4).
   double first_rule_comm_motor_rad = 61.8;
   double first_rule_diff_motor_rad = 7.4;

@@ -60,20 +60,27 @@ fuzzy::RuleTraining TrainRule(const std::shared_ptr<const plant::PlantModel>& mo
                               const plant::IntegratorSettings& integrator,
                               const HoppingParameters& parameters,
                               const fuzzy::FuzzyInputs& premise, const fuzzy::FuzzyOutputs& seed,
-                              fuzzy::FuzzyOutputs* outputs, OutputSensitivity* sensitivity) {
+                              fuzzy::FuzzyOutputs* outputs, OutputSensitivity* sensitivity,
+                              const std::optional<HopThrust>& warm_up) {
   const TrainingParameters& t = parameters.training;
-  const double desired_height_m = premise.height_m + premise.delta_height_m;
-  const double desired_velocity_m_s = premise.velocity_m_s + premise.delta_velocity_m_s;
+  // From a static start the targets are the premise's; after a warm-up hop, the TOF it ends
+  // in (the same for every test hop of the rule) plus the premise's changes.
+  double desired_height_m = premise.height_m + premise.delta_height_m;
+  double desired_velocity_m_s = premise.velocity_m_s + premise.delta_velocity_m_s;
   OutputSensitivity& j = *sensitivity;
   fuzzy::RuleTraining record;
   // One test hop at these outputs; false if it failed (a fall, no TOF).
   const auto hop_at = [&](const fuzzy::FuzzyOutputs& out, double* h, double* v) {
     const fuzzy::ThrustAngles thrust = fuzzy::ToThrustAngles(out);
     const TestHopResult hop =
-        RunTestHop(model, integrator, parameters, {premise.height_m, premise.velocity_m_s},
+        RunTestHop(model, integrator, parameters, {premise.height_m, premise.velocity_m_s, warm_up},
                    {thrust.thigh_motor_rad, thrust.shank_motor_rad});
     ++record.iterations;
     if (!hop.outcome) return false;
+    if (hop.warm_up) {
+      desired_height_m = hop.warm_up->height_m + premise.delta_height_m;
+      desired_velocity_m_s = hop.warm_up->velocity_m_s + premise.delta_velocity_m_s;
+    }
     *h = hop.outcome->height_m;
     *v = hop.outcome->velocity_m_s;
     return true;
@@ -84,7 +91,8 @@ fuzzy::RuleTraining TrainRule(const std::shared_ptr<const plant::PlantModel>& mo
   fuzzy::FuzzyOutputs best = seed;
   double best_score = std::numeric_limits<double>::infinity();
   bool sensitivity_fresh = false;  // measured at this estimate's neighbourhood
-  while (record.iterations < t.max_iterations) {
+  const int max_iterations = warm_up ? t.hopping_start_max_iterations : t.max_iterations;
+  while (record.iterations < max_iterations) {
     double h = 0, v = 0;
     if (!hop_at(estimate, &h, &v)) break;  // a failed hop ends the rule's training
     const double eh = desired_height_m - h;
@@ -103,7 +111,7 @@ fuzzy::RuleTraining TrainRule(const std::shared_ptr<const plant::PlantModel>& mo
     double d_comm = t.height_weight_rad_m * eh;
     double d_diff = -t.velocity_weight_rad_m_s * ev;
     if (t.accelerated) {
-      if (!sensitivity_fresh && record.iterations + 2 <= t.max_iterations) {
+      if (!sensitivity_fresh && record.iterations + 2 <= max_iterations) {
         // The sensitivity by finite differences: one test hop per output, a small step off.
         double hc = 0, vc = 0, hd = 0, vd = 0;
         const double delta = t.finite_difference_motor_rad;
@@ -132,6 +140,71 @@ fuzzy::RuleTraining TrainRule(const std::shared_ptr<const plant::PlantModel>& mo
   return record;
 }
 
+namespace {
+
+/// How one rule of a pass is trained: from its seed and starting sensitivity, setting its
+/// outputs and learnt sensitivity.
+struct RuleJob {
+  fuzzy::FuzzyOutputs seed;
+  OutputSensitivity sensitivity;
+  std::optional<HopThrust> warm_up;
+};
+
+/// One training pass over the rules: a rule becomes ready when the rule it depends on
+/// (depends_on[rule], -1 for none) is trained; make_job gives its seed from the rulebase as
+/// it stands then. Ready rules run on the threads, so the result does not depend on their
+/// number.
+void RunTrainingPass(const std::shared_ptr<const plant::PlantModel>& model,
+                     const plant::IntegratorSettings& integrator,
+                     const HoppingParameters& parameters, const std::vector<int>& depends_on,
+                     const std::function<RuleJob(int rule, const fuzzy::Rulebase&,
+                                                 const std::vector<OutputSensitivity>&)>& make_job,
+                     int threads, const std::function<void(int rule, int test_hops)>& on_rule,
+                     fuzzy::Rulebase* rulebase, std::vector<OutputSensitivity>* sensitivity) {
+  const int total = rulebase->size();
+  std::vector<std::vector<int>> dependants(static_cast<std::size_t>(total));
+  std::deque<int> ready;
+  for (int rule = 0; rule < total; ++rule) {
+    if (depends_on[rule] < 0) {
+      ready.push_back(rule);
+    } else {
+      dependants[depends_on[rule]].push_back(rule);
+    }
+  }
+  std::mutex mutex;
+  std::condition_variable ready_changed;
+  int done = 0;
+  auto worker = [&] {
+    std::unique_lock lock(mutex);
+    while (true) {
+      ready_changed.wait(lock, [&] { return !ready.empty() || done == total; });
+      if (ready.empty()) return;
+      const int rule = ready.front();
+      ready.pop_front();
+      RuleJob job = make_job(rule, *rulebase, *sensitivity);
+      const fuzzy::FuzzyInputs premise = rulebase->RuleCentre(rulebase->Index(rule));
+      lock.unlock();
+      fuzzy::FuzzyOutputs outputs;
+      const fuzzy::RuleTraining record = TrainRule(model, integrator, parameters, premise, job.seed,
+                                                   &outputs, &job.sensitivity, job.warm_up);
+      lock.lock();
+      (*sensitivity)[rule] = job.sensitivity;
+      fuzzy::Rule& r = rulebase->mutable_rule(rule);
+      r.outputs = outputs;
+      r.training = record;
+      ++done;
+      for (int next : dependants[rule]) ready.push_back(next);
+      on_rule(rule, record.iterations);
+      ready_changed.notify_all();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+  for (std::thread& th : pool) th.join();
+}
+
+}  // namespace
+
 fuzzy::Rulebase TrainRulebase(const std::shared_ptr<const plant::PlantModel>& model,
                               const plant::IntegratorSettings& integrator,
                               const HoppingParameters& parameters, const TrainingOptions& options,
@@ -140,75 +213,74 @@ fuzzy::Rulebase TrainRulebase(const std::shared_ptr<const plant::PlantModel>& mo
   centres.centres = parameters.centres;
   fuzzy::Rulebase rulebase(centres);
   const TrainingPlan plan = MakeTrainingPlan(rulebase);
+  const TrainingParameters& t = parameters.training;
   // The sensitivity each trained rule ends with, the start of the rules seeded from it.
   std::vector<OutputSensitivity> sensitivity(static_cast<std::size_t>(rulebase.size()),
-                                             ThesisSensitivity(parameters.training));
-  std::vector<std::vector<int>> children(static_cast<std::size_t>(rulebase.size()));
-  for (int rule : plan.order) {
-    if (plan.parent[rule] >= 0) children[plan.parent[rule]].push_back(rule);
-  }
-
-  const auto start = std::chrono::steady_clock::now();
-  std::mutex mutex;
-  std::condition_variable ready_changed;
-  std::deque<int> ready = {plan.order.front()};
-  int done = 0;
-  int test_hops = 0;
-  const int total = static_cast<int>(plan.order.size());
-
-  auto worker = [&] {
-    std::unique_lock lock(mutex);
-    while (true) {
-      ready_changed.wait(lock, [&] { return !ready.empty() || done == total; });
-      if (ready.empty()) return;
-      const int rule = ready.front();
-      ready.pop_front();
-      const int parent = plan.parent[rule];
-      const fuzzy::FuzzyOutputs seed =
-          parent < 0 ? fuzzy::FuzzyOutputs{parameters.training.first_rule_comm_motor_rad,
-                                           parameters.training.first_rule_diff_motor_rad}
-                     : rulebase.rule(parent).outputs;
-      const fuzzy::FuzzyInputs premise = rulebase.RuleCentre(rulebase.Index(rule));
-      OutputSensitivity rule_sensitivity =
-          parent < 0 ? ThesisSensitivity(parameters.training) : sensitivity[parent];
-      lock.unlock();
-      fuzzy::FuzzyOutputs outputs;
-      const fuzzy::RuleTraining record =
-          TrainRule(model, integrator, parameters, premise, seed, &outputs, &rule_sensitivity);
-      lock.lock();
-      sensitivity[rule] = rule_sensitivity;
-      fuzzy::Rule& r = rulebase.mutable_rule(rule);
-      r.outputs = outputs;
-      r.training = record;
-      ++done;
-      test_hops += record.iterations;
-      for (int child : children[rule]) ready.push_back(child);
-      if (options.on_progress) {
-        TrainingProgress progress;
-        progress.rules_done = done;
-        progress.rules_total = total;
-        progress.test_hops = test_hops;
-        progress.elapsed_s =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        progress.eta_s = progress.elapsed_s / done * (total - done);
-        options.on_progress(progress);
-      }
-      ready_changed.notify_all();
-    }
-  };
+                                             ThesisSensitivity(t));
+  const int passes = t.hopping_start_pass ? 2 : 1;
+  const int total = static_cast<int>(plan.order.size()) * passes;
   int threads =
       options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   if (threads < 1) threads = 1;
-  std::vector<std::thread> pool;
-  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
-  for (std::thread& th : pool) th.join();
+
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed_s = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  int done = 0;  // over every pass
+  int test_hops = 0;
+  int pass = 1;
+  const auto on_rule = [&](int, int iterations) {  // under the pass' lock
+    ++done;
+    test_hops += iterations;
+    if (!options.on_progress) return;
+    TrainingProgress progress;
+    progress.pass = pass;
+    progress.passes = passes;
+    progress.rules_done = done - (pass - 1) * rulebase.size();
+    progress.rules_total = rulebase.size();
+    progress.test_hops = test_hops;
+    progress.elapsed_s = elapsed_s();
+    progress.eta_s = progress.elapsed_s / done * (total - done);
+    options.on_progress(progress);
+  };
+
+  // Pass 1 (Table 3.4): static starts, each rule seeded from its parent in the plan.
+  RunTrainingPass(
+      model, integrator, parameters, plan.parent,
+      [&](int rule, const fuzzy::Rulebase& rb, const std::vector<OutputSensitivity>& sens) {
+        const int parent = plan.parent[rule];
+        if (parent < 0) {
+          return RuleJob{
+              {t.first_rule_comm_motor_rad, t.first_rule_diff_motor_rad}, ThesisSensitivity(t), {}};
+        }
+        return RuleJob{rb.rule(parent).outputs, sens[parent], {}};
+      },
+      threads, on_rule, &rulebase, &sensitivity);
+
+  if (t.hopping_start_pass) {
+    // Pass 2: every rule again from its own first result, after a warm-up hop with the first
+    // rulebase's thrust for holding (h_o, v_o); the rules no longer depend on each other.
+    const fuzzy::Rulebase first = rulebase;
+    pass = 2;
+    RunTrainingPass(
+        model, integrator, parameters, std::vector<int>(plan.parent.size(), -1),
+        [&](int rule, const fuzzy::Rulebase&, const std::vector<OutputSensitivity>& sens) {
+          fuzzy::FuzzyInputs hold = first.RuleCentre(first.Index(rule));
+          hold.delta_height_m = 0;
+          hold.delta_velocity_m_s = 0;
+          const fuzzy::ThrustAngles warm = fuzzy::ToThrustAngles(fuzzy::Infer(first, hold).outputs);
+          return RuleJob{first.rule(rule).outputs, sens[rule],
+                         HopThrust{warm.thigh_motor_rad, warm.shank_motor_rad}};
+        },
+        threads, on_rule, &rulebase, &sensitivity);
+  }
 
   if (summary) {
     *summary = TrainingSummary{};
-    summary->rules = total;
+    summary->rules = rulebase.size();
     summary->test_hops = test_hops;
-    summary->elapsed_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    summary->elapsed_s = elapsed_s();
     for (int flat = 0; flat < rulebase.size(); ++flat) {
       const auto& tr = rulebase.rule(flat).training;
       if (tr && tr->converged) {

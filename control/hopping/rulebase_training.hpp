@@ -5,16 +5,19 @@
 // configured seed; every other rule is seeded from an adjacent trained rule, its parent in a
 // fixed breadth-first plan (Fig. 3.11). A rule depends only on its parent, so rules whose
 // parents are trained run in parallel on all threads, and the result is the same for any
-// thread count.
+// thread count. With training.hopping_start_pass a second pass trains every rule again from
+// its first result, its test hops starting after a warm-up hop (test_hop.hpp).
 #pragma once
 
 #include <array>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "control/fuzzy/rulebase.hpp"
 #include "control/hopping/hopping_parameters.hpp"
+#include "control/hopping/hopping_state_machine.hpp"
 #include "plant/integrator.hpp"
 #include "plant/plant_model.hpp"
 
@@ -29,11 +32,13 @@ struct TrainingPlan {
 TrainingPlan MakeTrainingPlan(const fuzzy::Rulebase& rulebase);
 
 struct TrainingProgress {
-  int rules_done = 0;
+  int pass = 1;  // 2: the hopping-start pass
+  int passes = 1;
+  int rules_done = 0;  // in this pass
   int rules_total = 0;
   int test_hops = 0;
   double elapsed_s = 0;
-  double eta_s = 0;  // from the mean time per rule so far
+  double eta_s = 0;  // of every pass, from the mean time per rule so far
 };
 
 struct TrainingOptions {
@@ -59,13 +64,15 @@ OutputSensitivity ThesisSensitivity(const TrainingParameters& training);
 
 /// Trains one rule from seed; returns its training record and sets *outputs to the trained
 /// outputs, or, if it did not converge, to those of its best test hop (the record's errors
-/// are that hop's). *sensitivity (accelerated update) is the
-/// starting estimate and receives the learnt one.
+/// are that hop's). *sensitivity (accelerated update) is the starting estimate and receives
+/// the learnt one. With a warm-up thrust every test hop starts after a warm-up hop
+/// (test_hop.hpp), and the targets are relative to the TOF it ends in.
 fuzzy::RuleTraining TrainRule(const std::shared_ptr<const plant::PlantModel>& model,
                               const plant::IntegratorSettings& integrator,
                               const HoppingParameters& parameters,
                               const fuzzy::FuzzyInputs& premise, const fuzzy::FuzzyOutputs& seed,
-                              fuzzy::FuzzyOutputs* outputs, OutputSensitivity* sensitivity);
+                              fuzzy::FuzzyOutputs* outputs, OutputSensitivity* sensitivity,
+                              const std::optional<HopThrust>& warm_up = {});
 
 /// Trains every rule of a rulebase over the configured centres.
 fuzzy::Rulebase TrainRulebase(const std::shared_ptr<const plant::PlantModel>& model,

@@ -21,16 +21,23 @@ plant::StartPose TestHopController::start_pose() const {
 
 void TestHopController::Start(const plant::MotorCommand& holding, double control_period_s) {
   machine_.Start(holding, control_period_s, start_.height_m, start_.velocity_m_s);
-  machine_.SetThrust(thrust_);
+  machine_.SetThrust(start_.warm_up ? *start_.warm_up : thrust_);
   outcome_.reset();
+  warm_up_.reset();
 }
 
 ControlStatus TestHopController::Update(const Observation& o, plant::MotorCommand* command) {
-  if (o.t_s >= kTestHopMaxDuration_s) {
+  const int hops = start_.warm_up ? 2 : 1;
+  if (o.t_s >= hops * kTestHopMaxDuration_s) {
     return ControlStatus::Fault("the test hop reached no TOF within its time");
   }
   HopTick tick = machine_.Update(o, command);
   if (tick.completed) {
+    if (start_.warm_up && !warm_up_) {
+      warm_up_ = tick.completed;
+      machine_.SetThrust(thrust_);
+      return tick.status;
+    }
     outcome_ = tick.completed;
     return ControlStatus::Done();
   }
@@ -47,6 +54,7 @@ TestHopResult RunTestHop(const std::shared_ptr<const plant::PlantModel>& model,
   settings.hold_s = 0.001;  // a failed test hop needs no safe stop to watch
   const RunResult run = RunController(robot, *model, controller, {}, settings);
   TestHopResult result;
+  result.warm_up = controller.warm_up();
   if (run.end == RunResult::End::kCompleted && controller.outcome()) {
     result.outcome = controller.outcome();
   } else {

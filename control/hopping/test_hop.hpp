@@ -1,7 +1,10 @@
 // The single-cycle test hop of the training (Table 3.4): the robot starts at a TOF of the
 // rule's height and velocity with its legs static in the touchdown pose, hops once with the
-// given thrust on the hopping state machine, and ends at the next TOF. Only a simulated
-// robot can start in motion, so this runs on one (the training's, the tests').
+// given thrust on the hopping state machine, and ends at the next TOF. With a warm-up thrust
+// it first makes one hop with that thrust, and the test hop starts from the TOF that hop
+// ends in: the legs still swinging back from lift-off and the links ringing, as in hopping,
+// which a static start never shows (the limitation Sec. 3.5 names). Only a simulated robot
+// can start in motion, so this runs on one (the training's, the tests').
 #pragma once
 
 #include <memory>
@@ -16,6 +19,7 @@ namespace kurmet::control {
 struct TestHopStart {
   double height_m = 0.58;
   double velocity_m_s = 0;
+  std::optional<HopThrust> warm_up;  // a hop made first with this thrust
 };
 
 class TestHopController final : public Controller {
@@ -29,6 +33,8 @@ class TestHopController final : public Controller {
 
   /// The hop, once its ending TOF was reached.
   const std::optional<HopOutcome>& outcome() const { return outcome_; }
+  /// The warm-up hop, once made: its TOF is where the test hop starts.
+  const std::optional<HopOutcome>& warm_up() const { return warm_up_; }
 
  private:
   const HoppingParameters& parameters_;
@@ -36,13 +42,15 @@ class TestHopController final : public Controller {
   const TestHopStart start_;
   const HopThrust thrust_;
   std::optional<HopOutcome> outcome_;
+  std::optional<HopOutcome> warm_up_;
 };
 
-/// The longest a test hop may take (robot time): far beyond a hop's 0.5 s.
+/// The longest a test hop may take (robot time), each of its hops: far beyond a hop's 0.5 s.
 inline constexpr double kTestHopMaxDuration_s = 2.0;
 
 struct TestHopResult {
   std::optional<HopOutcome> outcome;  // empty: the hop failed
+  std::optional<HopOutcome> warm_up;  // the warm-up hop, if one was asked for and made
   std::string failure;                // why (a fall, a simulation fault, no TOF in time)
 };
 

@@ -4,10 +4,12 @@
 
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "control/fuzzy/rulebase_file.hpp"
 #include "control/hopping/fuzzy_hop.hpp"
 #include "control/hopping/rulebase_training.hpp"
+#include "control/hopping/test_hop.hpp"
 #include "control/runner.hpp"
 #include "plant/config_location.hpp"
 #include "plant/plant_config.hpp"
@@ -104,6 +106,7 @@ TEST(RulebaseTraining, TheResultIsTheSameForAnyThreadCount) {
   // A small grid (16 rules) keeps this fast; the plan and the threads are the same code.
   params.centres = {{{0.56, 0.60}, {0.0, 0.2}, {-0.01, 0.01}, {-0.05, 0.05}}};
   params.training.max_iterations = 10;
+  params.training.hopping_start_pass = false;  // the first pass alone (the next test: both)
   TrainingSummary one, two;
   const fuzzy::Rulebase a =
       TrainRulebase(model, plant::NamedIntegrator("default"), params, {1, {}}, &one);
@@ -112,6 +115,88 @@ TEST(RulebaseTraining, TheResultIsTheSameForAnyThreadCount) {
   EXPECT_EQ(one.rules, 16);
   EXPECT_EQ(fuzzy::RulebaseToJson(a), fuzzy::RulebaseToJson(b));
   EXPECT_EQ(one.test_hops, two.test_hops);
+}
+
+TEST(RulebaseTraining, AHoppingStartPassGivesTheSameResultForAnyThreadCount) {
+  const auto model = NominalModel();
+  HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
+  params.centres = {{{0.56, 0.60}, {0.0, 0.2}, {-0.01, 0.01}, {-0.05, 0.05}}};
+  params.training.max_iterations = 4;
+  params.training.hopping_start_pass = true;
+  TrainingSummary one, two;
+  std::vector<TrainingProgress> progress;
+  const fuzzy::Rulebase a =
+      TrainRulebase(model, plant::NamedIntegrator("default"), params,
+                    {1, [&](const TrainingProgress& p) { progress.push_back(p); }}, &one);
+  const fuzzy::Rulebase b =
+      TrainRulebase(model, plant::NamedIntegrator("default"), params, {2, {}}, &two);
+  EXPECT_EQ(fuzzy::RulebaseToJson(a), fuzzy::RulebaseToJson(b));
+  EXPECT_EQ(one.test_hops, two.test_hops);
+  // Each of the 16 rules once in each pass, reported as such.
+  ASSERT_EQ(progress.size(), 32u);
+  EXPECT_EQ(progress[15].pass, 1);
+  EXPECT_EQ(progress[15].rules_done, 16);
+  EXPECT_EQ(progress[16].pass, 2);
+  EXPECT_EQ(progress[16].rules_done, 1);
+  EXPECT_EQ(progress.back().passes, 2);
+  EXPECT_EQ(progress.back().rules_done, progress.back().rules_total);
+  EXPECT_EQ(progress.back().eta_s, 0.0);
+}
+
+HopThrust ShippedThrust(double height_m, double velocity_m_s) {
+  const fuzzy::Rulebase rulebase =
+      fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
+  const fuzzy::ThrustAngles t =
+      fuzzy::ToThrustAngles(fuzzy::Infer(rulebase, {height_m, velocity_m_s, 0, 0}).outputs);
+  return {t.thigh_motor_rad, t.shank_motor_rad};
+}
+
+TEST(TestHop, AWarmUpHopUsesItsOwnThrustAndTheTestHopFollowsItsTof) {
+  const auto model = NominalModel();
+  const HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
+  const auto integrator = plant::NamedIntegrator("default");
+  const HopThrust warm = ShippedThrust(0.58, 0.2);
+  const HopThrust test{warm.thigh_motor_rad + 5, warm.shank_motor_rad - 3};
+  const TestHopResult alone = RunTestHop(model, integrator, params, {0.58, 0.2, {}}, warm);
+  const TestHopResult after = RunTestHop(model, integrator, params, {0.58, 0.2, warm}, test);
+  ASSERT_TRUE(alone.outcome) << alone.failure;
+  ASSERT_TRUE(after.outcome) << after.failure;
+  ASSERT_TRUE(after.warm_up);
+  EXPECT_FALSE(alone.warm_up);
+  // The warm-up hop is the static test hop at its thrust, to the last bit.
+  EXPECT_EQ(after.warm_up->height_m, alone.outcome->height_m);
+  EXPECT_EQ(after.warm_up->velocity_m_s, alone.outcome->velocity_m_s);
+  EXPECT_EQ(after.warm_up->thrust.thigh_motor_rad, warm.thigh_motor_rad);
+  // The test hop is the second, with the test thrust, its stance after the warm-up's TOF.
+  EXPECT_EQ(after.outcome->index, 2);
+  EXPECT_EQ(after.outcome->thrust.thigh_motor_rad, test.thigh_motor_rad);
+  EXPECT_EQ(after.outcome->thrust.shank_motor_rad, test.shank_motor_rad);
+  EXPECT_GT(after.outcome->touchdown_t_s, after.warm_up->tof_t_s);
+}
+
+TEST(RulebaseTraining, ARuleTrainedAfterAWarmUpHopHoldsTheWarmUpTof) {
+  const auto model = NominalModel();
+  const HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
+  const auto integrator = plant::NamedIntegrator("default");
+  const HopThrust warm = ShippedThrust(0.58, 0.2);
+  const fuzzy::FuzzyInputs premise{0.58, 0.2, 0, 0};
+  const fuzzy::Rulebase rulebase =
+      fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
+  fuzzy::FuzzyOutputs outputs;
+  OutputSensitivity sensitivity = ThesisSensitivity(params.training);
+  const fuzzy::RuleTraining record =
+      TrainRule(model, integrator, params, premise, fuzzy::Infer(rulebase, premise).outputs,
+                &outputs, &sensitivity, warm);
+  ASSERT_TRUE(record.converged);
+  // Checked apart from the training: the trained thrust, hopped after the same warm-up,
+  // repeats the warm-up TOF (dh_d = dv_d = 0) within Table 3.4's tolerances.
+  const fuzzy::ThrustAngles t = fuzzy::ToThrustAngles(outputs);
+  const TestHopResult hop = RunTestHop(model, integrator, params, {0.58, 0.2, warm},
+                                       {t.thigh_motor_rad, t.shank_motor_rad});
+  ASSERT_TRUE(hop.outcome && hop.warm_up) << hop.failure;
+  EXPECT_NEAR(hop.outcome->height_m, hop.warm_up->height_m, params.training.height_tolerance_m);
+  EXPECT_NEAR(hop.outcome->velocity_m_s, hop.warm_up->velocity_m_s,
+              params.training.velocity_tolerance_m_s);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // The shipped rulebase is what `kurmetctl rulebase train` makes: the full 189-rule training
-// (Table 3.4) on the nominal plant, compared with configs/rulebase/nominal.json rule by rule.
-// Label "long": about a minute on two cores.
+// (Table 3.4, then the hopping-start pass) on the nominal plant, compared with
+// configs/rulebase/nominal.json rule by rule. Label "long": about two minutes on two cores.
 #include <gtest/gtest.h>
 
 #include <cmath>
