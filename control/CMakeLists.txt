@@ -21,6 +21,8 @@ add_library(kurmet_control
   hopping/hopping_state_machine.cpp
   hopping/rulebase_training.cpp
   hopping/test_hop.cpp
+  jump/high_jump.cpp
+  jump/jump_parameters.cpp
   runner.cpp
   scripted_hop.cpp
   sequence_kinds.cpp

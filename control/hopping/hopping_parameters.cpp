@@ -12,22 +12,21 @@ namespace {
 
 using plant::Range;
 
-constexpr Range kPhaseTime{0.0, 2.0};   // s
-constexpr Range kDeflection{0.0, 1.2};  // rad, link side
-
 template <class Visitor>
 void VisitHoppingParameters(HoppingParameters& p, Visitor& v) {
   auto& m = p.state_machine;
   v.Flag("state_machine.deflection_from_vertical", m.deflection_from_vertical,
          "false: from the virtual leg (Sec. 3.2.1); true: from the vertical (Table 5.1)");
   v.Scalar("state_machine.touchdown_deflection_rad.thigh", m.touchdown_deflection_rad.thigh,
-           kDeflection, "Table 3.2 theta_defl");
+           kTouchdownDeflectionRange_rad, "Table 3.2 theta_defl");
   v.Scalar("state_machine.touchdown_deflection_rad.shank", m.touchdown_deflection_rad.shank,
-           kDeflection, "Table 3.2 theta_defl");
+           kTouchdownDeflectionRange_rad, "Table 3.2 theta_defl");
   v.Scalar("state_machine.pre_touchdown_time_s", m.pre_touchdown_time_s, Range{0.001, 2.0},
            "Table 3.2 T_pr_td");
-  v.Scalar("state_machine.hold_time_s.thigh", m.hold_time_s.thigh, kPhaseTime, "Table 3.2 T_hd");
-  v.Scalar("state_machine.hold_time_s.shank", m.hold_time_s.shank, kPhaseTime, "Table 3.2 T_hd");
+  v.Scalar("state_machine.hold_time_s.thigh", m.hold_time_s.thigh, kPhaseTimeRange_s,
+           "Table 3.2 T_hd");
+  v.Scalar("state_machine.hold_time_s.shank", m.hold_time_s.shank, kPhaseTimeRange_s,
+           "Table 3.2 T_hd");
   v.Scalar("state_machine.thrust_time_s", m.thrust_time_s, Range{0.001, 2.0}, "Table 3.2 T_thr");
   v.Scalar("state_machine.pre_liftoff_fraction", m.pre_liftoff_fraction, Range{0.0, 1.0},
            "Table 3.2 p");

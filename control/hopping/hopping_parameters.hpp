@@ -9,7 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "plant/parameter_range.hpp"
+
 namespace kurmet::control {
+
+/// The allowed ranges of the state machine's phase times and touchdown deflections (link
+/// side), for hopping and the high jump alike.
+inline constexpr plant::Range kPhaseTimeRange_s{0.0, 2.0};
+inline constexpr plant::Range kTouchdownDeflectionRange_rad{0.0, 1.2};
 
 /// A value given separately for the thigh and the shank (Table 5.1 does so; hopping uses one).
 struct ThighShank {
@@ -52,9 +59,9 @@ struct StateMachineParameters {
 
 /// Limits checked every tick from the host's sensors; a fall ends the sequence.
 struct HopSafetyParameters {
-  // A torso below this is a fall: the lowest bottom of flight of the hopping range is about
-  // 0.42 m (docs/CONTROL.md), and the torso stands at 0.5 m on straight legs.
-  double fall_torso_height_m = 0.35;
+  // A torso below this is a fall: a hop's squat takes the torso down to about 0.26 m
+  // (docs/CONTROL.md §4); configs/control/hopping.yaml sets 0.20 m.
+  double fall_torso_height_m = 0.20;
   // A joint this close to its limit (Table A.6) counts as joint-limit contact.
   double joint_limit_margin_rad = 0.01;
   // A hop (TOF to TOF) longer than this means the robot stopped hopping: a fault, motors

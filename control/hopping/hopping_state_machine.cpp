@@ -40,7 +40,7 @@ const char* HopStateName(HopState state) {
 HoppingStateMachine::HoppingStateMachine(const StateMachineParameters& parameters,
                                          const HopSafetyParameters& safety,
                                          const plant::PlantModel& model)
-    : p_(parameters), safety_(safety), model_(model) {}
+    : initial_(parameters), p_(parameters), safety_(safety), model_(model) {}
 
 double HoppingStateMachine::VirtualLegAngle(double height_m, double velocity_m_s) const {
   const VirtualLegHeuristic& h = p_.virtual_leg;
@@ -57,6 +57,8 @@ ThighShank HoppingStateMachine::TouchdownPose(double virtual_leg_rad) const {
 
 void HoppingStateMachine::Start(const plant::MotorCommand& holding, double control_period_s,
                                 double start_height_m, double start_velocity_m_s) {
+  p_ = initial_;
+  next_parameters_.reset();
   period_s_ = control_period_s;
   for (int a = 0; a < plant::kNumMotors; ++a) {
     motor_[a] = CubicSpline::Hold(holding.motor_setpoint_rad[a]);
@@ -269,6 +271,10 @@ HopTick HoppingStateMachine::Update(const Observation& o, plant::MotorCommand* c
         flight_velocity_ticks_ > 0 ? flight_velocity_sum_ / flight_velocity_ticks_ : 0.0;
     tick.completed = hop_;
     ++hops_completed_;
+    if (next_parameters_) {
+      p_ = *next_parameters_;
+      next_parameters_.reset();
+    }
     virtual_leg_rad_ = VirtualLegAngle(hop_.height_m, hop_.velocity_m_s);
     hop_ = HopOutcome{};
     hop_.index = hops_completed_ + 1;

@@ -64,6 +64,12 @@ class HoppingStateMachine {
   /// The thrust of the coming hop; must be set before its THRUST begins (at Start, and at the
   /// tick a hop is reported).
   void SetThrust(const HopThrust& thrust) { thrust_ = thrust; }
+  /// The state machine's values from the next TOF on: that TOF's PRE_TD and the hop after it
+  /// use them (the high jump's recovery after its primary jump). Start goes back to the
+  /// constructor's values; set this after it.
+  void SetNextHopParameters(const StateMachineParameters& parameters) {
+    next_parameters_ = parameters;
+  }
 
   HopTick Update(const Observation& observation, plant::MotorCommand* command);
 
@@ -85,7 +91,9 @@ class HoppingStateMachine {
   void TrackSafety(const Observation& o, const plant::MotorCommand& command);
   double LinkDeflection(int joint, const Observation& o) const;
 
-  const StateMachineParameters p_;
+  const StateMachineParameters initial_;  // the values a Start begins with
+  StateMachineParameters p_;              // of the hop under way
+  std::optional<StateMachineParameters> next_parameters_;
   const HopSafetyParameters safety_;
   const plant::PlantModel& model_;
   double period_s_ = 0.001;

@@ -3,7 +3,7 @@
 # Every test here is fast but the long check at the end.
 add_executable(kurmet_control_tests cubic_spline_test.cpp hop_events_test.cpp host_estimator_test.cpp
                fuzzy_hopping_test.cpp hopping_state_machine_test.cpp runner_test.cpp
-               scripted_hop_test.cpp)
+               scripted_hop_test.cpp high_jump_test.cpp)
 target_link_libraries(kurmet_control_tests PRIVATE kurmet_control kurmet_plant kurmet_warnings
                       GTest::gtest_main)
 gtest_discover_tests(kurmet_control_tests

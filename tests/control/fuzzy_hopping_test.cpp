@@ -121,8 +121,10 @@ TEST(RulebaseTraining, AHoppingStartPassGivesTheSameResultForAnyThreadCount) {
   const auto model = NominalModel();
   HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
   params.centres = {{{0.56, 0.60}, {0.0, 0.2}, {-0.01, 0.01}, {-0.05, 0.05}}};
-  params.training.max_iterations = 4;
+  // Two test hops a rule and pass keep this fast under the sanitizers too.
+  params.training.max_iterations = 2;
   params.training.hopping_start_pass = true;
+  params.training.hopping_start_max_iterations = 2;
   TrainingSummary one, two;
   std::vector<TrainingProgress> progress;
   const fuzzy::Rulebase a =

@@ -192,6 +192,45 @@ TEST_F(StateMachineTest, PreTofWaitsForEveryUseaToCloseThenTofEndsTheHop) {
   EXPECT_EQ(machine_.hops_completed(), 1);
 }
 
+TEST_F(StateMachineTest, NextHopParametersTakeOverAtTheTofAndStartRestoresTheFirst) {
+  // The high jump's switch from its primary to its recovery values: from the next TOF on,
+  // touchdown deflections from the vertical (thigh -0.35, shank +0.40 rad) whatever the
+  // virtual leg, which the hop's 0.2 m/s would otherwise tilt.
+  StateMachineParameters next = params_.state_machine;
+  next.deflection_from_vertical = true;
+  next.touchdown_deflection_rad = {0.35, 0.40};
+  StartAt(0.58, 0.0, {-0.26, 0.26});
+  machine_.SetNextHopParameters(next);
+  obs_.torso.vertical_velocity_m_s = -0.5;
+  Tick();
+  obs_.torso.feet_on_ground = true;
+  Tick(HopEvent::Kind::kTouchdown);
+  RunFor(0.061);
+  obs_.torso.feet_on_ground = false;
+  SetLinks(-0.09, 0.18);
+  SetMotors(-0.09, 0.18);  // every USEA closed: PRE_TOF at the next tick
+  Tick(HopEvent::Kind::kLiftoff);
+  Tick();
+  ASSERT_EQ(machine_.thigh_state(), HopState::kPreTof);
+  const double yaw_rate = 0.2 / (2.08 + 0.09);  // 0.2 m/s along the boom's circle
+  for (int i = 0; i < 100; ++i) {
+    obs_.sensors.boom_yaw_rad += yaw_rate * kPeriod;
+    Tick();
+  }
+  ASSERT_TRUE(Tick(HopEvent::Kind::kTof).completed.has_value());
+  ASSERT_GT(std::abs(machine_.VirtualLegAngle(0.58, 0.2)), 0.01);
+  RunFor(params_.state_machine.pre_touchdown_time_s + 0.002);
+  EXPECT_NEAR(command_.motor_setpoint_rad[0], kGear * -0.35, 1e-6);
+  EXPECT_NEAR(command_.motor_setpoint_rad[1], kGear * 0.40, 1e-6);
+  // A new start is the constructor's values again: from the virtual leg, 0.26 rad.
+  StartAt(0.58, 0.0, {-0.1, 0.1});
+  obs_.torso.vertical_velocity_m_s = -0.5;
+  Tick();
+  RunFor(params_.state_machine.pre_touchdown_time_s + 0.002);
+  EXPECT_NEAR(command_.motor_setpoint_rad[0], kGear * -0.26, 1e-6);
+  EXPECT_NEAR(command_.motor_setpoint_rad[1], kGear * 0.26, 1e-6);
+}
+
 TEST_F(StateMachineTest, AFallIsAFault) {
   StartAt(0.58, 0.0, {-0.26, 0.26});
   obs_.torso.height_m = params_.safety.fall_torso_height_m - 0.001;

@@ -1,0 +1,50 @@
+// The high jump of Chapter 5 as a controller: the hopping state machine run with Table 5.1's
+// primary-jump values for one hop, then (optionally) with the recovery-jump values for one
+// more, released from a motionless TOF at the launch height as the thesis dropped the robot
+// by hand (Sec. 5.3's "drop" launch). Each jump is reported at its ending TOF with the
+// state machine's safety flags and the smallest margin of the left leg's hip and knee to
+// their Table A.6 limits over the jump, from the potentiometers.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "control/hopping/hopping_parameters.hpp"
+#include "control/hopping/hopping_state_machine.hpp"
+#include "control/jump/jump_parameters.hpp"
+
+namespace kurmet::control {
+
+struct JumpRecord {
+  HopOutcome hop;              // TOF to TOF; hop.height_m is the TOF height the jump reached
+  double hip_margin_rad = 0;   // the smallest distance of the hip to a limit over the jump
+  double knee_margin_rad = 0;  // the same for the knee
+};
+
+class HighJumpController final : public Controller {
+ public:
+  /// recovery: the recovery jump follows the primary one (the sequence ends at its TOF);
+  /// otherwise the sequence ends at the primary jump's TOF.
+  HighJumpController(const HoppingParameters& hopping, const JumpParameters& jump,
+                     const plant::PlantModel& model, bool recovery);
+
+  /// Held motionless at the launch height, the legs in the primary jump's touchdown pose.
+  plant::StartPose start_pose() const override;
+  void Start(const plant::MotorCommand& holding, double control_period_s) override;
+  ControlStatus Update(const Observation& observation, plant::MotorCommand* command) override;
+
+  /// The jumps made: the primary, then the recovery.
+  const std::vector<JumpRecord>& jumps() const { return jumps_; }
+
+ private:
+  const JumpParameters jump_;
+  const StateMachineParameters recovery_machine_;
+  const plant::JointLimitParameters limits_;
+  const bool recovery_;
+  HoppingStateMachine machine_;
+  std::vector<JumpRecord> jumps_;
+  double hip_margin_rad_ = 0;
+  double knee_margin_rad_ = 0;
+};
+
+}  // namespace kurmet::control

@@ -1,0 +1,94 @@
+#include "control/jump/jump_parameters.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "control/fuzzy/rulebase.hpp"
+#include "plant/config_location.hpp"
+#include "plant/plant_config.hpp"
+#include "plant/yaml_fields.hpp"
+
+namespace kurmet::control {
+namespace {
+
+using plant::Range;
+
+constexpr char kJumpParametersFile[] = "jump/table-5-1.yaml";
+constexpr Range kThrust{-200.0, 200.0};     // motor rad: beyond any joint's range x n_m
+constexpr Range kLaunchHeight{0.40, 0.80};  // m: a TOF the legs can land from
+
+template <class Visitor>
+void VisitPhase(const std::string& name, JumpPhaseParameters& p, Visitor& v) {
+  v.Scalar(name + ".touchdown_deflection_rad.thigh", p.touchdown_deflection_rad.thigh,
+           kTouchdownDeflectionRange_rad, "Table 5.1 theta_defl");
+  v.Scalar(name + ".touchdown_deflection_rad.shank", p.touchdown_deflection_rad.shank,
+           kTouchdownDeflectionRange_rad, "Table 5.1 theta_defl");
+  v.Scalar(name + ".hold_time_s.thigh", p.hold_time_s.thigh, kPhaseTimeRange_s, "Table 5.1 T_hd");
+  v.Scalar(name + ".hold_time_s.shank", p.hold_time_s.shank, kPhaseTimeRange_s, "Table 5.1 T_hd");
+  v.Scalar(name + ".thrust_time_s", p.thrust_time_s, Range{0.001, 2.0}, "Table 5.1 T_thr");
+  v.Scalar(name + ".pre_liftoff_time_s", p.pre_liftoff_time_s, Range{0.001, 2.0},
+           "Table 5.1 T_pr_lo");
+  v.Scalar(name + ".thrust_comm_motor_rad", p.thrust_comm_motor_rad, kThrust,
+           "Table 5.1 theta_thr,comm");
+  v.Scalar(name + ".thrust_diff_motor_rad", p.thrust_diff_motor_rad, kThrust,
+           "Table 5.1 theta_thr,diff");
+}
+
+template <class Visitor>
+void VisitJumpParameters(JumpParameters& p, Visitor& v) {
+  v.Scalar("launch_height_m", p.launch_height_m, kLaunchHeight, "Table 5.1 h_o");
+  VisitPhase("primary", p.primary, v);
+  VisitPhase("recovery", p.recovery, v);
+}
+
+}  // namespace
+
+StateMachineParameters JumpStateMachine(const StateMachineParameters& hopping,
+                                        const JumpPhaseParameters& phase) {
+  StateMachineParameters m = hopping;
+  m.deflection_from_vertical = true;
+  m.touchdown_deflection_rad = phase.touchdown_deflection_rad;
+  m.hold_time_s = phase.hold_time_s;
+  m.thrust_time_s = phase.thrust_time_s;
+  m.pre_liftoff_time_s = phase.pre_liftoff_time_s;
+  return m;
+}
+
+HopThrust JumpThrust(const JumpPhaseParameters& phase) {
+  const fuzzy::ThrustAngles t =
+      fuzzy::ToThrustAngles({phase.thrust_comm_motor_rad, phase.thrust_diff_motor_rad});
+  return {t.thigh_motor_rad, t.shank_motor_rad};
+}
+
+JumpParameters ParseJumpParameters(const std::string& yaml_text, const std::string& source_name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw plant::ConfigError({source_name + ": not valid YAML: " + e.what()}, "jump parameters");
+  }
+  std::vector<std::string> problems;
+  JumpParameters params;
+  plant::ReadFlatYaml(
+      root, {}, "--jump-set", params,
+      [](JumpParameters& p, auto& visitor) { VisitJumpParameters(p, visitor); }, &problems);
+  if (!problems.empty()) {
+    for (auto& p : problems) p = source_name + ": " + p;
+    throw plant::ConfigError(std::move(problems), "jump parameters");
+  }
+  return params;
+}
+
+JumpParameters LoadJumpParameters(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw plant::ConfigError({path.string() + ": cannot be read"}, "jump parameters");
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseJumpParameters(text.str(), path.string());
+}
+
+std::filesystem::path DefaultJumpParametersPath(const std::filesystem::path& config_dir_flag) {
+  return plant::FindConfigFile(kJumpParametersFile, config_dir_flag);
+}
+
+}  // namespace kurmet::control

@@ -1,0 +1,50 @@
+// The high jump's parameters (Table 5.1, configs/jump/table-5-1.yaml): the primary jump that
+// maximises the height and the recovery jump that dissipates its energy, each a set of the
+// hopping state machine's values (deflection from the vertical, per-joint touchdown
+// deflection and hold time, thrust and pre-liftoff times, and the thrust as Eq. 3.1-3.2's
+// comm and diff), and the TOF height the primary jump starts from. The tuner writes this
+// format and `jump --params` reads it.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "control/hopping/hopping_parameters.hpp"
+#include "control/hopping/hopping_state_machine.hpp"
+
+namespace kurmet::control {
+
+/// One jump of the high jump: the values Table 5.1 changes from Table 3.2.
+struct JumpPhaseParameters {
+  ThighShank touchdown_deflection_rad;  // theta_defl, from the vertical
+  ThighShank hold_time_s;               // T_hd
+  double thrust_time_s = 0;             // T_thr
+  double pre_liftoff_time_s = 0;        // T_pr_lo
+  double thrust_comm_motor_rad = 0;     // theta_thr,comm
+  double thrust_diff_motor_rad = 0;     // theta_thr,diff
+};
+
+struct JumpParameters {
+  double launch_height_m = 0.55;  // h_o of the primary jump (Table 5.1), v_o = 0
+  JumpPhaseParameters primary;
+  JumpPhaseParameters recovery;
+};
+
+/// The hopping state machine's values with a jump phase's in place: deflection from the
+/// vertical, the phase's deflections and times; everything else as in hopping.
+StateMachineParameters JumpStateMachine(const StateMachineParameters& hopping,
+                                        const JumpPhaseParameters& phase);
+
+/// The thigh and shank thrusts of a phase (Eq. 3.1-3.2).
+HopThrust JumpThrust(const JumpPhaseParameters& phase);
+
+/// Throws plant::ConfigError listing every problem, each naming the key and its allowed range
+/// (source_name prefixes them).
+JumpParameters ParseJumpParameters(const std::string& yaml_text, const std::string& source_name);
+JumpParameters LoadJumpParameters(const std::filesystem::path& path);
+
+/// configs/jump/table-5-1.yaml in the configs directory.
+std::filesystem::path DefaultJumpParametersPath(const std::filesystem::path& config_dir_flag = {});
+
+}  // namespace kurmet::control

@@ -1,0 +1,154 @@
+// The high jump (Chapter 5): Table 5.1's file and its validation, the state machine's switch
+// to the recovery values at the primary jump's TOF, and the jump from the drop launch on the
+// nominal simulated robot against the thesis' figures.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include "control/jump/high_jump.hpp"
+#include "control/runner.hpp"
+#include "plant/plant_config.hpp"
+#include "plant/simulated_robot.hpp"
+#include "tests/control/nominal_model.hpp"
+
+namespace kurmet::control {
+namespace {
+
+using testing::NominalModel;
+
+TEST(JumpParameters, TheShippedFileIsTable51) {
+  const JumpParameters j = LoadJumpParameters(DefaultJumpParametersPath());
+  EXPECT_EQ(j.launch_height_m, 0.55);
+  EXPECT_EQ(j.primary.touchdown_deflection_rad.thigh, 0.35);
+  EXPECT_EQ(j.primary.touchdown_deflection_rad.shank, 0.40);
+  EXPECT_EQ(j.primary.hold_time_s.thigh, 0.085);
+  EXPECT_EQ(j.primary.hold_time_s.shank, 0.105);
+  EXPECT_EQ(j.primary.thrust_time_s, 0.145);
+  EXPECT_EQ(j.primary.pre_liftoff_time_s, 0.070);
+  EXPECT_EQ(j.primary.thrust_comm_motor_rad, 145.0);
+  EXPECT_EQ(j.primary.thrust_diff_motor_rad, 5.0);
+  EXPECT_EQ(j.recovery.touchdown_deflection_rad.thigh, 0.25);
+  EXPECT_EQ(j.recovery.hold_time_s.shank, 0.0);
+  EXPECT_EQ(j.recovery.thrust_time_s, 0.080);
+  EXPECT_EQ(j.recovery.thrust_comm_motor_rad, 68.0);
+  EXPECT_EQ(j.recovery.thrust_diff_motor_rad, 10.0);
+  // Eq. 3.1-3.2: thigh = comm + diff, shank = comm - diff.
+  EXPECT_EQ(JumpThrust(j.primary).thigh_motor_rad, 150.0);
+  EXPECT_EQ(JumpThrust(j.primary).shank_motor_rad, 140.0);
+}
+
+TEST(JumpParameters, ErrorsNameTheFieldAndItsRange) {
+  const std::string good =
+      "launch_height_m: 0.55\n"
+      "primary: {touchdown_deflection_rad: {thigh: 0.35, shank: 0.4}, hold_time_s: {thigh: "
+      "0.085, shank: 0.105}, thrust_time_s: 0.145, pre_liftoff_time_s: 0.07, "
+      "thrust_comm_motor_rad: 145, thrust_diff_motor_rad: 5}\n";
+  const std::string recovery =
+      "recovery: {touchdown_deflection_rad: {thigh: 0.25, shank: 0.25}, hold_time_s: {thigh: 0, "
+      "shank: 0}, thrust_time_s: 0.08, pre_liftoff_time_s: 0.07, thrust_comm_motor_rad: 68, "
+      "thrust_diff_motor_rad: 10}\n";
+  EXPECT_NO_THROW(ParseJumpParameters(good + recovery, "t.yaml"));
+  const auto error_of = [](const std::string& text) {
+    try {
+      ParseJumpParameters(text, "t.yaml");
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // Missing: the whole recovery block, each key named.
+  const std::string missing = error_of(good);
+  EXPECT_NE(missing.find("recovery.thrust_time_s"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("recovery.hold_time_s.shank"), std::string::npos) << missing;
+  // Out of range and not a number.
+  std::string bad = good + recovery;
+  bad.replace(bad.find("0.55"), 4, "0.95");
+  const std::string high = error_of(bad);
+  EXPECT_NE(high.find("launch_height_m"), std::string::npos) << high;
+  EXPECT_NE(high.find("[0.4, 0.8]"), std::string::npos) << high;
+  bad = good + recovery;
+  bad.replace(bad.find("thrust_comm_motor_rad: 68"), 25, "thrust_comm_motor_rad: .nan");
+  const std::string nan = error_of(bad);
+  EXPECT_NE(nan.find("recovery.thrust_comm_motor_rad"), std::string::npos) << nan;
+  // An unknown key.
+  const std::string unknown = error_of(good + recovery + "primary_height: 0.7\n");
+  EXPECT_NE(unknown.find("primary_height"), std::string::npos) << unknown;
+}
+
+TEST(JumpParameters, TheJumpStateMachineMeasuresDeflectionFromTheVertical) {
+  const HoppingParameters hopping = LoadHoppingParameters(DefaultHoppingConfigPath());
+  const JumpParameters j = LoadJumpParameters(DefaultJumpParametersPath());
+  const StateMachineParameters m = JumpStateMachine(hopping.state_machine, j.primary);
+  EXPECT_TRUE(m.deflection_from_vertical);
+  EXPECT_EQ(m.hold_time_s.shank, 0.105);
+  EXPECT_EQ(m.pre_touchdown_time_s, hopping.state_machine.pre_touchdown_time_s);
+  // Touchdown pose from the vertical whatever the virtual leg: thigh -0.35, shank +0.40.
+  const auto model = NominalModel();
+  const HoppingStateMachine machine(m, hopping.safety, *model);
+  EXPECT_EQ(machine.TouchdownPose(0.1).thigh, -0.35);
+  EXPECT_EQ(machine.TouchdownPose(0.1).shank, 0.40);
+}
+
+struct JumpRun {
+  RunResult run;
+  std::vector<JumpRecord> jumps;
+};
+
+JumpRun Jump(bool recovery) {
+  const auto model = NominalModel();
+  const HoppingParameters hopping = LoadHoppingParameters(DefaultHoppingConfigPath());
+  const JumpParameters j = LoadJumpParameters(DefaultJumpParametersPath());
+  HighJumpController controller(hopping, j, *model, recovery);
+  plant::SimulatedRobot robot(model, plant::NamedIntegrator("default"));
+  JumpRun r;
+  r.run = RunController(robot, *model, controller);
+  r.jumps = controller.jumps();
+  return r;
+}
+
+TEST(HighJump, FromTheDropThePrimaryJumpRisesAndTheRecoveryBringsTheRobotDown) {
+  const JumpRun r = Jump(true);
+  ASSERT_EQ(r.run.end, RunResult::End::kCompleted) << r.run.message;
+  ASSERT_EQ(r.jumps.size(), 2u);
+  const JumpRecord& primary = r.jumps[0];
+  const JumpRecord& recovery = r.jumps[1];
+  for (const JumpRecord& j : r.jumps) {
+    std::printf(
+        "  jump %d: TOF %.4f m, bottom %.3f m, peak %.1f A%s, margins hip %.3f knee %.3f rad%s%s\n",
+        j.hop.index, j.hop.height_m, j.hop.bottom_height_m, j.hop.peak_current_a,
+        j.hop.current_saturated ? " (saturated)" : "", j.hip_margin_rad, j.knee_margin_rad,
+        j.hop.joint_limit_contact ? ", joint-limit contact" : "",
+        j.hop.shank_unsafe_at_liftoff ? ", shank unsafe at lift-off" : "");
+  }
+  // Sec. 5.2: 0.75 m on the robot from 0.55 m; this plant loses less energy to the feet's
+  // sliding than the thesis' (docs/CONTROL.md: rule 2422), so at least that.
+  EXPECT_GT(primary.hop.height_m, 0.75);
+  // Its thrust is Table 5.1's.
+  EXPECT_EQ(primary.hop.thrust.thigh_motor_rad, 150.0);
+  EXPECT_EQ(recovery.hop.thrust.shank_motor_rad, 58.0);
+  // The recovery lowers the next TOF (the thesis: by about 15 cm).
+  EXPECT_LT(recovery.hop.height_m, primary.hop.height_m - 0.10);
+  // The margins (from the potentiometers, here) and the state machine's own joint-limit flag
+  // agree: contact exactly when a joint came within the configured margin of a limit.
+  const double margin =
+      LoadHoppingParameters(DefaultHoppingConfigPath()).safety.joint_limit_margin_rad;
+  for (const JumpRecord& j : r.jumps) {
+    EXPECT_EQ(j.hop.joint_limit_contact, std::min(j.hip_margin_rad, j.knee_margin_rad) < margin)
+        << "jump " << j.hop.index;
+  }
+}
+
+TEST(HighJump, WithoutRecoveryTheSequenceEndsAtThePrimaryTof) {
+  const JumpRun alone = Jump(false);
+  ASSERT_EQ(alone.run.end, RunResult::End::kCompleted) << alone.run.message;
+  ASSERT_EQ(alone.jumps.size(), 1u);
+  // The same primary jump as with a recovery after it (the recovery values come in at its TOF).
+  const JumpRun both = Jump(true);
+  ASSERT_FALSE(both.jumps.empty());
+  EXPECT_EQ(alone.jumps[0].hop.height_m, both.jumps[0].hop.height_m);
+}
+
+}  // namespace
+}  // namespace kurmet::control
