@@ -26,7 +26,7 @@ option(KURMET_BUILD_BENCHMARKS "Build the micro-benchmarks (plant/bench)" ON)
 option(KURMET_NATIVE_ARCH "Compile for this machine's CPU (-march=native)" OFF)
 # Compiles the sources of each target in batches, one translation unit per batch: the
 # sources share Eigen, gtest and gRPC, whose parsing and template instantiation are most of
-# each file's compile time, so a fresh build takes about half as long (docs/PERFORMANCE.md).
+# each file's compile time, so a fresh build is much faster (docs/PERFORMANCE.md §3).
 # scripts/test builds this way; off by default, so that editing one file recompiles one
 # file. Names at namespace scope must therefore be unique within a target, also in
 # anonymous namespaces.

@@ -29,7 +29,7 @@ void FlattenYaml(const YAML::Node& node, const std::string& prefix,
 }
 
 void YamlFieldReader::Scalar(const std::string& key, double& out, Range range, const char*) {
-  const YAML::Node* node = Find(key);
+  const YAML::Node* node = Find(key, "a number, allowed range " + RangeText(range));
   if (node == nullptr) return;
   double v = 0;
   if (!node->IsScalar() || !YAML::convert<double>::decode(*node, v)) {
@@ -42,7 +42,7 @@ void YamlFieldReader::Scalar(const std::string& key, double& out, Range range, c
 }
 
 void YamlFieldReader::Integer(const std::string& key, int& out, Range range, const char*) {
-  const YAML::Node* node = Find(key);
+  const YAML::Node* node = Find(key, "an integer, allowed range " + RangeText(range));
   if (node == nullptr) return;
   int v = 0;
   if (!node->IsScalar() || !YAML::convert<int>::decode(*node, v)) {
@@ -55,7 +55,8 @@ void YamlFieldReader::Integer(const std::string& key, int& out, Range range, con
 }
 
 void YamlFieldReader::Vector(const std::string& key, Vec3Param& out, Range range, const char*) {
-  const YAML::Node* node = Find(key);
+  const YAML::Node* node =
+      Find(key, "a sequence of 3 numbers [x, y, z], each in " + RangeText(range));
   if (node == nullptr) return;
   if (!node->IsSequence() || node->size() != 3) {
     problems_.push_back(key + ": expected a sequence of 3 numbers [x, y, z], each in " +
@@ -77,7 +78,7 @@ void YamlFieldReader::Vector(const std::string& key, Vec3Param& out, Range range
 }
 
 void YamlFieldReader::Flag(const std::string& key, bool& out, const char*) {
-  const YAML::Node* node = Find(key);
+  const YAML::Node* node = Find(key, "true or false");
   if (node == nullptr) return;
   bool v = false;
   if (!node->IsScalar() || !YAML::convert<bool>::decode(*node, v)) {
@@ -90,7 +91,9 @@ void YamlFieldReader::Flag(const std::string& key, bool& out, const char*) {
 
 void YamlFieldReader::List(const std::string& key, std::vector<double>& out, int min_size,
                            int max_size, Range range, const char*) {
-  const YAML::Node* node = Find(key);
+  const YAML::Node* node =
+      Find(key, "a sequence of " + std::to_string(min_size) + " to " + std::to_string(max_size) +
+                    " numbers, each in " + RangeText(range));
   if (node == nullptr) return;
   const int n = node->IsSequence() ? static_cast<int>(node->size()) : -1;
   if (n < min_size || n > max_size) {
@@ -112,11 +115,11 @@ void YamlFieldReader::List(const std::string& key, std::vector<double>& out, int
   out = std::move(values);
 }
 
-const YAML::Node* YamlFieldReader::Find(const std::string& key) {
+const YAML::Node* YamlFieldReader::Find(const std::string& key, const std::string& expected) {
   used_.insert(key);
   const auto it = values_.find(key);
   if (it == values_.end()) {
-    problems_.push_back(key + ": missing");
+    problems_.push_back(key + ": missing (expected " + expected + ")");
     bad_.insert(key);
     return nullptr;
   }

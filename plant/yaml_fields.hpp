@@ -43,7 +43,8 @@ class YamlFieldReader {
   const std::set<std::string>& bad() const { return bad_; }
 
  private:
-  const YAML::Node* Find(const std::string& key);
+  /// The key's node; if missing, a problem naming the key and what it expects.
+  const YAML::Node* Find(const std::string& key, const std::string& expected);
   void CheckRange(const std::string& key, double v, Range range);
 
   const std::map<std::string, YAML::Node>& values_;

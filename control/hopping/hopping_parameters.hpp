@@ -59,8 +59,8 @@ struct StateMachineParameters {
 
 /// Limits checked every tick from the host's sensors; a fall ends the sequence.
 struct HopSafetyParameters {
-  // A torso below this is a fall: a hop's squat takes the torso down to about 0.26 m
-  // (docs/CONTROL.md §4); configs/control/hopping.yaml sets 0.20 m.
+  // A torso below this is a fall; it must lie below the bottom of a hop's squat
+  // (docs/CONTROL.md §4 gives the configured value's reason).
   double fall_torso_height_m = 0.20;
   // A joint this close to its limit (Table A.6) counts as joint-limit contact.
   double joint_limit_margin_rad = 0.01;

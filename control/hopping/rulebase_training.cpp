@@ -188,10 +188,15 @@ void RunTrainingPass(const std::shared_ptr<const plant::PlantModel>& model,
       const fuzzy::RuleTraining record = TrainRule(model, integrator, parameters, premise, job.seed,
                                                    &outputs, &job.sensitivity, job.warm_up);
       lock.lock();
-      (*sensitivity)[rule] = job.sensitivity;
       fuzzy::Rule& r = rulebase->mutable_rule(rule);
-      r.outputs = outputs;
-      r.training = record;
+      // A pass in which no test hop of the rule succeeded (the warm-up hop fell, say) leaves
+      // the rule as the pass before left it, its record too.
+      const bool no_hop = !std::isfinite(record.height_error_m);
+      if (!(no_hop && r.training)) {
+        (*sensitivity)[rule] = job.sensitivity;
+        r.outputs = outputs;
+        r.training = record;
+      }
       ++done;
       for (int next : dependants[rule]) ready.push_back(next);
       on_rule(rule, record.iterations);

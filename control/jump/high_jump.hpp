@@ -2,8 +2,9 @@
 // primary-jump values for one hop, then (optionally) with the recovery-jump values for one
 // more, released from a motionless TOF at the launch height as the thesis dropped the robot
 // by hand (Sec. 5.3's "drop" launch). Each jump is reported at its ending TOF with the
-// state machine's safety flags and the smallest margin of the left leg's hip and knee to
-// their Table A.6 limits over the jump, from the potentiometers.
+// state machine's safety flags and the margins of the left leg's hip and knee to their
+// Table A.6 limits, from the potentiometers: at the bottom of flight and the smallest over the
+// jump.
 #pragma once
 
 #include <optional>
@@ -15,10 +16,16 @@
 
 namespace kurmet::control {
 
+/// Distances of the left leg's joints to their nearer Table A.6 limit (negative: beyond it).
+struct JointMargins {
+  double hip_rad = 0;
+  double knee_rad = 0;
+};
+
 struct JumpRecord {
-  HopOutcome hop;              // TOF to TOF; hop.height_m is the TOF height the jump reached
-  double hip_margin_rad = 0;   // the smallest distance of the hip to a limit over the jump
-  double knee_margin_rad = 0;  // the same for the knee
+  HopOutcome hop;          // TOF to TOF; hop.height_m is the TOF height the jump reached
+  JointMargins at_bottom;  // at the bottom of flight (the lowest torso of the jump)
+  JointMargins smallest;   // the smallest of each over the jump (lift-off's extension too)
 };
 
 class HighJumpController final : public Controller {
@@ -37,14 +44,16 @@ class HighJumpController final : public Controller {
   const std::vector<JumpRecord>& jumps() const { return jumps_; }
 
  private:
+  void ResetMargins();
+
   const JumpParameters jump_;
   const StateMachineParameters recovery_machine_;
   const plant::JointLimitParameters limits_;
   const bool recovery_;
   HoppingStateMachine machine_;
   std::vector<JumpRecord> jumps_;
-  double hip_margin_rad_ = 0;
-  double knee_margin_rad_ = 0;
+  JumpRecord current_;  // the jump under way: its margins
+  double lowest_torso_m_ = 0;
 };
 
 }  // namespace kurmet::control

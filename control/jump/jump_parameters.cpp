@@ -14,8 +14,10 @@ namespace {
 using plant::Range;
 
 constexpr char kJumpParametersFile[] = "jump/table-5-1.yaml";
-constexpr Range kThrust{-200.0, 200.0};     // motor rad: beyond any joint's range x n_m
-constexpr Range kLaunchHeight{0.40, 0.80};  // m: a TOF the legs can land from
+constexpr Range kThrustRange_motor_rad{-200.0, 200.0};  // beyond any joint's range x n_m
+// Above the legs' reach in Table 5.1's primary pose (2 x 0.25 m links at 0.35 and 0.40 rad
+// from the vertical and the 0.028 m foot: 0.49 m), so that the held start is in the air.
+constexpr Range kLaunchHeightRange_m{0.50, 0.80};
 
 template <class Visitor>
 void VisitPhase(const std::string& name, JumpPhaseParameters& p, Visitor& v) {
@@ -28,15 +30,15 @@ void VisitPhase(const std::string& name, JumpPhaseParameters& p, Visitor& v) {
   v.Scalar(name + ".thrust_time_s", p.thrust_time_s, Range{0.001, 2.0}, "Table 5.1 T_thr");
   v.Scalar(name + ".pre_liftoff_time_s", p.pre_liftoff_time_s, Range{0.001, 2.0},
            "Table 5.1 T_pr_lo");
-  v.Scalar(name + ".thrust_comm_motor_rad", p.thrust_comm_motor_rad, kThrust,
+  v.Scalar(name + ".thrust_comm_motor_rad", p.thrust_comm_motor_rad, kThrustRange_motor_rad,
            "Table 5.1 theta_thr,comm");
-  v.Scalar(name + ".thrust_diff_motor_rad", p.thrust_diff_motor_rad, kThrust,
+  v.Scalar(name + ".thrust_diff_motor_rad", p.thrust_diff_motor_rad, kThrustRange_motor_rad,
            "Table 5.1 theta_thr,diff");
 }
 
 template <class Visitor>
 void VisitJumpParameters(JumpParameters& p, Visitor& v) {
-  v.Scalar("launch_height_m", p.launch_height_m, kLaunchHeight, "Table 5.1 h_o");
+  v.Scalar("launch_height_m", p.launch_height_m, kLaunchHeightRange_m, "Table 5.1 h_o");
   VisitPhase("primary", p.primary, v);
   VisitPhase("recovery", p.recovery, v);
 }

@@ -2,8 +2,8 @@
 // maximises the height and the recovery jump that dissipates its energy, each a set of the
 // hopping state machine's values (deflection from the vertical, per-joint touchdown
 // deflection and hold time, thrust and pre-liftoff times, and the thrust as Eq. 3.1-3.2's
-// comm and diff), and the TOF height the primary jump starts from. The tuner writes this
-// format and `jump --params` reads it.
+// comm and diff), and the TOF height the primary jump starts from: the one format for jump
+// parameters, for the tuner to write and `jump --params` to read.
 #pragma once
 
 #include <filesystem>
@@ -39,8 +39,8 @@ StateMachineParameters JumpStateMachine(const StateMachineParameters& hopping,
 /// The thigh and shank thrusts of a phase (Eq. 3.1-3.2).
 HopThrust JumpThrust(const JumpPhaseParameters& phase);
 
-/// Throws plant::ConfigError listing every problem, each naming the key and its allowed range
-/// (source_name prefixes them).
+/// Throws plant::ConfigError listing every problem, each naming the key and its allowed
+/// range or what it expects (source_name prefixes them).
 JumpParameters ParseJumpParameters(const std::string& yaml_text, const std::string& source_name);
 JumpParameters LoadJumpParameters(const std::filesystem::path& path);
 

@@ -176,12 +176,19 @@ TEST(TestHop, AWarmUpHopUsesItsOwnThrustAndTheTestHopFollowsItsTof) {
   EXPECT_GT(after.outcome->touchdown_t_s, after.warm_up->tof_t_s);
 }
 
-TEST(RulebaseTraining, ARuleTrainedAfterAWarmUpHopHoldsTheWarmUpTof) {
+TEST(RulebaseTraining, ARuleTrainedAfterAWarmUpHopAimsFromTheWarmUpTof) {
   const auto model = NominalModel();
   const HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
   const auto integrator = plant::NamedIntegrator("default");
-  const HopThrust warm = ShippedThrust(0.58, 0.2);
-  const fuzzy::FuzzyInputs premise{0.58, 0.2, 0, 0};
+  const double dh_tol = params.training.height_tolerance_m;
+  const double dv_tol = params.training.velocity_tolerance_m_s;
+  // A warm-up 10 motor rad of comm stronger than holding 0.58 m needs: its TOF is above the
+  // premise's height by more than the tolerance, so a target taken from the premise instead
+  // of that TOF would show.
+  HopThrust warm = ShippedThrust(0.58, 0.2);
+  warm.thigh_motor_rad += 10;
+  warm.shank_motor_rad += 10;
+  const fuzzy::FuzzyInputs premise{0.58, 0.2, 0.02, 0};
   const fuzzy::Rulebase rulebase =
       fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
   fuzzy::FuzzyOutputs outputs;
@@ -190,15 +197,16 @@ TEST(RulebaseTraining, ARuleTrainedAfterAWarmUpHopHoldsTheWarmUpTof) {
       TrainRule(model, integrator, params, premise, fuzzy::Infer(rulebase, premise).outputs,
                 &outputs, &sensitivity, warm);
   ASSERT_TRUE(record.converged);
-  // Checked apart from the training: the trained thrust, hopped after the same warm-up,
-  // repeats the warm-up TOF (dh_d = dv_d = 0) within Table 3.4's tolerances.
+  // Checked apart from the training: the trained thrust, hopped after the same warm-up, ends
+  // dh_d = 2 cm above the warm-up's TOF and at its velocity (dv_d = 0), within Table 3.4's
+  // tolerances; and that TOF is not the premise's.
   const fuzzy::ThrustAngles t = fuzzy::ToThrustAngles(outputs);
   const TestHopResult hop = RunTestHop(model, integrator, params, {0.58, 0.2, warm},
                                        {t.thigh_motor_rad, t.shank_motor_rad});
   ASSERT_TRUE(hop.outcome && hop.warm_up) << hop.failure;
-  EXPECT_NEAR(hop.outcome->height_m, hop.warm_up->height_m, params.training.height_tolerance_m);
-  EXPECT_NEAR(hop.outcome->velocity_m_s, hop.warm_up->velocity_m_s,
-              params.training.velocity_tolerance_m_s);
+  EXPECT_GT(hop.warm_up->height_m - premise.height_m, 2 * dh_tol);
+  EXPECT_NEAR(hop.outcome->height_m, hop.warm_up->height_m + 0.02, dh_tol);
+  EXPECT_NEAR(hop.outcome->velocity_m_s, hop.warm_up->velocity_m_s, dv_tol);
 }
 
 }  // namespace

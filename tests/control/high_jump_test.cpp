@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -64,14 +65,20 @@ TEST(JumpParameters, ErrorsNameTheFieldAndItsRange) {
   EXPECT_NE(missing.find("recovery.hold_time_s.shank"), std::string::npos) << missing;
   // Out of range and not a number.
   std::string bad = good + recovery;
+  EXPECT_NE(missing.find("recovery.thrust_time_s: missing (expected a number, allowed range "
+                         "[0.001, 2])"),
+            std::string::npos)
+      << missing;
   bad.replace(bad.find("0.55"), 4, "0.95");
   const std::string high = error_of(bad);
-  EXPECT_NE(high.find("launch_height_m"), std::string::npos) << high;
-  EXPECT_NE(high.find("[0.4, 0.8]"), std::string::npos) << high;
+  EXPECT_NE(high.find("launch_height_m: 0.95 is outside the allowed range [0.5, 0.8]"),
+            std::string::npos)
+      << high;
   bad = good + recovery;
   bad.replace(bad.find("thrust_comm_motor_rad: 68"), 25, "thrust_comm_motor_rad: .nan");
   const std::string nan = error_of(bad);
   EXPECT_NE(nan.find("recovery.thrust_comm_motor_rad"), std::string::npos) << nan;
+  EXPECT_NE(nan.find("[-200, 200]"), std::string::npos) << nan;
   // An unknown key.
   const std::string unknown = error_of(good + recovery + "primary_height: 0.7\n");
   EXPECT_NE(unknown.find("primary_height"), std::string::npos) << unknown;
@@ -116,9 +123,11 @@ TEST(HighJump, FromTheDropThePrimaryJumpRisesAndTheRecoveryBringsTheRobotDown) {
   const JumpRecord& recovery = r.jumps[1];
   for (const JumpRecord& j : r.jumps) {
     std::printf(
-        "  jump %d: TOF %.4f m, bottom %.3f m, peak %.1f A%s, margins hip %.3f knee %.3f rad%s%s\n",
+        "  jump %d: TOF %.4f m, bottom %.3f m, peak %.1f A%s, margins at the bottom hip %.3f "
+        "knee %.3f rad, smallest hip %.3f knee %.3f rad%s%s\n",
         j.hop.index, j.hop.height_m, j.hop.bottom_height_m, j.hop.peak_current_a,
-        j.hop.current_saturated ? " (saturated)" : "", j.hip_margin_rad, j.knee_margin_rad,
+        j.hop.current_saturated ? " (saturated)" : "", j.at_bottom.hip_rad, j.at_bottom.knee_rad,
+        j.smallest.hip_rad, j.smallest.knee_rad,
         j.hop.joint_limit_contact ? ", joint-limit contact" : "",
         j.hop.shank_unsafe_at_liftoff ? ", shank unsafe at lift-off" : "");
   }
@@ -130,12 +139,17 @@ TEST(HighJump, FromTheDropThePrimaryJumpRisesAndTheRecoveryBringsTheRobotDown) {
   EXPECT_EQ(recovery.hop.thrust.shank_motor_rad, 58.0);
   // The recovery lowers the next TOF (the thesis: by about 15 cm).
   EXPECT_LT(recovery.hop.height_m, primary.hop.height_m - 0.10);
+  // Sec. 5.2: at the bottom of the primary jump the joints are "very close to the joint
+  // limits": here the knee within 0.15 rad of its flexion stop (either side), the hip inside
+  // its range.
+  EXPECT_LT(std::abs(primary.at_bottom.knee_rad), 0.15);
+  EXPECT_GT(primary.at_bottom.hip_rad, 0.0);
   // The margins (from the potentiometers, here) and the state machine's own joint-limit flag
   // agree: contact exactly when a joint came within the configured margin of a limit.
   const double margin =
       LoadHoppingParameters(DefaultHoppingConfigPath()).safety.joint_limit_margin_rad;
   for (const JumpRecord& j : r.jumps) {
-    EXPECT_EQ(j.hop.joint_limit_contact, std::min(j.hip_margin_rad, j.knee_margin_rad) < margin)
+    EXPECT_EQ(j.hop.joint_limit_contact, std::min(j.smallest.hip_rad, j.smallest.knee_rad) < margin)
         << "jump " << j.hop.index;
   }
 }
