@@ -59,6 +59,16 @@ class StateMachineTest : public ::testing::Test {
     obs_.t_s += kPeriod;
     return tick;
   }
+  // Falls onto the ground, holds past T_hd (60 ms) and leaves it: the feet off, lift-off
+  // not yet reported.
+  void FallAndStance() {
+    obs_.torso.vertical_velocity_m_s = -0.5;
+    Tick();
+    obs_.torso.feet_on_ground = true;
+    Tick(HopEvent::Kind::kTouchdown);
+    RunFor(0.061);
+    obs_.torso.feet_on_ground = false;
+  }
   void RunFor(double duration_s) {
     const double end = obs_.t_s + duration_s;
     while (obs_.t_s < end - 1e-9) Tick();
@@ -155,12 +165,7 @@ TEST_F(StateMachineTest, LiftoffDuringThrustGoesToPreLiftoffAtOnce) {
 
 TEST_F(StateMachineTest, PreTofWaitsForEveryUseaToCloseThenTofEndsTheHop) {
   StartAt(0.58, 0.0, {-0.26, 0.26});
-  obs_.torso.vertical_velocity_m_s = -0.5;
-  Tick();
-  obs_.torso.feet_on_ground = true;
-  Tick(HopEvent::Kind::kTouchdown);
-  RunFor(0.061);
-  obs_.torso.feet_on_ground = false;
+  FallAndStance();
   SetLinks(-0.09, 0.18);
   SetMotors(-0.09, 0.18 + 0.05);  // the shank USEA still 0.05 rad open
   const double yaw0 = 0.1;
@@ -201,12 +206,7 @@ TEST_F(StateMachineTest, NextHopParametersTakeOverAtTheTofAndStartRestoresTheFir
   next.touchdown_deflection_rad = {0.35, 0.40};
   StartAt(0.58, 0.0, {-0.26, 0.26});
   machine_.SetNextHopParameters(next);
-  obs_.torso.vertical_velocity_m_s = -0.5;
-  Tick();
-  obs_.torso.feet_on_ground = true;
-  Tick(HopEvent::Kind::kTouchdown);
-  RunFor(0.061);
-  obs_.torso.feet_on_ground = false;
+  FallAndStance();
   SetLinks(-0.09, 0.18);
   SetMotors(-0.09, 0.18);  // every USEA closed: PRE_TOF at the next tick
   Tick(HopEvent::Kind::kLiftoff);
