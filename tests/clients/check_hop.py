@@ -20,6 +20,8 @@ import subprocess
 import sys
 import tempfile
 
+from check_support import CheckFailed, require, run_check
+
 RECORD_FIELDS = {
     "index", "desired_height_m", "desired_velocity_m_s", "reference_height_m",
     "reference_velocity_m_s", "height_m", "velocity_m_s", "height_error_m",
@@ -29,15 +31,6 @@ RECORD_FIELDS = {
 SUMMARY_FIELDS = {
     "hops", "steady_hops", "steady_max_height_error_m", "steady_max_velocity_error_m_s",
     "transition_max_height_error_m", "transition_max_velocity_error_m_s"}
-
-
-class CheckFailed(Exception):
-    pass
-
-
-def require(condition, message):
-    if not condition:
-        raise CheckFailed(message)
 
 
 def write_inputs(directory):
@@ -125,13 +118,7 @@ def main():
     args = p.parse_args()
     args.dir = tempfile.mkdtemp(prefix="kurmet-hop-test-")
     args.profile, args.rulebase = write_inputs(args.dir)
-    try:
-        CHECKS[args.check](args)
-    except CheckFailed as e:
-        print(f"FAILED {args.check}: {e}", file=sys.stderr)
-        return 1
-    print(f"ok {args.check}")
-    return 0
+    return run_check(CHECKS, args)
 
 
 if __name__ == "__main__":

@@ -21,21 +21,14 @@ import math
 import subprocess
 import sys
 
+from check_support import CheckFailed, require
+
 EVENT_KINDS = {"touchdown", "liftoff", "tof"}
 # Unit suffixes of the CSV columns (SI; aesthetics.md naming convention).
 UNIT_SUFFIXES = ("_s", "_m", "_m_s", "_rad", "_a", "_nm", "_n", "_j")
 # Dimensionless columns, named as such.
 UNITLESS_COLUMNS = {"right_foot_contact", "left_foot_contact"}
 CONTROL_PERIOD_S = 0.001
-
-
-class CheckFailed(Exception):
-    pass
-
-
-def require(condition, message):
-    if not condition:
-        raise CheckFailed(message)
 
 
 def run(binary, args, expect_code=0):

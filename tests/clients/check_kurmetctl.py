@@ -30,14 +30,7 @@ import sys
 import tempfile
 import time
 
-
-class CheckFailed(Exception):
-    pass
-
-
-def require(condition, message):
-    if not condition:
-        raise CheckFailed(message)
+from check_support import CheckFailed, require, run_check
 
 
 class Kurmetd:
@@ -255,13 +248,7 @@ def main():
     p.add_argument("--stubs", required=True)
     p.add_argument("check", choices=sorted(CHECKS))
     args = p.parse_args()
-    try:
-        CHECKS[args.check](args)
-    except CheckFailed as e:
-        print(f"FAILED {args.check}: {e}", file=sys.stderr)
-        return 1
-    print(f"ok {args.check}")
-    return 0
+    return run_check(CHECKS, args)
 
 
 if __name__ == "__main__":

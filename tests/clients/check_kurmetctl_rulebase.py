@@ -25,6 +25,8 @@ import subprocess
 import sys
 import tempfile
 
+from check_support import CheckFailed, require, run_check
+
 H = [0.54, 0.58, 0.62]
 V = [-0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6]
 DH = [-0.02, 0.0, 0.02]
@@ -34,15 +36,6 @@ CENTRES = [H, V, DH, DV]
 # A function linear in the inputs: comm = 60 + 100 h + 12 v + 250 dh - 30 dv, diff = ...
 COMM = (60.0, [100.0, 12.0, 250.0, -30.0])
 DIFF = (7.0, [-5.0, -9.0, 3.0, 20.0])
-
-
-class CheckFailed(Exception):
-    pass
-
-
-def require(condition, message):
-    if not condition:
-        raise CheckFailed(message)
 
 
 def run(args, *command, stdin=None, expect_code=0, env=None):
@@ -301,13 +294,7 @@ def main():
     p.add_argument("--kurmetctl", required=True)
     p.add_argument("check", choices=sorted(CHECKS))
     args = p.parse_args()
-    try:
-        CHECKS[args.check](args)
-    except CheckFailed as e:
-        print(f"FAILED {args.check}: {e}", file=sys.stderr)
-        return 1
-    print(f"ok {args.check}")
-    return 0
+    return run_check(CHECKS, args)
 
 
 if __name__ == "__main__":
