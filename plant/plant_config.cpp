@@ -118,12 +118,7 @@ std::vector<std::string> CheckPlantParameters(
 
 PlantParameters ParsePlantParameters(const std::string& yaml_text, const std::string& source_name,
                                      const std::vector<std::string>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError({source_name + ": not valid YAML: " + e.what()});
-  }
+  const YAML::Node root = ParseConfigYaml(yaml_text, source_name, "plant configuration");
   std::vector<std::string> problems;
   PlantParameters params;
   const std::set<std::string> bad = ReadFlatYaml(

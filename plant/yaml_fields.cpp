@@ -1,7 +1,10 @@
 #include "plant/yaml_fields.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
+
+#include "plant/plant_config.hpp"
 
 namespace kurmet::plant {
 
@@ -9,6 +12,23 @@ std::string RangeText(const Range& r) {
   std::ostringstream s;
   s << "[" << r.min << ", " << r.max << "]";
   return s.str();
+}
+
+YAML::Node ParseConfigYaml(const std::string& yaml_text, const std::string& source_name,
+                           const std::string& what) {
+  try {
+    return YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError({source_name + ": not valid YAML: " + e.what()}, what);
+  }
+}
+
+std::string ReadConfigText(const std::filesystem::path& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError({path.string() + ": cannot be read"}, what);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 /// Flattens nested YAML maps into dotted keys; sequences and scalars are leaves.

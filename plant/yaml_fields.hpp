@@ -7,6 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <map>
 #include <set>
 #include <string>
@@ -18,6 +19,13 @@ namespace kurmet::plant {
 
 /// "[min, max]".
 std::string RangeText(const Range& r);
+
+/// The YAML document of a configuration's text; if it is not YAML, a ConfigError naming
+/// source_name (what: the kind of document, as ConfigError's).
+YAML::Node ParseConfigYaml(const std::string& yaml_text, const std::string& source_name,
+                           const std::string& what);
+/// A configuration file's whole text; a ConfigError naming the path if it cannot be read.
+std::string ReadConfigText(const std::filesystem::path& path, const std::string& what);
 
 /// Flattens nested YAML maps into dotted keys; sequences and scalars are leaves.
 void FlattenYaml(const YAML::Node& node, const std::string& prefix,

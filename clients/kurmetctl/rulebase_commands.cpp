@@ -209,6 +209,16 @@ int Show(const RulebaseCommands& c, bool json, std::ostream& out) {
   return kExitOk;
 }
 
+// What export and import wrote: the file and its rule count.
+int ReportWritten(const std::string& path, int rules, bool json, std::ostream& out) {
+  if (json) {
+    out << nlohmann::ordered_json{{"written", path}, {"rules", rules}}.dump(2) << "\n";
+  } else {
+    out << "wrote " << path << " (" << rules << " rules)\n";
+  }
+  return kExitOk;
+}
+
 int Export(const RulebaseCommands& c, bool json, std::ostream& out) {
   const fuzzy::Rulebase rb = Read(c.file);
   std::string fll;
@@ -218,12 +228,7 @@ int Export(const RulebaseCommands& c, bool json, std::ostream& out) {
     throw UsageError(e.what());
   }
   fuzzy::WriteFileAtomically(c.fll_path, fll);
-  if (json) {
-    out << nlohmann::ordered_json{{"written", c.fll_path}, {"rules", rb.size()}}.dump(2) << "\n";
-  } else {
-    out << "wrote " << c.fll_path << " (" << rb.size() << " rules)\n";
-  }
-  return kExitOk;
+  return ReportWritten(c.fll_path, rb.size(), json, out);
 }
 
 int Import(const RulebaseCommands& c, bool json, std::ostream& out) {
@@ -234,12 +239,7 @@ int Import(const RulebaseCommands& c, bool json, std::ostream& out) {
     throw UsageError(e.what());
   }
   fuzzy::WriteRulebaseFile(c.out_path, rb);
-  if (json) {
-    out << nlohmann::ordered_json{{"written", c.out_path}, {"rules", rb.size()}}.dump(2) << "\n";
-  } else {
-    out << "wrote " << c.out_path << " (" << rb.size() << " rules)\n";
-  }
-  return kExitOk;
+  return ReportWritten(c.out_path, rb.size(), json, out);
 }
 
 // Four finite numbers from the tokens, or a message saying what is wrong.

@@ -3,11 +3,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "control/sequence_kind.hpp"
 #include "plant/plant_config.hpp"
+#include "plant/yaml_fields.hpp"
 
 namespace kurmet::control {
 
@@ -47,12 +46,7 @@ std::vector<std::string> CheckHopProfile(const HopProfile& profile, const Profil
 
 HopProfile ParseHopProfile(const std::string& yaml_text, const std::string& source_name,
                            const ProfileRange& range) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw plant::ConfigError({source_name + ": not valid YAML: " + e.what()}, "hop profile");
-  }
+  const YAML::Node root = plant::ParseConfigYaml(yaml_text, source_name, "hop profile");
   std::vector<std::string> problems;
   HopProfile profile;
   if (!root.IsMap() || !root["segments"] || !root["segments"].IsSequence()) {
@@ -110,11 +104,7 @@ HopProfile ParseHopProfile(const std::string& yaml_text, const std::string& sour
 }
 
 HopProfile LoadHopProfile(const std::filesystem::path& path, const ProfileRange& range) {
-  std::ifstream in(path);
-  if (!in) throw plant::ConfigError({path.string() + ": cannot be read"}, "hop profile");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseHopProfile(text.str(), path.string(), range);
+  return ParseHopProfile(plant::ReadConfigText(path, "hop profile"), path.string(), range);
 }
 
 }  // namespace kurmet::control

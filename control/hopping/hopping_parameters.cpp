@@ -1,8 +1,5 @@
 #include "control/hopping/hopping_parameters.hpp"
 
-#include <fstream>
-#include <sstream>
-
 #include "plant/config_location.hpp"
 #include "plant/plant_config.hpp"
 #include "plant/yaml_fields.hpp"
@@ -116,13 +113,7 @@ void CheckCentresIncrease(const HoppingParameters& p, const std::set<std::string
 HoppingParameters ParseHoppingParameters(const std::string& yaml_text,
                                          const std::string& source_name,
                                          const std::vector<std::string>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw plant::ConfigError({source_name + ": not valid YAML: " + e.what()},
-                             "hopping configuration");
-  }
+  const YAML::Node root = plant::ParseConfigYaml(yaml_text, source_name, "hopping configuration");
   std::vector<std::string> problems;
   HoppingParameters params;
   const std::set<std::string> bad = plant::ReadFlatYaml(
@@ -138,11 +129,8 @@ HoppingParameters ParseHoppingParameters(const std::string& yaml_text,
 
 HoppingParameters LoadHoppingParameters(const std::filesystem::path& path,
                                         const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw plant::ConfigError({path.string() + ": cannot be read"}, "hopping configuration");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseHoppingParameters(text.str(), path.string(), overrides);
+  return ParseHoppingParameters(plant::ReadConfigText(path, "hopping configuration"), path.string(),
+                                overrides);
 }
 
 std::filesystem::path DefaultHoppingConfigPath(const std::filesystem::path& config_dir_flag) {

@@ -1,8 +1,5 @@
 #include "control/jump/jump_parameters.hpp"
 
-#include <fstream>
-#include <sstream>
-
 #include "control/fuzzy/rulebase.hpp"
 #include "plant/config_location.hpp"
 #include "plant/plant_config.hpp"
@@ -63,12 +60,7 @@ HopThrust JumpThrust(const JumpPhaseParameters& phase) {
 }
 
 JumpParameters ParseJumpParameters(const std::string& yaml_text, const std::string& source_name) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw plant::ConfigError({source_name + ": not valid YAML: " + e.what()}, "jump parameters");
-  }
+  const YAML::Node root = plant::ParseConfigYaml(yaml_text, source_name, "jump parameters");
   std::vector<std::string> problems;
   JumpParameters params;
   plant::ReadFlatYaml(
@@ -82,11 +74,7 @@ JumpParameters ParseJumpParameters(const std::string& yaml_text, const std::stri
 }
 
 JumpParameters LoadJumpParameters(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw plant::ConfigError({path.string() + ": cannot be read"}, "jump parameters");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseJumpParameters(text.str(), path.string());
+  return ParseJumpParameters(plant::ReadConfigText(path, "jump parameters"), path.string());
 }
 
 std::filesystem::path DefaultJumpParametersPath(const std::filesystem::path& config_dir_flag) {

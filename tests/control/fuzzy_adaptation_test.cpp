@@ -10,9 +10,8 @@
 namespace kurmet::control::fuzzy {
 namespace {
 
-using testing::Has;
-
 using testing::ErrorOf;
+using testing::Has;
 
 constexpr double kAdaptationTol = 1e-15;
 

@@ -8,10 +8,9 @@
 namespace kurmet::control::fuzzy {
 namespace {
 
-using testing::Has;
-
 using testing::ErrorOf;
 using testing::ExpectSameRulebase;
+using testing::Has;
 using testing::RandomRulebase;
 
 // The lines the mapping of fll.hpp prescribes, written out by hand for Table 3.3.

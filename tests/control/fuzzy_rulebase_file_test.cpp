@@ -11,10 +11,9 @@
 namespace kurmet::control::fuzzy {
 namespace {
 
-using testing::Has;
-
 using testing::ErrorOf;
 using testing::ExpectSameRulebase;
+using testing::Has;
 using testing::RandomRulebase;
 
 TEST(FuzzyRulebaseFile, RoundTripIsExactAndStable) {
