@@ -23,6 +23,7 @@ add_library(kurmet_control
   hopping/test_hop.cpp
   jump/high_jump.cpp
   jump/jump_parameters.cpp
+  jump_sequence.cpp
   runner.cpp
   scripted_hop.cpp
   sequence_kinds.cpp

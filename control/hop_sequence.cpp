@@ -31,6 +31,36 @@ int TotalHops(const std::vector<HopSegment>& segments) {
 
 }  // namespace
 
+std::shared_ptr<const fuzzy::Rulebase> PrepareRulebase(const std::string& rulebase_json,
+                                                       const SequenceEnvironment& environment,
+                                                       std::vector<std::string>& problems) {
+  try {
+    if (rulebase_json.empty()) {
+      return std::make_shared<fuzzy::Rulebase>(fuzzy::ReadRulebaseFile(
+          plant::FindConfigFile(kShippedRulebaseFile, environment.config_dir)));
+    }
+    return std::make_shared<fuzzy::Rulebase>(
+        fuzzy::ParseRulebaseJson(rulebase_json, "rulebase_json"));
+  } catch (const std::exception& e) {
+    problems.push_back(rulebase_json.empty()
+                           ? std::string("rulebase_json: empty, and the shipped rulebase "
+                                         "cannot be read: ") +
+                                 e.what()
+                           : std::string(e.what()));
+  }
+  return nullptr;
+}
+
+ProfileRange RulebaseRange(const fuzzy::Rulebase& rulebase) {
+  const auto& c = rulebase.centres().centres;
+  ProfileRange range;
+  range.min_height_m = c[0].front();
+  range.max_height_m = c[0].back();
+  range.min_velocity_m_s = c[1].front();
+  range.max_velocity_m_s = c[1].back();
+  return range;
+}
+
 std::vector<SpecField> HopSpec::Fields() {
   return {
       {"segments", ListOf(segments, &SegmentFields)},
@@ -51,21 +81,7 @@ std::vector<std::string> HopSpec::Prepare(const SequenceEnvironment& environment
   } catch (const std::exception& e) {
     p->problems.push_back(std::string("hopping configuration: ") + e.what());
   }
-  try {
-    if (rulebase_json.empty()) {
-      p->rulebase = std::make_shared<fuzzy::Rulebase>(fuzzy::ReadRulebaseFile(
-          plant::FindConfigFile(kShippedRulebaseFile, environment.config_dir)));
-    } else {
-      p->rulebase = std::make_shared<fuzzy::Rulebase>(
-          fuzzy::ParseRulebaseJson(rulebase_json, "rulebase_json"));
-    }
-  } catch (const std::exception& e) {
-    p->problems.push_back(rulebase_json.empty()
-                              ? std::string("rulebase_json: empty, and the shipped rulebase "
-                                            "cannot be read: ") +
-                                    e.what()
-                              : std::string(e.what()));
-  }
+  p->rulebase = PrepareRulebase(rulebase_json, environment, p->problems);
   if (p->rulebase) {
     try {
       if (adaptation_json.empty()) {
@@ -93,12 +109,7 @@ std::vector<std::string> HopSpec::Check(const plant::PlantModel& /*model*/) cons
   std::vector<std::string> problems = prepared->problems;
   if (!prepared->rulebase) return problems;
   // The profile may ask only for what the rulebase covers: the span of its h_o and v_o.
-  const auto& c = prepared->rulebase->centres().centres;
-  ProfileRange range;
-  range.min_height_m = c[0].front();
-  range.max_height_m = c[0].back();
-  range.min_velocity_m_s = c[1].front();
-  range.max_velocity_m_s = c[1].back();
+  const ProfileRange range = RulebaseRange(*prepared->rulebase);
   for (std::string& p : CheckHopProfile(HopProfile{segments}, range)) problems.push_back(p);
   CheckRange(problems, "start_height_m", start_height_m, range.min_height_m, range.max_height_m,
              "m");

@@ -21,6 +21,14 @@ namespace kurmet::control {
 /// The shipped trained rulebase, relative to the configs directory.
 inline constexpr char kShippedRulebaseFile[] = "rulebase/nominal.json";
 
+/// A spec's rulebase_json field parsed, or (empty) the shipped rulebase read; null after
+/// appending the problem (naming rulebase_json) to problems.
+std::shared_ptr<const fuzzy::Rulebase> PrepareRulebase(const std::string& rulebase_json,
+                                                       const SequenceEnvironment& environment,
+                                                       std::vector<std::string>& problems);
+/// What a rulebase covers: the span of its h_o and v_o centres.
+ProfileRange RulebaseRange(const fuzzy::Rulebase& rulebase);
+
 struct HopSpec final : SequenceSpec {
   std::vector<HopSegment> segments;  // the profile; empty is refused
   std::string rulebase_json;         // empty: the shipped rulebase of the configs directory

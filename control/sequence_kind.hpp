@@ -31,13 +31,21 @@ struct SpecList {
   std::function<std::vector<SpecField>(std::size_t)> element;  // the fields of element i
 };
 
+/// A string field that takes one of a few words (the jump's launch: drop, ground, hopping),
+/// given as the option's value; Check refuses any other (CheckChoice).
+struct SpecChoice {
+  std::string* value;
+  std::vector<std::string> allowed;
+};
+
 /// One field of a specification: its name (as in the proto message, unit in the name), where
 /// it lives, and its command-line option (without the dashes; nullptr: not an option). A
-/// string field's option names a file whose contents become the value (--rulebase FILE).
-/// Scalars and strings have presence in the proto (unset: the default); a list unset is empty.
+/// string field's option names a file whose contents become the value (--rulebase FILE); a
+/// choice's option is one of its words. Scalars, strings and choices have presence in the
+/// proto (unset: the default); a list unset is empty.
 struct SpecField {
   const char* name;
-  std::variant<double*, bool*, int*, std::string*, SpecList> value;
+  std::variant<double*, bool*, int*, std::string*, SpecList, SpecChoice> value;
   const char* option = nullptr;
   const char* help = "";
 };
@@ -118,6 +126,9 @@ const SequenceKind* FindSequenceKind(std::string_view name);
 /// "field: value is outside the allowed range [lo, hi] unit": how checks word a problem.
 std::string OutOfRange(std::string_view field, double value, double lo, double hi,
                        std::string_view unit);
+/// Appends "field: \"value\" is not one of a, b, c" unless value is one of allowed.
+void CheckChoice(std::vector<std::string>& problems, std::string_view field,
+                 const std::string& value, const std::vector<std::string>& allowed);
 /// Appends OutOfRange(...) unless lo <= value <= hi (NaN is always out of range).
 void CheckRange(std::vector<std::string>& problems, std::string_view field, double value, double lo,
                 double hi, std::string_view unit);

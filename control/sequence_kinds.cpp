@@ -3,6 +3,7 @@
 
 #include "control/drop.hpp"
 #include "control/hop_sequence.hpp"
+#include "control/jump_sequence.hpp"
 #include "control/scripted_hop.hpp"
 #include "control/sequence_kind.hpp"
 
@@ -26,6 +27,10 @@ const std::vector<SequenceKind>& SequenceKinds() {
       {"hop", "hop",
        "Fuzzy-controlled hopping along a profile (Sec. 4.3), one record streamed per hop",
        &Make<HopSpec>, "hop"},
+      {"jump", "jump",
+       "The high jump of Chapter 5: primary and recovery jumps (Table 5.1) from a drop, the "
+       "ground or hopping, one record streamed per hop",
+       &Make<JumpSpec>, "jump_step"},
   };
   return kinds;
 }
@@ -43,6 +48,16 @@ std::string OutOfRange(std::string_view field, double value, double lo, double h
   s << field << ": " << value << " is outside the allowed range [" << lo << ", " << hi << "] "
     << unit;
   return s.str();
+}
+
+void CheckChoice(std::vector<std::string>& problems, std::string_view field,
+                 const std::string& value, const std::vector<std::string>& allowed) {
+  for (const std::string& a : allowed) {
+    if (value == a) return;
+  }
+  std::string words;
+  for (const std::string& a : allowed) words += (words.empty() ? "" : ", ") + a;
+  problems.push_back(std::string(field) + ": \"" + value + "\" is not one of " + words);
 }
 
 void CheckRange(std::vector<std::string>& problems, std::string_view field, double value, double lo,

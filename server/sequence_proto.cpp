@@ -44,6 +44,8 @@ void SpecFromMessage(const Message& message, const std::vector<control::SpecFiel
       **i = r->GetInt32(message, f);
     } else if (auto* t = std::get_if<std::string*>(&field.value)) {
       **t = r->GetString(message, f);
+    } else if (auto* c = std::get_if<control::SpecChoice>(&field.value)) {
+      *c->value = r->GetString(message, f);
     }
   }
 }
@@ -66,6 +68,8 @@ void SpecToMessage(const std::vector<control::SpecField>& fields, Message* messa
       r->SetInt32(message, f, **i);
     } else if (auto* t = std::get_if<std::string*>(&field.value)) {
       r->SetString(message, f, **t);
+    } else if (auto* c = std::get_if<control::SpecChoice>(&field.value)) {
+      r->SetString(message, f, *c->value);
     }
   }
 }
@@ -103,6 +107,7 @@ FieldDescriptor::CppType CppTypeOf(const control::SpecField& field) {
     case 2:
       return FieldDescriptor::CPPTYPE_INT32;
     case 3:
+    case 5:  // a choice
       return FieldDescriptor::CPPTYPE_STRING;
     default:
       return FieldDescriptor::CPPTYPE_MESSAGE;

@@ -29,6 +29,10 @@ std::vector<SequenceCommand> AddSequenceCommands(CLI::App& app) {
       } else if (std::holds_alternative<std::string*>(field.value)) {
         // A string field's option names the file that holds its text.
         c.command->add_option(flag, (*c.files)[field.name], field.help)->type_name("FILE");
+      } else if (auto* choice = std::get_if<control::SpecChoice>(&field.value)) {
+        c.command->add_option(flag, *choice->value, field.help)
+            ->check(CLI::IsMember(choice->allowed))
+            ->capture_default_str();
       }
     }
     commands.push_back(std::move(c));

@@ -50,6 +50,35 @@ std::vector<std::pair<std::string, double>> Fields(const Message* message) {
   return fields;
 }
 
+// A spec's documents (a rulebase, jump parameters): given as files, too long to print.
+bool IsDocument(const std::string& name) {
+  return name.ends_with("_json") || name.ends_with("_yaml");
+}
+
+// A spec's fields to print, in declaration order: (name, value as text); numbers, flags
+// (true / false) and words (the jump's launch), not documents.
+std::vector<std::pair<std::string, std::string>> SpecItems(const Message* message) {
+  std::vector<std::pair<std::string, std::string>> items;
+  if (!message) return items;
+  const auto* r = message->GetReflection();
+  for (int i = 0; i < message->GetDescriptor()->field_count(); ++i) {
+    const FieldDescriptor* f = message->GetDescriptor()->field(i);
+    if (f->is_repeated() || IsDocument(f->name())) continue;
+    std::ostringstream text;
+    if (f->cpp_type() == FieldDescriptor::CPPTYPE_STRING) {
+      text << r->GetString(*message, f);
+    } else if (f->cpp_type() == FieldDescriptor::CPPTYPE_BOOL) {
+      text << (r->GetBool(*message, f) ? "true" : "false");
+    } else if (auto v = Scalar(*message, f)) {
+      text << std::setprecision(6) << *v;
+    } else {
+      continue;
+    }
+    items.emplace_back(f->name(), text.str());
+  }
+  return items;
+}
+
 // The message's repeated message fields (a kind's step records, the hops).
 std::vector<const FieldDescriptor*> RecordFields(const Message* message) {
   std::vector<const FieldDescriptor*> fields;
@@ -125,14 +154,15 @@ std::string ColumnHeader(const std::string& name) {
   static const std::pair<const char*, const char*> kShort[] = {
       {"desired", "des"}, {"reference", "ref"}, {"velocity", "v"},  {"height", "h"},
       {"error", "err"},   {"thrust", "thr"},    {"current", "cur"}, {"bottom", "bot"},
-      {"index", "hop"},   {"peak", "peak"},     {"thigh", "thigh"}, {"shank", "shank"}};
+      {"index", "hop"},   {"peak", "peak"},     {"thigh", "thigh"}, {"shank", "shank"},
+      {"margin", "mrg"},  {"smallest", "min"},  {"at", ""}};
   std::istringstream words(LabelAndUnit(name).first);
   std::string header, word;
   while (words >> word) {
     for (const auto& [full, brief] : kShort) {
       if (word == full) word = brief;
     }
-    header += (header.empty() ? "" : " ") + word;
+    if (!word.empty()) header += (header.empty() ? "" : " ") + word;
   }
   return header;
 }
@@ -149,13 +179,16 @@ void PrintRecords(std::ostream& out, const Message& message, const FieldDescript
     if (f->cpp_type() == FieldDescriptor::CPPTYPE_BOOL) {
       flags.push_back(f);
     } else if (f->cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE ||
-               f->cpp_type() == FieldDescriptor::CPPTYPE_INT32) {
-      numbers.push_back(f);
+               f->cpp_type() == FieldDescriptor::CPPTYPE_INT32 ||
+               f->cpp_type() == FieldDescriptor::CPPTYPE_STRING) {
+      numbers.push_back(f);  // a word (a jump step's role) is a column too
     }
   }
   std::vector<std::size_t> width;
   for (const FieldDescriptor* f : numbers) {
-    width.push_back(std::max<std::size_t>(8, ColumnHeader(f->name()).size() + 1));
+    // Numbers take 8 characters (-123.456); words up to 9 ("recovery" and a space).
+    const std::size_t least = f->cpp_type() == FieldDescriptor::CPPTYPE_STRING ? 10 : 8;
+    width.push_back(std::max<std::size_t>(least, ColumnHeader(f->name()).size() + 1));
   }
   out << LabelAndUnit(field->name()).first << " (" << rows << "):\n";
   for (std::size_t c = 0; c < numbers.size(); ++c) {
@@ -174,6 +207,8 @@ void PrintRecords(std::ostream& out, const Message& message, const FieldDescript
       out << std::setw(static_cast<int>(width[c]));
       if (numbers[c]->cpp_type() == FieldDescriptor::CPPTYPE_INT32) {
         out << row.GetReflection()->GetInt32(row, numbers[c]);
+      } else if (numbers[c]->cpp_type() == FieldDescriptor::CPPTYPE_STRING) {
+        out << row.GetReflection()->GetString(row, numbers[c]);
       } else {
         out << std::fixed << std::setprecision(3)
             << row.GetReflection()->GetDouble(row, numbers[c]);
@@ -230,9 +265,9 @@ void PrintSequenceTable(std::ostream& out, const SequenceReport& r) {
   // The spec, "name value" pairs on lines of at most kSpecLineWidth characters.
   constexpr std::size_t kSpecLineWidth = 90;
   std::string spec, line;
-  for (const auto& [name, value] : Fields(KindMessage(r.spec))) {
+  for (const auto& [name, value] : SpecItems(KindMessage(r.spec))) {
     std::ostringstream item;
-    item << std::setprecision(6) << name << " " << value;
+    item << name << " " << value;
     if (!line.empty() && line.size() + 2 + item.str().size() > kSpecLineWidth) {
       spec += "  " + line + ",\n";
       line.clear();
@@ -264,6 +299,8 @@ void PrintSequenceTable(std::ostream& out, const SequenceReport& r) {
       out << indent << label << ": ";
       if (f->cpp_type() == FieldDescriptor::CPPTYPE_INT32) {
         out << static_cast<long>(value);
+      } else if (f->cpp_type() == FieldDescriptor::CPPTYPE_BOOL) {
+        out << (value != 0 ? "yes" : "no");
       } else {
         out << std::setprecision(4) << value;
       }
@@ -290,10 +327,10 @@ std::string SequenceJson(const SequenceReport& r) {
   j["kind"] = r.kind;
   j["spec"] = nlohmann::json::object();
   if (const Message* spec = KindMessage(r.spec)) {
-    // Every field but the JSON documents a spec carries (a rulebase is given as a file).
+    // Every field but the documents a spec carries (a rulebase is given as a file).
     const nlohmann::json fields = MessageJson(*spec);
     for (const auto& [name, value] : fields.items()) {
-      if (!name.ends_with("_json")) j["spec"][name] = value;
+      if (!IsDocument(name)) j["spec"][name] = value;
     }
   }
   j["events"] = EventsJson(r.result.events());

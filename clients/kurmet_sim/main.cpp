@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "clients/common/hop_files.hpp"
+#include "clients/common/jump_plot.hpp"
 #include "clients/common/plant_options.hpp"
 #include "clients/common/rulebase_train.hpp"
 #include "clients/common/sequence_options.hpp"
@@ -25,7 +26,8 @@ struct RunOptions {
   std::string csv_path;
   bool json = false;
   bool truth = false;
-  clients::HopFiles hop;  // the hop command only
+  clients::HopFiles hop;       // the hop command only
+  std::string jump_plot_path;  // the jump command only
 };
 
 int RunSequenceCommand(clients::SequenceCommand& c, const RunOptions& o) {
@@ -62,10 +64,13 @@ int RunSequenceCommand(clients::SequenceCommand& c, const RunOptions& o) {
     plant::WriteCsvHeader(csv);
   }
   const auto controller = c.spec->MakeController();
+  std::vector<plant::PlantSample> plotted;  // jump --plot
   const control::SimulatedRun r = control::RunOnSimulatedRobot(model, integrator, *controller,
                                                                [&](const plant::PlantSample& s) {
                                                                  if (csv.is_open())
                                                                    plant::WriteCsvRow(csv, s);
+                                                                 if (!o.jump_plot_path.empty())
+                                                                   plotted.push_back(s);
                                                                });
   // A controller fault (a fall) still reports what was reached, as the server does.
   const bool completed = r.run.end == control::RunResult::End::kCompleted;
@@ -79,6 +84,10 @@ int RunSequenceCommand(clients::SequenceCommand& c, const RunOptions& o) {
   report.result = server::ResultToProto(*c.kind, r.run, *controller, integrator.name);
   std::vector<std::string> notes;
   if (clients::IsHopCommand(c)) file_error = clients::SaveHopFiles(o.hop, c, report.result, &notes);
+  if (!o.jump_plot_path.empty()) {
+    file_error = clients::WriteJumpPlot(o.jump_plot_path, plotted, report.result);
+    if (!file_error) notes.push_back("plot written to " + o.jump_plot_path);
+  }
   if (o.truth) {
     report.has_true_events = true;
     for (const control::HopEvent& e : r.true_events)
@@ -118,6 +127,9 @@ int main(int argc, char** argv) {
                  "Also detect the events from the simulator's state (the host's come from its "
                  "sensors), to compare");
     if (clients::IsHopCommand(sequences[i])) clients::AddHopFileOptions(cmd, options[i].hop);
+    if (clients::IsJumpCommand(sequences[i])) {
+      clients::AddJumpPlotOption(cmd, options[i].jump_plot_path);
+    }
   }
 
   clients::TrainOptions train;

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "clients/common/hop_files.hpp"
+#include "clients/common/jump_plot.hpp"
 #include "clients/common/plant_options.hpp"
 #include "clients/common/sequence_output.hpp"
 #include "clients/kurmetctl/client_errors.hpp"
@@ -169,6 +170,10 @@ int RunSequence(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptio
     }
     csv << std::setprecision(10);
     plant::WriteCsvHeader(csv);
+  }
+  std::vector<plant::PlantSample> plotted;  // jump --plot
+  const bool plot = !o.jump_plot_path.empty();
+  if (csv.is_open() || plot) {
     request.set_telemetry_decimation(1);
     request.set_telemetry_source(v1::TELEMETRY_SOURCE_GROUND_TRUTH);
   }
@@ -197,6 +202,7 @@ int RunSequence(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptio
       }
       case v1::SequenceUpdate::kSample:
         if (csv.is_open()) plant::WriteCsvRow(csv, ToPlantSample(update.sample()));
+        if (plot) plotted.push_back(ToPlantSample(update.sample()));
         break;
       case v1::SequenceUpdate::kResult:
         report.result = update.result();
@@ -213,6 +219,16 @@ int RunSequence(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptio
           std::cerr.unsetf(std::ios::floatfield);
         }
         break;
+      case v1::SequenceUpdate::kJumpStep:
+        if (!g.json) {
+          const v1::JumpStep& j = update.jump_step();
+          std::cerr << j.role() << " " << j.index() << ": height " << std::fixed
+                    << std::setprecision(3) << j.height_m() << " m, velocity " << j.velocity_m_s()
+                    << " m/s, peak current " << std::setprecision(0) << j.peak_current_a()
+                    << " A\n";
+          std::cerr.unsetf(std::ios::floatfield);
+        }
+        break;
       default:
         break;  // events arrive again in the result
     }
@@ -223,6 +239,10 @@ int RunSequence(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptio
   // made is written back, the plot drawn, before the error is reported.
   std::vector<std::string> notes;
   if (hop && has_result) file_error = clients::SaveHopFiles(o.hop, c, report.result, &notes);
+  if (plot && has_result) {
+    file_error = clients::WriteJumpPlot(o.jump_plot_path, plotted, report.result);
+    if (!file_error) notes.push_back("plot written to " + o.jump_plot_path);
+  }
   if (file_error) std::cerr << "kurmetctl " << command << ": " << *file_error << "\n";
   for (const std::string& note : notes) std::cerr << note << "\n";
   if (!rpc.ok()) return ReportError(command, g, rpc);

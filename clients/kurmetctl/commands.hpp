@@ -36,9 +36,10 @@ int RunHealth(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions
               const std::string& service);
 
 struct SequenceCommandOptions {
-  std::string csv_path;   // the ground-truth trajectory, one row per tick
-  double deadline_s = 0;  // 0: 60 s + 4 x the kind's longest robot time
-  clients::HopFiles hop;  // the hop command only
+  std::string csv_path;        // the ground-truth trajectory, one row per tick
+  double deadline_s = 0;       // 0: 60 s + 4 x the kind's longest robot time
+  clients::HopFiles hop;       // the hop command only
+  std::string jump_plot_path;  // the jump command only
 };
 /// Any sequence kind: RunSequence with the options the user gave, streamed to its end.
 int RunSequence(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,

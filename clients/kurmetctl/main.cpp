@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "clients/common/hop_files.hpp"
+#include "clients/common/jump_plot.hpp"
 #include "clients/common/plant_options.hpp"
 #include "clients/common/rulebase_train.hpp"
 #include "clients/common/sequence_options.hpp"
@@ -83,6 +84,9 @@ int main(int argc, char** argv) {
                    "Deadline of the call (s; default 60 + 4 x the longest robot time)");
     if (clients::IsHopCommand(sequences[i])) {
       clients::AddHopFileOptions(cmd, sequence_options[i].hop);
+    }
+    if (clients::IsJumpCommand(sequences[i])) {
+      clients::AddJumpPlotOption(cmd, sequence_options[i].jump_plot_path);
     }
   }
 

@@ -27,6 +27,7 @@ state_machine:
 safety:
   fall_torso_height_m: 0.20             # choice: a torso below this is a fall
   joint_limit_margin_rad: 0.01          # choice: this close to a Table A.6 limit is contact
+  joint_limit_fault_rad: 0.20           # choice: this far into a hard stop ends the sequence
   max_hop_time_s: 2.0                   # choice: a longer hop (TOF to TOF) is a fault
 reference:                              # Sec. 4.3 rate limit of the fuzzy reference, per hop
   max_height_step_m: 0.02               # choice: the thesis' "15 cm" is beyond dh_d's +-2 cm

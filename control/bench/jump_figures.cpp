@@ -2,7 +2,7 @@
 // robot, printed as Markdown: the primary and recovery jumps of Table 5.1 from the drop
 // launch, and a sweep of Table 5.1's primary-jump values one at a time around their values.
 //
-//   kurmet-jump-figures [--section table-5-1|sweep]...
+//   kurmet-jump-figures [--section table-5-1|launches|sweep]...
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -11,8 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "control/fuzzy/rulebase_file.hpp"
+#include "control/hop_sequence.hpp"
 #include "control/jump/high_jump.hpp"
 #include "control/runner.hpp"
+#include "plant/config_location.hpp"
 #include "plant/plant_config.hpp"
 #include "plant/simulated_robot.hpp"
 
@@ -26,6 +29,9 @@ struct Setup {
   std::shared_ptr<const plant::PlantModel> model;
   control::HoppingParameters hopping;
   JumpParameters jump;
+  std::shared_ptr<const control::fuzzy::Rulebase>
+      rulebase;  // the shipped one, for the hopping launch
+  std::shared_ptr<const control::fuzzy::Adaptation> adaptation;
 };
 
 struct Jumped {
@@ -34,11 +40,16 @@ struct Jumped {
   std::vector<JumpRecord> jumps;
 };
 
-Jumped JumpOnce(const Setup& setup, const JumpParameters& jump) {
-  control::HighJumpController controller(setup.hopping, jump, *setup.model, true);
+Jumped JumpOnce(const Setup& setup, const JumpParameters& jump,
+                control::JumpLaunch launch = control::JumpLaunch::kDrop) {
+  control::HighJumpSettings settings;
+  settings.launch = launch;
+  settings.recovery = true;
+  control::HighJumpController controller(setup.hopping, jump, *setup.model, settings,
+                                         setup.rulebase.get(), setup.adaptation.get());
   plant::SimulatedRobot robot(setup.model, plant::NamedIntegrator("default"));
   const control::RunResult r = control::RunController(robot, *setup.model, controller);
-  return {r.end == control::RunResult::End::kCompleted, r.message, controller.jumps()};
+  return {r.end == control::RunResult::End::kCompleted, r.message, controller.records()};
 }
 
 /// The table's header; first_column: a leading column's title, or none.
@@ -82,6 +93,57 @@ void Table51(const Setup& setup) {
   std::printf("## Table 5.1 from the drop launch (%.2f m TOF)\n\n", setup.jump.launch_height_m);
   Header();
   std::printf("%s\n\n", Row(JumpOnce(setup, setup.jump)).c_str());
+}
+
+// The record of the first hop of this role, or nullptr.
+const JumpRecord* Find(const Jumped& j, control::JumpRole role) {
+  for (const JumpRecord& r : j.jumps) {
+    if (r.role == role) return &r;
+  }
+  return nullptr;
+}
+
+std::string Fixed(double v, int digits = 3) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*f", digits, v);
+  return text;
+}
+
+void Launches(const Setup& setup) {
+  std::printf("## The primary and recovery jumps from each launch\n\n");
+  std::printf(
+      "| launch | hops | launch TOF (m, m/s) | primary TOF (m) | recovery TOF (m) | last TOF (m) | "
+      "primary peak PD current (A) | primary knee margin at the bottom (rad) | smallest hip / "
+      "knee margin of any hop (rad) | lowest torso (m) | end |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (control::JumpLaunch launch :
+       {control::JumpLaunch::kDrop, control::JumpLaunch::kGround, control::JumpLaunch::kHopping}) {
+    const Jumped j = JumpOnce(setup, setup.jump, launch);
+    const JumpRecord* p = Find(j, control::JumpRole::kPrimary);
+    const JumpRecord* r = Find(j, control::JumpRole::kRecovery);
+    double lowest = 1e9, hip = 1e9, knee = 1e9;
+    for (const JumpRecord& x : j.jumps) {
+      lowest = std::min(lowest, x.hop.bottom_height_m);
+      hip = std::min(hip, x.smallest.hip_rad);
+      knee = std::min(knee, x.smallest.knee_rad);
+    }
+    std::string before = "-";
+    if (p && p != &j.jumps.front()) {
+      const JumpRecord& b = *(p - 1);
+      before = Fixed(b.hop.height_m) + ", " + Fixed(b.hop.velocity_m_s);
+    } else if (p) {
+      before = "held at " + Fixed(setup.jump.launch_height_m, 2);
+    }
+    std::printf("| %s | %zu | %s | %s | %s | %s | %s | %s | %s / %s | %.3f | %s |\n",
+                control::JumpLaunchName(launch), j.jumps.size(), before.c_str(),
+                p ? Fixed(p->hop.height_m).c_str() : "-", r ? Fixed(r->hop.height_m).c_str() : "-",
+                j.jumps.empty() ? "-" : Fixed(j.jumps.back().hop.height_m).c_str(),
+                p ? Fixed(p->hop.peak_current_a, 0).c_str() : "-",
+                p ? Fixed(p->at_bottom.knee_rad).c_str() : "-", Fixed(hip).c_str(),
+                Fixed(knee).c_str(), lowest,
+                j.completed ? "completed" : ("fault: " + j.message).c_str());
+  }
+  std::printf("\n");
 }
 
 void Sweep(const Setup& setup) {
@@ -140,19 +202,24 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--section") == 0 && i + 1 < argc) {
       sections.emplace_back(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: kurmet-jump-figures [--section table-5-1|sweep]...\n");
+      std::fprintf(stderr, "usage: kurmet-jump-figures [--section table-5-1|launches|sweep]...\n");
       return 2;
     }
   }
-  if (sections.empty()) sections = {"table-5-1", "sweep"};
+  if (sections.empty()) sections = {"table-5-1", "launches", "sweep"};
   Setup setup;
   setup.model = std::make_shared<const plant::PlantModel>(
       plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
   setup.hopping = control::LoadHoppingParameters(control::DefaultHoppingConfigPath());
   setup.jump = control::LoadJumpParameters(control::DefaultJumpParametersPath());
+  setup.rulebase = std::make_shared<const control::fuzzy::Rulebase>(
+      control::fuzzy::ReadRulebaseFile(plant::FindConfigFile(control::kShippedRulebaseFile)));
+  setup.adaptation = std::make_shared<const control::fuzzy::Adaptation>(setup.rulebase->centres());
   for (const std::string& s : sections) {
     if (s == "table-5-1") {
       Table51(setup);
+    } else if (s == "launches") {
+      Launches(setup);
     } else if (s == "sweep") {
       Sweep(setup);
     } else {

@@ -17,33 +17,22 @@ double StepToward(double from, double to, double max_step) {
 
 }  // namespace
 
-FuzzyHopController::FuzzyHopController(const HoppingParameters& parameters,
-                                       const plant::PlantModel& model,
-                                       const fuzzy::Rulebase& rulebase,
-                                       const fuzzy::Adaptation& adaptation,
-                                       FuzzyHopSettings settings)
+FuzzyHopPlanner::FuzzyHopPlanner(const HoppingParameters& parameters,
+                                 const fuzzy::Rulebase& rulebase,
+                                 const fuzzy::Adaptation& adaptation, FuzzyHopSettings settings)
     : parameters_(parameters),
-      machine_(parameters_.state_machine, parameters_.safety, model),
       trained_(rulebase),
       adaptation_(adaptation),
       applied_(adaptation.Apply(rulebase)),
       settings_(std::move(settings)) {}
 
-plant::StartPose FuzzyHopController::start_pose() const {
-  const ThighShank pose =
-      machine_.TouchdownPose(machine_.VirtualLegAngle(settings_.start_height_m, 0));
-  return plant::StartPose{settings_.start_height_m, pose.thigh, pose.shank, 0.0};
-}
-
-void FuzzyHopController::Start(const plant::MotorCommand& holding, double control_period_s) {
-  machine_.Start(holding, control_period_s, settings_.start_height_m, 0.0);
+void FuzzyHopPlanner::Reset() {
   hops_.clear();
   reference_height_m_ = settings_.start_height_m;
   reference_velocity_m_s_ = 0;
-  PlanNextHop(settings_.start_height_m, 0.0);
 }
 
-void FuzzyHopController::PlanNextHop(double height_m, double velocity_m_s) {
+HopThrust FuzzyHopPlanner::PlanNextHop(double height_m, double velocity_m_s) {
   const int index = static_cast<int>(hops_.size()) + 1;
   const HopSegment& desired = settings_.profile.SegmentOfHop(index);
   const ReferenceParameters& r = parameters_.reference;
@@ -54,7 +43,6 @@ void FuzzyHopController::PlanNextHop(double height_m, double velocity_m_s) {
                                   reference_velocity_m_s_ - velocity_m_s};
   next_inference_ = fuzzy::Infer(applied_, inputs);
   const fuzzy::ThrustAngles thrust = fuzzy::ToThrustAngles(next_inference_.outputs);
-  machine_.SetThrust({thrust.thigh_motor_rad, thrust.shank_motor_rad});
 
   next_ = HopRecord{};
   next_.index = index;
@@ -75,37 +63,62 @@ void FuzzyHopController::PlanNextHop(double height_m, double velocity_m_s) {
              before.desired_velocity_m_s == desired.velocity_m_s;
   }
   next_.steady = steady;
+  return {thrust.thigh_motor_rad, thrust.shank_motor_rad};
+}
+
+void FuzzyHopPlanner::CompleteHop(const HopOutcome& hop) {
+  HopRecord record = next_;
+  record.height_m = hop.height_m;
+  record.velocity_m_s = hop.velocity_m_s;
+  record.height_error_m = record.reference_height_m - hop.height_m;
+  record.velocity_error_m_s = record.reference_velocity_m_s - hop.velocity_m_s;
+  record.bottom_height_m = hop.bottom_height_m;
+  record.peak_current_a = hop.peak_current_a;
+  record.current_saturated = hop.current_saturated;
+  record.joint_limit_contact = hop.joint_limit_contact;
+  record.shank_unsafe_at_liftoff = hop.shank_unsafe_at_liftoff;
+  hops_.push_back(record);
+  if (settings_.adapt) {
+    // Eq. 3.5-3.8: the rules active at the last TOF, by the errors against the reference.
+    const fuzzy::AdaptationGains gains{parameters_.adaptation.height_gain_rad_m,
+                                       parameters_.adaptation.velocity_gain_rad_m_s};
+    if (adaptation_.Update(next_inference_.active, record.height_error_m, record.velocity_error_m_s,
+                           gains)) {
+      applied_ = adaptation_.Apply(trained_);
+    }
+  }
+}
+
+FuzzyHopController::FuzzyHopController(const HoppingParameters& parameters,
+                                       const plant::PlantModel& model,
+                                       const fuzzy::Rulebase& rulebase,
+                                       const fuzzy::Adaptation& adaptation,
+                                       FuzzyHopSettings settings)
+    : parameters_(parameters),
+      machine_(parameters_.state_machine, parameters_.safety, model),
+      planner_(parameters_, rulebase, adaptation, std::move(settings)) {}
+
+plant::StartPose FuzzyHopController::start_pose() const {
+  const double h = planner_.settings().start_height_m;
+  const ThighShank pose = machine_.TouchdownPose(machine_.VirtualLegAngle(h, 0));
+  return plant::StartPose{h, pose.thigh, pose.shank, 0.0};
+}
+
+void FuzzyHopController::Start(const plant::MotorCommand& holding, double control_period_s) {
+  const double h = planner_.settings().start_height_m;
+  machine_.Start(holding, control_period_s, h, 0.0);
+  planner_.Reset();
+  machine_.SetThrust(planner_.PlanNextHop(h, 0.0));
 }
 
 ControlStatus FuzzyHopController::Update(const Observation& o, plant::MotorCommand* command) {
   HopTick tick = machine_.Update(o, command);
   if (tick.status.state == ControlStatus::State::kFault) return tick.status;
   if (tick.completed) {
-    const HopOutcome& hop = *tick.completed;
-    HopRecord record = next_;
-    record.height_m = hop.height_m;
-    record.velocity_m_s = hop.velocity_m_s;
-    record.height_error_m = record.reference_height_m - hop.height_m;
-    record.velocity_error_m_s = record.reference_velocity_m_s - hop.velocity_m_s;
-    record.bottom_height_m = hop.bottom_height_m;
-    record.peak_current_a = hop.peak_current_a;
-    record.current_saturated = hop.current_saturated;
-    record.joint_limit_contact = hop.joint_limit_contact;
-    record.shank_unsafe_at_liftoff = hop.shank_unsafe_at_liftoff;
-    hops_.push_back(record);
-    if (settings_.adapt) {
-      // Eq. 3.5-3.8: the rules active at the last TOF, by the errors against the reference.
-      const fuzzy::AdaptationGains gains{parameters_.adaptation.height_gain_rad_m,
-                                         parameters_.adaptation.velocity_gain_rad_m_s};
-      if (adaptation_.Update(next_inference_.active, record.height_error_m,
-                             record.velocity_error_m_s, gains)) {
-        applied_ = adaptation_.Apply(trained_);
-      }
-    }
-    if (static_cast<int>(hops_.size()) >= settings_.profile.total_hops()) {
-      return ControlStatus::Done();
-    }
-    PlanNextHop(hop.height_m, hop.velocity_m_s);
+    planner_.CompleteHop(*tick.completed);
+    if (planner_.done()) return ControlStatus::Done();
+    machine_.SetThrust(
+        planner_.PlanNextHop(tick.completed->height_m, tick.completed->velocity_m_s));
   }
   return tick.status;
 }

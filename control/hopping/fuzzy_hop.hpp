@@ -43,6 +43,43 @@ struct FuzzyHopSettings {
   bool adapt = false;
 };
 
+/// The fuzzy half of Fig. 3.12, apart from the state machine that makes the hops: at every
+/// TOF it plans the next hop (reference step, inference, thrust) and, once that hop has
+/// ended, records it and adapts. Fuzzy hopping owns one; the high jump launched from hopping
+/// owns one too and hands the state machine to the jumps between its hops.
+class FuzzyHopPlanner {
+ public:
+  /// rulebase: the trained one; adaptation: the offsets to start from (same centres).
+  FuzzyHopPlanner(const HoppingParameters& parameters, const fuzzy::Rulebase& rulebase,
+                  const fuzzy::Adaptation& adaptation, FuzzyHopSettings settings);
+
+  /// No hops made; the reference at the held start (settings' height, 0 m/s).
+  void Reset();
+  /// The thrust of the next hop after a TOF of this height and velocity.
+  HopThrust PlanNextHop(double height_m, double velocity_m_s);
+  /// The hop planned last has ended: its record, then (adapting) the rules it used move.
+  void CompleteHop(const HopOutcome& hop);
+  /// Every hop of the profile made.
+  bool done() const { return static_cast<int>(hops_.size()) >= settings_.profile.total_hops(); }
+
+  const FuzzyHopSettings& settings() const { return settings_; }
+  /// Every hop completed so far.
+  const std::vector<HopRecord>& hops() const { return hops_; }
+  /// The adaptation as it stands (the starting one, updated after every hop if adapting).
+  const fuzzy::Adaptation& adaptation() const { return adaptation_; }
+
+ private:
+  const HoppingParameters parameters_;
+  const fuzzy::Rulebase trained_;
+  fuzzy::Adaptation adaptation_;
+  fuzzy::Rulebase applied_;  // trained_ with the adaptation's offsets
+  const FuzzyHopSettings settings_;
+  std::vector<HopRecord> hops_;
+  HopRecord next_;                   // the hop under way: its plan
+  fuzzy::Inference next_inference_;  // and the rules it used
+  double reference_height_m_ = 0, reference_velocity_m_s_ = 0;
+};
+
 class FuzzyHopController final : public Controller {
  public:
   /// rulebase: the trained one; adaptation: the offsets to start from (same centres).
@@ -55,24 +92,14 @@ class FuzzyHopController final : public Controller {
   ControlStatus Update(const Observation& observation, plant::MotorCommand* command) override;
 
   /// Every hop completed so far.
-  const std::vector<HopRecord>& hops() const { return hops_; }
+  const std::vector<HopRecord>& hops() const { return planner_.hops(); }
   /// The adaptation as it stands (the starting one, updated after every hop if adapting).
-  const fuzzy::Adaptation& adaptation() const { return adaptation_; }
+  const fuzzy::Adaptation& adaptation() const { return planner_.adaptation(); }
 
  private:
-  /// Plans the hop after a TOF of this height and velocity: reference, inference, thrust.
-  void PlanNextHop(double height_m, double velocity_m_s);
-
   const HoppingParameters parameters_;
   HoppingStateMachine machine_;
-  const fuzzy::Rulebase trained_;
-  fuzzy::Adaptation adaptation_;
-  fuzzy::Rulebase applied_;  // trained_ with the adaptation's offsets
-  const FuzzyHopSettings settings_;
-  std::vector<HopRecord> hops_;
-  HopRecord next_;                   // the hop under way: its plan
-  fuzzy::Inference next_inference_;  // and the rules it used
-  double reference_height_m_ = 0, reference_velocity_m_s_ = 0;
+  FuzzyHopPlanner planner_;
 };
 
 /// Table 4.2's statistics of a run: per steady stretch of one desired value, the mean and

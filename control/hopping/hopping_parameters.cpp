@@ -51,6 +51,8 @@ void VisitHoppingParameters(HoppingParameters& p, Visitor& v) {
   v.Scalar("safety.joint_limit_margin_rad", p.safety.joint_limit_margin_rad, Range{0.0, 0.5},
            "choice");
 
+  v.Scalar("safety.joint_limit_fault_rad", p.safety.joint_limit_fault_rad, Range{0.0, 1.0},
+           "choice");
   v.Scalar("safety.max_hop_time_s", p.safety.max_hop_time_s, Range{0.1, 60.0}, "choice");
 
   v.Scalar("reference.max_height_step_m", p.reference.max_height_step_m, Range{0.0, 1.0},

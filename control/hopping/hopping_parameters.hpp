@@ -64,6 +64,10 @@ struct HopSafetyParameters {
   double fall_torso_height_m = 0.20;
   // A joint this close to its limit (Table A.6) counts as joint-limit contact.
   double joint_limit_margin_rad = 0.01;
+  // A joint this far beyond a Table A.6 limit, into its hard stop (K_c of Table A.7 then
+  // pushes back with K_c x this), ends the sequence with the motors holding: contact is
+  // reported, a blow this deep is not repeated (docs/CONTROL.md §5 gives the value's reason).
+  double joint_limit_fault_rad = 0.20;
   // A hop (TOF to TOF) longer than this means the robot stopped hopping: a fault, motors
   // holding. A hop of the range takes 0.5-0.7 s.
   double max_hop_time_s = 2.0;

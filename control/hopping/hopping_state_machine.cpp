@@ -72,6 +72,7 @@ void HoppingStateMachine::Start(const plant::MotorCommand& holding, double contr
   hop_start_s_ = 0;
   hop_.bottom_height_m = start_height_m;
   hops_completed_ = 0;
+  touched_down_ = false;
   in_flight_after_liftoff_ = false;
   has_previous_ = false;
   // The start is the TOF of a "last hop" of this height and velocity (Sec. 3.2.1).
@@ -174,6 +175,26 @@ void HoppingStateMachine::TrackSafety(const Observation& o, const plant::MotorCo
   has_previous_ = true;
 }
 
+std::optional<std::string> HoppingStateMachine::JointLimitFault(const Observation& o) const {
+  const auto& lim = model_.parameters.joint_limits;
+  const double depth = safety_.joint_limit_fault_rad;
+  for (int leg = 0; leg < plant::kNumLegs; ++leg) {
+    for (const bool knee : {false, true}) {
+      const double angle = o.sensors.joint_angle_rad[2 * leg + (knee ? 1 : 0)];
+      const double lo = knee ? lim.knee_min_rad : lim.hip_min_rad;
+      const double hi = knee ? lim.knee_max_rad : lim.hip_max_rad;
+      if (angle >= lo - depth && angle <= hi + depth) continue;
+      std::ostringstream s;
+      s << "joint limit: the " << (leg == plant::kLeftLeg ? "left " : "right ")
+        << (knee ? "knee" : "hip") << " is at " << angle << " rad, beyond its limit "
+        << (angle < lo ? lo : hi) << " rad by more than safety.joint_limit_fault_rad " << depth
+        << " rad (hop " << hop_.index << ", " << HopStateName(state_[kThigh]) << ")";
+      return s.str();
+    }
+  }
+  return std::nullopt;
+}
+
 HopTick HoppingStateMachine::Update(const Observation& o, plant::MotorCommand* command) {
   HopTick tick;
   const double t = o.t_s;
@@ -191,6 +212,10 @@ HopTick HoppingStateMachine::Update(const Observation& o, plant::MotorCommand* c
     s << "hop " << hop_.index << " has not reached its TOF within safety.max_hop_time_s "
       << safety_.max_hop_time_s << " s (" << HopStateName(state_[kThigh]) << ")";
     tick.status = ControlStatus::Fault(s.str());
+    return tick;
+  }
+  if (const std::optional<std::string> blow = JointLimitFault(o)) {
+    tick.status = ControlStatus::Fault(*blow);
     return tick;
   }
   const double n = model_.parameters.gearbox.ratio;
@@ -212,7 +237,10 @@ HopTick HoppingStateMachine::Update(const Observation& o, plant::MotorCommand* c
   previous_yaw_rad_ = yaw;
 
   using Kind = HopEvent::Kind;
-  const bool touchdown = o.event && o.event->kind == Kind::kTouchdown;
+  // A robot started standing has no flight to end: its first tick with the feet on the
+  // ground is the touchdown (a drop's first such tick is the detector's touchdown anyway).
+  const bool touchdown =
+      (o.event && o.event->kind == Kind::kTouchdown) || (!touched_down_ && o.torso.feet_on_ground);
   const bool liftoff = o.event && o.event->kind == Kind::kLiftoff;
   const bool tof = o.event && o.event->kind == Kind::kTof;
 
@@ -220,6 +248,7 @@ HopTick HoppingStateMachine::Update(const Observation& o, plant::MotorCommand* c
   if (touchdown && (either_in(HopState::kPreTouchdown) || either_in(HopState::kPreTof) ||
                     either_in(HopState::kDrop))) {
     hop_.touchdown_t_s = t;
+    touched_down_ = true;
     hop_.virtual_leg_rad = virtual_leg_rad_;
     hop_.thrust = thrust_;
     both(HopState::kHold);

@@ -48,7 +48,9 @@ struct HopOutcome {
 };
 
 struct HopTick {
-  ControlStatus status;                 // kFault: a fall (torso below the configured height)
+  // kFault: a fall (torso below the configured height), a hop that never reached its TOF,
+  // a joint deep in its hard stop.
+  ControlStatus status;
   std::optional<HopOutcome> completed;  // set at the tick of a TOF that ends a hop
 };
 
@@ -89,6 +91,8 @@ class HoppingStateMachine {
   void Enter(int joint, HopState state, double t_s, const Observation& o);
   void MoveJoint(int joint, double target_link_rad, double duration_s, double t_s);
   void TrackSafety(const Observation& o, const plant::MotorCommand& command);
+  /// A joint beyond a limit by more than safety.joint_limit_fault_rad: the fault's message.
+  std::optional<std::string> JointLimitFault(const Observation& o) const;
   double LinkDeflection(int joint, const Observation& o) const;
 
   const StateMachineParameters initial_;  // the values a Start begins with
@@ -108,6 +112,7 @@ class HoppingStateMachine {
   HopOutcome hop_;  // the hop under way
   double hop_start_s_ = 0;
   int hops_completed_ = 0;
+  bool touched_down_ = false;  // since Start
   bool in_flight_after_liftoff_ = false;
   double flight_velocity_sum_ = 0;
   int flight_velocity_ticks_ = 0;

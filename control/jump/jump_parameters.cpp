@@ -36,6 +36,7 @@ void VisitPhase(const std::string& name, JumpPhaseParameters& p, Visitor& v) {
 template <class Visitor>
 void VisitJumpParameters(JumpParameters& p, Visitor& v) {
   v.Scalar("launch_height_m", p.launch_height_m, kLaunchHeightRange_m, "Table 5.1 h_o");
+  VisitPhase("crouch", p.crouch, v);
   VisitPhase("primary", p.primary, v);
   VisitPhase("recovery", p.recovery, v);
 }

@@ -2,8 +2,9 @@
 // maximises the height and the recovery jump that dissipates its energy, each a set of the
 // hopping state machine's values (deflection from the vertical, per-joint touchdown
 // deflection and hold time, thrust and pre-liftoff times, and the thrust as Eq. 3.1-3.2's
-// comm and diff), and the TOF height the primary jump starts from: the one format for jump
-// parameters, for the tuner to write and `jump --params` to read.
+// comm and diff), the TOF height the primary jump starts from, and the crouching jump that
+// launches it from the ground (Sec. 5.3): the one format for jump parameters, for the tuner
+// to write and `jump --params` to read.
 #pragma once
 
 #include <filesystem>
@@ -27,6 +28,9 @@ struct JumpPhaseParameters {
 
 struct JumpParameters {
   double launch_height_m = 0.55;  // h_o of the primary jump (Table 5.1), v_o = 0
+  // The ground launch's crouching jump (Sec. 5.3; not in Table 5.1): from standing in its
+  // touchdown pose, one hop to about the launch height.
+  JumpPhaseParameters crouch;
   JumpPhaseParameters primary;
   JumpPhaseParameters recovery;
 };

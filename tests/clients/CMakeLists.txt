@@ -65,6 +65,15 @@ foreach(check json adaptation plot)
   set_tests_properties(clients.hop.${check} PROPERTIES LABELS fast TIMEOUT 300)
 endforeach()
 
+set(jump_check ${CMAKE_CURRENT_SOURCE_DIR}/check_jump.py)
+foreach(check json params plot)
+  add_test(NAME clients.jump.${check}
+           COMMAND ${KURMET_SYSTEM_PYTHON3} ${jump_check} --bin $<TARGET_FILE_DIR:kurmetctl>
+                   --configs ${PROJECT_SOURCE_DIR}/configs ${check}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(clients.jump.${check} PROPERTIES LABELS fast TIMEOUT 300)
+endforeach()
+
 # kurmetctl rulebase: files only, no server (check_kurmetctl_rulebase.py).
 foreach(check eval show fll curves errors)
   add_test(NAME clients.kurmetctl.rulebase_${check}

@@ -16,11 +16,10 @@ import argparse
 import itertools
 import json
 import os
-import subprocess
 import sys
 import tempfile
 
-from check_support import CheckFailed, require, run_check
+from check_support import require, run_check, run_command
 
 RECORD_FIELDS = {
     "index", "desired_height_m", "desired_velocity_m_s", "reference_height_m",
@@ -51,18 +50,10 @@ def write_inputs(directory):
     return profile, rulebase
 
 
-def run(cmd, expect_code=0):
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-    require(p.returncode == expect_code,
-            f"{' '.join(cmd)} exited {p.returncode}, expected {expect_code}:\n"
-            f"{p.stdout}\n{p.stderr}")
-    return p
-
-
 def hop(args, program, *extra, expect_code=0):
     cmd = [os.path.join(args.bin, program)] + (["--local"] if program == "kurmetctl" else [])
-    return run(cmd + ["hop", "--profile", args.profile, "--rulebase", args.rulebase, *extra],
-               expect_code)
+    return run_command(
+        cmd + ["hop", "--profile", args.profile, "--rulebase", args.rulebase, *extra], expect_code)
 
 
 def check_json(args):

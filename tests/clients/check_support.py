@@ -1,6 +1,7 @@
-"""Shared by the command-line checks of tests/clients: a failed check and running one
-named check (standard library only)."""
+"""Shared by the command-line checks of tests/clients: a failed check, running a command
+that must exit with a given code, and running one named check (standard library only)."""
 
+import subprocess
 import sys
 
 
@@ -11,6 +12,16 @@ class CheckFailed(Exception):
 def require(condition, message):
     if not condition:
         raise CheckFailed(message)
+
+
+def run_command(cmd, expect_code=0, timeout=120):
+    """Runs cmd; its CompletedProcess (text output), or CheckFailed naming the command, its
+    exit code and output if that is not expect_code."""
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    require(p.returncode == expect_code,
+            f"{' '.join(cmd)} exited {p.returncode}, expected {expect_code}:\n"
+            f"{p.stdout}\n{p.stderr}")
+    return p
 
 
 def run_check(checks, args):

@@ -8,8 +8,12 @@
 #include <cstdio>
 #include <string>
 
+#include "control/fuzzy/rulebase_file.hpp"
+#include "control/hop_sequence.hpp"
 #include "control/jump/high_jump.hpp"
 #include "control/runner.hpp"
+#include "plant/config_location.hpp"
+#include "plant/held_pose.hpp"
 #include "plant/plant_config.hpp"
 #include "plant/simulated_robot.hpp"
 #include "tests/control/nominal_model.hpp"
@@ -43,6 +47,9 @@ TEST(JumpParameters, TheShippedFileIsTable51) {
 TEST(JumpParameters, ErrorsNameTheFieldAndItsRange) {
   const std::string good =
       "launch_height_m: 0.55\n"
+      "crouch: {touchdown_deflection_rad: {thigh: 0.35, shank: 0.4}, hold_time_s: {thigh: "
+      "0.06, shank: 0.06}, thrust_time_s: 0.15, pre_liftoff_time_s: 0.07, "
+      "thrust_comm_motor_rad: 76, thrust_diff_motor_rad: 7}\n"
       "primary: {touchdown_deflection_rad: {thigh: 0.35, shank: 0.4}, hold_time_s: {thigh: "
       "0.085, shank: 0.105}, thrust_time_s: 0.145, pre_liftoff_time_s: 0.07, "
       "thrust_comm_motor_rad: 145, thrust_diff_motor_rad: 5}\n";
@@ -98,21 +105,61 @@ TEST(JumpParameters, TheJumpStateMachineMeasuresDeflectionFromTheVertical) {
   EXPECT_EQ(machine.TouchdownPose(0.1).shank, 0.40);
 }
 
+TEST(HighJump, ThePlanOfEachLaunch) {
+  using R = JumpRole;
+  HighJumpSettings s;
+  s.recovery = true;
+  EXPECT_EQ(JumpPlan(s), (std::vector<R>{R::kPrimary, R::kRecovery}));
+  s.launch = JumpLaunch::kGround;
+  EXPECT_EQ(JumpPlan(s), (std::vector<R>{R::kCrouch, R::kPrimary, R::kRecovery}));
+  s.launch = JumpLaunch::kHopping;
+  s.hops_before = 2;
+  s.hops_after = 1;
+  EXPECT_EQ(JumpPlan(s), (std::vector<R>{R::kHop, R::kHop, R::kPrimary, R::kRecovery, R::kHop}));
+  // Without a recovery the primary jump's TOF (above the rulebase) ends the sequence.
+  s.recovery = false;
+  EXPECT_EQ(JumpPlan(s), (std::vector<R>{R::kHop, R::kHop, R::kPrimary}));
+  s.primary = false;
+  EXPECT_TRUE(JumpPlan(s).empty());
+  EXPECT_EQ(ParseJumpLaunch("ground"), JumpLaunch::kGround);
+  EXPECT_FALSE(ParseJumpLaunch("sideways"));
+}
+
 struct JumpRun {
   RunResult run;
   std::vector<JumpRecord> jumps;
+  plant::StartPose start;
 };
 
-JumpRun Jump(bool recovery) {
+JumpRun Jump(bool recovery, JumpLaunch launch = JumpLaunch::kDrop,
+             const std::vector<std::string>& hopping_overrides = {}) {
   const auto model = NominalModel();
-  const HoppingParameters hopping = LoadHoppingParameters(DefaultHoppingConfigPath());
+  const HoppingParameters hopping =
+      LoadHoppingParameters(DefaultHoppingConfigPath(), hopping_overrides);
   const JumpParameters j = LoadJumpParameters(DefaultJumpParametersPath());
-  HighJumpController controller(hopping, j, *model, recovery);
+  const fuzzy::Rulebase rulebase =
+      fuzzy::ReadRulebaseFile(plant::FindConfigFile(kShippedRulebaseFile));
+  const fuzzy::Adaptation none(rulebase.centres());
+  HighJumpSettings settings;
+  settings.launch = launch;
+  settings.recovery = recovery;
+  HighJumpController controller(hopping, j, *model, settings, &rulebase, &none);
   plant::SimulatedRobot robot(model, plant::NamedIntegrator("default"));
   JumpRun r;
+  r.start = controller.start_pose();
   r.run = RunController(robot, *model, controller);
-  r.jumps = controller.jumps();
+  r.jumps = controller.records();
   return r;
+}
+
+// The record of the first hop of this role.
+const JumpRecord& Of(const JumpRun& r, JumpRole role) {
+  for (const JumpRecord& j : r.jumps) {
+    if (j.role == role) return j;
+  }
+  ADD_FAILURE() << "no " << JumpRoleName(role) << " hop";
+  static const JumpRecord kNone;
+  return kNone;
 }
 
 TEST(HighJump, FromTheDropThePrimaryJumpRisesAndTheRecoveryBringsTheRobotDown) {
@@ -162,6 +209,64 @@ TEST(HighJump, WithoutRecoveryTheSequenceEndsAtThePrimaryTof) {
   const JumpRun both = Jump(true);
   ASSERT_FALSE(both.jumps.empty());
   EXPECT_EQ(alone.jumps[0].hop.height_m, both.jumps[0].hop.height_m);
+}
+
+TEST(HighJump, FromTheGroundACrouchingJumpLaunchesThePrimaryFromAbout55cm) {
+  const JumpRun r = Jump(true, JumpLaunch::kGround);
+  ASSERT_EQ(r.run.end, RunResult::End::kCompleted) << r.run.message;
+  ASSERT_EQ(r.jumps.size(), 3u);
+  // Standing: the feet on the ground in the crouch pose (Table 5.1's primary pose from the
+  // vertical), the torso below the legs' reach of 0.25 (cos 0.35 + cos 0.40) m plus the
+  // foot (Sec. 2.2.1), i.e. below 0.49 m.
+  EXPECT_NEAR(plant::LowestFootPointHeight(*NominalModel(), r.start), 0.0, 1e-6);
+  EXPECT_LT(r.start.torso_height_m, 0.25 * (std::cos(0.35) + std::cos(0.40)) + 0.03);
+  // Sec. 5.3: "a moderate crouching-jump to push KURMET to around 55 cm".
+  const JumpRecord& crouch = Of(r, JumpRole::kCrouch);
+  EXPECT_NEAR(crouch.hop.height_m, 0.55, 0.015);
+  EXPECT_LT(std::abs(crouch.hop.velocity_m_s), 0.05);
+  // Then the primary jump as from the drop (Sec. 5.2: 0.75 m on the robot) and the recovery.
+  EXPECT_GT(Of(r, JumpRole::kPrimary).hop.height_m, 0.75);
+  EXPECT_LT(Of(r, JumpRole::kRecovery).hop.height_m, Of(r, JumpRole::kPrimary).hop.height_m - 0.10);
+}
+
+TEST(HighJump, OutOfHoppingTheJumpsAndBackToHoppingAlwaysTheSame) {
+  const JumpRun r = Jump(true, JumpLaunch::kHopping);
+  ASSERT_EQ(r.run.end, RunResult::End::kCompleted) << r.run.message;
+  const HighJumpSettings s;
+  ASSERT_EQ(r.jumps.size(), static_cast<std::size_t>(s.hops_before + 2 + s.hops_after));
+  // Fuzzy hopping steers the TOF to the launch height at 0 m/s (Sec. 5.3), the jumps follow.
+  const JumpRecord& launch = r.jumps[s.hops_before - 1];
+  EXPECT_EQ(launch.role, JumpRole::kHop);
+  EXPECT_NEAR(launch.hop.height_m, 0.55, 0.01);
+  EXPECT_LT(std::abs(launch.hop.velocity_m_s), 0.05);
+  EXPECT_GT(Of(r, JumpRole::kPrimary).hop.height_m, 0.75);
+  // After the recovery, hopping again, ending inside the hopping range (0.54-0.62 m).
+  EXPECT_EQ(r.jumps.back().role, JumpRole::kHop);
+  EXPECT_GT(r.jumps.back().hop.height_m, 0.54);
+  EXPECT_LT(r.jumps.back().hop.height_m, 0.62);
+  // The same sequence twice is the same to the last bit (the issue asks ten times: the
+  // figures do that, docs/CONTROL.md §5).
+  const JumpRun again = Jump(true, JumpLaunch::kHopping);
+  ASSERT_EQ(again.jumps.size(), r.jumps.size());
+  for (std::size_t i = 0; i < r.jumps.size(); ++i) {
+    EXPECT_EQ(again.jumps[i].hop.height_m, r.jumps[i].hop.height_m) << "hop " << i + 1;
+    EXPECT_EQ(again.jumps[i].hop.velocity_m_s, r.jumps[i].hop.velocity_m_s) << "hop " << i + 1;
+  }
+}
+
+TEST(HighJump, AKneeDeepInItsHardStopEndsTheSequence) {
+  // The primary jump's knee goes about 0.09 rad into its flexion stop (the test above bounds
+  // it by 0.15): with the fault depth below that the sequence ends in the primary jump, after
+  // nothing was reported, with a message naming the joint and the limit.
+  const JumpRun r = Jump(true, JumpLaunch::kDrop, {"safety.joint_limit_fault_rad=0.05"});
+  EXPECT_EQ(r.run.end, RunResult::End::kControllerFault);
+  EXPECT_TRUE(r.jumps.empty());
+  EXPECT_NE(r.run.message.find("left knee"), std::string::npos) << r.run.message;
+  EXPECT_NE(r.run.message.find("safety.joint_limit_fault_rad 0.05"), std::string::npos)
+      << r.run.message;
+  EXPECT_NE(r.run.message.find("hop 1"), std::string::npos) << r.run.message;
+  // The shipped depth lets it through.
+  EXPECT_EQ(Jump(true).run.end, RunResult::End::kCompleted);
 }
 
 }  // namespace

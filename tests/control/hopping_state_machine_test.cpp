@@ -239,6 +239,42 @@ TEST_F(StateMachineTest, AFallIsAFault) {
   EXPECT_NE(tick.status.message.find("fall"), std::string::npos) << tick.status.message;
 }
 
+TEST_F(StateMachineTest, StandingTheFirstTickOnTheGroundIsTheTouchdown) {
+  // The ground launch starts with the feet down: no flight ends, so the detector reports no
+  // touchdown; the machine takes the first tick on the ground for it, and only that one
+  // (else HOLD would restart every tick and never reach THRUST).
+  StartAt(0.47, 0.0, {-0.35, 0.40});
+  obs_.torso.feet_on_ground = true;
+  Tick();
+  EXPECT_EQ(machine_.thigh_state(), HopState::kHold);
+  RunFor(0.055);
+  EXPECT_EQ(machine_.thigh_state(), HopState::kHold);
+  RunFor(0.010);  // past T_hd = 60 ms
+  EXPECT_EQ(machine_.thigh_state(), HopState::kThrust);
+  EXPECT_EQ(machine_.shank_state(), HopState::kThrust);
+}
+
+TEST_F(StateMachineTest, AJointDeepInItsHardStopIsAFault) {
+  const auto& lim = model_.parameters.joint_limits;
+  const double depth = params_.safety.joint_limit_fault_rad;
+  StartAt(0.58, 0.0, {-0.26, 0.26});
+  // The left knee just short of the fault depth beyond its extension stop: contact only.
+  obs_.sensors.joint_angle_rad[3] = lim.knee_max_rad + depth - 0.001;
+  EXPECT_EQ(Tick().status.state, ControlStatus::State::kRunning);
+  obs_.sensors.joint_angle_rad[3] = lim.knee_max_rad + depth + 0.001;
+  const HopTick knee = Tick();
+  EXPECT_EQ(knee.status.state, ControlStatus::State::kFault);
+  EXPECT_NE(knee.status.message.find("left knee"), std::string::npos) << knee.status.message;
+  EXPECT_NE(knee.status.message.find("safety.joint_limit_fault_rad"), std::string::npos)
+      << knee.status.message;
+  // The right hip below its lower stop, the same way.
+  StartAt(0.58, 0.0, {-0.26, 0.26});
+  obs_.sensors.joint_angle_rad[0] = lim.hip_min_rad - depth - 0.001;
+  const HopTick hip = Tick();
+  EXPECT_EQ(hip.status.state, ControlStatus::State::kFault);
+  EXPECT_NE(hip.status.message.find("right hip"), std::string::npos) << hip.status.message;
+}
+
 TEST_F(StateMachineTest, NoSetpointBeyondTheJointLimits) {
   StartAt(0.58, 0.0, {-0.26, 0.26});
   machine_.SetThrust({1000.0, 0.0});  // far beyond any hop: 7.9 rad at the link

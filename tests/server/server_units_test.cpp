@@ -229,6 +229,7 @@ TEST(SequenceKinds, EveryRegisteredKindMatchesItsProtoMessagesField_by_field) {
     for (const control::SpecField& field : spec->Fields()) {
       if (auto* d = std::get_if<double*>(&field.value)) **d = (value += 1.0);
       if (auto* t = std::get_if<std::string*>(&field.value)) **t = field.name;
+      if (auto* c = std::get_if<control::SpecChoice>(&field.value)) *c->value = c->allowed.back();
       if (auto* list = std::get_if<control::SpecList>(&field.value)) {
         // Two elements, their doubles changed too: lists survive the trip element by element.
         list->resize(2);
@@ -258,6 +259,8 @@ TEST(SequenceKinds, EveryRegisteredKindMatchesItsProtoMessagesField_by_field) {
         EXPECT_EQ(*std::get<int*>(got[i].value), **n) << want[i].name;
       } else if (auto* t = std::get_if<std::string*>(&want[i].value)) {
         EXPECT_EQ(*std::get<std::string*>(got[i].value), **t) << want[i].name;
+      } else if (auto* c = std::get_if<control::SpecChoice>(&want[i].value)) {
+        EXPECT_EQ(*std::get<control::SpecChoice>(got[i].value).value, *c->value) << want[i].name;
       } else {
         EXPECT_EQ(std::get<control::SpecList>(got[i].value).size(),
                   std::get<control::SpecList>(want[i].value).size())

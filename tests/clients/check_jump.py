@@ -1,0 +1,115 @@
+"""Checks of the jump command of kurmetctl (--local) and kurmet-sim, run by CTest
+(tests/clients/CMakeLists.txt). Only the standard library is needed.
+
+Usage: check_jump.py --bin DIR --configs DIR CHECK
+
+Checks:
+  json    kurmetctl --local jump --primary --recovery --json: every JumpResult field, one
+          step per hop with every JumpStep field, the launch as run; kurmet-sim jump the same
+          steps; the table names each role
+  params  --params FILE runs that file's values; a file with a NaN is an error naming the
+          key and its range (exit 2 from kurmet-sim, 1 from kurmetctl: the server refuses
+          it); a missing file and an unknown launch are usage errors (exit 2)
+  plot    --plot FILE.png writes a PNG (its signature, more than a few kB), from both programs
+"""
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+
+from check_support import require, run_check, run_command
+
+RESULT_FIELDS = {
+    "primary_height_m", "recovery_tof_height_m", "launch_height_m", "launch_velocity_m_s",
+    "peak_current_a", "smallest_hip_margin_rad", "smallest_knee_margin_rad",
+    "current_saturated", "joint_limit_contact", "shank_unsafe_at_liftoff", "steps"}
+STEP_FIELDS = {
+    "index", "role", "height_m", "velocity_m_s", "bottom_height_m", "thigh_thrust_motor_rad",
+    "shank_thrust_motor_rad", "peak_current_a", "current_saturated", "joint_limit_contact",
+    "shank_unsafe_at_liftoff", "hip_margin_at_bottom_rad", "knee_margin_at_bottom_rad",
+    "smallest_hip_margin_rad", "smallest_knee_margin_rad"}
+
+
+def jump(args, program, *extra, expect_code=0):
+    cmd = [os.path.join(args.bin, program)] + (["--local"] if program == "kurmetctl" else [])
+    return run_command(cmd + ["jump", *extra], expect_code)
+
+
+def params_with(args, old, new):
+    """The shipped jump parameters with one text replaced, written to a file."""
+    text = open(os.path.join(args.configs, "jump", "table-5-1.yaml")).read()
+    require(old in text, f"no '{old}' in the shipped jump parameters")
+    path = os.path.join(args.dir, "jump.yaml")
+    with open(path, "w") as f:
+        f.write(text.replace(old, new))
+    return path
+
+
+def check_json(args):
+    j = json.loads(jump(args, "kurmetctl", "--primary", "--recovery", "--json").stdout)
+    require(j["kind"] == "jump", f"kind {j['kind']}")
+    require(RESULT_FIELDS <= set(j), f"result fields missing: {sorted(RESULT_FIELDS - set(j))}")
+    require([s["role"] for s in j["steps"]] == ["primary", "recovery"],
+            f"roles {[s['role'] for s in j['steps']]}")
+    for i, s in enumerate(j["steps"]):
+        require(set(s) == STEP_FIELDS, f"step fields {sorted(set(s) ^ STEP_FIELDS)}")
+        require(s["index"] == i + 1, f"step {i + 1} has index {s['index']}")
+    require(j["primary_height_m"] == j["steps"][0]["height_m"], "primary_height_m")
+    require(j["recovery_tof_height_m"] == j["steps"][1]["height_m"], "recovery_tof_height_m")
+    require(j["spec"]["launch"] == "drop" and j["spec"]["primary"], f"spec {j['spec']}")
+    require("params_yaml" not in j["spec"], "the spec's documents are left out")
+    sim = json.loads(jump(args, "kurmet-sim", "--primary", "--recovery", "--json").stdout)
+    require(sim["steps"] == j["steps"], "kurmet-sim jump and kurmetctl --local jump differ")
+    table = jump(args, "kurmetctl", "--primary", "--recovery", "--from", "ground").stdout
+    for text in ("steps (3)", "crouch", "primary", "recovery", "primary height:"):
+        require(text in table, f"'{text}' missing from the table:\n{table}")
+
+
+def check_params(args):
+    # Table 5.1's recovery thrust comm 68 -> 60: the recovery jump alone thrusts 60 + 10.
+    f = params_with(args, "thrust_comm_motor_rad: 68.0", "thrust_comm_motor_rad: 60.0")
+    j = json.loads(jump(args, "kurmetctl", "--recovery", "--params", f, "--json").stdout)
+    require([s["role"] for s in j["steps"]] == ["recovery"], "the recovery alone")
+    require(j["steps"][0]["thigh_thrust_motor_rad"] == 70.0,
+            f"thigh thrust {j['steps'][0]['thigh_thrust_motor_rad']}, expected 60 + 10")
+    require(j["primary_height_m"] is None, "no primary jump: its height is null")
+    bad = params_with(args, "thrust_comm_motor_rad: 145.0", "thrust_comm_motor_rad: .nan")
+    for program, code in (("kurmetctl", 1), ("kurmet-sim", 2)):
+        p = jump(args, program, "--primary", "--params", bad, expect_code=code)
+        for text in ("params_yaml", "primary.thrust_comm_motor_rad", "[-200, 200]"):
+            require(text in p.stderr, f"{program}: '{text}' missing from: {p.stderr}")
+    p = jump(args, "kurmetctl", "--primary", "--params", os.path.join(args.dir, "none.yaml"),
+             expect_code=2)
+    require("--params: cannot read" in p.stderr, p.stderr)
+    p = jump(args, "kurmet-sim", "--primary", "--from", "sideways", expect_code=2)
+    require("sideways" in p.stderr and "ground" in p.stderr, p.stderr)
+    p = jump(args, "kurmet-sim", expect_code=2)
+    require("primary" in p.stderr and "recovery" in p.stderr, p.stderr)
+
+
+def check_plot(args):
+    for program in ("kurmetctl", "kurmet-sim"):
+        png = os.path.join(args.dir, program + ".png")
+        jump(args, program, "--primary", "--recovery", "--plot", png)
+        data = open(png, "rb").read()
+        require(data[:8] == b"\x89PNG\r\n\x1a\n", f"{program}: not a PNG")
+        require(len(data) > 4000, f"{program}: the PNG has only {len(data)} bytes")
+
+
+CHECKS = {"json": check_json, "params": check_params, "plot": check_plot}
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("--bin", required=True)
+    p.add_argument("--configs", required=True)
+    p.add_argument("check", choices=sorted(CHECKS))
+    args = p.parse_args()
+    args.dir = tempfile.mkdtemp(prefix="kurmet-jump-test-")
+    return run_check(CHECKS, args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
