@@ -1,8 +1,9 @@
 // kurmet-jump-figures: the figures of the high jump (docs/CONTROL.md §5) on the simulated
 // robot, printed as Markdown: the primary and recovery jumps of Table 5.1 from the drop
-// launch, and a sweep of Table 5.1's primary-jump values one at a time around their values.
+// launch and from each launch, the hopping launch's sequence ten times, and a sweep of
+// Table 5.1's primary-jump values one at a time around their values.
 //
-//   kurmet-jump-figures [--section table-5-1|launches|sweep]...
+//   kurmet-jump-figures [--section table-5-1|launches|repeat|sweep]...
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -109,8 +110,8 @@ std::string Fixed(double v, int digits = 3) {
   return text;
 }
 
-void Launches(const Setup& setup) {
-  std::printf("## The primary and recovery jumps from each launch\n\n");
+void Launches(const Setup& setup, const JumpParameters& jump, const char* file) {
+  std::printf("## The primary and recovery jumps from each launch, %s\n\n", file);
   std::printf(
       "| launch | hops | launch TOF (m, m/s) | primary TOF (m) | recovery TOF (m) | last TOF (m) | "
       "primary peak PD current (A) | primary knee margin at the bottom (rad) | smallest hip / "
@@ -118,7 +119,7 @@ void Launches(const Setup& setup) {
       "|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (control::JumpLaunch launch :
        {control::JumpLaunch::kDrop, control::JumpLaunch::kGround, control::JumpLaunch::kHopping}) {
-    const Jumped j = JumpOnce(setup, setup.jump, launch);
+    const Jumped j = JumpOnce(setup, jump, launch);
     const JumpRecord* p = Find(j, control::JumpRole::kPrimary);
     const JumpRecord* r = Find(j, control::JumpRole::kRecovery);
     double lowest = 1e9, hip = 1e9, knee = 1e9;
@@ -142,6 +143,39 @@ void Launches(const Setup& setup) {
                 p ? Fixed(p->at_bottom.knee_rad).c_str() : "-", Fixed(hip).c_str(),
                 Fixed(knee).c_str(), lowest,
                 j.completed ? "completed" : ("fault: " + j.message).c_str());
+  }
+  std::printf("\n");
+}
+
+// The hopping launch's whole sequence ten times: each the same to the last bit.
+void Repeat(const Setup& setup) {
+  constexpr int kRuns = 10;
+  std::printf("## From hopping, %d times in a row\n\n", kRuns);
+  const Jumped first = JumpOnce(setup, setup.jump, control::JumpLaunch::kHopping);
+  int completed = first.completed ? 1 : 0, identical = 1;
+  for (int i = 1; i < kRuns; ++i) {
+    const Jumped j = JumpOnce(setup, setup.jump, control::JumpLaunch::kHopping);
+    completed += j.completed ? 1 : 0;
+    bool same = j.jumps.size() == first.jumps.size();
+    for (std::size_t k = 0; same && k < j.jumps.size(); ++k) {
+      same = j.jumps[k].hop.height_m == first.jumps[k].hop.height_m &&
+             j.jumps[k].hop.velocity_m_s == first.jumps[k].hop.velocity_m_s &&
+             j.jumps[k].hop.tof_t_s == first.jumps[k].hop.tof_t_s;
+    }
+    identical += same ? 1 : 0;
+  }
+  std::printf(
+      "| runs | completed (no fall, no fault) | identical to the first, every hop's TOF "
+      "time, height and velocity |\n|---|---|---|\n| %d | %d | %d |\n\n",
+      kRuns, completed, identical);
+  std::printf(
+      "| hop | role | TOF height (m) | TOF velocity (m/s) | bottom (m) | peak PD current "
+      "(A) | smallest knee margin (rad) |\n|---|---|---|---|---|---|---|\n");
+  for (std::size_t k = 0; k < first.jumps.size(); ++k) {
+    const JumpRecord& r = first.jumps[k];
+    std::printf("| %zu | %s | %.3f | %+.3f | %.3f | %.0f | %.3f |\n", k + 1,
+                control::JumpRoleName(r.role), r.hop.height_m, r.hop.velocity_m_s,
+                r.hop.bottom_height_m, r.hop.peak_current_a, r.smallest.knee_rad);
   }
   std::printf("\n");
 }
@@ -202,11 +236,12 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--section") == 0 && i + 1 < argc) {
       sections.emplace_back(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: kurmet-jump-figures [--section table-5-1|launches|sweep]...\n");
+      std::fprintf(stderr,
+                   "usage: kurmet-jump-figures [--section table-5-1|launches|repeat|sweep]...\n");
       return 2;
     }
   }
-  if (sections.empty()) sections = {"table-5-1", "launches", "sweep"};
+  if (sections.empty()) sections = {"table-5-1", "launches", "repeat", "sweep"};
   Setup setup;
   setup.model = std::make_shared<const plant::PlantModel>(
       plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
@@ -219,7 +254,12 @@ int main(int argc, char** argv) {
     if (s == "table-5-1") {
       Table51(setup);
     } else if (s == "launches") {
-      Launches(setup);
+      Launches(setup, setup.jump, "configs/jump/table-5-1.yaml");
+      Launches(setup,
+               control::LoadJumpParameters(plant::FindConfigFile("jump/recovery-retuned.yaml")),
+               "configs/jump/recovery-retuned.yaml");
+    } else if (s == "repeat") {
+      Repeat(setup);
     } else if (s == "sweep") {
       Sweep(setup);
     } else {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "control/fuzzy/rulebase_file.hpp"
@@ -132,11 +133,12 @@ struct JumpRun {
 };
 
 JumpRun Jump(bool recovery, JumpLaunch launch = JumpLaunch::kDrop,
-             const std::vector<std::string>& hopping_overrides = {}) {
+             const std::vector<std::string>& hopping_overrides = {},
+             const std::filesystem::path& jump_file = DefaultJumpParametersPath()) {
   const auto model = NominalModel();
   const HoppingParameters hopping =
       LoadHoppingParameters(DefaultHoppingConfigPath(), hopping_overrides);
-  const JumpParameters j = LoadJumpParameters(DefaultJumpParametersPath());
+  const JumpParameters j = LoadJumpParameters(jump_file);
   const fuzzy::Rulebase rulebase =
       fuzzy::ReadRulebaseFile(plant::FindConfigFile(kShippedRulebaseFile));
   const fuzzy::Adaptation none(rulebase.centres());
@@ -252,6 +254,21 @@ TEST(HighJump, OutOfHoppingTheJumpsAndBackToHoppingAlwaysTheSame) {
     EXPECT_EQ(again.jumps[i].hop.height_m, r.jumps[i].hop.height_m) << "hop " << i + 1;
     EXPECT_EQ(again.jumps[i].hop.velocity_m_s, r.jumps[i].hop.velocity_m_s) << "hop " << i + 1;
   }
+}
+
+TEST(HighJump, TheRetunedRecoveryLandsInTheHoppingRangeClearOfTheJointLimits) {
+  // configs/jump/recovery-retuned.yaml: the hopping range 0.54-0.62 m for the TOF
+  // after the recovery, with no joint-limit contact in the recovery jump.
+  const JumpRun r =
+      Jump(true, JumpLaunch::kDrop, {}, plant::FindConfigFile("jump/recovery-retuned.yaml"));
+  ASSERT_EQ(r.run.end, RunResult::End::kCompleted) << r.run.message;
+  const JumpRecord& recovery = Of(r, JumpRole::kRecovery);
+  EXPECT_GT(recovery.hop.height_m, 0.54);
+  EXPECT_LT(recovery.hop.height_m, 0.62);
+  EXPECT_FALSE(recovery.hop.joint_limit_contact);
+  // The primary jump is Table 5.1's: as high as the shipped file's.
+  EXPECT_EQ(Of(r, JumpRole::kPrimary).hop.height_m,
+            Of(Jump(true), JumpRole::kPrimary).hop.height_m);
 }
 
 TEST(HighJump, AKneeDeepInItsHardStopEndsTheSequence) {
