@@ -37,12 +37,7 @@ std::optional<std::string> WriteHopPlot(const std::string& png_path, const v1::H
       " using 1:6 with linespoints pt 6 title 'reference', " + d +
       " using 1:7 with linespoints pt 7 title 'actual'\n"
       "unset multiplot\n";
-  try {
-    PlotPng(plot, png_path);
-  } catch (const PlotError& e) {
-    return std::string("--plot: ") + e.what();
-  }
-  return std::nullopt;
+  return PlotPngForOption(plot, png_path);
 }
 
 }  // namespace kurmet::clients

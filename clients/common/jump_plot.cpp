@@ -78,12 +78,7 @@ std::optional<std::string> WriteJumpPlot(const std::string& png_path,
       d + " using 1:7 with lines title 'thigh motor', " + d +
       " using 1:8 with lines title 'shank motor'\n"
       "unset multiplot\n";
-  try {
-    PlotPng(plot, png_path);
-  } catch (const PlotError& e) {
-    return std::string("--plot: ") + e.what();
-  }
-  return std::nullopt;
+  return PlotPngForOption(plot, png_path);
 }
 
 }  // namespace kurmet::clients

@@ -133,4 +133,14 @@ void PlotPng(const GnuplotPlot& plot, const std::filesystem::path& png_path) {
   std::filesystem::remove_all(dir, error);
 }
 
+std::optional<std::string> PlotPngForOption(const GnuplotPlot& plot,
+                                            const std::filesystem::path& png_path) {
+  try {
+    PlotPng(plot, png_path);
+  } catch (const PlotError& e) {
+    return std::string("--plot: ") + e.what();
+  }
+  return std::nullopt;
+}
+
 }  // namespace kurmet::clients

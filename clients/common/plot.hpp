@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,6 +35,10 @@ class PlotError : public std::runtime_error {
 /// that provides it), if it fails (with its messages; its files are then kept and named), or
 /// if it wrote no PNG; png_path is then untouched.
 void PlotPng(const GnuplotPlot& plot, const std::filesystem::path& png_path);
+
+/// PlotPng for a command's --plot option: its error as "--plot: ..." or nullopt.
+std::optional<std::string> PlotPngForOption(const GnuplotPlot& plot,
+                                            const std::filesystem::path& png_path);
 
 /// A gnuplot string literal of text (single quotes, '' for a quote).
 std::string GnuplotQuoted(const std::string& text);

@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "control/fuzzy/rulebase_file.hpp"
-#include "server/server_runtime.hpp"
 #include "tests/server/client_support.hpp"
+#include "tests/server/in_process_server.hpp"
 
 namespace kurmet::testing {
 namespace {
@@ -36,17 +36,7 @@ v1::RunSequenceRequest HopRequest(const std::vector<std::array<double, 3>>& segm
   return request;
 }
 
-class HopSequence : public ::testing::Test {
- protected:
-  static server::ServerOptions Options() {
-    server::ServerOptions options;
-    options.listen_address.clear();
-    return options;
-  }
-  server::ServerRuntime runtime_{Options()};
-  std::unique_ptr<v1::RobotService::Stub> robot_ =
-      v1::RobotService::NewStub(runtime_.InProcessChannel());
-};
+class HopSequence : public InProcessServerTest {};
 
 TEST_F(HopSequence, StreamsOneRecordPerHopThenTheResult) {
   v1::RunSequenceRequest request =
@@ -93,16 +83,7 @@ TEST_F(HopSequence, InvalidSpecsNameTheFieldAndItsRange) {
   cases.push_back(
       {HopRequest({{1, 0.58, 0.0}}, "{\"format\": "), {"spec.hop.rulebase_json", "JSON"}});
   cases.push_back({HopRequest({}, rulebase), {"spec.hop.segments"}});
-  for (const Case& c : cases) {
-    const SequenceCall call = CallSequence(*robot_, c.request);
-    EXPECT_EQ(call.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT)
-        << call.status.error_message();
-    for (const std::string& text : c.expected) {
-      EXPECT_NE(call.status.error_message().find(text), std::string::npos)
-          << "'" << text << "' missing from: " << call.status.error_message();
-    }
-    EXPECT_FALSE(call.has_result);
-  }
+  for (const Case& c : cases) ExpectRefused(c.request, c.expected);
 }
 
 TEST_F(HopSequence, AControllerFaultStillReportsTheHopsMade) {

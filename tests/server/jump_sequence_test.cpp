@@ -11,8 +11,8 @@
 #include <sstream>
 
 #include "control/jump/jump_parameters.hpp"
-#include "server/server_runtime.hpp"
 #include "tests/server/client_support.hpp"
+#include "tests/server/in_process_server.hpp"
 
 namespace kurmet::testing {
 namespace {
@@ -37,17 +37,7 @@ std::string ShippedParamsWith(const std::string& from, const std::string& to) {
   return yaml.replace(at, from.size(), to);
 }
 
-class JumpSequence : public ::testing::Test {
- protected:
-  static server::ServerOptions Options() {
-    server::ServerOptions options;
-    options.listen_address.clear();
-    return options;
-  }
-  server::ServerRuntime runtime_{Options()};
-  std::unique_ptr<v1::RobotService::Stub> robot_ =
-      v1::RobotService::NewStub(runtime_.InProcessChannel());
-};
+class JumpSequence : public InProcessServerTest {};
 
 TEST_F(JumpSequence, StreamsOneStepPerHopThenTheResult) {
   const SequenceCall call = CallSequence(*robot_, JumpRequest("drop", true, true));
@@ -123,16 +113,7 @@ TEST_F(JumpSequence, InvalidSpecsNameTheFieldAndItsRange) {
               {"spec.jump.hopping_height_m", "0.7", "[0.54, 0.62]"}};
   height.request.mutable_spec()->mutable_jump()->set_hopping_height_m(0.7);
   cases.push_back(height);
-  for (const Case& c : cases) {
-    const SequenceCall call = CallSequence(*robot_, c.request);
-    EXPECT_EQ(call.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT)
-        << call.status.error_message();
-    for (const std::string& text : c.expected) {
-      EXPECT_NE(call.status.error_message().find(text), std::string::npos)
-          << "'" << text << "' missing from: " << call.status.error_message();
-    }
-    EXPECT_FALSE(call.has_result);
-  }
+  for (const Case& c : cases) ExpectRefused(c.request, c.expected);
 }
 
 TEST_F(JumpSequence, AKneeDeepInItsHardStopEndsTheCallAsAControllerFault) {
