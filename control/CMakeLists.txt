@@ -19,6 +19,7 @@ add_library(kurmet_control
   hopping/hop_profile.cpp
   hopping/hopping_parameters.cpp
   hopping/hopping_state_machine.cpp
+  hopping/motor_current_monitor.cpp
   hopping/rulebase_training.cpp
   hopping/test_hop.cpp
   jump/high_jump.cpp

@@ -145,6 +145,8 @@ std::vector<ResultField> HopRecordFields(const HopRecord& r) {
           {"bottom_height_m", r.bottom_height_m},
           {"peak_current_a", r.peak_current_a},
           {"current_saturated", r.current_saturated},
+          {"current_folded_back", r.current_folded_back},
+          {"supply_limited", r.supply_limited},
           {"joint_limit_contact", r.joint_limit_contact},
           {"shank_unsafe_at_liftoff", r.shank_unsafe_at_liftoff},
           {"steady", r.steady}};

@@ -138,6 +138,8 @@ std::vector<ResultField> JumpStepFields(int index, const JumpRecord& r) {
           {"shank_thrust_motor_rad", r.hop.thrust.shank_motor_rad},
           {"peak_current_a", r.hop.peak_current_a},
           {"current_saturated", r.hop.current_saturated},
+          {"current_folded_back", r.hop.current_folded_back},
+          {"supply_limited", r.hop.supply_limited},
           {"joint_limit_contact", r.hop.joint_limit_contact},
           {"shank_unsafe_at_liftoff", r.hop.shank_unsafe_at_liftoff},
           {"hip_margin_at_bottom_rad", r.at_bottom.hip_rad},
@@ -179,7 +181,8 @@ std::vector<ResultField> JumpSequenceController::Result() const {
   double peak_current = 0;
   constexpr double kNoMargin = std::numeric_limits<double>::infinity();
   double hip = kNoMargin, knee = kNoMargin;
-  bool saturated = false, contact = false, shank_unsafe = false, first_jump = true;
+  bool saturated = false, folded_back = false, supply = false, contact = false;
+  bool shank_unsafe = false, first_jump = true;
   ResultRecords steps;
   for (std::size_t i = 0; i < records.size(); ++i) {
     const JumpRecord& r = records[i];
@@ -195,16 +198,19 @@ std::vector<ResultField> JumpSequenceController::Result() const {
     hip = std::min(hip, r.smallest.hip_rad);
     knee = std::min(knee, r.smallest.knee_rad);
     saturated = saturated || r.hop.current_saturated;
+    folded_back = folded_back || r.hop.current_folded_back;
+    supply = supply || r.hop.supply_limited;
     contact = contact || r.hop.joint_limit_contact;
     shank_unsafe = shank_unsafe || r.hop.shank_unsafe_at_liftoff;
   }
   if (first_jump) launch_height = launch_velocity = kNotMade;  // no jump was made
   if (hip == kNoMargin) hip = knee = kNotMade;
-  return {{"primary_height_m", primary},      {"recovery_tof_height_m", recovery},
-          {"launch_height_m", launch_height}, {"launch_velocity_m_s", launch_velocity},
-          {"peak_current_a", peak_current},   {"smallest_hip_margin_rad", hip},
-          {"smallest_knee_margin_rad", knee}, {"current_saturated", saturated},
-          {"joint_limit_contact", contact},   {"shank_unsafe_at_liftoff", shank_unsafe},
+  return {{"primary_height_m", primary},        {"recovery_tof_height_m", recovery},
+          {"launch_height_m", launch_height},   {"launch_velocity_m_s", launch_velocity},
+          {"peak_current_a", peak_current},     {"smallest_hip_margin_rad", hip},
+          {"smallest_knee_margin_rad", knee},   {"current_saturated", saturated},
+          {"current_folded_back", folded_back}, {"supply_limited", supply},
+          {"joint_limit_contact", contact},     {"shank_unsafe_at_liftoff", shank_unsafe},
           {"steps", std::move(steps)}};
 }
 

@@ -75,6 +75,8 @@ void FuzzyHopPlanner::CompleteHop(const HopOutcome& hop) {
   record.bottom_height_m = hop.bottom_height_m;
   record.peak_current_a = hop.peak_current_a;
   record.current_saturated = hop.current_saturated;
+  record.current_folded_back = hop.current_folded_back;
+  record.supply_limited = hop.supply_limited;
   record.joint_limit_contact = hop.joint_limit_contact;
   record.shank_unsafe_at_liftoff = hop.shank_unsafe_at_liftoff;
   hops_.push_back(record);

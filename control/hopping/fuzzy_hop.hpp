@@ -30,6 +30,8 @@ struct HopRecord {
   double bottom_height_m = 0;
   double peak_current_a = 0;
   bool current_saturated = false;
+  bool current_folded_back = false;
+  bool supply_limited = false;
   bool joint_limit_contact = false;
   bool shank_unsafe_at_liftoff = false;
   // Steady (Table 4.2): the desired value unchanged for this hop and the three before it,

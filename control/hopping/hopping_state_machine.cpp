@@ -40,7 +40,7 @@ const char* HopStateName(HopState state) {
 HoppingStateMachine::HoppingStateMachine(const StateMachineParameters& parameters,
                                          const HopSafetyParameters& safety,
                                          const plant::PlantModel& model)
-    : initial_(parameters), p_(parameters), safety_(safety), model_(model) {}
+    : initial_(parameters), p_(parameters), safety_(safety), model_(model), currents_(model) {}
 
 double HoppingStateMachine::VirtualLegAngle(double height_m, double velocity_m_s) const {
   const VirtualLegHeuristic& h = p_.virtual_leg;
@@ -63,7 +63,7 @@ void HoppingStateMachine::Start(const plant::MotorCommand& holding, double contr
   for (int a = 0; a < plant::kNumMotors; ++a) {
     motor_[a] = CubicSpline::Hold(holding.motor_setpoint_rad[a]);
   }
-  previous_setpoint_rad_ = holding.motor_setpoint_rad;
+  currents_.Start(holding);
   state_ = {HopState::kDrop, HopState::kDrop};
   state_start_s_ = {0.0, 0.0};
   max_deflection_rad_ = {0.0, 0.0};
@@ -147,18 +147,11 @@ void HoppingStateMachine::Enter(int joint, HopState state, double t_s, const Obs
 
 void HoppingStateMachine::TrackSafety(const Observation& o, const plant::MotorCommand& command) {
   const plant::PlantParameters& pp = model_.parameters;
-  // The Galil's PD current command over the tick that ended (the host knows its gains).
-  for (int a = 0; a < plant::kNumMotors; ++a) {
-    const double error = previous_setpoint_rad_[a] - o.sensors.motor_angle_rad[a];
-    double rate_error = 0;
-    if (has_previous_) {
-      rate_error = -(o.sensors.motor_angle_rad[a] - previous_motor_rad_[a]) / period_s_;
-    }
-    const double current = std::abs(pp.position_loop.proportional_gain_a_rad * error +
-                                    pp.position_loop.derivative_gain_a_s_rad * rate_error);
-    hop_.peak_current_a = std::max(hop_.peak_current_a, current);
-    if (current >= pp.amplifier.peak_current_a) hop_.current_saturated = true;
-  }
+  const MotorCurrents currents = currents_.Update(o.sensors.motor_angle_rad, command, period_s_);
+  hop_.peak_current_a = std::max(hop_.peak_current_a, currents.peak_command_a);
+  hop_.current_saturated = hop_.current_saturated || currents.saturated;
+  hop_.current_folded_back = hop_.current_folded_back || currents.folded_back;
+  hop_.supply_limited = hop_.supply_limited || currents.supply_limited;
   hop_.bottom_height_m = std::min(hop_.bottom_height_m, o.torso.height_m);
   const auto& lim = pp.joint_limits;
   const double m = safety_.joint_limit_margin_rad;
@@ -170,8 +163,6 @@ void HoppingStateMachine::TrackSafety(const Observation& o, const plant::MotorCo
       hop_.joint_limit_contact = true;
     }
   }
-  previous_motor_rad_ = o.sensors.motor_angle_rad;
-  previous_setpoint_rad_ = command.motor_setpoint_rad;
   has_previous_ = true;
 }
 

@@ -15,6 +15,7 @@
 #include "control/controller.hpp"
 #include "control/cubic_spline.hpp"
 #include "control/hopping/hopping_parameters.hpp"
+#include "control/hopping/motor_current_monitor.hpp"
 #include "plant/plant_model.hpp"
 
 namespace kurmet::control {
@@ -36,11 +37,17 @@ struct HopOutcome {
   double velocity_m_s = 0;  // mean horizontal torso velocity from lift-off to that TOF
   double touchdown_t_s = 0;
   double liftoff_t_s = 0;
-  HopThrust thrust;                  // what the hop used
-  double virtual_leg_rad = 0;        // its touchdown virtual leg angle
-  double bottom_height_m = 0;        // the lowest torso height of the stance (bottom of flight)
-  double peak_current_a = 0;         // of the PD's current command, the largest over the motors
-  bool current_saturated = false;    // the PD asked for the amplifier's peak or more
+  HopThrust thrust;                // what the hop used
+  double virtual_leg_rad = 0;      // its touchdown virtual leg angle
+  double bottom_height_m = 0;      // the lowest torso height of the stance (bottom of flight)
+  double peak_current_a = 0;       // of the PD's current command, the largest over the motors
+  bool current_saturated = false;  // the PD asked for the amplifier's peak or more
+  // An amplifier had used up its time at the peak (Table A.8's I^2 t, as the host estimates
+  // it from the PD's current): it gives only its continuous current until it cools.
+  bool current_folded_back = false;
+  // A leg's two motor currents (the PD's, as the amplifiers deliver them) summed beyond what
+  // its supply is sure to give at any speed (Table A.9: power over voltage).
+  bool supply_limited = false;
   bool joint_limit_contact = false;  // a joint came within the margin of a Table A.6 limit
   // At lift-off the shank motor was not back on the safe side of the knee singularity
   // (Fig. 3.6): the shank motor's link-side position at or behind the thigh motor's.
@@ -118,8 +125,7 @@ class HoppingStateMachine {
   int flight_velocity_ticks_ = 0;
   bool has_previous_ = false;
   double previous_yaw_rad_ = 0;
-  std::array<double, plant::kNumMotors> previous_motor_rad_{};
-  std::array<double, plant::kNumMotors> previous_setpoint_rad_{};
+  MotorCurrentMonitor currents_;
 };
 
 }  // namespace kurmet::control

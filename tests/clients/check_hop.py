@@ -26,7 +26,8 @@ RECORD_FIELDS = {
     "reference_velocity_m_s", "height_m", "velocity_m_s", "height_error_m",
     "velocity_error_m_s", "thrust_comm_motor_rad", "thrust_diff_motor_rad",
     "thigh_thrust_motor_rad", "shank_thrust_motor_rad", "bottom_height_m", "peak_current_a",
-    "current_saturated", "joint_limit_contact", "shank_unsafe_at_liftoff", "steady"}
+    "current_saturated", "joint_limit_contact", "shank_unsafe_at_liftoff", "steady",
+    "current_folded_back", "supply_limited"}
 SUMMARY_FIELDS = {
     "hops", "steady_hops", "steady_max_height_error_m", "steady_max_velocity_error_m_s",
     "transition_max_height_error_m", "transition_max_velocity_error_m_s"}

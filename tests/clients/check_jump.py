@@ -24,12 +24,14 @@ from check_support import require, run_check, run_command
 RESULT_FIELDS = {
     "primary_height_m", "recovery_tof_height_m", "launch_height_m", "launch_velocity_m_s",
     "peak_current_a", "smallest_hip_margin_rad", "smallest_knee_margin_rad",
-    "current_saturated", "joint_limit_contact", "shank_unsafe_at_liftoff", "steps"}
+    "current_saturated", "joint_limit_contact", "shank_unsafe_at_liftoff", "steps",
+    "current_folded_back", "supply_limited"}
 STEP_FIELDS = {
     "index", "role", "height_m", "velocity_m_s", "bottom_height_m", "thigh_thrust_motor_rad",
     "shank_thrust_motor_rad", "peak_current_a", "current_saturated", "joint_limit_contact",
     "shank_unsafe_at_liftoff", "hip_margin_at_bottom_rad", "knee_margin_at_bottom_rad",
-    "smallest_hip_margin_rad", "smallest_knee_margin_rad"}
+    "smallest_hip_margin_rad", "smallest_knee_margin_rad", "current_folded_back",
+    "supply_limited"}
 
 
 def jump(args, program, *extra, expect_code=0):
