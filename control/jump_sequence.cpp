@@ -1,8 +1,10 @@
 #include "control/jump_sequence.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
 #include <limits>
+#include <optional>
 
 #include "control/hop_sequence.hpp"
 #include "plant/plant_config.hpp"
@@ -14,6 +16,8 @@ constexpr double kNotMade = std::numeric_limits<double>::quiet_NaN();
 // Before Prepare has loaded the hopping configuration, the shipped per-hop bound.
 constexpr double kDefaultMaxHopTime_s = HopSafetyParameters{}.max_hop_time_s;
 constexpr int kMaxHopsAround = 100;  // fuzzy hops before or after the jumps
+constexpr char kNotRunnable[] =
+    "the jump spec was not prepared, or Check found problems in it: nothing to run";
 
 std::vector<std::string> LaunchWords() {
   return {JumpLaunchName(JumpLaunch::kDrop), JumpLaunchName(JumpLaunch::kGround),
@@ -150,7 +154,7 @@ std::vector<ResultField> JumpStepFields(int index, const JumpRecord& r) {
 
 JumpSequenceController::JumpSequenceController(const JumpSpec& spec) {
   const auto& p = spec.prepared;
-  if (!p || !p->model || !p->problems.empty()) return;
+  if (!p || !p->model || !p->problems.empty() || !ParseJumpLaunch(spec.launch)) return;
   const HighJumpSettings settings = spec.Settings();
   if (JumpPlan(settings).empty()) return;
   jump_ = std::make_unique<HighJumpController>(p->hopping, p->jump, *p->model, settings,
@@ -158,18 +162,19 @@ JumpSequenceController::JumpSequenceController(const JumpSpec& spec) {
 }
 
 plant::StartPose JumpSequenceController::start_pose() const {
-  if (!jump_) throw std::logic_error("the jump spec was not prepared");
+  if (!jump_) throw std::logic_error(kNotRunnable);
   return jump_->start_pose();
 }
 
 void JumpSequenceController::Start(const plant::MotorCommand& holding, double control_period_s) {
-  if (!jump_) throw std::logic_error("the jump spec was not prepared");
+  if (!jump_) throw std::logic_error(kNotRunnable);
   steps_taken_ = 0;
   held_height_m_ = jump_->start_pose().torso_height_m;
   jump_->Start(holding, control_period_s);
 }
 
 ControlStatus JumpSequenceController::Update(const Observation& o, plant::MotorCommand* command) {
+  if (!jump_) return ControlStatus::Fault(kNotRunnable);
   return jump_->Update(o, command);
 }
 
@@ -177,34 +182,43 @@ std::vector<ResultField> JumpSequenceController::Result() const {
   static const std::vector<JumpRecord> kNone;
   const std::vector<JumpRecord>& records = jump_ ? jump_->records() : kNone;
   double primary = kNotMade, recovery = kNotMade;
-  double launch_height = held_height_m_, launch_velocity = 0;
-  double peak_current = 0;
-  constexpr double kNoMargin = std::numeric_limits<double>::infinity();
-  double hip = kNoMargin, knee = kNoMargin;
+  double launch_height = kNotMade, launch_velocity = kNotMade;
+  double peak_current = kNotMade, hip = kNotMade, knee = kNotMade;
   bool saturated = false, folded_back = false, supply = false, contact = false;
-  bool shank_unsafe = false, first_jump = true;
-  ResultRecords steps;
-  for (std::size_t i = 0; i < records.size(); ++i) {
-    const JumpRecord& r = records[i];
-    steps.rows.push_back(JumpStepFields(static_cast<int>(i) + 1, r));
-    if (!IsJump(r.role)) continue;
-    if (first_jump && i > 0) {
-      launch_height = records[i - 1].hop.height_m;
-      launch_velocity = records[i - 1].hop.velocity_m_s;
-    }
-    first_jump = false;
-    (r.role == JumpRole::kPrimary ? primary : recovery) = r.hop.height_m;
-    peak_current = std::max(peak_current, r.hop.peak_current_a);
-    hip = std::min(hip, r.smallest.hip_rad);
-    knee = std::min(knee, r.smallest.knee_rad);
+  bool shank_unsafe = false;
+  // The summary over the jumps: those made, and one a fault cut short (its margins and flags
+  // so far: often the reason for the fault).
+  const auto summarise = [&](const JumpRecord& r) {
+    peak_current = std::isnan(peak_current) ? r.hop.peak_current_a
+                                            : std::max(peak_current, r.hop.peak_current_a);
+    hip = std::isnan(hip) ? r.smallest.hip_rad : std::min(hip, r.smallest.hip_rad);
+    knee = std::isnan(knee) ? r.smallest.knee_rad : std::min(knee, r.smallest.knee_rad);
     saturated = saturated || r.hop.current_saturated;
     folded_back = folded_back || r.hop.current_folded_back;
     supply = supply || r.hop.supply_limited;
     contact = contact || r.hop.joint_limit_contact;
     shank_unsafe = shank_unsafe || r.hop.shank_unsafe_at_liftoff;
+  };
+  // The TOF the first jump started from: the hop before it, or the held start.
+  const auto launched_from = [&](std::size_t i) {
+    if (!std::isnan(launch_height)) return;
+    launch_height = i > 0 ? records[i - 1].hop.height_m : held_height_m_;
+    launch_velocity = i > 0 ? records[i - 1].hop.velocity_m_s : 0.0;
+  };
+  ResultRecords steps;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const JumpRecord& r = records[i];
+    steps.rows.push_back(JumpStepFields(static_cast<int>(i) + 1, r));
+    if (!IsJump(r.role)) continue;
+    launched_from(i);
+    (r.role == JumpRole::kPrimary ? primary : recovery) = r.hop.height_m;
+    summarise(r);
   }
-  if (first_jump) launch_height = launch_velocity = kNotMade;  // no jump was made
-  if (hip == kNoMargin) hip = knee = kNotMade;
+  if (const std::optional<JumpRecord> cut = jump_ ? jump_->under_way() : std::nullopt;
+      cut && IsJump(cut->role) && std::isfinite(cut->smallest.knee_rad)) {
+    launched_from(records.size());
+    summarise(*cut);
+  }
   return {{"primary_height_m", primary},        {"recovery_tof_height_m", recovery},
           {"launch_height_m", launch_height},   {"launch_velocity_m_s", launch_velocity},
           {"peak_current_a", peak_current},     {"smallest_hip_margin_rad", hip},

@@ -65,8 +65,9 @@ class JumpSequenceController final : public SequenceController {
   void Start(const plant::MotorCommand& holding, double control_period_s) override;
   ControlStatus Update(const Observation& observation, plant::MotorCommand* command) override;
   /// primary_height_m and recovery_tof_height_m (NaN: not made), the TOF the first jump
-  /// started from, the jumps' largest current and smallest margins, the safety flags of
-  /// any jump, and every step.
+  /// started from, the jumps' largest current and smallest margins (NaN: no jump), the
+  /// safety flags of any jump (a jump a fault cut short counts, as far as it came), and
+  /// every step.
   std::vector<ResultField> Result() const override;
   std::vector<std::vector<ResultField>> TakeSteps() override;
   std::vector<ResultField> StepFields() const override { return JumpStepFields(0, {}); }

@@ -90,6 +90,8 @@ class HoppingStateMachine {
   HopState thigh_state() const { return state_[kThigh]; }
   HopState shank_state() const { return state_[kShank]; }
   int hops_completed() const { return hops_completed_; }
+  /// The hop under way, as far as it has come (its flags and peak current so far).
+  const HopOutcome& hop_under_way() const { return hop_; }
 
  private:
   static constexpr int kThigh = 0;

@@ -89,12 +89,15 @@ const char* JumpRoleName(JumpRole role) {
 std::vector<JumpRole> JumpPlan(const HighJumpSettings& s) {
   std::vector<JumpRole> plan;
   if (s.launch == JumpLaunch::kGround) plan.push_back(JumpRole::kCrouch);
-  if (s.launch == JumpLaunch::kHopping) plan.insert(plan.end(), s.hops_before, JumpRole::kHop);
+  const auto count = [](int hops) { return static_cast<std::size_t>(std::max(0, hops)); };
+  if (s.launch == JumpLaunch::kHopping) {
+    plan.insert(plan.end(), count(s.hops_before), JumpRole::kHop);
+  }
   if (s.primary) plan.push_back(JumpRole::kPrimary);
   if (s.recovery) plan.push_back(JumpRole::kRecovery);
   // Back to hopping only after a recovery: the primary jump's TOF lies above the rulebase.
   if (s.launch == JumpLaunch::kHopping && s.recovery) {
-    plan.insert(plan.end(), s.hops_after, JumpRole::kHop);
+    plan.insert(plan.end(), count(s.hops_after), JumpRole::kHop);
   }
   if (!s.primary && !s.recovery) plan.clear();
   return plan;
@@ -120,6 +123,14 @@ HighJumpController::HighJumpController(const HoppingParameters& hopping, const J
   }
 }
 
+std::optional<JumpRecord> HighJumpController::under_way() const {
+  if (records_.size() >= plan_.size()) return std::nullopt;
+  JumpRecord r = current_;
+  r.role = plan_[records_.size()];
+  r.hop = machine_.hop_under_way();
+  return r;
+}
+
 const std::vector<HopRecord>& HighJumpController::fuzzy_hops() const {
   static const std::vector<HopRecord> kNone;
   return planner_ ? planner_->hops() : kNone;
@@ -140,15 +151,15 @@ HopThrust HighJumpController::ThrustOf(JumpRole role, double height_m, double ve
 }
 
 plant::StartPose HighJumpController::start_pose() const {
+  // The first hop's touchdown pose at a motionless start (a zero virtual leg angle), from its
+  // own values: after a run the machine holds the last hop's.
+  const ThighShank& d = RoleParameters(hopping_, jump_, plan_.front()).touchdown_deflection_rad;
   switch (settings_.launch) {
-    case JumpLaunch::kDrop: {
-      const ThighShank pose = machine_.TouchdownPose(0.0);  // from the vertical
-      return plant::StartPose{jump_.launch_height_m, pose.thigh, pose.shank, 0.0};
-    }
+    case JumpLaunch::kDrop:
+      return plant::StartPose{jump_.launch_height_m, -d.thigh, d.shank, 0.0};
     case JumpLaunch::kGround: {
       // The crouch pose with the lowest foot point on the ground: the torso's height moves
       // the feet by as much (to within the boom's arc), so a few corrections converge.
-      const ThighShank& d = jump_.crouch.touchdown_deflection_rad;
       plant::StartPose pose{jump_.launch_height_m, -d.thigh, d.shank, 0.0};
       constexpr double kOnTheGround_m = 1e-9;
       for (int i = 0; i < 10; ++i) {
@@ -161,9 +172,7 @@ plant::StartPose HighJumpController::start_pose() const {
     case JumpLaunch::kHopping:
       break;
   }
-  const double h = settings_.hopping_height_m;
-  const ThighShank pose = machine_.TouchdownPose(machine_.VirtualLegAngle(h, 0));
-  return plant::StartPose{h, pose.thigh, pose.shank, 0.0};
+  return plant::StartPose{settings_.hopping_height_m, -d.thigh, d.shank, 0.0};
 }
 
 void HighJumpController::Start(const plant::MotorCommand& holding, double control_period_s) {

@@ -83,6 +83,9 @@ class HighJumpController final : public Controller {
 
   /// Every hop made, in order, each with its role.
   const std::vector<JumpRecord>& records() const { return records_; }
+  /// The hop under way, as far as it has come (its role, margins and flags so far), while
+  /// the plan is not done: what a fault cut short.
+  std::optional<JumpRecord> under_way() const;
   /// The fuzzy hops' own records (the hopping launch; empty otherwise).
   const std::vector<HopRecord>& fuzzy_hops() const;
 

@@ -203,6 +203,29 @@ TEST(HighJump, FromTheDropThePrimaryJumpRisesAndTheRecoveryBringsTheRobotDown) {
   }
 }
 
+TEST(HighJump, OneControllerRunTwiceStartsAndJumpsTheSameEachTime) {
+  // After a run the state machine holds the recovery's values (0.25 / 0.25 rad); the next
+  // run must start in the primary's pose (0.35 / 0.40 rad from the vertical) and jump alike.
+  const auto model = NominalModel();
+  const HoppingParameters hopping = LoadHoppingParameters(DefaultHoppingConfigPath());
+  const JumpParameters j = LoadJumpParameters(DefaultJumpParametersPath());
+  HighJumpSettings settings;
+  settings.recovery = true;
+  HighJumpController controller(hopping, j, *model, settings);
+  std::vector<double> heights;
+  for (int run = 0; run < 2; ++run) {
+    const plant::StartPose start = controller.start_pose();
+    EXPECT_EQ(start.thigh_rad, -0.35) << "run " << run + 1;
+    EXPECT_EQ(start.shank_rad, 0.40) << "run " << run + 1;
+    plant::SimulatedRobot robot(model, plant::NamedIntegrator("default"));
+    ASSERT_EQ(RunController(robot, *model, controller).end, RunResult::End::kCompleted);
+    ASSERT_EQ(controller.records().size(), 2u);
+    heights.push_back(controller.records()[0].hop.height_m);
+  }
+  EXPECT_EQ(heights[0], heights[1]);
+  EXPECT_FALSE(controller.under_way()) << "nothing is under way after the plan is done";
+}
+
 TEST(HighJump, WithoutRecoveryTheSequenceEndsAtThePrimaryTof) {
   const JumpRun alone = Jump(false);
   ASSERT_EQ(alone.run.end, RunResult::End::kCompleted) << alone.run.message;
@@ -242,6 +265,12 @@ TEST(HighJump, OutOfHoppingTheJumpsAndBackToHoppingAlwaysTheSame) {
   EXPECT_NEAR(launch.hop.height_m, 0.55, 0.01);
   EXPECT_LT(std::abs(launch.hop.velocity_m_s), 0.05);
   EXPECT_GT(Of(r, JumpRole::kPrimary).hop.height_m, 0.75);
+  // The primary jump is the hop after the launch TOF, with Table 5.1's thrust (Eq. 3.1-3.2:
+  // 145 + 5, 145 - 5), and the fuzzy hop before it had its own.
+  EXPECT_EQ(r.jumps[s.hops_before].role, JumpRole::kPrimary);
+  EXPECT_EQ(r.jumps[s.hops_before].hop.thrust.thigh_motor_rad, 150.0);
+  EXPECT_EQ(r.jumps[s.hops_before].hop.thrust.shank_motor_rad, 140.0);
+  EXPECT_NE(launch.hop.thrust.thigh_motor_rad, 150.0);
   // After the recovery, hopping again, ending inside the hopping range (0.54-0.62 m).
   EXPECT_EQ(r.jumps.back().role, JumpRole::kHop);
   EXPECT_GT(r.jumps.back().hop.height_m, 0.54);

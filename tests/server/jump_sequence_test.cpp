@@ -128,8 +128,14 @@ TEST_F(JumpSequence, AKneeDeepInItsHardStopEndsTheCallAsAControllerFault) {
   EXPECT_NE(call.status.error_message().find("left knee"), std::string::npos)
       << call.status.error_message();
   ASSERT_TRUE(call.has_result) << "what was reached is reported before the fault";
-  EXPECT_EQ(call.result.jump().steps_size(), 0);
-  EXPECT_TRUE(std::isnan(call.result.jump().primary_height_m()));
+  const v1::JumpResult& r = call.result.jump();
+  EXPECT_EQ(r.steps_size(), 0);
+  EXPECT_TRUE(std::isnan(r.primary_height_m()));
+  // The primary jump the fault cut short counts as far as it came: its knee beyond the
+  // fault depth, contact, launched from the 0.80 m held start.
+  EXPECT_LT(r.smallest_knee_margin_rad(), -0.2);
+  EXPECT_TRUE(r.joint_limit_contact());
+  EXPECT_EQ(r.launch_height_m(), 0.80);
   // The robot is idle again with the fault recorded; a new sequence may run.
   const v1::RobotStatus status = GetStatus(*robot_);
   EXPECT_EQ(status.motion_state(), v1::MOTION_STATE_IDLE);
