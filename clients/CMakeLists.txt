@@ -4,9 +4,10 @@
 # the output of a sequence, the hop files and plot, rulebase training, PNG plots by gnuplot.
 add_library(kurmet_clients_common common/plant_options.cpp common/plot.cpp
             common/sequence_options.cpp common/sequence_output.cpp common/hop_files.cpp
-            common/hop_plot.cpp common/jump_plot.cpp common/rulebase_train.cpp)
+            common/hop_plot.cpp common/jump_plot.cpp common/rulebase_train.cpp
+            common/tune_jump.cpp)
 target_include_directories(kurmet_clients_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(kurmet_clients_common PUBLIC kurmet_server kurmet_control kurmet_proto
+target_link_libraries(kurmet_clients_common PUBLIC kurmet_server kurmet_tuner kurmet_control kurmet_proto
                       CLI11::CLI11 PRIVATE kurmet_warnings nlohmann_json::nlohmann_json)
 
 add_executable(kurmet-sim kurmet_sim/main.cpp kurmet_sim/bench.cpp)

@@ -3,6 +3,7 @@
 include(GoogleTest)
 add_subdirectory(plant)
 add_subdirectory(control)
+add_subdirectory(tuner)
 add_subdirectory(server)
 add_subdirectory(clients)
 add_subdirectory(install)

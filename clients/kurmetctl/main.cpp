@@ -22,6 +22,7 @@
 #include "clients/common/plant_options.hpp"
 #include "clients/common/rulebase_train.hpp"
 #include "clients/common/sequence_options.hpp"
+#include "clients/common/tune_jump.hpp"
 #include "clients/kurmetctl/commands.hpp"
 #include "clients/kurmetctl/rulebase_commands.hpp"
 #include "plant/config_location.hpp"
@@ -103,6 +104,17 @@ int main(int argc, char** argv) {
   ctl::RulebaseCommands rulebase;
   ctl::AddRulebaseCommands(*rulebase_cmd, rulebase);
 
+  // Tuning (in process, no server yet): jump tuning over Table 5.1's values.
+  CLI::App* tune_cmd = app.add_subcommand(
+      "tune", "Optimise state-machine parameters in simulation (NLopt); no server needed");
+  tune_cmd->require_subcommand(1);
+  clients::TuneJumpOptions tune_jump;
+  CLI::App* tune_jump_cmd = tune_cmd->add_subcommand(
+      "jump",
+      "The highest safe primary jump over Table 5.1's primary and recovery values, from the "
+      "drop launch on the --plant model");
+  clients::AddTuneJumpOptions(*tune_jump_cmd, tune_jump);
+
   ctl::TelemetryCommandOptions telemetry;
   CLI::App* telemetry_cmd = app.add_subcommand(
       "telemetry", "Stream samples of the robot while anything runs, as CSV, until Ctrl-C");
@@ -140,6 +152,10 @@ int main(int argc, char** argv) {
   if (train_cmd->parsed()) {
     train.json = global.json;
     return clients::RunTrain("kurmetctl rulebase train", train, local_plant);
+  }
+  if (tune_jump_cmd->parsed()) {
+    tune_jump.json = global.json;
+    return clients::RunTuneJump("kurmetctl tune jump", tune_jump, local_plant);
   }
 
   // Ctrl-C cancels the call in flight (a sequence then ends with the motors holding).

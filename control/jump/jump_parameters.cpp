@@ -1,5 +1,9 @@
 #include "control/jump/jump_parameters.hpp"
 
+#include <iomanip>
+#include <sstream>
+#include <utility>
+
 #include "control/fuzzy/rulebase.hpp"
 #include "plant/config_location.hpp"
 #include "plant/plant_config.hpp"
@@ -72,6 +76,29 @@ JumpParameters ParseJumpParameters(const std::string& yaml_text, const std::stri
     throw plant::ConfigError(std::move(problems), "jump parameters");
   }
   return params;
+}
+
+std::string JumpParametersToYaml(const JumpParameters& p, const std::string& header) {
+  std::ostringstream out;
+  out << std::setprecision(17);
+  std::istringstream lines(header);
+  for (std::string line; std::getline(lines, line);) out << "# " << line << "\n";
+  out << "launch_height_m: " << p.launch_height_m << "\n";
+  for (const auto& [name, phase] :
+       {std::pair<const char*, const JumpPhaseParameters*>{"crouch", &p.crouch},
+        {"primary", &p.primary},
+        {"recovery", &p.recovery}}) {
+    out << name << ":\n"
+        << "  touchdown_deflection_rad: {thigh: " << phase->touchdown_deflection_rad.thigh
+        << ", shank: " << phase->touchdown_deflection_rad.shank << "}\n"
+        << "  hold_time_s: {thigh: " << phase->hold_time_s.thigh
+        << ", shank: " << phase->hold_time_s.shank << "}\n"
+        << "  thrust_time_s: " << phase->thrust_time_s << "\n"
+        << "  pre_liftoff_time_s: " << phase->pre_liftoff_time_s << "\n"
+        << "  thrust_comm_motor_rad: " << phase->thrust_comm_motor_rad << "\n"
+        << "  thrust_diff_motor_rad: " << phase->thrust_diff_motor_rad << "\n";
+  }
+  return out.str();
 }
 
 JumpParameters LoadJumpParameters(const std::filesystem::path& path) {

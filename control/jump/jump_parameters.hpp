@@ -48,6 +48,10 @@ HopThrust JumpThrust(const JumpPhaseParameters& phase);
 JumpParameters ParseJumpParameters(const std::string& yaml_text, const std::string& source_name);
 JumpParameters LoadJumpParameters(const std::filesystem::path& path);
 
+/// The parameters as a YAML document in the format ParseJumpParameters reads (every value
+/// written exactly: it parses back to the same numbers); header: comment lines put first.
+std::string JumpParametersToYaml(const JumpParameters& parameters, const std::string& header = {});
+
 /// configs/jump/table-5-1.yaml in the configs directory.
 std::filesystem::path DefaultJumpParametersPath(const std::filesystem::path& config_dir_flag = {});
 

@@ -66,7 +66,7 @@ foreach(check json adaptation plot)
 endforeach()
 
 set(jump_check ${CMAKE_CURRENT_SOURCE_DIR}/check_jump.py)
-foreach(check json params plot)
+foreach(check json params plot tune)
   add_test(NAME clients.jump.${check}
            COMMAND ${KURMET_SYSTEM_PYTHON3} ${jump_check} --bin $<TARGET_FILE_DIR:kurmetctl>
                    --configs ${PROJECT_SOURCE_DIR}/configs ${check}

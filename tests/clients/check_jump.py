@@ -11,6 +11,9 @@ Checks:
           key and its range (exit 2 from kurmet-sim, 1 from kurmetctl: the server refuses
           it); a missing file and an unknown launch are usage errors (exit 2)
   plot    --plot FILE.png writes a PNG (its signature, more than a few kB), from both programs
+  tune    kurmetctl tune jump from the shipped safe file keeps it safe and no lower; the file it
+          writes, run by `jump --params`, jumps as high as the tune reported; a run that finds
+          nothing safe writes nothing (exit 1); an unknown algorithm is a usage error
 """
 
 import argparse
@@ -100,7 +103,29 @@ def check_plot(args):
         require(len(data) > 4000, f"{program}: the PNG has only {len(data)} bytes")
 
 
-CHECKS = {"json": check_json, "params": check_params, "plot": check_plot}
+def check_tune(args):
+    ctl = os.path.join(args.bin, "kurmetctl")
+    safe = os.path.join(args.configs, "jump", "tuned-nominal.yaml")
+    out = os.path.join(args.dir, "tuned.yaml")
+    t = json.loads(run_command([ctl, "--json", "tune", "jump", "--params", safe,
+                                "--max-evals", "30", "--out", out]).stdout)
+    require(t["constraints_ok"], f"not safe: {t}")
+    require(t["primary_height_m"] >= t["baseline_primary_height_m"], f"lower: {t}")
+    require(t["out"] == out and os.path.exists(out), "the tuned file was not written")
+    j = json.loads(jump(args, "kurmetctl", "--primary", "--recovery", "--params", out,
+                        "--json").stdout)
+    require(j["primary_height_m"] == t["primary_height_m"],
+            f"jump --params ran {j['primary_height_m']}, the tune said {t['primary_height_m']}")
+    require(not j["joint_limit_contact"] and not j["shank_unsafe_at_liftoff"], f"unsafe: {j}")
+    require(0.54 < j["recovery_tof_height_m"] < 0.62, f"recovery TOF {j['recovery_tof_height_m']}")
+    none = os.path.join(args.dir, "none.yaml")
+    p = run_command([ctl, "tune", "jump", "--max-evals", "3", "--out", none], expect_code=1)
+    require("nothing written" in p.stdout and not os.path.exists(none), p.stdout)
+    p = run_command([ctl, "tune", "jump", "--algorithm", "magic", "--out", none], expect_code=2)
+    require("magic" in p.stderr, p.stderr)
+
+
+CHECKS = {"json": check_json, "params": check_params, "plot": check_plot, "tune": check_tune}
 
 
 def main():

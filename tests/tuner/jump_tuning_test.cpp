@@ -1,0 +1,81 @@
+// Jump tuning's problem: the baseline (Table 5.1) evaluated as the thesis' figures and
+// docs/CONTROL.md §5 report it, its constraints as they stand there, a failed simulation a
+// failed evaluation, and the jump file a tuning writes read back to the same values.
+#include "tuner/jump_tuning.hpp"
+
+#include <gtest/gtest.h>
+
+#include "plant/config_location.hpp"
+#include "plant/plant_config.hpp"
+#include "tuner/optimiser.hpp"
+
+namespace kurmet::tuner {
+namespace {
+
+JumpTuningSettings Nominal() {
+  JumpTuningSettings s;
+  s.model = std::make_shared<const plant::PlantModel>(
+      plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
+  s.integrator = plant::NamedIntegrator("default");
+  s.hopping = control::LoadHoppingParameters(control::DefaultHoppingConfigPath());
+  s.baseline = control::LoadJumpParameters(control::DefaultJumpParametersPath());
+  return s;
+}
+
+TEST(JumpTuning, TheBaselineIsTable51AsTheFiguresGiveIt) {
+  const JumpTuningProblem problem(Nominal());
+  ASSERT_EQ(problem.parameter_names().size(), 16u);
+  EXPECT_EQ(problem.parameter_names()[6], "primary.thrust_comm_motor_rad");
+  const std::vector<double> x = problem.start();
+  EXPECT_EQ(x[6], 145.0);  // Table 5.1's primary comm
+  EXPECT_EQ(x[8], 0.25);   // its recovery thigh deflection
+  const Evaluation e = problem.Evaluate(x, 1);
+  ASSERT_TRUE(e.ok) << e.failure;
+  // Sec. 5.2: above the 0.75 m of the robot; the knee in its stop (violated, docs §5: about
+  // 0.1 rad in), the recovery's TOF above the hopping range (0.687 m > 0.62 m).
+  EXPECT_LT(e.objective, -0.75);
+  EXPECT_GT(e.constraints[0], 0.05);
+  EXPECT_LT(e.constraints[1], 0);  // the shank is safe at both lift-offs
+  EXPECT_GT(e.constraints[4], 0.03);
+  // Deterministic: the seed does not matter.
+  EXPECT_EQ(problem.Evaluate(x, 2).objective, e.objective);
+}
+
+TEST(JumpTuning, TheShippedTunedJumpIsSafeAndAboveTheIssuesAim) {
+  // configs/jump/tuned-nominal.yaml: every constraint satisfied, and the primary jump above
+  // the issue's aim of 0.80 m (the thesis hand-tuned 0.75 m on the robot).
+  JumpTuningSettings s = Nominal();
+  s.baseline = control::LoadJumpParameters(plant::FindConfigFile("jump/tuned-nominal.yaml"));
+  const JumpTuningProblem problem(s);
+  const Evaluation e = problem.Evaluate(problem.start(), 1);
+  ASSERT_TRUE(e.ok) << e.failure;
+  EXPECT_LE(Violation(e), 0.0);
+  EXPECT_LT(e.objective, -0.80);
+}
+
+TEST(JumpTuning, ADropIntoTheStopIsAFailedEvaluation) {
+  JumpTuningSettings s = Nominal();
+  s.baseline.launch_height_m = 0.80;  // the knee 0.2 rad into its stop: a controller fault
+  const JumpTuningProblem problem(s);
+  const Evaluation e = problem.Evaluate(problem.start(), 1);
+  EXPECT_FALSE(e.ok);
+  EXPECT_NE(e.failure.find("joint limit"), std::string::npos) << e.failure;
+  EXPECT_EQ(Violation(e), std::numeric_limits<double>::infinity());
+}
+
+TEST(JumpTuning, TheFileATuningWritesReadsBackTheSame) {
+  const JumpTuningProblem problem(Nominal());
+  std::vector<double> x = problem.start();
+  x[6] = 151.123456789012345;
+  x[13] = 0.0712345678901234;
+  const control::JumpParameters j = problem.ParametersAt(x);
+  const control::JumpParameters back = control::ParseJumpParameters(
+      control::JumpParametersToYaml(j, "tuned\nfor a test"), "tuned.yaml");
+  EXPECT_EQ(back.primary.thrust_comm_motor_rad, x[6]);
+  EXPECT_EQ(back.recovery.pre_liftoff_time_s, x[13]);
+  EXPECT_EQ(back.crouch.thrust_comm_motor_rad, j.crouch.thrust_comm_motor_rad);
+  EXPECT_EQ(back.launch_height_m, j.launch_height_m);
+}
+
+}  // namespace
+}  // namespace kurmet::tuner

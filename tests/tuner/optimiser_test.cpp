@@ -1,0 +1,95 @@
+// The optimiser interface against a problem solved by hand: minimise (x - 2)^2 + (y - 1)^2
+// subject to x + y <= 2. The unconstrained minimum (2, 1) violates it; on the line x + y = 2
+// the gradient (2(x - 2), 2(y - 1)) is parallel to (1, 1) where x - 2 = y - 1: (1.5, 0.5),
+// objective 0.5. Evaluations beyond x = 2.5 fail, as a diverging simulation would.
+#include "tuner/optimiser.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace kurmet::tuner {
+namespace {
+
+class HandSolved final : public Problem {
+ public:
+  std::vector<std::string> parameter_names() const override { return {"x", "y"}; }
+  std::vector<double> lower() const override { return {-3, -3}; }
+  std::vector<double> upper() const override { return {3, 3}; }
+  std::vector<double> start() const override { return {0, 0}; }
+  std::vector<std::string> constraint_names() const override { return {"x + y - 2"}; }
+  Evaluation Evaluate(const std::vector<double>& v, std::uint64_t) const override {
+    Evaluation e;
+    if (v[0] > 2.5) {
+      e.failure = "diverged";
+      return e;
+    }
+    e.ok = true;
+    e.objective = (v[0] - 2) * (v[0] - 2) + (v[1] - 1) * (v[1] - 1);
+    e.constraints = {v[0] + v[1] - 2};
+    return e;
+  }
+};
+
+TEST(Optimiser, CobylaFindsTheConstrainedMinimumByHand) {
+  OptimiserSettings s;
+  s.algorithm = "cobyla";
+  s.max_evaluations = 400;
+  const OptimiseResult r = Optimise(HandSolved{}, s);
+  ASSERT_TRUE(r.feasible);
+  EXPECT_NEAR(r.best.x[0], 1.5, 1e-3);
+  EXPECT_NEAR(r.best.x[1], 0.5, 1e-3);
+  EXPECT_NEAR(r.best.evaluation.objective, 0.5, 1e-3);
+  EXPECT_EQ(r.evaluations, static_cast<int>(r.history.size()));
+  EXPECT_LE(r.evaluations, 400);
+}
+
+TEST(Optimiser, PenalisedAlgorithmsComeCloseAndNeverPickAFailedEvaluation) {
+  for (const char* algorithm : {"bobyqa", "neldermead"}) {
+    SCOPED_TRACE(algorithm);
+    OptimiserSettings s;
+    s.algorithm = algorithm;
+    s.max_evaluations = 800;
+    const OptimiseResult r = Optimise(HandSolved{}, s);
+    ASSERT_TRUE(r.best.evaluation.ok);
+    // The penalty leaves the optimum a little outside the line (by about 1 / (2 x 1e4)).
+    EXPECT_NEAR(r.best.x[0] + r.best.x[1], 2.0, 1e-3);
+    EXPECT_NEAR(r.best.x[0], 1.5, 2e-2);
+    EXPECT_NEAR(r.best.evaluation.objective, 0.5, 2e-2);
+  }
+}
+
+TEST(Optimiser, AGlobalSearchIsReproducibleForItsSeed) {
+  OptimiserSettings s;
+  s.algorithm = "isres";
+  s.max_evaluations = 300;
+  s.seed = 7;
+  const OptimiseResult a = Optimise(HandSolved{}, s);
+  const OptimiseResult b = Optimise(HandSolved{}, s);
+  ASSERT_EQ(a.history.size(), b.history.size());
+  for (std::size_t i = 0; i < a.history.size(); ++i) {
+    ASSERT_EQ(a.history[i].x, b.history[i].x) << "evaluation " << i + 1;
+    ASSERT_EQ(a.history[i].seed, b.history[i].seed);
+  }
+  // Each evaluation's seed is derived from the run's and its index: all different.
+  EXPECT_NE(a.history[0].seed, a.history[1].seed);
+  EXPECT_EQ(a.history[4].seed, EvaluationSeed(7, 5));
+  s.seed = 8;
+  EXPECT_NE(Optimise(HandSolved{}, s).history[1].x, a.history[1].x);
+}
+
+TEST(Optimiser, AnUnknownAlgorithmIsAnErrorNamingTheChoices) {
+  OptimiserSettings s;
+  s.algorithm = "gradient-free-magic";
+  try {
+    Optimise(HandSolved{}, s);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("algorithm: gradient-free-magic"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("cobyla"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace kurmet::tuner

@@ -1,0 +1,38 @@
+// An optimisation problem of the tuner: a pure function of a parameter vector and a seed,
+// minimised within box bounds subject to inequality constraints (each satisfied when <= 0).
+// A simulation that diverges or faults is a failed evaluation (ok false, its reason), never
+// an exception out of Evaluate.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace kurmet::tuner {
+
+struct Evaluation {
+  bool ok = false;                  // the evaluation ran to its end
+  std::string failure;              // why not
+  double objective = 0;             // minimised
+  std::vector<double> constraints;  // one per constraint name, each satisfied when <= 0
+  // What the problem measured besides (the jump's heights, ...), by name, for the report.
+  std::vector<std::pair<std::string, double>> metrics;
+};
+
+class Problem {
+ public:
+  virtual ~Problem() = default;
+  virtual std::vector<std::string> parameter_names() const = 0;
+  virtual std::vector<double> lower() const = 0;
+  virtual std::vector<double> upper() const = 0;
+  /// Where a local search starts (the baseline).
+  virtual std::vector<double> start() const = 0;
+  virtual std::vector<std::string> constraint_names() const = 0;
+  /// The same x and seed give the same evaluation.
+  virtual Evaluation Evaluate(const std::vector<double>& x, std::uint64_t seed) const = 0;
+};
+
+/// The largest constraint value, 0 if all are satisfied (a failed evaluation: +infinity).
+double Violation(const Evaluation& e);
+
+}  // namespace kurmet::tuner
