@@ -91,8 +91,8 @@ std::vector<double> JumpTuningProblem::start() const {
 }
 
 std::vector<std::string> JumpTuningProblem::constraint_names() const {
-  return {"joint_margin_rad", "shank_unsafe_at_liftoff", "current_folded_back",
-          "recovery_tof_below_range_m", "recovery_tof_above_range_m"};
+  return {"joint_margin_rad",    "joint_limit_contact",        "shank_unsafe_at_liftoff",
+          "current_folded_back", "recovery_tof_below_range_m", "recovery_tof_above_range_m"};
 }
 
 JumpParameters JumpTuningProblem::ParametersAt(const std::vector<double>& x) const {
@@ -127,6 +127,8 @@ Evaluation JumpTuningProblem::Evaluate(const std::vector<double>& x, std::uint64
     e.objective = -p.hop.height_m;
     e.constraints = {
         settings_.hopping.safety.joint_limit_margin_rad - margin,
+        // Both legs (the margins are the left leg's): the state machine's own flag.
+        flag(p.hop.joint_limit_contact || r.hop.joint_limit_contact),
         flag(p.hop.shank_unsafe_at_liftoff || r.hop.shank_unsafe_at_liftoff),
         flag(p.hop.current_folded_back || r.hop.current_folded_back),
         settings_.min_recovery_tof_m - r.hop.height_m,

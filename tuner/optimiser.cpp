@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <stdexcept>
 
@@ -40,9 +41,11 @@ std::uint64_t Mix(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
-bool Better(const EvaluationRecord& a, const EvaluationRecord& b, double tolerance) {
+// Feasible: every constraint at or below 0, exactly (NLopt's own tolerance lets its iterates
+// sit just outside an active constraint; such a point is not reported as satisfying it).
+bool Better(const EvaluationRecord& a, const EvaluationRecord& b) {
   const double va = Violation(a.evaluation), vb = Violation(b.evaluation);
-  const bool fa = va <= tolerance, fb = vb <= tolerance;
+  const bool fa = va <= 0.0, fb = vb <= 0.0;
   if (fa != fb) return fa;
   if (fa) return a.evaluation.objective < b.evaluation.objective;
   return va < vb;
@@ -57,6 +60,23 @@ struct Run {
   // NLopt asks for the objective and then each constraint at the same x: one evaluation.
   std::vector<double> last_x;
   bool has_last = false;
+  // An exception from the problem or the progress callback: NLopt's C core must not see it,
+  // so it is kept, the search stopped, and it is thrown again once NLopt has returned.
+  std::exception_ptr error;
+  nlopt::opt* opt = nullptr;
+
+  // f(), or fallback after keeping what it threw.
+  template <class F>
+  double Guarded(F f, double fallback) {
+    if (error) return fallback;
+    try {
+      return f();
+    } catch (...) {
+      error = std::current_exception();
+      opt->force_stop();
+      return fallback;
+    }
+  }
 
   const Evaluation& At(const std::vector<double>& x) {
     if (has_last && x == last_x) return result.history.back().evaluation;
@@ -69,8 +89,14 @@ struct Run {
       r.evaluation.ok = false;
       r.evaluation.failure = "the problem returned the wrong number of constraints";
     }
+    bool finite = std::isfinite(r.evaluation.objective);
+    for (double c : r.evaluation.constraints) finite = finite && std::isfinite(c);
+    if (r.evaluation.ok && !finite) {
+      r.evaluation.ok = false;
+      r.evaluation.failure = "the objective or a constraint is not a finite number";
+    }
     result.history.push_back(r);
-    if (result.history.size() == 1 || Better(r, result.best, settings.constraint_tolerance)) {
+    if (result.history.size() == 1 || Better(r, result.best)) {
       result.best = r;
     }
     last_x = x;
@@ -113,6 +139,10 @@ OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& setting
     throw std::invalid_argument("algorithm: " + settings.algorithm + " is not one of NLopt's " +
                                 "cobyla, bobyqa, neldermead, isres, esch, crs2, direct");
   }
+  if (settings.max_evaluations < 1) {
+    throw std::invalid_argument("max_evaluations: " + std::to_string(settings.max_evaluations) +
+                                " is below 1");
+  }
   const std::vector<double> lo = problem.lower(), hi = problem.upper();
   std::vector<double> x = problem.start();
   const std::size_t n = x.size();
@@ -123,9 +153,12 @@ OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& setting
                                   " is outside its bounds");
     }
   }
-  Run run{problem, settings, *found, progress, {}, {}, false};
+  Run run{problem, settings, *found, progress, {}, {}, false, nullptr, nullptr};
   nlopt::opt opt(found->id, static_cast<unsigned>(n));
-  nlopt::srand(settings.seed);  // the global algorithms' own random numbers
+  run.opt = &opt;
+  // The global algorithms' own generator (NLopt's Mersenne twister) takes 32 bits: those of
+  // the mixed seed, so that seeds equal modulo 2^32 still search differently.
+  nlopt::srand(static_cast<unsigned long>(Mix(settings.seed) & 0xffffffffULL));
   opt.set_lower_bounds(lo);
   opt.set_upper_bounds(hi);
   opt.set_maxeval(settings.max_evaluations);
@@ -138,7 +171,9 @@ OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& setting
   }
   opt.set_min_objective(
       [](unsigned dimension, const double* px, double*, void* data) {
-        return static_cast<Run*>(data)->Objective(std::vector<double>(px, px + dimension));
+        Run& r = *static_cast<Run*>(data);
+        return r.Guarded([&] { return r.Objective(std::vector<double>(px, px + dimension)); },
+                         kFailedObjective);
       },
       &run);
   struct Constraint {
@@ -153,8 +188,12 @@ OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& setting
       opt.add_inequality_constraint(
           [](unsigned dimension, const double* px, double*, void* data) {
             const Constraint& c = *static_cast<const Constraint*>(data);
-            const Evaluation& e = c.run->At(std::vector<double>(px, px + dimension));
-            return e.ok ? e.constraints[c.k] : 1.0;
+            return c.run->Guarded(
+                [&] {
+                  const Evaluation& e = c.run->At(std::vector<double>(px, px + dimension));
+                  return e.ok ? e.constraints[c.k] : 1.0;
+                },
+                1.0);
           },
           &constraints.back(), settings.constraint_tolerance);
     }
@@ -170,11 +209,13 @@ OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& setting
   } catch (const nlopt::forced_stop&) {
     run.result.stop_reason = "stopped";
   } catch (const std::runtime_error& e) {
-    run.result.stop_reason = std::string("NLopt failed: ") + e.what();
+    if (!run.error) run.result.stop_reason = std::string("NLopt failed: ") + e.what();
+  } catch (const std::invalid_argument&) {
+    if (!run.error) throw;
   }
+  if (run.error) std::rethrow_exception(run.error);
   run.result.evaluations = static_cast<int>(run.result.history.size());
-  run.result.feasible = run.result.evaluations > 0 &&
-                        Violation(run.result.best.evaluation) <= settings.constraint_tolerance;
+  run.result.feasible = run.result.evaluations > 0 && Violation(run.result.best.evaluation) <= 0.0;
   return run.result;
 }
 

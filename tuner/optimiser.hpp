@@ -3,8 +3,10 @@
 // the others see a penalised objective, objective + kPenaltyWeight x (sum of the positive
 // constraint values)^2, and a failed evaluation as kFailedObjective. Evaluations run one at
 // a time in NLopt's order; each gets the seed (settings.seed, index) derives, so a run is
-// reproducible. The best evaluation is the feasible one of least objective, else the one of
-// least violation.
+// reproducible. The best evaluation is the feasible one (every constraint at or below 0,
+// exactly) of least objective, else the one of least violation. A non-finite objective or
+// constraint makes a failed evaluation; an exception from the problem or the progress
+// callback stops the search and comes out of Optimise.
 #pragma once
 
 #include <cstdint>
@@ -23,7 +25,7 @@ struct OptimiserSettings {
   std::uint64_t seed = 1;
   // A local algorithm's first steps: this fraction of each parameter's bound range.
   double initial_step_fraction = 0.1;
-  double constraint_tolerance = 1e-6;
+  double constraint_tolerance = 1e-6;  // NLopt's, for its iterates (not the report's)
 };
 
 struct EvaluationRecord {
@@ -49,7 +51,8 @@ std::uint64_t EvaluationSeed(std::uint64_t seed, int index);
 
 /// Runs the algorithm from problem.start() within its bounds. progress (optional) is called
 /// after each evaluation with it and the best so far. Throws std::invalid_argument for an
-/// unknown algorithm or a start outside the bounds.
+/// unknown algorithm, a start outside the bounds or no evaluation budget, before any
+/// evaluation; rethrows what an evaluation or progress threw.
 OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& settings,
                         const std::function<void(const EvaluationRecord& latest,
                                                  const EvaluationRecord& best)>& progress = {});

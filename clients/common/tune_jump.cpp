@@ -45,14 +45,16 @@ void AddTuneJumpOptions(CLI::App& command, TuneJumpOptions& o) {
 
 int RunTuneJump(const std::string& program, const TuneJumpOptions& o, const PlantOptions& plant) {
   tuner::JumpTuningSettings settings;
+  std::string baseline_path = o.params_path;
   try {
     settings.model = plant.Load();
     settings.integrator = plant::NamedIntegrator("default");
     settings.hopping =
         control::LoadHoppingParameters(control::DefaultHoppingConfigPath(plant.config_dir));
-    settings.baseline = control::LoadJumpParameters(
-        o.params_path.empty() ? control::DefaultJumpParametersPath(plant.config_dir)
-                              : std::filesystem::path(o.params_path));
+    if (baseline_path.empty()) {
+      baseline_path = control::DefaultJumpParametersPath(plant.config_dir).string();
+    }
+    settings.baseline = control::LoadJumpParameters(baseline_path);
   } catch (const std::exception& e) {
     std::cerr << program << ": " << e.what() << "\n";
     return kExitUsage;
@@ -80,9 +82,16 @@ int RunTuneJump(const std::string& program, const TuneJumpOptions& o, const Plan
           std::cerr.unsetf(std::ios::floatfield);
         });
     if (terminal) std::cerr << "\n";
-  } catch (const std::exception& e) {
+  } catch (const std::invalid_argument& e) {  // the settings, before any evaluation
     std::cerr << program << ": " << e.what() << "\n";
     return kExitUsage;
+  } catch (const std::exception& e) {  // an evaluation's own failure
+    std::cerr << program << ": " << e.what() << "\n";
+    return kExitError;
+  }
+  if (r.evaluations == 0) {
+    std::cerr << program << ": no evaluation ran (" << r.stop_reason << ")\n";
+    return kExitError;
   }
   const std::vector<std::string> names = problem.parameter_names();
   const std::vector<std::string> constraints = problem.constraint_names();

@@ -11,9 +11,10 @@ Checks:
           key and its range (exit 2 from kurmet-sim, 1 from kurmetctl: the server refuses
           it); a missing file and an unknown launch are usage errors (exit 2)
   plot    --plot FILE.png writes a PNG (its signature, more than a few kB), from both programs
-  tune    kurmetctl tune jump from the shipped safe file keeps it safe and no lower; the file it
-          writes, run by `jump --params`, jumps as high as the tune reported; a run that finds
-          nothing safe writes nothing (exit 1); an unknown algorithm is a usage error
+  tune    kurmetctl tune jump from a safe start below the shipped tuned jump (its primary comm
+          200 -> 180 motor rad) climbs at least 1 cm in 30 evaluations and stays safe; the file
+          it writes, run by `jump --params`, jumps as high as the tune reported; a run that
+          finds nothing safe writes nothing (exit 1); an unknown algorithm is a usage error
 """
 
 import argparse
@@ -105,12 +106,16 @@ def check_plot(args):
 
 def check_tune(args):
     ctl = os.path.join(args.bin, "kurmetctl")
-    safe = os.path.join(args.configs, "jump", "tuned-nominal.yaml")
+    tuned = open(os.path.join(args.configs, "jump", "tuned-nominal.yaml")).read()
+    require("thrust_comm_motor_rad: 200\n" in tuned, "the shipped tuned primary comm changed")
+    start = os.path.join(args.dir, "start.yaml")
+    with open(start, "w") as f:
+        f.write(tuned.replace("thrust_comm_motor_rad: 200\n", "thrust_comm_motor_rad: 180\n", 1))
     out = os.path.join(args.dir, "tuned.yaml")
-    t = json.loads(run_command([ctl, "--json", "tune", "jump", "--params", safe,
+    t = json.loads(run_command([ctl, "--json", "tune", "jump", "--params", start,
                                 "--max-evals", "30", "--out", out]).stdout)
     require(t["constraints_ok"], f"not safe: {t}")
-    require(t["primary_height_m"] >= t["baseline_primary_height_m"], f"lower: {t}")
+    require(t["primary_height_m"] >= t["baseline_primary_height_m"] + 0.01, f"no climb: {t}")
     require(t["out"] == out and os.path.exists(out), "the tuned file was not written")
     j = json.loads(jump(args, "kurmetctl", "--primary", "--recovery", "--params", out,
                         "--json").stdout)

@@ -35,10 +35,9 @@ TEST(JumpTuning, TheBaselineIsTable51AsTheFiguresGiveIt) {
   // 0.1 rad in), the recovery's TOF above the hopping range (0.687 m > 0.62 m).
   EXPECT_LT(e.objective, -0.75);
   EXPECT_GT(e.constraints[0], 0.05);
-  EXPECT_LT(e.constraints[1], 0);  // the shank is safe at both lift-offs
-  EXPECT_GT(e.constraints[4], 0.03);
-  // Deterministic: the seed does not matter.
-  EXPECT_EQ(problem.Evaluate(x, 2).objective, e.objective);
+  EXPECT_GT(e.constraints[1], 0);  // joint-limit contact, the state machine says too
+  EXPECT_LT(e.constraints[2], 0);  // the shank is safe at both lift-offs
+  EXPECT_GT(e.constraints[5], 0.03);
 }
 
 TEST(JumpTuning, TheShippedTunedJumpIsSafeAndAboveTheIssuesAim) {

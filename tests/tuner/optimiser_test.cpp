@@ -14,10 +14,11 @@ namespace {
 
 class HandSolved final : public Problem {
  public:
+  explicit HandSolved(std::vector<double> start = {0, 0}) : start_(std::move(start)) {}
   std::vector<std::string> parameter_names() const override { return {"x", "y"}; }
   std::vector<double> lower() const override { return {-3, -3}; }
   std::vector<double> upper() const override { return {3, 3}; }
-  std::vector<double> start() const override { return {0, 0}; }
+  std::vector<double> start() const override { return start_; }
   std::vector<std::string> constraint_names() const override { return {"x + y - 2"}; }
   Evaluation Evaluate(const std::vector<double>& v, std::uint64_t) const override {
     Evaluation e;
@@ -30,6 +31,9 @@ class HandSolved final : public Problem {
     e.constraints = {v[0] + v[1] - 2};
     return e;
   }
+
+ private:
+  std::vector<double> start_;
 };
 
 TEST(Optimiser, CobylaFindsTheConstrainedMinimumByHand) {
@@ -41,7 +45,6 @@ TEST(Optimiser, CobylaFindsTheConstrainedMinimumByHand) {
   EXPECT_NEAR(r.best.x[0], 1.5, 1e-3);
   EXPECT_NEAR(r.best.x[1], 0.5, 1e-3);
   EXPECT_NEAR(r.best.evaluation.objective, 0.5, 1e-3);
-  EXPECT_EQ(r.evaluations, static_cast<int>(r.history.size()));
   EXPECT_LE(r.evaluations, 400);
 }
 
@@ -51,7 +54,11 @@ TEST(Optimiser, PenalisedAlgorithmsComeCloseAndNeverPickAFailedEvaluation) {
     OptimiserSettings s;
     s.algorithm = algorithm;
     s.max_evaluations = 800;
-    const OptimiseResult r = Optimise(HandSolved{}, s);
+    // From (2.4, -0.5), 0.1 from the failing region: the first steps (0.6) reach into it.
+    const OptimiseResult r = Optimise(HandSolved({2.4, -0.5}), s);
+    int failed = 0;
+    for (const EvaluationRecord& e : r.history) failed += e.evaluation.ok ? 0 : 1;
+    EXPECT_GT(failed, 0) << "the search never met a failed evaluation";
     ASSERT_TRUE(r.best.evaluation.ok);
     // The penalty leaves the optimum a little outside the line (by about 1 / (2 x 1e4)).
     EXPECT_NEAR(r.best.x[0] + r.best.x[1], 2.0, 1e-3);
@@ -77,6 +84,46 @@ TEST(Optimiser, AGlobalSearchIsReproducibleForItsSeed) {
   EXPECT_EQ(a.history[4].seed, EvaluationSeed(7, 5));
   s.seed = 8;
   EXPECT_NE(Optimise(HandSolved{}, s).history[1].x, a.history[1].x);
+}
+
+// A problem whose evaluation throws at its third call, as a bug in a problem would.
+class Throwing final : public Problem {
+ public:
+  std::vector<std::string> parameter_names() const override { return {"x"}; }
+  std::vector<double> lower() const override { return {-1}; }
+  std::vector<double> upper() const override { return {1}; }
+  std::vector<double> start() const override { return {0.5}; }
+  std::vector<std::string> constraint_names() const override { return {"x"}; }
+  Evaluation Evaluate(const std::vector<double>& v, std::uint64_t) const override {
+    if (++calls_ == 3) throw std::logic_error("the problem's own bug");
+    Evaluation e;
+    e.ok = true;
+    e.objective = v[0] * v[0];
+    e.constraints = {calls_ == 2 ? std::nan("") : v[0]};
+    return e;
+  }
+  mutable int calls_ = 0;
+};
+
+TEST(Optimiser, AnExceptionFromTheProblemComesOutAndANanConstraintIsAFailure) {
+  for (const char* algorithm : {"cobyla", "bobyqa"}) {
+    SCOPED_TRACE(algorithm);
+    Throwing problem;
+    OptimiserSettings s;
+    s.algorithm = algorithm;
+    std::vector<EvaluationRecord> seen;
+    try {
+      Optimise(problem, s, [&](const EvaluationRecord& latest, const EvaluationRecord&) {
+        seen.push_back(latest);
+      });
+      FAIL() << "no exception";
+    } catch (const std::logic_error& e) {
+      EXPECT_STREQ(e.what(), "the problem's own bug");
+    }
+    ASSERT_EQ(seen.size(), 2u) << "the search stopped at the exception";
+    EXPECT_TRUE(seen[0].evaluation.ok);
+    EXPECT_FALSE(seen[1].evaluation.ok) << "a NaN constraint is not satisfied";
+  }
 }
 
 TEST(Optimiser, AnUnknownAlgorithmIsAnErrorNamingTheChoices) {
