@@ -18,17 +18,18 @@ struct Algorithm {
   const char* name;
   nlopt::algorithm id;
   bool native_constraints;
+  bool local;  // starts from problem.start() with steps of initial_step_fraction
 };
 
 const std::vector<Algorithm>& Table() {
   static const std::vector<Algorithm> table = {
-      {"cobyla", nlopt::LN_COBYLA, true},
-      {"bobyqa", nlopt::LN_BOBYQA, false},
-      {"neldermead", nlopt::LN_NELDERMEAD, false},
-      {"isres", nlopt::GN_ISRES, true},
-      {"esch", nlopt::GN_ESCH, false},
-      {"crs2", nlopt::GN_CRS2_LM, false},
-      {"direct", nlopt::GN_DIRECT_L, false},
+      {"cobyla", nlopt::LN_COBYLA, true, true},
+      {"bobyqa", nlopt::LN_BOBYQA, false, true},
+      {"neldermead", nlopt::LN_NELDERMEAD, false, true},
+      {"isres", nlopt::GN_ISRES, true, false},
+      {"esch", nlopt::GN_ESCH, false, false},
+      {"crs2", nlopt::GN_CRS2_LM, false, false},
+      {"direct", nlopt::GN_DIRECT_L, false, false},
   };
   return table;
 }
@@ -136,8 +137,10 @@ OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& setting
   const auto found = std::find_if(Table().begin(), Table().end(),
                                   [&](const Algorithm& a) { return settings.algorithm == a.name; });
   if (found == Table().end()) {
+    std::string names;
+    for (const std::string& name : Algorithms()) names += (names.empty() ? "" : ", ") + name;
     throw std::invalid_argument("algorithm: " + settings.algorithm + " is not one of NLopt's " +
-                                "cobyla, bobyqa, neldermead, isres, esch, crs2, direct");
+                                names);
   }
   if (settings.max_evaluations < 1) {
     throw std::invalid_argument("max_evaluations: " + std::to_string(settings.max_evaluations) +
@@ -163,10 +166,9 @@ OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& setting
   opt.set_upper_bounds(hi);
   opt.set_maxeval(settings.max_evaluations);
   if (settings.max_seconds > 0) opt.set_maxtime(settings.max_seconds);
-  std::vector<double> step(n);
-  for (std::size_t i = 0; i < n; ++i) step[i] = settings.initial_step_fraction * (hi[i] - lo[i]);
-  if (found->id != nlopt::GN_ISRES && found->id != nlopt::GN_ESCH &&
-      found->id != nlopt::GN_CRS2_LM && found->id != nlopt::GN_DIRECT_L) {
+  if (found->local) {
+    std::vector<double> step(n);
+    for (std::size_t i = 0; i < n; ++i) step[i] = settings.initial_step_fraction * (hi[i] - lo[i]);
     opt.set_initial_step(step);
   }
   opt.set_min_objective(

@@ -20,9 +20,10 @@ void AddJumpPlotOption(CLI::App& command, std::string& plot_path) {
       ->type_name("FILE.png");
 }
 
-std::optional<std::string> WriteJumpPlot(const std::string& png_path,
-                                         const std::vector<plant::PlantSample>& samples,
-                                         const v1::SequenceResult& result) {
+std::optional<std::string> SaveJumpPlot(const std::string& png_path,
+                                        const std::vector<plant::PlantSample>& samples,
+                                        const v1::SequenceResult& result,
+                                        std::vector<std::string>* notes) {
   if (samples.empty()) return "--plot: the run sent no trajectory samples to plot";
   std::ostringstream data;
   data << std::setprecision(8);
@@ -78,7 +79,9 @@ std::optional<std::string> WriteJumpPlot(const std::string& png_path,
       d + " using 1:7 with lines title 'thigh motor', " + d +
       " using 1:8 with lines title 'shank motor'\n"
       "unset multiplot\n";
-  return PlotPngForOption(plot, png_path);
+  if (auto error = PlotPngForOption(plot, png_path)) return error;
+  notes->push_back("plot written to " + png_path);
+  return std::nullopt;
 }
 
 }  // namespace kurmet::clients

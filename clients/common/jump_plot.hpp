@@ -23,10 +23,11 @@ bool IsJumpCommand(const SequenceCommand& command);
 void AddJumpPlotOption(CLI::App& command, std::string& plot_path);
 
 /// Writes the PNG at png_path from the run's samples and its result (its jump steps and TOF
-/// events); the
-/// error (no samples, gnuplot missing or failing) or nullopt.
-std::optional<std::string> WriteJumpPlot(const std::string& png_path,
-                                         const std::vector<plant::PlantSample>& samples,
-                                         const v1::SequenceResult& result);
+/// events), and a line saying so into *notes; the error (no samples, gnuplot missing or
+/// failing) or nullopt.
+std::optional<std::string> SaveJumpPlot(const std::string& png_path,
+                                        const std::vector<plant::PlantSample>& samples,
+                                        const v1::SequenceResult& result,
+                                        std::vector<std::string>* notes);
 
 }  // namespace kurmet::clients

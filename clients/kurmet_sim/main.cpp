@@ -85,8 +85,7 @@ int RunSequenceCommand(clients::SequenceCommand& c, const RunOptions& o) {
   std::vector<std::string> notes;
   if (clients::IsHopCommand(c)) file_error = clients::SaveHopFiles(o.hop, c, report.result, &notes);
   if (!o.jump_plot_path.empty()) {
-    file_error = clients::WriteJumpPlot(o.jump_plot_path, plotted, report.result);
-    if (!file_error) notes.push_back("plot written to " + o.jump_plot_path);
+    file_error = clients::SaveJumpPlot(o.jump_plot_path, plotted, report.result, &notes);
   }
   if (o.truth) {
     report.has_true_events = true;

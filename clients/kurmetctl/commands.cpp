@@ -240,8 +240,7 @@ int RunSequence(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptio
   std::vector<std::string> notes;
   if (hop && has_result) file_error = clients::SaveHopFiles(o.hop, c, report.result, &notes);
   if (plot && has_result) {
-    file_error = clients::WriteJumpPlot(o.jump_plot_path, plotted, report.result);
-    if (!file_error) notes.push_back("plot written to " + o.jump_plot_path);
+    file_error = clients::SaveJumpPlot(o.jump_plot_path, plotted, report.result, &notes);
   }
   if (file_error) std::cerr << "kurmetctl " << command << ": " << *file_error << "\n";
   for (const std::string& note : notes) std::cerr << note << "\n";

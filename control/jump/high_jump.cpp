@@ -131,11 +131,6 @@ std::optional<JumpRecord> HighJumpController::under_way() const {
   return r;
 }
 
-const std::vector<HopRecord>& HighJumpController::fuzzy_hops() const {
-  static const std::vector<HopRecord> kNone;
-  return planner_ ? planner_->hops() : kNone;
-}
-
 HopThrust HighJumpController::ThrustOf(JumpRole role, double height_m, double velocity_m_s) {
   switch (role) {
     case JumpRole::kHop:

@@ -86,8 +86,6 @@ class HighJumpController final : public Controller {
   /// The hop under way, as far as it has come (its role, margins and flags so far), while
   /// the plan is not done: what a fault cut short.
   std::optional<JumpRecord> under_way() const;
-  /// The fuzzy hops' own records (the hopping launch; empty otherwise).
-  const std::vector<HopRecord>& fuzzy_hops() const;
 
  private:
   /// The thrust of the hop of this role after a TOF of this height and velocity.
