@@ -4,8 +4,7 @@
 # the output of a sequence, the hop files and plot, rulebase training, PNG plots by gnuplot.
 add_library(kurmet_clients_common common/plant_options.cpp common/plot.cpp
             common/sequence_options.cpp common/sequence_output.cpp common/hop_files.cpp
-            common/hop_plot.cpp common/jump_plot.cpp common/rulebase_train.cpp
-            common/tune_jump.cpp)
+            common/hop_plot.cpp common/jump_plot.cpp common/rulebase_train.cpp)
 target_include_directories(kurmet_clients_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kurmet_clients_common PUBLIC kurmet_server kurmet_tuner kurmet_control kurmet_proto
                       CLI11::CLI11 PRIVATE kurmet_warnings nlohmann_json::nlohmann_json)
@@ -15,7 +14,7 @@ target_link_libraries(kurmet-sim PRIVATE kurmet_clients_common kurmet_warnings
                       nlohmann_json::nlohmann_json)
 
 # kurmetctl: the gRPC client of kurmetd; links the server library too, for --local.
-add_library(kurmet_ctl kurmetctl/client_errors.cpp kurmetctl/commands.cpp
+add_library(kurmet_ctl kurmetctl/client_errors.cpp kurmetctl/commands.cpp kurmetctl/job_commands.cpp
             kurmetctl/rulebase_commands.cpp kurmetctl/rulebase_curves.cpp
             kurmetctl/telemetry_csv.cpp)
 target_include_directories(kurmet_ctl PUBLIC ${PROJECT_SOURCE_DIR})

@@ -64,6 +64,7 @@ kurmet_protoc(google/rpc/error_info.proto ${CMAKE_CURRENT_SOURCE_DIR} MESSAGES)
 kurmet_protoc(google/longrunning/operations.proto ${googleapis_dir} GRPC)
 kurmet_protoc(grpc/health/v1/health.proto ${KURMET_GRPC_PROTO_DIR} GRPC)
 kurmet_protoc(kurmet/v1/robot_service.proto ${CMAKE_CURRENT_SOURCE_DIR} GRPC)
+kurmet_protoc(kurmet/v1/tuner_service.proto ${CMAKE_CURRENT_SOURCE_DIR} GRPC)
 
 # Generated code is not ours: no project warnings on it, and its headers are system headers
 # for the code that includes them.

@@ -1,5 +1,6 @@
 # server: kurmetd and the library behind it (also used in-process by kurmetctl --local and
-# the tests): the robot owner and its control thread, the services, the operation store.
+# the tests): the robot owner and its control thread, the services, the operation store,
+# the tuner's jobs.
 add_library(kurmet_server
   call_end.cpp
   operations.cpp
@@ -15,6 +16,8 @@ add_library(kurmet_server
   status_details.cpp
   telemetry_hub.cpp
   telemetry_proto.cpp
+  tuner_proto.cpp
+  tuner_service.cpp
 )
 target_include_directories(kurmet_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kurmet_server

@@ -46,8 +46,17 @@ int main(int argc, char** argv) {
                  "Integrator configuration for --robot sim (kurmet-sim bench --help lists them)")
       ->capture_default_str();
   app.add_option("--data-dir", options.data_dir,
-                 "Where operation records are kept (created if missing)")
+                 "Where operation records and the tuner's jobs (tuner.sqlite) are kept (created "
+                 "if missing)")
       ->capture_default_str();
+  app.add_option("--max-concurrent-jobs", options.max_concurrent_jobs,
+                 "Tuner jobs that run at once, each on its own thread")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  app.add_option("--max-queued-jobs", options.max_queued_jobs,
+                 "Tuner jobs that may wait; a submit beyond is refused (RESOURCE_EXHAUSTED)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 10000));
   app.add_flag("--realtime", options.realtime,
                "Pace the simulated robot to the wall clock (default: as fast as it goes)");
   app.add_option("--hold-s", options.hold_s,

@@ -4,6 +4,8 @@
 
 #include "server/request_log.hpp"
 #include "server/status_details.hpp"
+#include "server/tuner_proto.hpp"
+#include "server/tuner_service.hpp"
 
 namespace kurmet::server {
 namespace {
@@ -13,11 +15,15 @@ constexpr int kMaxPageSize = 1000;
 // operation as it is; AIP-151 callers loop).
 constexpr std::chrono::seconds kDefaultWait{60};
 
+constexpr std::size_t kNameShown = 64;
+
+// The name cut short: an unbounded name must not overflow the trailer.
 grpc::Status NotFound(const std::string& name) {
+  const std::string shown = name.size() <= kNameShown ? name : name.substr(0, kNameShown) + "...";
   return ToGrpcStatus(ServiceError{grpc::StatusCode::NOT_FOUND,
                                    reason::kOperationNotFound,
-                                   "no operation named '" + name + "'",
-                                   {{"operation", name}}});
+                                   "no operation named '" + shown + "'",
+                                   {{"operation", shown}}});
 }
 
 }  // namespace
@@ -36,7 +42,8 @@ grpc::Status OperationsServiceImpl::ListOperations(
                                                   " is outside the allowed range [0, " +
                                                   std::to_string(kMaxPageSize) + "]")));
   }
-  const auto all = operations_.List();
+  auto all = operations_.List();
+  for (const tuner::JobSnapshot& job : jobs_.List()) all.push_back(JobToOperation(job));
   std::size_t first = 0;
   if (!request->page_token().empty()) {
     try {
@@ -58,6 +65,12 @@ grpc::Status OperationsServiceImpl::GetOperation(
     grpc::ServerContext* context, const google::longrunning::GetOperationRequest* request,
     google::longrunning::Operation* response) {
   RequestLog log("GetOperation", context);
+  if (const auto number = tuner::JobManager::NumberOf(request->name())) {
+    const auto job = jobs_.Get(*number);
+    if (!job) return log.Done(NotFound(request->name()));
+    *response = JobToOperation(*job);
+    return log.Done(grpc::Status::OK, job->name);
+  }
   auto operation = operations_.Get(request->name());
   if (!operation) return log.Done(NotFound(request->name()));
   *response = *operation;
@@ -68,6 +81,14 @@ grpc::Status OperationsServiceImpl::DeleteOperation(
     grpc::ServerContext* context, const google::longrunning::DeleteOperationRequest* request,
     google::protobuf::Empty* /*response*/) {
   RequestLog log("DeleteOperation", context);
+  if (const auto number = tuner::JobManager::NumberOf(request->name())) {
+    if (!jobs_.Get(*number)) return log.Done(NotFound(request->name()));
+    return log.Done(ToGrpcStatus(
+        ServiceError{grpc::StatusCode::FAILED_PRECONDITION,
+                     reason::kOperationRunning,
+                     request->name() + " is a tuner job: jobs are kept with their evaluations",
+                     {{"operation", request->name()}}}));
+  }
   auto operation = operations_.Get(request->name());
   if (!operation) return log.Done(NotFound(request->name()));
   if (!operation->done()) {
@@ -85,6 +106,11 @@ grpc::Status OperationsServiceImpl::CancelOperation(
     grpc::ServerContext* context, const google::longrunning::CancelOperationRequest* request,
     google::protobuf::Empty* /*response*/) {
   RequestLog log("CancelOperation", context);
+  if (const auto number = tuner::JobManager::NumberOf(request->name())) {
+    const auto job = jobs_.Cancel(*number);
+    if (!job) return log.Done(NotFound(request->name()));
+    return log.Done(grpc::Status::OK, "cancelling " + job->name);
+  }
   auto operation = operations_.Get(request->name());
   if (!operation) return log.Done(NotFound(request->name()));
   // Best effort (AIP-151): a done operation stays as it is; a running one ends CANCELLED.
@@ -104,6 +130,12 @@ grpc::Status OperationsServiceImpl::WaitOperation(
         google::protobuf::util::TimeUtil::DurationToMilliseconds(request->timeout());
     deadline = std::min(context->deadline(),
                         now + std::chrono::milliseconds(std::max<std::int64_t>(0, timeout_ms)));
+  }
+  if (const auto number = tuner::JobManager::NumberOf(request->name())) {
+    const auto job = WaitForJob(jobs_, *number, deadline, *context);
+    if (!job) return log.Done(NotFound(request->name()));
+    *response = JobToOperation(*job);
+    return log.Done(grpc::Status::OK, job->name + (response->done() ? " done" : " still running"));
   }
   std::optional<google::longrunning::Operation> operation;
   // In slices, so that a cancelled call does not hold its thread to the end.

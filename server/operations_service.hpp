@@ -1,18 +1,21 @@
-// google.longrunning.Operations over the OperationStore: Get, List, Wait, Delete, and
-// Cancel (which ends a running sequence like Stop: motors holding, operation CANCELLED).
+// google.longrunning.Operations over the OperationStore and the tuner's jobs: Get, List,
+// Wait, Delete, and Cancel (which ends a running sequence like Stop: motors holding,
+// operation CANCELLED; or cancels a job as TunerService.CancelJob does). Jobs
+// ("operations/tune-<n>") are kept with their evaluations and are not deleted.
 #pragma once
 
 #include <google/longrunning/operations.grpc.pb.h>
 
 #include "server/operations.hpp"
 #include "server/robot_owner.hpp"
+#include "tuner/job_manager.hpp"
 
 namespace kurmet::server {
 
 class OperationsServiceImpl final : public google::longrunning::Operations::Service {
  public:
-  OperationsServiceImpl(OperationStore& operations, RobotOwner& owner)
-      : operations_(operations), owner_(owner) {}
+  OperationsServiceImpl(OperationStore& operations, RobotOwner& owner, tuner::JobManager& jobs)
+      : operations_(operations), owner_(owner), jobs_(jobs) {}
 
   grpc::Status ListOperations(grpc::ServerContext* context,
                               const google::longrunning::ListOperationsRequest* request,
@@ -33,6 +36,7 @@ class OperationsServiceImpl final : public google::longrunning::Operations::Serv
  private:
   OperationStore& operations_;
   RobotOwner& owner_;
+  tuner::JobManager& jobs_;
 };
 
 }  // namespace kurmet::server

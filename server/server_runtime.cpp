@@ -13,12 +13,13 @@
 #include "server/robot_service.hpp"
 #include "server/sequence_proto.hpp"
 #include "server/sim_robot_backend.hpp"
+#include "server/tuner_service.hpp"
 
 namespace kurmet::server {
 namespace {
 
 // Health service names: the whole server ("") and each service.
-constexpr const char* kHealthNames[] = {"", "kurmet.v1.RobotService",
+constexpr const char* kHealthNames[] = {"", "kurmet.v1.RobotService", "kurmet.v1.TunerService",
                                         "google.longrunning.Operations"};
 // How long in-flight calls get to finish at shutdown before they are cancelled.
 constexpr std::chrono::seconds kShutdownGrace{2};
@@ -29,9 +30,12 @@ constexpr std::chrono::milliseconds kStatusLinger{200};
 
 struct ServerRuntime::Services {
   Services(RobotOwner& owner, TelemetryHub& hub, OperationStore& operations,
-           const std::filesystem::path& config_dir)
-      : robot(owner, hub, operations, config_dir), operations_service(operations, owner) {}
+           tuner::JobManager& jobs, const std::filesystem::path& config_dir)
+      : robot(owner, hub, operations, config_dir),
+        tuner(jobs),
+        operations_service(operations, owner, jobs) {}
   RobotServiceImpl robot;
+  TunerServiceImpl tuner;
   OperationsServiceImpl operations_service;
 };
 
@@ -81,10 +85,26 @@ ServerRuntime::ServerRuntime(const ServerOptions& options, std::unique_ptr<Robot
     throw StartupError(e.what());
   }
   for (const auto& problem : operations_->load_problems()) spdlog::warn("{}", problem);
+  try {
+    if (!options.data_dir.empty()) std::filesystem::create_directories(options.data_dir);
+    job_store_ = std::make_unique<tuner::JobStore>(
+        options.data_dir.empty() ? std::filesystem::path() : options.data_dir / "tuner.sqlite");
+  } catch (const std::exception& e) {
+    throw StartupError(e.what());
+  }
+  if (options.max_concurrent_jobs < 1 || options.max_queued_jobs < 0) {
+    throw StartupError("--max-concurrent-jobs must be at least 1 and --max-queued-jobs at least 0");
+  }
+  tuner::JobManagerOptions job_options;
+  job_options.max_concurrent = options.max_concurrent_jobs;
+  job_options.max_queued = options.max_queued_jobs;
+  job_options.environment = {options.config_dir, options.plant_path, options.plant_set,
+                             options.integrator};
+  jobs_ = std::make_unique<tuner::JobManager>(*job_store_, job_options);
   hub_ = std::make_unique<TelemetryHub>();
   owner_ = std::make_unique<RobotOwner>(std::move(backend), *hub_, *operations_,
                                         RobotOwnerOptions{options.realtime, options.hold_s});
-  services_ = std::make_unique<Services>(*owner_, *hub_, *operations_, options.config_dir);
+  services_ = std::make_unique<Services>(*owner_, *hub_, *operations_, *jobs_, options.config_dir);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -94,10 +114,12 @@ ServerRuntime::ServerRuntime(const ServerOptions& options, std::unique_ptr<Robot
     builder.AddListeningPort(options.listen_address, grpc::InsecureServerCredentials(), &port_);
   }
   builder.RegisterService(&services_->robot);
+  builder.RegisterService(&services_->tuner);
   builder.RegisterService(&services_->operations_service);
   server_ = builder.BuildAndStart();
   if (!server_ || (!options.listen_address.empty() && port_ == 0)) {
     owner_->Shutdown();
+    jobs_->Shutdown();
     throw StartupError("cannot listen on " + options.listen_address +
                        " (address in use or not valid?)");
   }
@@ -119,6 +141,7 @@ void ServerRuntime::Shutdown() {
   shut_down_ = true;
   server_->GetHealthCheckService()->Shutdown();  // every service NOT_SERVING from now on
   owner_->Shutdown();  // the running sequence ends, motors holding; its RunSequence call ends
+  jobs_->Shutdown();   // running jobs stop after their evaluation; watch streams end
   hub_->Close();       // telemetry streams end OK
   const auto deadline = std::chrono::system_clock::now() + kShutdownGrace;
   // Let the streams send their final status before the transports close. A handler that

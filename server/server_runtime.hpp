@@ -1,6 +1,7 @@
 // Everything kurmetd runs, assembled: the operation store, the telemetry hub, the robot
-// owner with its control thread, the services (RobotService, google.longrunning.Operations,
-// grpc.health.v1, reflection) and the gRPC server. kurmetd listens on TCP; kurmetctl --local
+// owner with its control thread, the tuner's job store and manager, the services
+// (RobotService, TunerService, google.longrunning.Operations, grpc.health.v1, reflection)
+// and the gRPC server. kurmetd listens on TCP; kurmetctl --local
 // and the in-process tests use the same runtime through an in-process channel.
 #pragma once
 
@@ -15,6 +16,7 @@
 
 #include "server/robot_backend.hpp"
 #include "server/robot_owner.hpp"
+#include "tuner/job_manager.hpp"
 
 namespace kurmet::server {
 
@@ -25,7 +27,9 @@ struct ServerOptions {
   std::string plant_path;            // empty: plant/kurmet.yaml in the configs directory
   std::vector<std::string> plant_set;
   std::string integrator = "default";
-  std::filesystem::path data_dir;  // empty: operations kept in memory only
+  std::filesystem::path data_dir;  // empty: operations and tuner jobs kept in memory only
+  int max_concurrent_jobs = 1;     // tuner jobs running at once
+  int max_queued_jobs = 16;        // tuner jobs waiting; beyond, RESOURCE_EXHAUSTED
   bool realtime = false;
   double hold_s = 0.1;
 };
@@ -57,16 +61,20 @@ class ServerRuntime {
   std::shared_ptr<grpc::Channel> InProcessChannel();
 
   /// The orderly stop: health NOT_SERVING, the running sequence stopped with the motors
-  /// holding, telemetry streams finished, then the server shut down. Idempotent.
+  /// holding, the running jobs stopped after their current evaluation (they resume at the
+  /// next start), telemetry streams finished, then the server shut down. Idempotent.
   void Shutdown();
 
   RobotOwner& owner() { return *owner_; }
+  tuner::JobManager& jobs() { return *jobs_; }
 
  private:
   struct Services;
   std::unique_ptr<OperationStore> operations_;
   std::unique_ptr<TelemetryHub> hub_;
   std::unique_ptr<RobotOwner> owner_;
+  std::unique_ptr<tuner::JobStore> job_store_;
+  std::unique_ptr<tuner::JobManager> jobs_;
   std::unique_ptr<Services> services_;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;

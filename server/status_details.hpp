@@ -32,6 +32,9 @@ inline constexpr char kControllerFault[] = "CONTROLLER_FAULT";
 inline constexpr char kServerRestarted[] = "SERVER_RESTARTED";
 inline constexpr char kOperationNotFound[] = "OPERATION_NOT_FOUND";
 inline constexpr char kOperationRunning[] = "OPERATION_RUNNING";
+inline constexpr char kQueueFull[] = "QUEUE_FULL";
+inline constexpr char kJobFailed[] = "JOB_FAILED";
+inline constexpr char kJobCancelled[] = "JOB_CANCELLED";
 }  // namespace reason
 
 /// A request the service refuses or a sequence that did not finish; domain kErrorDomain.

@@ -3,7 +3,9 @@
 #include <nlopt.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <limits>
 #include <stdexcept>
@@ -52,12 +54,23 @@ bool Better(const EvaluationRecord& a, const EvaluationRecord& b) {
   return va < vb;
 }
 
+bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+
+// A stop the run asked for itself (budget or cancel), as opposed to NLopt's own reasons.
+struct StopRequest {
+  std::string reason;
+};
+
 struct Run {
   const Problem& problem;
   const OptimiserSettings& settings;
   const Algorithm& algorithm;
-  const std::function<void(const EvaluationRecord&, const EvaluationRecord&)>& progress;
+  const OptimiseHooks& hooks;
   OptimiseResult result;
+  double seconds_used = 0;  // evaluation time so far, recorded evaluations included
   // NLopt asks for the objective and then each constraint at the same x: one evaluation.
   std::vector<double> last_x;
   bool has_last = false;
@@ -67,11 +80,17 @@ struct Run {
   nlopt::opt* opt = nullptr;
 
   // f(), or fallback after keeping what it threw.
+  std::string stop_reason;  // of a StopRequest
+
   template <class F>
   double Guarded(F f, double fallback) {
-    if (error) return fallback;
+    if (error || !stop_reason.empty()) return fallback;
     try {
       return f();
+    } catch (const StopRequest& stop) {
+      stop_reason = stop.reason;
+      opt->force_stop();
+      return fallback;
     } catch (...) {
       error = std::current_exception();
       opt->force_stop();
@@ -79,13 +98,47 @@ struct Run {
     }
   }
 
-  const Evaluation& At(const std::vector<double>& x) {
-    if (has_last && x == last_x) return result.history.back().evaluation;
+  // Runs the evaluation, or takes it from the record; throws StopRequest when the budget of
+  // time is spent or the run is cancelled.
+  EvaluationRecord Next(const std::vector<double>& x) {
     EvaluationRecord r;
     r.index = static_cast<int>(result.history.size()) + 1;
     r.x = x;
     r.seed = EvaluationSeed(settings.seed, r.index);
+    if (static_cast<std::size_t>(r.index) <= hooks.recorded.size()) {
+      const EvaluationRecord& old = hooks.recorded[static_cast<std::size_t>(r.index) - 1];
+      if (old.index != r.index || old.seed != r.seed || !SameBits(old.x, x)) {
+        throw std::runtime_error("recorded evaluation " + std::to_string(old.index) +
+                                 " is not the one this run asks for (other settings, problem or "
+                                 "configuration): it cannot be resumed");
+      }
+      r = old;
+      r.replayed = true;
+      return r;
+    }
+    if (settings.max_seconds > 0 && seconds_used >= settings.max_seconds) {
+      throw StopRequest{"max time"};
+    }
+    if (!result.history.empty() && Violation(result.best.evaluation) <= 0.0 &&
+        result.best.evaluation.objective <= settings.target_objective) {
+      throw StopRequest{"target reached"};
+    }
+    if (settings.max_stall_evaluations > 0 && !result.history.empty() &&
+        static_cast<int>(result.history.size()) - result.best.index >=
+            settings.max_stall_evaluations) {
+      throw StopRequest{"no improvement"};
+    }
+    if (hooks.cancelled && hooks.cancelled()) throw StopRequest{"cancelled"};
+    const auto start = std::chrono::steady_clock::now();
     r.evaluation = problem.Evaluate(x, r.seed);
+    r.duration_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  }
+
+  const Evaluation& At(const std::vector<double>& x) {
+    if (has_last && x == last_x) return result.history.back().evaluation;
+    EvaluationRecord r = Next(x);
+    seconds_used += r.duration_s;
     if (r.evaluation.ok && r.evaluation.constraints.size() != problem.constraint_names().size()) {
       r.evaluation.ok = false;
       r.evaluation.failure = "the problem returned the wrong number of constraints";
@@ -102,7 +155,7 @@ struct Run {
     }
     last_x = x;
     has_last = true;
-    if (progress) progress(result.history.back(), result.best);
+    if (hooks.progress) hooks.progress(result.history.back(), result.best);
     return result.history.back().evaluation;
   }
 
@@ -134,6 +187,13 @@ std::uint64_t EvaluationSeed(std::uint64_t seed, int index) {
 OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& settings,
                         const std::function<void(const EvaluationRecord& latest,
                                                  const EvaluationRecord& best)>& progress) {
+  OptimiseHooks hooks;
+  hooks.progress = progress;
+  return Optimise(problem, settings, hooks);
+}
+
+OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& settings,
+                        const OptimiseHooks& hooks) {
   const auto found = std::find_if(Table().begin(), Table().end(),
                                   [&](const Algorithm& a) { return settings.algorithm == a.name; });
   if (found == Table().end()) {
@@ -141,6 +201,14 @@ OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& setting
     for (const std::string& name : Algorithms()) names += (names.empty() ? "" : ", ") + name;
     throw std::invalid_argument("algorithm: " + settings.algorithm + " is not one of NLopt's " +
                                 names);
+  }
+  if (!(settings.max_seconds >= 0)) {
+    throw std::invalid_argument("max_seconds: " + std::to_string(settings.max_seconds) +
+                                " is below 0");
+  }
+  if (settings.max_stall_evaluations < 0) {
+    throw std::invalid_argument(
+        "max_stall_evaluations: " + std::to_string(settings.max_stall_evaluations) + " is below 0");
   }
   if (settings.max_evaluations < 1) {
     throw std::invalid_argument("max_evaluations: " + std::to_string(settings.max_evaluations) +
@@ -156,7 +224,7 @@ OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& setting
                                   " is outside its bounds");
     }
   }
-  Run run{problem, settings, *found, progress, {}, {}, false, nullptr, nullptr};
+  Run run{problem, settings, *found, hooks, {}, 0, {}, false, nullptr, nullptr, {}};
   nlopt::opt opt(found->id, static_cast<unsigned>(n));
   run.opt = &opt;
   // The global algorithms' own generator (NLopt's Mersenne twister) takes 32 bits: those of
@@ -165,7 +233,6 @@ OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& setting
   opt.set_lower_bounds(lo);
   opt.set_upper_bounds(hi);
   opt.set_maxeval(settings.max_evaluations);
-  if (settings.max_seconds > 0) opt.set_maxtime(settings.max_seconds);
   if (found->local) {
     std::vector<double> step(n);
     for (std::size_t i = 0; i < n; ++i) step[i] = settings.initial_step_fraction * (hi[i] - lo[i]);
@@ -209,7 +276,7 @@ OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& setting
   } catch (const nlopt::roundoff_limited&) {
     run.result.stop_reason = "round-off limited";
   } catch (const nlopt::forced_stop&) {
-    run.result.stop_reason = "stopped";
+    run.result.stop_reason = run.stop_reason.empty() ? "stopped" : run.stop_reason;
   } catch (const std::runtime_error& e) {
     if (!run.error) run.result.stop_reason = std::string("NLopt failed: ") + e.what();
   } catch (const std::invalid_argument&) {

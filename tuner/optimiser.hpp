@@ -5,12 +5,19 @@
 // a time in NLopt's order; each gets the seed (settings.seed, index) derives, so a run is
 // reproducible. The best evaluation is the feasible one (every constraint at or below 0,
 // exactly) of least objective, else the one of least violation. A non-finite objective or
-// constraint makes a failed evaluation; an exception from the problem or the progress
-// callback stops the search and comes out of Optimise.
+// constraint makes a failed evaluation; an exception from the problem or a hook stops the
+// search and comes out of Optimise.
+//
+// Resuming: NLopt's algorithms are deterministic given their seed and the values they are
+// given, so a run handed the evaluations an earlier run of the same settings recorded asks
+// for the same points again; it takes those answers from the record, without evaluating,
+// and goes on from where the record ends. NLopt's generator is thread-local (libnlopt is
+// built with it), so runs on different threads do not disturb each other.
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -21,7 +28,13 @@ namespace kurmet::tuner {
 struct OptimiserSettings {
   std::string algorithm = "cobyla";  // one of Algorithms()
   int max_evaluations = 200;
-  double max_seconds = 0;  // 0: no wall-time limit
+  // 0: no limit. The time spent evaluating (the sum of duration_s, recorded evaluations
+  // included), so that a resumed run has only what the first one left.
+  double max_seconds = 0;
+  // Stop once a feasible evaluation reaches this objective (NaN: no target).
+  double target_objective = std::numeric_limits<double>::quiet_NaN();
+  // Stop after this many evaluations in a row without a better best (0: never).
+  int max_stall_evaluations = 0;
   std::uint64_t seed = 1;
   // A local algorithm's first steps: this fraction of each parameter's bound range.
   double initial_step_fraction = 0.1;
@@ -33,14 +46,29 @@ struct EvaluationRecord {
   std::vector<double> x;
   std::uint64_t seed = 0;
   Evaluation evaluation;
+  double duration_s = 0;  // wall time of the evaluation
+  bool replayed = false;  // taken from OptimiseHooks::recorded, not evaluated in this run
 };
 
 struct OptimiseResult {
   EvaluationRecord best;
   bool feasible = false;  // best satisfies every constraint
   int evaluations = 0;
-  std::string stop_reason;  // NLopt's
+  // "max evaluations", "max time", "target reached", "no improvement", "converged",
+  // "round-off limited", "cancelled", "stopped"
+  std::string stop_reason;
   std::vector<EvaluationRecord> history;
+};
+
+struct OptimiseHooks {
+  /// After each evaluation (run or replayed), with it and the best so far.
+  std::function<void(const EvaluationRecord& latest, const EvaluationRecord& best)> progress;
+  /// Evaluations 1, 2, ... of an earlier run of the same problem and settings: evaluation i
+  /// is recorded[i - 1] when there is one, after checking that its x and seed are those this
+  /// run asks for, bit for bit (else std::runtime_error: the record is not of this run).
+  std::vector<EvaluationRecord> recorded;
+  /// Asked before each evaluation that would run; true ends the search ("cancelled").
+  std::function<bool()> cancelled;
 };
 
 /// "cobyla", "bobyqa", "neldermead", "isres", "esch", "crs2", "direct".
@@ -49,10 +77,12 @@ const std::vector<std::string>& Algorithms();
 /// The seed of evaluation index (1-based) of a run seeded with seed.
 std::uint64_t EvaluationSeed(std::uint64_t seed, int index);
 
-/// Runs the algorithm from problem.start() within its bounds. progress (optional) is called
-/// after each evaluation with it and the best so far. Throws std::invalid_argument for an
-/// unknown algorithm, a start outside the bounds or no evaluation budget, before any
-/// evaluation; rethrows what an evaluation or progress threw.
+/// Runs the algorithm from problem.start() within its bounds. Throws std::invalid_argument
+/// for an unknown algorithm, a start outside the bounds or no evaluation budget, before any
+/// evaluation; rethrows what an evaluation or a hook threw.
+OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& settings,
+                        const OptimiseHooks& hooks);
+/// The same with only a progress hook.
 OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& settings,
                         const std::function<void(const EvaluationRecord& latest,
                                                  const EvaluationRecord& best)>& progress = {});

@@ -21,6 +21,12 @@ struct GlobalOptions {
   double timeout_s = 10;  // deadline of unary calls
 };
 
+/// The call's deadline, seconds from now.
+void SetDeadline(grpc::ClientContext& context, double seconds);
+/// Reports a failed call on stderr ("kurmetctl COMMAND: CODE (REASON): message", and as
+/// JSON on stdout with --json); returns the exit code, 1.
+int ReportError(const char* command, const GlobalOptions& g, const grpc::Status& status);
+
 /// Cancellation from Ctrl-C: the command registers its call, the signal thread cancels it.
 class Interrupt {
  public:

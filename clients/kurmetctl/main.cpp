@@ -22,8 +22,8 @@
 #include "clients/common/plant_options.hpp"
 #include "clients/common/rulebase_train.hpp"
 #include "clients/common/sequence_options.hpp"
-#include "clients/common/tune_jump.hpp"
 #include "clients/kurmetctl/commands.hpp"
+#include "clients/kurmetctl/job_commands.hpp"
 #include "clients/kurmetctl/rulebase_commands.hpp"
 #include "plant/config_location.hpp"
 #include "server/server_runtime.hpp"
@@ -104,16 +104,19 @@ int main(int argc, char** argv) {
   ctl::RulebaseCommands rulebase;
   ctl::AddRulebaseCommands(*rulebase_cmd, rulebase);
 
-  // Tuning (in process, no server yet): jump tuning over Table 5.1's values.
+  // Tuning: jobs of the server's tuner (TunerService); with --local, of an in-process one.
   CLI::App* tune_cmd = app.add_subcommand(
-      "tune", "Optimise state-machine parameters in simulation (NLopt); no server needed");
+      "tune", "Submit a tuner job (NLopt) to the server; --wait watches it to its end");
   tune_cmd->require_subcommand(1);
-  clients::TuneJumpOptions tune_jump;
+  ctl::TuneJumpOptions tune_jump;
   CLI::App* tune_jump_cmd = tune_cmd->add_subcommand(
       "jump",
       "The highest safe primary jump over Table 5.1's primary and recovery values, from the "
-      "drop launch on the --plant model");
-  clients::AddTuneJumpOptions(*tune_jump_cmd, tune_jump);
+      "drop launch on the server's plant");
+  ctl::AddTuneJumpOptions(*tune_jump_cmd, tune_jump);
+  ctl::JobsOptions jobs;
+  CLI::App* jobs_cmd = nullptr;
+  ctl::AddJobsCommand(app, jobs, jobs_cmd);
 
   ctl::TelemetryCommandOptions telemetry;
   CLI::App* telemetry_cmd = app.add_subcommand(
@@ -152,10 +155,6 @@ int main(int argc, char** argv) {
   if (train_cmd->parsed()) {
     train.json = global.json;
     return clients::RunTrain("kurmetctl rulebase train", train, local_plant);
-  }
-  if (tune_jump_cmd->parsed()) {
-    tune_jump.json = global.json;
-    return clients::RunTuneJump("kurmetctl tune jump", tune_jump, local_plant);
   }
 
   // Ctrl-C cancels the call in flight (a sequence then ends with the motors holding).
@@ -201,6 +200,8 @@ int main(int argc, char** argv) {
   }
   if (telemetry_cmd->parsed()) code = ctl::RunTelemetry(channel, global, telemetry);
   if (stop_cmd->parsed()) code = ctl::RunStop(channel, global);
+  if (tune_jump_cmd->parsed()) code = ctl::RunTuneJump(channel, global, tune_jump);
+  if (jobs_cmd->parsed()) code = ctl::RunJobs(channel, global, jobs);
   if (operations_cmd->parsed())
     code = ctl::RunOperations(channel, global, operation_name, operation_wait);
   if (runtime) runtime->Shutdown();

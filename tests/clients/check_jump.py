@@ -11,8 +11,9 @@ Checks:
           key and its range (exit 2 from kurmet-sim, 1 from kurmetctl: the server refuses
           it); a missing file and an unknown launch are usage errors (exit 2)
   plot    --plot FILE.png writes a PNG (its signature, more than a few kB), from both programs
-  tune    kurmetctl tune jump from a safe start below the shipped tuned jump (its primary comm
-          200 -> 180 motor rad) climbs at least 1 cm in 30 evaluations and stays safe; the file
+  tune    kurmetctl --local tune jump (a tuner job of an in-process server) from a safe start
+          below the shipped tuned jump (its primary comm 200 -> 180 motor rad) climbs at least
+          1 cm in 30 evaluations and stays safe; the file
           it writes, run by `jump --params`, jumps as high as the tune reported; a run that
           finds nothing safe writes nothing (exit 1); an unknown algorithm is a usage error
 """
@@ -112,11 +113,14 @@ def check_tune(args):
     with open(start, "w") as f:
         f.write(tuned.replace("thrust_comm_motor_rad: 200\n", "thrust_comm_motor_rad: 180\n", 1))
     out = os.path.join(args.dir, "tuned.yaml")
-    t = json.loads(run_command([ctl, "--json", "tune", "jump", "--params", start,
-                                "--max-evals", "30", "--out", out]).stdout)
+    job = json.loads(run_command([ctl, "--local", "--json", "tune", "jump", "--params", start,
+                                  "--max-evals", "30", "--out", out]).stdout)
+    require(job["done"] and job["error"] is None, f"the job did not succeed: {job}")
+    require(job["metadata"]["evaluations_done"] == 30, f"evaluations: {job['metadata']}")
+    t = job["result"]
     require(t["constraints_ok"], f"not safe: {t}")
     require(t["primary_height_m"] >= t["baseline_primary_height_m"] + 0.01, f"no climb: {t}")
-    require(t["out"] == out and os.path.exists(out), "the tuned file was not written")
+    require(os.path.exists(out), "the tuned file was not written")
     j = json.loads(jump(args, "kurmetctl", "--primary", "--recovery", "--params", out,
                         "--json").stdout)
     require(j["primary_height_m"] == t["primary_height_m"],
@@ -124,9 +128,11 @@ def check_tune(args):
     require(not j["joint_limit_contact"] and not j["shank_unsafe_at_liftoff"], f"unsafe: {j}")
     require(0.54 < j["recovery_tof_height_m"] < 0.62, f"recovery TOF {j['recovery_tof_height_m']}")
     none = os.path.join(args.dir, "none.yaml")
-    p = run_command([ctl, "tune", "jump", "--max-evals", "3", "--out", none], expect_code=1)
-    require("nothing written" in p.stdout and not os.path.exists(none), p.stdout)
-    p = run_command([ctl, "tune", "jump", "--algorithm", "magic", "--out", none], expect_code=2)
+    p = run_command([ctl, "--local", "tune", "jump", "--max-evals", "3", "--out", none],
+                    expect_code=1)
+    require("nothing written" in p.stderr and not os.path.exists(none), p.stderr)
+    p = run_command([ctl, "--local", "tune", "jump", "--algorithm", "magic", "--out", none],
+                    expect_code=2)
     require("magic" in p.stderr, p.stderr)
 
 

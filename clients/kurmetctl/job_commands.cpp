@@ -1,0 +1,465 @@
+#include "clients/kurmetctl/job_commands.hpp"
+
+#include <google/protobuf/util/json_util.h>
+#include <google/protobuf/util/time_util.h>
+#include <grpcpp/client_context.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "clients/common/sequence_output.hpp"
+#include "clients/kurmetctl/client_errors.hpp"
+#include "control/fuzzy/atomic_file.hpp"
+#include "kurmet/v1/tuner_service.grpc.pb.h"
+#include "tuner/optimiser.hpp"
+
+namespace kurmet::ctl {
+namespace {
+
+using clients::JsonNumber;
+using clients::kExitError;
+using clients::kExitOk;
+using clients::kExitUsage;
+
+constexpr double kWaitSliceS = 60;  // one WaitJob call; `jobs wait` repeats it
+constexpr int kNameWidth = 46;      // of the report's name column
+
+std::string JobName(const std::string& id) {
+  if (!id.empty() && id.find_first_not_of("0123456789") == std::string::npos) {
+    return "operations/tune-" + id;
+  }
+  if (id.rfind("tune-", 0) == 0) return "operations/" + id;
+  return id;
+}
+
+std::string JobStateName(v1::JobState s) {
+  std::string name = v1::JobState_Name(s);
+  name = name.substr(std::string("JOB_STATE_").size());
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return name;
+}
+
+nlohmann::json Values(const google::protobuf::RepeatedPtrField<v1::NamedValue>& values) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& v : values) j[v.name()] = JsonNumber(v.value());
+  return j;
+}
+
+double ValueOf(const google::protobuf::RepeatedPtrField<v1::NamedValue>& values,
+               const std::string& name) {
+  for (const auto& v : values) {
+    if (v.name() == name) return v.value();
+  }
+  return std::nan("");
+}
+
+std::string Time(const google::protobuf::Timestamp& t) {
+  return google::protobuf::util::TimeUtil::ToString(t);
+}
+
+struct Job {
+  google::longrunning::Operation operation;
+  v1::TuningMetadata metadata;
+  bool has_result = false;
+  v1::TuningResult result;
+
+  explicit Job(google::longrunning::Operation op) : operation(std::move(op)) {
+    operation.metadata().UnpackTo(&metadata);
+    has_result = operation.has_response() && operation.response().UnpackTo(&result);
+  }
+
+  nlohmann::json ToJson() const {
+    nlohmann::json j;
+    j["name"] = operation.name();
+    j["done"] = operation.done();
+    j["error"] = nlohmann::json();
+    if (operation.has_error()) {
+      const RpcError e = DescribeStatus(
+          grpc::Status(static_cast<grpc::StatusCode>(operation.error().code()),
+                       operation.error().message(), operation.error().SerializeAsString()));
+      j["error"] = {{"code", e.code}, {"reason", e.reason}, {"message", e.message}};
+    }
+    const v1::TuningMetadata& m = metadata;
+    nlohmann::json md;
+    md["kind"] = m.kind();
+    md["state"] = JobStateName(m.state());
+    md["request_id"] = m.request_id();
+    md["evaluations_done"] = m.evaluations_done();
+    md["max_evaluations"] = m.max_evaluations();
+    md["evaluations_replayed"] = m.evaluations_replayed();
+    md["resumes"] = m.resumes();
+    md["best_objective"] = m.has_best() ? JsonNumber(m.best_objective()) : nlohmann::json();
+    md["best_constraints_ok"] = m.has_best() && m.best_constraints_ok();
+    md["best_metrics"] = Values(m.best_metrics());
+    md["evaluation_seconds"] = m.evaluation_seconds();
+    md["eta_s"] = m.eta_s();
+    md["create_time"] = Time(m.create_time());
+    md["start_time"] = m.has_start_time() ? nlohmann::json(Time(m.start_time())) : nlohmann::json();
+    md["end_time"] = m.has_end_time() ? nlohmann::json(Time(m.end_time())) : nlohmann::json();
+    std::string spec;
+    google::protobuf::util::JsonPrintOptions print;
+    print.preserve_proto_field_names = true;
+    (void)google::protobuf::util::MessageToJsonString(m.spec(), &spec, print);
+    md["spec"] = nlohmann::json::parse(spec);
+    j["metadata"] = md;
+    j["result"] = nlohmann::json();
+    if (has_result) {
+      const v1::TuningResult& r = result;
+      nlohmann::json rj;
+      rj["evaluations"] = r.evaluations();
+      rj["stop_reason"] = r.stop_reason();
+      rj["constraints_ok"] = r.constraints_ok();
+      rj["best_index"] = r.best_index();
+      rj["best_objective"] = JsonNumber(r.best_objective());
+      rj["best_params"] = Values(r.best_params());
+      rj["constraints"] = Values(r.constraints());
+      rj["metrics"] = Values(r.metrics());
+      rj["primary_height_m"] = JsonNumber(r.primary_height_m());
+      rj["baseline_primary_height_m"] = JsonNumber(r.baseline_primary_height_m());
+      rj["baseline_constraints_ok"] = r.baseline_constraints_ok();
+      rj["params_yaml"] = r.params_yaml();
+      j["result"] = rj;
+    }
+    return j;
+  }
+
+  /// One line: name, state, evaluations, best.
+  std::string Summary() const {
+    std::ostringstream s;
+    s << operation.name() << "  " << JobStateName(metadata.state()) << "  "
+      << metadata.evaluations_done() << "/" << metadata.max_evaluations() << " evaluations";
+    const double primary = ValueOf(metadata.best_metrics(), "primary_height_m");
+    if (metadata.has_best() && std::isfinite(primary)) {
+      s << "  best primary " << std::fixed << std::setprecision(3) << primary << " m"
+        << (metadata.best_constraints_ok() ? " (safe)" : " (unsafe)");
+    }
+    if (operation.has_error()) s << "  " << operation.error().message();
+    return s.str();
+  }
+
+  void PrintReport(std::ostream& out) const {
+    out << Summary() << "\n";
+    if (!has_result) return;
+    const v1::TuningResult& r = result;
+    out << "stopped: " << r.stop_reason() << "; best is evaluation " << r.best_index() << "\n\n"
+        << std::fixed << std::setprecision(4);
+    out << std::left << std::setw(kNameWidth) << "primary_height_m" << std::right << std::setw(10)
+        << r.primary_height_m() << "   (baseline " << r.baseline_primary_height_m()
+        << (r.baseline_constraints_ok() ? ", safe)" : ", unsafe)") << "\n";
+    for (const auto& v : r.metrics()) {
+      if (v.name() == "primary_height_m") continue;
+      out << std::left << std::setw(kNameWidth) << v.name() << std::right << std::setw(10)
+          << v.value() << "\n";
+    }
+    for (const auto& v : r.constraints()) {
+      out << std::left << std::setw(kNameWidth) << ("constraint " + v.name() + " (<= 0)")
+          << std::right << std::setw(10) << v.value() << "\n";
+    }
+    out << "\n";
+    for (const auto& v : r.best_params()) {
+      out << std::left << std::setw(kNameWidth) << v.name() << std::right << std::setw(10)
+          << v.value() << "\n";
+    }
+    out.unsetf(std::ios::floatfield);
+  }
+};
+
+void PrintJob(const GlobalOptions& g, const Job& job, bool report) {
+  if (g.json) {
+    std::cout << job.ToJson().dump(2) << "\n";
+  } else if (report) {
+    job.PrintReport(std::cout);
+  } else {
+    std::cout << job.Summary() << "\n";
+  }
+}
+
+// Progress on stderr: a bar redrawn in place on a terminal, else a line per tenth of the
+// budget and per change of state.
+class ProgressBar {
+ public:
+  ProgressBar() : terminal_(isatty(STDERR_FILENO) != 0) {}
+  void Show(const Job& job) {
+    const v1::TuningMetadata& m = job.metadata;
+    const int tenth = m.max_evaluations() > 0 ? 10 * m.evaluations_done() / m.max_evaluations() : 0;
+    if (!terminal_ && tenth == last_tenth_ && m.state() == last_state_) return;
+    last_tenth_ = tenth;
+    last_state_ = m.state();
+    constexpr int kWidth = 24;
+    const int filled =
+        m.max_evaluations() > 0
+            ? kWidth * std::min(m.evaluations_done(), m.max_evaluations()) / m.max_evaluations()
+            : 0;
+    std::cerr << (terminal_ ? "\r" : "") << "["
+              << std::string(static_cast<std::size_t>(filled), '#')
+              << std::string(static_cast<std::size_t>(kWidth - filled), '.') << "] "
+              << job.Summary().substr(job.operation.name().size() + 2);
+    if (m.eta_s() > 0) std::cerr << "  ETA " << static_cast<long>(std::ceil(m.eta_s())) << " s";
+    std::cerr << (terminal_ ? "\033[K" : "\n") << std::flush;
+  }
+  void End() {
+    if (terminal_) std::cerr << "\n";
+  }
+
+ private:
+  bool terminal_;
+  int last_tenth_ = -1;
+  v1::JobState last_state_ = v1::JOB_STATE_UNSPECIFIED;
+};
+
+// Streams the job until it is done; progress on stderr, or one JSON line per update on
+// stdout with json_lines. The last operation seen, or the failed status.
+grpc::Status Watch(v1::TunerService::Stub& stub, const std::string& name, bool json_lines,
+                   std::optional<Job>& last) {
+  grpc::ClientContext context;
+  Interrupt::Register(&context);
+  v1::WatchJobRequest request;
+  request.set_name(name);
+  auto reader = stub.WatchJob(&context, request);
+  google::longrunning::Operation op;
+  ProgressBar bar;
+  while (reader->Read(&op)) {
+    last.emplace(op);
+    if (json_lines) {
+      std::cout << last->ToJson().dump() << std::endl;
+    } else {
+      bar.Show(*last);
+    }
+  }
+  if (!json_lines) bar.End();
+  const grpc::Status status = reader->Finish();
+  Interrupt::Unregister();
+  return status;
+}
+
+int WriteTunedFile(const Job& job, const std::string& path, const char* command) {
+  if (path.empty()) return kExitOk;
+  if (!job.has_result || !job.result.constraints_ok() || job.result.params_yaml().empty()) {
+    std::cerr << "kurmetctl " << command
+              << ": no evaluation satisfied every constraint: nothing written to " << path << "\n";
+    return kExitError;
+  }
+  try {
+    control::fuzzy::WriteFileAtomically(path, job.result.params_yaml());
+  } catch (const std::exception& e) {
+    std::cerr << "kurmetctl " << command << ": " << e.what() << "\n";
+    return kExitError;
+  }
+  std::cerr << "wrote " << path << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddTuneJumpOptions(CLI::App& command, TuneJumpOptions& o) {
+  command.add_option("--algorithm", o.algorithm, "NLopt algorithm")
+      ->capture_default_str()
+      ->check(CLI::IsMember(tuner::Algorithms()));
+  command.add_option("--max-evals", o.max_evaluations, "Evaluations at most")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  command
+      .add_option("--max-seconds", o.max_seconds,
+                  "Time spent evaluating at most, over restarts (s; 0: no limit)")
+      ->check(CLI::NonNegativeNumber);
+  command
+      .add_option("--max-stall", o.max_stall_evaluations,
+                  "Stop after this many evaluations without improvement (0: never)")
+      ->check(CLI::NonNegativeNumber);
+  command.add_option("--seed", o.seed, "Seed of the job (global algorithms)")
+      ->capture_default_str();
+  command
+      .add_option("--params", o.params_path,
+                  "Baseline jump parameters (default: the server's configs/jump/table-5-1.yaml)")
+      ->type_name("FILE");
+  command.add_option("--job-plant-set", o.job_plant_set,
+                     "Plant override for the job's own robot, dotted.key=value (repeatable)");
+  command.add_option("--request-id", o.request_id,
+                     "Makes a retried submit the same job (at most 128 characters)");
+  command.add_flag("--wait", o.wait, "Watch the job to its end (always, with --local)");
+  command
+      .add_option("--out", o.out_path,
+                  "With --wait: write the best safe jump parameters here (YAML)")
+      ->type_name("FILE");
+}
+
+int RunTuneJump(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
+                const TuneJumpOptions& o) {
+  v1::SubmitJobRequest request;
+  request.set_request_id(o.request_id);
+  v1::JobSpec& spec = *request.mutable_spec();
+  if (!o.params_path.empty()) {
+    std::ifstream in(o.params_path);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (!in) {
+      std::cerr << "kurmetctl tune jump: --params " << o.params_path << ": cannot read it\n";
+      return kExitUsage;
+    }
+    spec.mutable_jump()->set_params_yaml(text.str());
+  } else {
+    spec.mutable_jump();
+  }
+  for (const std::string& s : o.job_plant_set) spec.mutable_jump()->add_plant_set(s);
+  spec.set_algorithm(o.algorithm);
+  spec.set_max_evaluations(o.max_evaluations);
+  spec.set_max_seconds(o.max_seconds);
+  spec.set_seed(o.seed);
+  spec.set_max_stall_evaluations(o.max_stall_evaluations);
+  auto stub = v1::TunerService::NewStub(channel);
+  google::longrunning::Operation submitted;
+  {
+    grpc::ClientContext context;
+    SetDeadline(context, g.timeout_s);
+    const grpc::Status rpc = stub->SubmitJob(&context, request, &submitted);
+    if (!rpc.ok()) return ReportError("tune jump", g, rpc);
+  }
+  if (!o.wait && !g.local) {
+    PrintJob(g, Job(submitted), false);
+    return kExitOk;
+  }
+  std::optional<Job> last;
+  const grpc::Status watched = Watch(*stub, submitted.name(), false, last);
+  if (!watched.ok()) return ReportError("tune jump", g, watched);
+  if (!last || !last->operation.done()) {
+    std::cerr << "kurmetctl tune jump: the watch ended before the job did\n";
+    return kExitError;
+  }
+  PrintJob(g, *last, true);
+  if (last->metadata.state() != v1::JOB_STATE_SUCCEEDED) return kExitError;
+  if (!o.out_path.empty()) return WriteTunedFile(*last, o.out_path, "tune jump");
+  return last->result.constraints_ok() ? kExitOk : kExitError;
+}
+
+void AddJobsCommand(CLI::App& app, JobsOptions& o, CLI::App*& command) {
+  command = app.add_subcommand(
+      "jobs",
+      "The tuner's jobs: list, get ID, watch ID, cancel ID, result ID [--out FILE], wait ID, "
+      "evaluations ID (CSV)");
+  command->add_option("action", o.action, "list, get, watch, cancel, result, wait, evaluations")
+      ->required()
+      ->check(CLI::IsMember({"list", "get", "watch", "cancel", "result", "wait", "evaluations"}));
+  command->add_option("id", o.job, "The job: operations/tune-N, tune-N or N");
+  command->add_option("--state", o.state, "list: only jobs in this state")
+      ->check(CLI::IsMember({"queued", "running", "succeeded", "failed", "cancelled"}));
+  command->add_option("--out", o.out_path, "result: write the tuned parameter file here")
+      ->type_name("FILE");
+}
+
+int RunJobs(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
+            const JobsOptions& o) {
+  auto stub = v1::TunerService::NewStub(channel);
+  const std::string command = "jobs " + o.action;
+  if (o.action == "list") {
+    v1::ListJobsRequest request;
+    if (!o.state.empty()) {
+      std::string upper = "JOB_STATE_" + o.state;
+      for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+      v1::JobState state = v1::JOB_STATE_UNSPECIFIED;
+      v1::JobState_Parse(upper, &state);
+      request.set_state(state);
+    }
+    v1::ListJobsResponse response;
+    grpc::ClientContext context;
+    SetDeadline(context, g.timeout_s);
+    const grpc::Status rpc = stub->ListJobs(&context, request, &response);
+    if (!rpc.ok()) return ReportError(command.c_str(), g, rpc);
+    nlohmann::json all = nlohmann::json::array();
+    for (const auto& op : response.jobs()) {
+      if (g.json) {
+        all.push_back(Job(op).ToJson());
+      } else {
+        std::cout << Job(op).Summary() << "\n";
+      }
+    }
+    if (g.json) std::cout << all.dump(2) << "\n";
+    return kExitOk;
+  }
+  if (o.job.empty()) {
+    std::cerr << "kurmetctl " << command << ": which job? (operations/tune-N, tune-N or N)\n";
+    return kExitUsage;
+  }
+  const std::string name = JobName(o.job);
+  if (o.action == "watch") {
+    std::optional<Job> last;
+    const grpc::Status rpc = Watch(*stub, name, g.json, last);
+    if (!rpc.ok()) return ReportError(command.c_str(), g, rpc);
+    if (last && !g.json) last->PrintReport(std::cout);
+    return kExitOk;
+  }
+  if (o.action == "evaluations") {
+    v1::ListEvaluationsRequest request;
+    request.set_name(name);
+    v1::ListEvaluationsResponse response;
+    grpc::ClientContext context;
+    SetDeadline(context, g.timeout_s);
+    const grpc::Status rpc = stub->ListEvaluations(&context, request, &response);
+    if (!rpc.ok()) return ReportError(command.c_str(), g, rpc);
+    std::cout << std::setprecision(17) << "index,seed,ok,objective";
+    for (const auto& n : response.parameter_names()) std::cout << "," << n;
+    for (const auto& n : response.constraint_names()) std::cout << ",constraint." << n;
+    std::cout << ",duration_s,failure\n";
+    for (const auto& row : response.evaluations()) {
+      std::cout << row.index() << "," << row.seed() << "," << (row.ok() ? 1 : 0) << ","
+                << row.objective();
+      for (double x : row.x()) std::cout << "," << x;
+      for (int k = 0; k < response.constraint_names_size(); ++k) {
+        std::cout << ",";
+        if (k < row.constraints_size()) std::cout << row.constraints(k);
+      }
+      std::string failure = row.failure();
+      for (char& c : failure) {
+        if (c == ',' || c == '\n') c = ';';
+      }
+      std::cout << "," << row.duration_s() << "," << failure << "\n";
+    }
+    return kExitOk;
+  }
+  google::longrunning::Operation op;
+  grpc::Status rpc;
+  if (o.action == "wait") {
+    // Until it is done: one WaitJob after another.
+    do {
+      grpc::ClientContext context;
+      Interrupt::Register(&context);
+      SetDeadline(context, kWaitSliceS + g.timeout_s);
+      v1::WaitJobRequest request;
+      request.set_name(name);
+      request.set_timeout_s(kWaitSliceS);
+      rpc = stub->WaitJob(&context, request, &op);
+      Interrupt::Unregister();
+    } while (rpc.ok() && !op.done() && !Interrupt::fired());
+  } else {
+    grpc::ClientContext context;
+    SetDeadline(context, g.timeout_s);
+    if (o.action == "cancel") {
+      v1::CancelJobRequest request;
+      request.set_name(name);
+      rpc = stub->CancelJob(&context, request, &op);
+    } else {
+      v1::GetJobRequest request;
+      request.set_name(name);
+      rpc = stub->GetJob(&context, request, &op);
+    }
+  }
+  if (!rpc.ok()) return ReportError(command.c_str(), g, rpc);
+  const Job job(op);
+  if (o.action == "result") {
+    if (!job.has_result) {
+      std::cerr << "kurmetctl jobs result: " << job.Summary() << ": no result "
+                << (op.done() ? "(it did not succeed)" : "yet") << "\n";
+      return kExitError;
+    }
+    PrintJob(g, job, true);
+    return WriteTunedFile(job, o.out_path, "jobs result");
+  }
+  PrintJob(g, job, o.action != "cancel");
+  return kExitOk;
+}
+
+}  // namespace kurmet::ctl

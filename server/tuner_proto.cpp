@@ -1,0 +1,165 @@
+#include "server/tuner_proto.hpp"
+
+#include <google/protobuf/util/time_util.h>
+
+#include <cmath>
+
+namespace kurmet::server {
+namespace {
+
+constexpr int kDefaultMaxEvaluations = 300;
+
+google::protobuf::Timestamp Time(double seconds_since_epoch) {
+  return google::protobuf::util::TimeUtil::NanosecondsToTimestamp(
+      static_cast<std::int64_t>(seconds_since_epoch * 1e9));
+}
+
+void AddValues(const nlohmann::json& pairs,
+               google::protobuf::RepeatedPtrField<v1::NamedValue>* out) {
+  for (const auto& p : pairs) {
+    v1::NamedValue* v = out->Add();
+    v->set_name(p.at(0).get<std::string>());
+    v->set_value(p.at(1).is_number() ? p.at(1).get<double>() : std::nan(""));
+  }
+}
+
+double Number(const nlohmann::json& j, const char* key) {
+  return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : std::nan("");
+}
+
+v1::TuningResult ResultToProto(const std::string& result_json) {
+  v1::TuningResult r;
+  const nlohmann::json j = nlohmann::json::parse(result_json);
+  r.set_evaluations(j.value("evaluations", 0));
+  r.set_stop_reason(j.value("stop_reason", ""));
+  r.set_constraints_ok(j.value("constraints_ok", false));
+  r.set_best_index(j.value("best_index", 0));
+  r.set_best_objective(Number(j, "best_objective"));
+  AddValues(j.at("best_params"), r.mutable_best_params());
+  AddValues(j.at("constraints"), r.mutable_constraints());
+  AddValues(j.at("metrics"), r.mutable_metrics());
+  r.set_primary_height_m(Number(j, "primary_height_m"));
+  r.set_baseline_primary_height_m(Number(j, "baseline_primary_height_m"));
+  r.set_baseline_constraints_ok(j.value("baseline_constraints_ok", false));
+  r.set_params_yaml(j.value("params_yaml", ""));
+  return r;
+}
+
+}  // namespace
+
+tuner::JobSpec JobSpecFromProto(const v1::JobSpec& p) {
+  tuner::JobSpec spec;
+  switch (p.kind_case()) {
+    case v1::JobSpec::kJump:
+      spec.kind = "jump";
+      spec.params_yaml = p.jump().params_yaml();
+      spec.plant_set.assign(p.jump().plant_set().begin(), p.jump().plant_set().end());
+      break;
+    case v1::JobSpec::KIND_NOT_SET:
+      throw tuner::InvalidJob("kind", "no kind is set; set one of: jump");
+  }
+  tuner::OptimiserSettings& o = spec.optimiser;
+  if (!p.algorithm().empty()) o.algorithm = p.algorithm();
+  o.max_evaluations = p.max_evaluations() == 0 ? kDefaultMaxEvaluations : p.max_evaluations();
+  o.max_seconds = p.max_seconds();
+  o.seed = p.seed() == 0 ? 1 : p.seed();
+  if (p.has_target_objective()) o.target_objective = p.target_objective();
+  o.max_stall_evaluations = p.max_stall_evaluations();
+  tuner::CheckJobSpec(spec);
+  return spec;
+}
+
+v1::JobSpec JobSpecToProto(const tuner::JobSpec& spec) {
+  v1::JobSpec p;
+  if (spec.kind == "jump") {
+    p.mutable_jump()->set_params_yaml(spec.params_yaml);
+    for (const std::string& s : spec.plant_set) p.mutable_jump()->add_plant_set(s);
+  }
+  const tuner::OptimiserSettings& o = spec.optimiser;
+  p.set_algorithm(o.algorithm);
+  p.set_max_evaluations(o.max_evaluations);
+  p.set_max_seconds(o.max_seconds);
+  p.set_seed(o.seed);
+  if (!std::isnan(o.target_objective)) p.set_target_objective(o.target_objective);
+  p.set_max_stall_evaluations(o.max_stall_evaluations);
+  return p;
+}
+
+std::string RequestFieldOf(const tuner::InvalidJob& error) {
+  const std::string& f = error.field();
+  if (f == "kind") return "spec.jump";
+  if (f == "params_yaml" || f == "plant_set") return "spec.jump." + f;
+  return "spec." + f;
+}
+
+v1::JobState JobStateToProto(tuner::JobState state) {
+  switch (state) {
+    case tuner::JobState::kQueued:
+      return v1::JOB_STATE_QUEUED;
+    case tuner::JobState::kRunning:
+      return v1::JOB_STATE_RUNNING;
+    case tuner::JobState::kSucceeded:
+      return v1::JOB_STATE_SUCCEEDED;
+    case tuner::JobState::kFailed:
+      return v1::JOB_STATE_FAILED;
+    case tuner::JobState::kCancelled:
+      return v1::JOB_STATE_CANCELLED;
+  }
+  return v1::JOB_STATE_UNSPECIFIED;
+}
+
+google::longrunning::Operation JobToOperation(const tuner::JobSnapshot& s) {
+  google::longrunning::Operation op;
+  op.set_name(s.name);
+  v1::TuningMetadata m;
+  m.set_kind(s.job.kind);
+  m.set_state(JobStateToProto(s.job.state));
+  *m.mutable_spec() = JobSpecToProto(s.spec);
+  m.set_request_id(s.job.request_id);
+  m.set_evaluations_done(s.evaluations_done);
+  m.set_max_evaluations(s.spec.optimiser.max_evaluations);
+  m.set_evaluations_replayed(s.evaluations_replayed);
+  m.set_resumes(s.job.resumes);
+  m.set_has_best(s.has_best);
+  m.set_best_objective(s.best_objective);
+  m.set_best_constraints_ok(s.best_feasible);
+  for (const auto& [name, value] : s.best_metrics) {
+    v1::NamedValue* v = m.add_best_metrics();
+    v->set_name(name);
+    v->set_value(value);
+  }
+  m.set_evaluation_seconds(s.evaluation_seconds);
+  const int run = s.evaluations_done - s.evaluations_replayed;
+  if (s.job.state == tuner::JobState::kRunning && run > 0) {
+    // The evaluation budget at the pace of this run's own evaluations (replayed ones take
+    // no time).
+    const double per_evaluation = s.evaluation_seconds / std::max(1, s.evaluations_done);
+    m.set_eta_s(per_evaluation *
+                std::max(0, s.spec.optimiser.max_evaluations - s.evaluations_done));
+  }
+  *m.mutable_create_time() = Time(s.job.create_time);
+  if (s.job.start_time > 0) *m.mutable_start_time() = Time(s.job.start_time);
+  if (s.job.end_time > 0) *m.mutable_end_time() = Time(s.job.end_time);
+  op.mutable_metadata()->PackFrom(m);
+  op.set_done(tuner::IsFinal(s.job.state));
+  if (s.job.state == tuner::JobState::kSucceeded) {
+    try {
+      op.mutable_response()->PackFrom(ResultToProto(s.job.result_json));
+    } catch (const std::exception& e) {
+      *op.mutable_error() = ToRpcStatus(
+          ServiceError{grpc::StatusCode::DATA_LOSS,
+                       reason::kJobFailed,
+                       std::string("the job's stored result cannot be read: ") + e.what(),
+                       {{"operation", s.name}}});
+    }
+  } else if (s.job.state == tuner::JobState::kCancelled) {
+    *op.mutable_error() = ToRpcStatus(ServiceError{
+        grpc::StatusCode::CANCELLED, reason::kJobCancelled, s.job.error, {{"operation", s.name}}});
+  } else if (s.job.state == tuner::JobState::kFailed) {
+    *op.mutable_error() = ToRpcStatus(ServiceError{
+        grpc::StatusCode::INTERNAL, reason::kJobFailed, s.job.error, {{"operation", s.name}}});
+  }
+  return op;
+}
+
+}  // namespace kurmet::server

@@ -1,0 +1,291 @@
+#include "tuner/job_manager.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <charconv>
+
+namespace kurmet::tuner {
+namespace {
+
+constexpr const char* kNamePrefix = "operations/tune-";
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// What a finished job's result says of its best, for its snapshot.
+void BestFromResult(JobSnapshot& s) {
+  if (s.job.result_json.empty()) return;
+  try {
+    const nlohmann::json r = nlohmann::json::parse(s.job.result_json);
+    s.has_best = r.value("evaluations", 0) > 0;
+    s.best_objective =
+        r.at("best_objective").is_number() ? r.at("best_objective").get<double>() : 0.0;
+    s.best_feasible = r.value("constraints_ok", false);
+    for (const auto& m : r.at("metrics")) {
+      if (m.at(1).is_number()) s.best_metrics.emplace_back(m.at(0), m.at(1).get<double>());
+    }
+  } catch (const nlohmann::json::exception&) {
+    // An unreadable result leaves the snapshot without a best; the result text is kept.
+  }
+}
+
+}  // namespace
+
+std::string JobManager::NameOf(long number) {
+  return kNamePrefix + std::to_string(number);
+}
+
+std::optional<long> JobManager::NumberOf(const std::string& name) {
+  const std::string prefix = kNamePrefix;
+  if (name.size() <= prefix.size() || name.size() > prefix.size() + 18 ||
+      name.compare(0, prefix.size(), prefix) != 0) {
+    return std::nullopt;
+  }
+  long number = 0;
+  const char* first = name.data() + prefix.size();
+  const char* last = name.data() + name.size();
+  const auto [end, error] = std::from_chars(first, last, number);
+  if (error != std::errc() || end != last || number < 1) return std::nullopt;
+  return number;
+}
+
+JobManager::JobManager(JobStore& store, JobManagerOptions options)
+    : store_(store), options_(std::move(options)) {
+  for (StoredJob& stored : store_.List()) {
+    auto entry = std::make_unique<Entry>();
+    JobSnapshot& s = entry->snapshot;
+    s.job = std::move(stored);
+    s.name = NameOf(s.job.number);
+    s.evaluations_done = store_.EvaluationCount(s.job.number);
+    try {
+      s.spec = JobSpecFromJson(nlohmann::json::parse(s.job.spec_json));
+    } catch (const std::exception& e) {
+      if (!IsFinal(s.job.state)) {
+        s.job.state = JobState::kFailed;
+        s.job.error = std::string("its stored spec cannot be read: ") + e.what();
+        s.job.end_time = Now();
+        store_.Update(s.job);
+      }
+    }
+    BestFromResult(s);
+    if (!IsFinal(s.job.state)) {
+      queue_.push_back(s.job.number);
+      spdlog::info("tuner: {} ({}) will resume from {} recorded evaluations", s.name,
+                   JobStateName(s.job.state), s.evaluations_done);
+    }
+    jobs_.emplace(s.job.number, std::move(entry));
+  }
+  for (int i = 0; i < std::max(1, options_.max_concurrent); ++i) {
+    threads_.emplace_back([this] { Work(); });
+  }
+}
+
+JobManager::~JobManager() {
+  Shutdown();
+}
+
+void JobManager::Shutdown() {
+  {
+    std::lock_guard lock(mutex_);
+    if (stopping_) return;
+    stopping_ = true;
+  }
+  stop_jobs_ = true;
+  changed_.notify_all();
+  for (std::thread& t : threads_) t.join();
+}
+
+JobSnapshot JobManager::Submit(const JobSpec& spec, const std::string& request_id) {
+  const auto existing = [&]() -> std::optional<JobSnapshot> {
+    if (request_id.empty()) return std::nullopt;
+    for (const auto& [number, entry] : jobs_) {
+      if (entry->snapshot.job.request_id == request_id) return entry->snapshot;
+    }
+    return std::nullopt;
+  };
+  {
+    std::lock_guard lock(mutex_);
+    if (auto found = existing()) return *found;
+  }
+  MakeJobProblem(spec, options_.environment);  // every input loads, or InvalidJob
+  std::lock_guard lock(mutex_);
+  if (auto found = existing()) return *found;
+  if (stopping_) throw QueueFull("the server is shutting down");
+  if (static_cast<int>(queue_.size()) >= options_.max_queued) {
+    throw QueueFull(std::to_string(queue_.size()) +
+                    " jobs are queued, the most the server takes (" +
+                    std::to_string(options_.max_queued) + ", --max-queued-jobs)");
+  }
+  StoredJob job;
+  job.request_id = request_id;
+  job.kind = spec.kind;
+  job.spec_json = JobSpecToJson(spec).dump();
+  job.create_time = Now();
+  auto entry = std::make_unique<Entry>();
+  JobSnapshot& s = entry->snapshot;
+  s.job = store_.Insert(std::move(job)).first;
+  s.spec = spec;
+  s.name = NameOf(s.job.number);
+  const JobSnapshot snapshot = s;
+  queue_.push_back(s.job.number);
+  jobs_.emplace(s.job.number, std::move(entry));
+  changed_.notify_all();
+  spdlog::info("tuner: {} queued ({}, {}, at most {} evaluations)", snapshot.name, spec.kind,
+               spec.optimiser.algorithm, spec.optimiser.max_evaluations);
+  return snapshot;
+}
+
+std::optional<JobSnapshot> JobManager::Get(long number) const {
+  std::lock_guard lock(mutex_);
+  const auto it = jobs_.find(number);
+  if (it == jobs_.end()) return std::nullopt;
+  return it->second->snapshot;
+}
+
+std::vector<JobSnapshot> JobManager::List() const {
+  std::lock_guard lock(mutex_);
+  std::vector<JobSnapshot> all;
+  for (const auto& [number, entry] : jobs_) all.push_back(entry->snapshot);
+  return all;
+}
+
+std::optional<JobSnapshot> JobManager::Cancel(long number) {
+  std::unique_lock lock(mutex_);
+  const auto it = jobs_.find(number);
+  if (it == jobs_.end()) return std::nullopt;
+  Entry& entry = *it->second;
+  if (IsFinal(entry.snapshot.job.state)) return entry.snapshot;
+  entry.cancel_requested = true;
+  const auto queued = std::find(queue_.begin(), queue_.end(), number);
+  if (queued != queue_.end()) {
+    queue_.erase(queued);
+    entry.snapshot.job.state = JobState::kCancelled;
+    entry.snapshot.job.error = "cancelled by request before it ran";
+    entry.snapshot.job.end_time = Now();
+    ++entry.snapshot.version;
+    store_.Update(entry.snapshot.job);
+    changed_.notify_all();
+  }
+  return entry.snapshot;
+}
+
+std::optional<JobSnapshot> JobManager::WaitForChange(
+    long number, long after_version, std::chrono::steady_clock::time_point deadline) const {
+  std::unique_lock lock(mutex_);
+  const auto it = jobs_.find(number);
+  if (it == jobs_.end()) return std::nullopt;
+  const Entry& entry = *it->second;
+  changed_.wait_until(lock, deadline, [&] {
+    return entry.snapshot.version > after_version || IsFinal(entry.snapshot.job.state) || stopping_;
+  });
+  return entry.snapshot;
+}
+
+bool JobManager::stopping() const {
+  std::lock_guard lock(mutex_);
+  return stopping_;
+}
+
+const JobEnvironment& JobManager::environment() const {
+  return options_.environment;
+}
+
+std::vector<EvaluationRecord> JobManager::Evaluations(long number) const {
+  return store_.Evaluations(number);
+}
+
+void JobManager::Work() {
+  for (;;) {
+    Entry* entry = nullptr;
+    {
+      std::unique_lock lock(mutex_);
+      changed_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      if (stopping_) return;
+      entry = jobs_.at(queue_.front()).get();
+      queue_.pop_front();
+    }
+    Run(*entry);
+  }
+}
+
+void JobManager::Publish(Entry& entry, const std::function<void(JobSnapshot&)>& change) {
+  {
+    std::lock_guard lock(mutex_);
+    change(entry.snapshot);
+    ++entry.snapshot.version;
+  }
+  changed_.notify_all();
+}
+
+void JobManager::Run(Entry& entry) {
+  const long number = entry.snapshot.job.number;
+  JobSpec spec;
+  Publish(entry, [&](JobSnapshot& s) {
+    s.job.state = JobState::kRunning;
+    if (s.job.start_time == 0) {
+      s.job.start_time = Now();
+    } else {
+      ++s.job.resumes;  // it ran before the server stopped
+    }
+    s.evaluations_done = 0;
+    s.evaluation_seconds = 0;
+    s.has_best = false;
+    spec = s.spec;
+  });
+  store_.Update(Get(number)->job);
+  StoredJob final_job;
+  try {
+    const JobProblem jp = MakeJobProblem(spec, options_.environment);
+    OptimiseHooks hooks;
+    hooks.recorded = store_.Evaluations(number);
+    const int replayed = static_cast<int>(hooks.recorded.size());
+    Publish(entry, [&](JobSnapshot& s) { s.evaluations_replayed = replayed; });
+    hooks.cancelled = [&] { return entry.cancel_requested || stop_jobs_; };
+    hooks.progress = [&](const EvaluationRecord& latest, const EvaluationRecord& best) {
+      if (!latest.replayed) store_.AppendEvaluation(number, latest);
+      Publish(entry, [&](JobSnapshot& s) {
+        s.evaluations_done = latest.index;
+        s.evaluation_seconds += latest.duration_s;
+        s.has_best = true;
+        s.best_objective = best.evaluation.objective;
+        s.best_feasible = Violation(best.evaluation) <= 0.0;
+        s.best_metrics = best.evaluation.metrics;
+      });
+    };
+    const OptimiseResult r = Optimise(*jp.problem, spec.optimiser, hooks);
+    if (r.stop_reason == "cancelled" && !entry.cancel_requested) {
+      spdlog::info(
+          "tuner: {} stopped by the shutdown after {} evaluations; it resumes at the "
+          "next start",
+          NameOf(number), r.evaluations);
+      return;  // still running in the store
+    }
+    const std::string result = JobResult(jp, r).dump();
+    Publish(entry, [&](JobSnapshot& s) {
+      s.job.result_json = result;
+      s.job.end_time = Now();
+      if (r.stop_reason == "cancelled") {
+        s.job.state = JobState::kCancelled;
+        s.job.error =
+            "cancelled by request after " + std::to_string(r.evaluations) + " evaluations";
+      } else {
+        s.job.state = JobState::kSucceeded;
+      }
+      final_job = s.job;
+      store_.Update(s.job);  // before anyone sees it finished
+    });
+  } catch (const std::exception& e) {
+    Publish(entry, [&](JobSnapshot& s) {
+      s.job.state = JobState::kFailed;
+      s.job.error = e.what();
+      s.job.end_time = Now();
+      final_job = s.job;
+      store_.Update(s.job);  // before anyone sees it finished
+    });
+  }
+  spdlog::info("tuner: {} {}{}", NameOf(number), JobStateName(final_job.state),
+               final_job.error.empty() ? "" : ": " + final_job.error);
+}
+
+}  // namespace kurmet::tuner

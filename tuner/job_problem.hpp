@@ -1,0 +1,41 @@
+// A job's problem, built from its spec on the job's own in-process simulated robot (the
+// server's robot stays free for sequences), and what the job's result adds for its kind.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "tuner/job_spec.hpp"
+#include "tuner/problem.hpp"
+
+namespace kurmet::tuner {
+
+/// Where the server's configuration is: the jobs' plants and state machines come from it.
+struct JobEnvironment {
+  std::filesystem::path config_dir;  // empty: as plant/config_location.hpp finds it
+  std::string plant_path;            // empty: plant/kurmet.yaml in the configs directory
+  std::vector<std::string> plant_set;
+  std::string integrator = "default";
+};
+
+struct JobProblem {
+  std::shared_ptr<const Problem> problem;
+  /// The kind's own entries of the result (jump: primary_height_m,
+  /// baseline_primary_height_m, params_yaml when the best is safe).
+  std::function<void(const OptimiseResult& result, nlohmann::json& out)> add_to_result;
+};
+
+/// Throws InvalidJob naming the spec field (params_yaml, plant_set, ...) when the kind's
+/// inputs do not load.
+JobProblem MakeJobProblem(const JobSpec& spec, const JobEnvironment& environment);
+
+/// The result every kind shares: evaluations, stop_reason, constraints_ok, best_index,
+/// best_objective, and best_params, constraints and metrics as arrays of [name, value] in
+/// the problem's order (a value that is not a number is null); then the kind's own entries.
+nlohmann::json JobResult(const JobProblem& problem, const OptimiseResult& result);
+
+}  // namespace kurmet::tuner

@@ -1,0 +1,97 @@
+#include "tuner/job_spec.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace kurmet::tuner {
+namespace {
+
+constexpr int kMaxEvaluations = 1000000;
+constexpr double kMaxSeconds = 7 * 24 * 3600.0;
+
+std::string Allowed(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+}  // namespace
+
+const std::vector<std::string>& JobKinds() {
+  static const std::vector<std::string> kinds = {"jump"};
+  return kinds;
+}
+
+void CheckJobSpec(const JobSpec& spec) {
+  if (std::find(JobKinds().begin(), JobKinds().end(), spec.kind) == JobKinds().end()) {
+    throw InvalidJob("kind",
+                     "'" + spec.kind.substr(0, 40) + "' is not one of " + Allowed(JobKinds()));
+  }
+  const OptimiserSettings& o = spec.optimiser;
+  if (std::find(Algorithms().begin(), Algorithms().end(), o.algorithm) == Algorithms().end()) {
+    throw InvalidJob("algorithm",
+                     "'" + o.algorithm.substr(0, 40) + "' is not one of " + Allowed(Algorithms()));
+  }
+  if (o.max_evaluations < 1 || o.max_evaluations > kMaxEvaluations) {
+    throw InvalidJob("max_evaluations", std::to_string(o.max_evaluations) +
+                                            " is outside the allowed range [1, " +
+                                            std::to_string(kMaxEvaluations) + "]");
+  }
+  if (!(o.max_seconds >= 0 && o.max_seconds <= kMaxSeconds)) {
+    throw InvalidJob("max_seconds", std::to_string(o.max_seconds) +
+                                        " is outside the allowed range [0, " +
+                                        std::to_string(kMaxSeconds) + "] (0: no limit)");
+  }
+  if (o.max_stall_evaluations < 0 || o.max_stall_evaluations > kMaxEvaluations) {
+    throw InvalidJob("max_stall_evaluations", std::to_string(o.max_stall_evaluations) +
+                                                  " is outside the allowed range [0, " +
+                                                  std::to_string(kMaxEvaluations) +
+                                                  "] (0: no limit)");
+  }
+  if (std::isinf(o.target_objective)) {
+    throw InvalidJob("target_objective", "must be a finite number (or unset)");
+  }
+}
+
+nlohmann::json JobSpecToJson(const JobSpec& spec) {
+  const OptimiserSettings& o = spec.optimiser;
+  nlohmann::json j;
+  j["kind"] = spec.kind;
+  j["algorithm"] = o.algorithm;
+  j["max_evaluations"] = o.max_evaluations;
+  j["max_seconds"] = o.max_seconds;
+  j["target_objective"] =
+      std::isnan(o.target_objective) ? nlohmann::json() : nlohmann::json(o.target_objective);
+  j["max_stall_evaluations"] = o.max_stall_evaluations;
+  j["seed"] = o.seed;
+  j["initial_step_fraction"] = o.initial_step_fraction;
+  j["constraint_tolerance"] = o.constraint_tolerance;
+  j["params_yaml"] = spec.params_yaml;
+  j["plant_set"] = spec.plant_set;
+  return j;
+}
+
+JobSpec JobSpecFromJson(const nlohmann::json& j) {
+  try {
+    JobSpec spec;
+    OptimiserSettings& o = spec.optimiser;
+    spec.kind = j.at("kind").get<std::string>();
+    o.algorithm = j.at("algorithm").get<std::string>();
+    o.max_evaluations = j.at("max_evaluations").get<int>();
+    o.max_seconds = j.at("max_seconds").get<double>();
+    if (!j.at("target_objective").is_null()) {
+      o.target_objective = j.at("target_objective").get<double>();
+    }
+    o.max_stall_evaluations = j.at("max_stall_evaluations").get<int>();
+    o.seed = j.at("seed").get<std::uint64_t>();
+    o.initial_step_fraction = j.at("initial_step_fraction").get<double>();
+    o.constraint_tolerance = j.at("constraint_tolerance").get<double>();
+    spec.params_yaml = j.at("params_yaml").get<std::string>();
+    spec.plant_set = j.at("plant_set").get<std::vector<std::string>>();
+    return spec;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(std::string("not a stored job spec: ") + e.what());
+  }
+}
+
+}  // namespace kurmet::tuner

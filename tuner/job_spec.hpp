@@ -1,0 +1,47 @@
+// What a tuner job is asked to do: its kind, the optimiser's settings and budget, and the
+// kind's own inputs. Stored with the job as JSON, so that a job resumed after a restart is
+// rebuilt from exactly what was submitted.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tuner/optimiser.hpp"
+
+namespace kurmet::tuner {
+
+struct JobSpec {
+  std::string kind = "jump";  // one of JobKinds()
+  OptimiserSettings optimiser;
+  // jump: the baseline jump parameter file's text (empty: configs/jump/table-5-1.yaml).
+  std::string params_yaml;
+  // Plant overrides for the job's own simulated robot, "dotted.key=value", applied after
+  // the server's.
+  std::vector<std::string> plant_set;
+};
+
+/// A job spec that cannot run: field names the spec field ("max_evaluations",
+/// "params_yaml", ...), the message says what is allowed.
+class InvalidJob : public std::invalid_argument {
+ public:
+  InvalidJob(std::string field, const std::string& message)
+      : std::invalid_argument(field + ": " + message), field_(std::move(field)) {}
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+/// The kinds a job may be: "jump".
+const std::vector<std::string>& JobKinds();
+
+/// The spec's budget and settings, checked before anything runs; throws InvalidJob.
+void CheckJobSpec(const JobSpec& spec);
+
+nlohmann::json JobSpecToJson(const JobSpec& spec);
+/// Throws std::runtime_error if the JSON is not a stored spec.
+JobSpec JobSpecFromJson(const nlohmann::json& json);
+
+}  // namespace kurmet::tuner
