@@ -11,6 +11,7 @@
 
 #include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
 #include "tests/server/client_support.hpp"
+#include "tests/server/job_support.hpp"
 #include "tests/server/kurmetd_process.hpp"
 #include "tests/server/server_target.hpp"
 
@@ -34,8 +35,9 @@ TEST(Loopback, ReflectionListsEveryService) {
   ASSERT_TRUE(stream->Read(&response));
   std::set<std::string> services;
   for (const auto& s : response.list_services_response().service()) services.insert(s.name());
-  for (const char* want : {"kurmet.v1.RobotService", "google.longrunning.Operations",
-                           "grpc.health.v1.Health", "grpc.reflection.v1alpha.ServerReflection"}) {
+  for (const char* want :
+       {"kurmet.v1.RobotService", "kurmet.v1.TunerService", "google.longrunning.Operations",
+        "grpc.health.v1.Health", "grpc.reflection.v1alpha.ServerReflection"}) {
     EXPECT_TRUE(services.count(want)) << want << " not listed";
   }
 
@@ -116,6 +118,62 @@ int RunKurmetd(const std::vector<std::string>& args) {
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// A tuner job killed with kurmetd (kill -9) resumes when kurmetd starts again on the same
+// data directory and ends exactly as the same job run without a kill: the same best, to the
+// bit, with every evaluation recorded once and those recorded before the kill not run again.
+TEST(Loopback, ATunerJobResumesAfterKill9AndEndsAsTheUninterruptedJob) {
+  constexpr int kBudget = 80;
+  const auto data_dir = MakeTemporaryDirectory("kill9").string();
+  const v1::SubmitJobRequest request = JumpJobRequest(kBudget, "isres", 7);
+  std::string name;
+  int done_before_kill = 0;
+  {
+    KurmetdProcess kurmetd({"--data-dir", data_dir});
+    auto tuner = v1::TunerService::NewStub(
+        grpc::CreateChannel(kurmetd.address(), grpc::InsecureChannelCredentials()));
+    google::longrunning::Operation op;
+    ASSERT_TRUE(SubmitJob(*tuner, request, op).ok());
+    name = op.name();
+    op = PollJob(*tuner, name,
+                 [](const v1::TuningMetadata& m) { return m.evaluations_done() >= 15; });
+    ASSERT_FALSE(op.done()) << "the job ended before the kill";
+    done_before_kill = MetadataOf(op).evaluations_done();
+    EXPECT_EQ(kurmetd.SignalAndWait(SIGKILL, std::chrono::seconds(10)), -SIGKILL);
+  }
+  KurmetdProcess kurmetd({"--data-dir", data_dir});
+  auto tuner = v1::TunerService::NewStub(
+      grpc::CreateChannel(kurmetd.address(), grpc::InsecureChannelCredentials()));
+  const google::longrunning::Operation resumed = WaitJobDone(*tuner, name);
+  ASSERT_TRUE(resumed.done());
+  const v1::TuningMetadata m = MetadataOf(resumed);
+  ASSERT_EQ(m.state(), v1::JOB_STATE_SUCCEEDED) << resumed.error().message();
+  EXPECT_EQ(m.resumes(), 1);
+  EXPECT_GE(m.evaluations_replayed(), done_before_kill);  // none of those ran again
+  EXPECT_EQ(m.evaluations_done(), kBudget);
+
+  google::longrunning::Operation op;
+  ASSERT_TRUE(SubmitJob(*tuner, request, op).ok());
+  const google::longrunning::Operation whole = WaitJobDone(*tuner, op.name());
+  ASSERT_EQ(MetadataOf(whole).state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(MetadataOf(whole).resumes(), 0);
+  const v1::TuningResult a = ResultOf(resumed), b = ResultOf(whole);
+  EXPECT_EQ(a.best_index(), b.best_index());
+  EXPECT_EQ(a.best_objective(), b.best_objective());
+  ASSERT_EQ(a.best_params_size(), b.best_params_size());
+  for (int i = 0; i < a.best_params_size(); ++i) {
+    EXPECT_EQ(a.best_params(i).value(), b.best_params(i).value()) << a.best_params(i).name();
+  }
+  grpc::ClientContext context;
+  SetDeadline(context, kCallDeadline);
+  v1::ListEvaluationsRequest list;
+  list.set_name(name);
+  v1::ListEvaluationsResponse table;
+  ASSERT_TRUE(tuner->ListEvaluations(&context, list, &table).ok());
+  ASSERT_EQ(table.evaluations_size(), kBudget);
+  for (int i = 0; i < kBudget; ++i) EXPECT_EQ(table.evaluations(i).index(), i + 1);
+  EXPECT_EQ(kurmetd.SignalAndWait(SIGTERM, std::chrono::seconds(30)), 0);
 }
 
 TEST(Loopback, BadServerOptionsExitTwo) {
