@@ -65,6 +65,8 @@ tuner::JobSpec JobSpecFromProto(const v1::JobSpec& p) {
   o.seed = p.seed() == 0 ? 1 : p.seed();
   if (p.has_target_objective()) o.target_objective = p.target_objective();
   o.max_stall_evaluations = p.max_stall_evaluations();
+  o.workers = p.workers();
+  o.population = p.population();
   tuner::CheckJobSpec(spec);
   return spec;
 }
@@ -82,6 +84,8 @@ v1::JobSpec JobSpecToProto(const tuner::JobSpec& spec) {
   p.set_seed(o.seed);
   if (!std::isnan(o.target_objective)) p.set_target_objective(o.target_objective);
   p.set_max_stall_evaluations(o.max_stall_evaluations);
+  p.set_workers(o.workers);
+  p.set_population(o.population);
   return p;
 }
 
@@ -131,9 +135,9 @@ google::longrunning::Operation JobToOperation(const tuner::JobSnapshot& s) {
   m.set_evaluation_seconds(s.evaluation_seconds);
   const int run = s.evaluations_done - s.evaluations_replayed;
   if (s.job.state == tuner::JobState::kRunning && run > 0) {
-    // The evaluation budget at the pace of this run's own evaluations (replayed ones take
-    // no time).
-    const double per_evaluation = s.evaluation_seconds / std::max(1, s.evaluations_done);
+    // The evaluation budget at the wall-clock pace of this run's own evaluations (replayed
+    // ones take no time; parallel ones overlap).
+    const double per_evaluation = s.run_wall_seconds / run;
     m.set_eta_s(per_evaluation *
                 std::max(0, s.spec.optimiser.max_evaluations - s.evaluations_done));
   }

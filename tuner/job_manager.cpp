@@ -242,11 +242,14 @@ void JobManager::Run(Entry& entry) {
     const int replayed = static_cast<int>(hooks.recorded.size());
     Publish(entry, [&](JobSnapshot& s) { s.evaluations_replayed = replayed; });
     hooks.cancelled = [&] { return entry.cancel_requested || stop_jobs_; };
+    const auto run_start = std::chrono::steady_clock::now();
+    hooks.finished = [&](const EvaluationRecord& r) { store_.AppendEvaluation(number, r); };
     hooks.progress = [&](const EvaluationRecord& latest, const EvaluationRecord& best) {
-      if (!latest.replayed) store_.AppendEvaluation(number, latest);
       Publish(entry, [&](JobSnapshot& s) {
         s.evaluations_done = latest.index;
         s.evaluation_seconds += latest.duration_s;
+        s.run_wall_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
         s.has_best = true;
         s.best_objective = best.evaluation.objective;
         s.best_feasible = Violation(best.evaluation) <= 0.0;

@@ -50,6 +50,7 @@ struct JobSnapshot {
   bool best_feasible = false;
   std::vector<std::pair<std::string, double>> best_metrics;
   double evaluation_seconds = 0;  // time spent evaluating, over every run of the job
+  double run_wall_seconds = 0;    // wall time since the job last started or resumed
   long version = 0;               // grows with every change
 };
 

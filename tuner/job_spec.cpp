@@ -8,6 +8,9 @@ namespace {
 
 constexpr int kMaxEvaluations = 1000000;
 constexpr double kMaxSeconds = 7 * 24 * 3600.0;
+constexpr int kMaxWorkers = 256;
+constexpr int kMinPopulation = 5;  // what de and cmaes need
+constexpr int kMaxPopulation = 10000;
 
 std::string Allowed(const std::vector<std::string>& names) {
   std::string s;
@@ -48,6 +51,16 @@ void CheckJobSpec(const JobSpec& spec) {
                                                   std::to_string(kMaxEvaluations) +
                                                   "] (0: no limit)");
   }
+  if (o.workers < 0 || o.workers > kMaxWorkers) {
+    throw InvalidJob("workers", std::to_string(o.workers) + " is outside the allowed range [0, " +
+                                    std::to_string(kMaxWorkers) + "] (0: every core)");
+  }
+  if (o.population != 0 && (o.population < kMinPopulation || o.population > kMaxPopulation)) {
+    throw InvalidJob("population", std::to_string(o.population) +
+                                       " is outside the allowed range [" +
+                                       std::to_string(kMinPopulation) + ", " +
+                                       std::to_string(kMaxPopulation) + "] (0: the default)");
+  }
   if (std::isinf(o.target_objective)) {
     throw InvalidJob("target_objective", "must be a finite number (or unset)");
   }
@@ -64,6 +77,8 @@ nlohmann::json JobSpecToJson(const JobSpec& spec) {
       std::isnan(o.target_objective) ? nlohmann::json() : nlohmann::json(o.target_objective);
   j["max_stall_evaluations"] = o.max_stall_evaluations;
   j["seed"] = o.seed;
+  j["workers"] = o.workers;
+  j["population"] = o.population;
   j["initial_step_fraction"] = o.initial_step_fraction;
   j["constraint_tolerance"] = o.constraint_tolerance;
   j["params_yaml"] = spec.params_yaml;
@@ -84,6 +99,8 @@ JobSpec JobSpecFromJson(const nlohmann::json& j) {
     }
     o.max_stall_evaluations = j.at("max_stall_evaluations").get<int>();
     o.seed = j.at("seed").get<std::uint64_t>();
+    o.workers = j.at("workers").get<int>();
+    o.population = j.at("population").get<int>();
     o.initial_step_fraction = j.at("initial_step_fraction").get<double>();
     o.constraint_tolerance = j.at("constraint_tolerance").get<double>();
     spec.params_yaml = j.at("params_yaml").get<std::string>();

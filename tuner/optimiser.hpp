@@ -1,12 +1,14 @@
 // One optimiser interface over NLopt's local (COBYLA, BOBYQA, Nelder-Mead) and global
-// (ISRES, ESCH, CRS2, DIRECT) algorithms. COBYLA and ISRES take the constraints natively;
-// the others see a penalised objective, objective + kPenaltyWeight x (sum of the positive
-// constraint values)^2, and a failed evaluation as kFailedObjective. Evaluations run one at
-// a time in NLopt's order; each gets the seed (settings.seed, index) derives, so a run is
-// reproducible. The best evaluation is the feasible one (every constraint at or below 0,
-// exactly) of least objective, else the one of least violation. A non-finite objective or
-// constraint makes a failed evaluation; an exception from the problem or a hook stops the
-// search and comes out of Optimise.
+// (ISRES, ESCH, CRS2, DIRECT) algorithms and pagmo2's population searches (tuner/
+// population_search.hpp). COBYLA, ISRES and gaco take the constraints natively; the others
+// see a penalised objective, objective + 1e4 x (sum of the positive constraint values)^2,
+// and a failed evaluation as 1e6. NLopt's evaluations run one at a time in its order; a
+// population's run in batches on settings.workers threads. Each evaluation gets the seed
+// (settings.seed, index) derives and its result its index's place, so a run is reproducible
+// and the same for any number of workers. The best evaluation is the feasible one (every constraint
+// at or below 0, exactly) of least objective, else the one of least violation. A non-finite
+// objective or constraint makes a failed evaluation; an exception from the problem or a hook stops
+// the search and comes out of Optimise.
 //
 // Resuming: NLopt's algorithms are deterministic given their seed and the values they are
 // given, so a run handed the evaluations an earlier run of the same settings recorded asks
@@ -36,6 +38,8 @@ struct OptimiserSettings {
   // Stop after this many evaluations in a row without a better best (0: never).
   int max_stall_evaluations = 0;
   std::uint64_t seed = 1;
+  int workers = 1;     // threads evaluating a population's batch; 0: every core
+  int population = 0;  // a population search's size; 0: its default
   // A local algorithm's first steps: this fraction of each parameter's bound range.
   double initial_step_fraction = 0.1;
   double constraint_tolerance = 1e-6;  // NLopt's, for its iterates (not the report's)
@@ -67,15 +71,24 @@ struct OptimiseHooks {
   /// is recorded[i - 1] when there is one, after checking that its x and seed are those this
   /// run asks for, bit for bit (else std::runtime_error: the record is not of this run).
   std::vector<EvaluationRecord> recorded;
-  /// Asked before each evaluation that would run; true ends the search ("cancelled").
+  /// Asked before each evaluation (or batch) that would run; true ends the search
+  /// ("cancelled").
   std::function<bool()> cancelled;
+  /// Called as each evaluation that ran ends, before progress, possibly from a worker
+  /// thread and out of index order (one call at a time): where a job records it, so that a
+  /// batch cut short by a kill loses only the evaluations still running.
+  std::function<void(const EvaluationRecord&)> finished;
 };
 
-/// "cobyla", "bobyqa", "neldermead", "isres", "esch", "crs2", "direct".
+/// NLopt's "cobyla", "bobyqa", "neldermead", "isres", "esch", "crs2", "direct", then the
+/// population searches (PopulationAlgorithms()).
 const std::vector<std::string>& Algorithms();
 
 /// The seed of evaluation index (1-based) of a run seeded with seed.
 std::uint64_t EvaluationSeed(std::uint64_t seed, int index);
+/// The 32 bits a search algorithm's own generator is seeded with: those of the mixed seed,
+/// so that seeds equal modulo 2^32 still search differently.
+std::uint32_t SearchSeed(std::uint64_t seed);
 
 /// Runs the algorithm from problem.start() within its bounds. Throws std::invalid_argument
 /// for an unknown algorithm, a start outside the bounds or no evaluation budget, before any

@@ -257,7 +257,10 @@ int WriteTunedFile(const Job& job, const std::string& path, const char* command)
 }  // namespace
 
 void AddTuneJumpOptions(CLI::App& command, TuneJumpOptions& o) {
-  command.add_option("--algorithm", o.algorithm, "NLopt algorithm")
+  command
+      .add_option("--algorithm", o.algorithm,
+                  "NLopt (cobyla, bobyqa, neldermead, isres, esch, crs2, direct) or pagmo2 "
+                  "(gaco, pso_gen, sga, de, cmaes)")
       ->capture_default_str()
       ->check(CLI::IsMember(tuner::Algorithms()));
   command.add_option("--max-evals", o.max_evaluations, "Evaluations at most")
@@ -273,6 +276,13 @@ void AddTuneJumpOptions(CLI::App& command, TuneJumpOptions& o) {
       ->check(CLI::NonNegativeNumber);
   command.add_option("--seed", o.seed, "Seed of the job (global algorithms)")
       ->capture_default_str();
+  command
+      .add_option("--workers", o.workers,
+                  "Threads evaluating a population's generation (0: every core of the server)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 256));
+  command.add_option("--population", o.population, "A population search's size (0: 24)")
+      ->check(CLI::Range(0, 10000));
   command
       .add_option("--params", o.params_path,
                   "Baseline jump parameters (default: the server's configs/jump/table-5-1.yaml)")
@@ -311,6 +321,8 @@ int RunTuneJump(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptio
   spec.set_max_seconds(o.max_seconds);
   spec.set_seed(o.seed);
   spec.set_max_stall_evaluations(o.max_stall_evaluations);
+  spec.set_workers(o.workers);
+  spec.set_population(o.population);
   auto stub = v1::TunerService::NewStub(channel);
   google::longrunning::Operation submitted;
   {

@@ -123,10 +123,13 @@ int RunKurmetd(const std::vector<std::string>& args) {
 // A tuner job killed with kurmetd (kill -9) resumes when kurmetd starts again on the same
 // data directory and ends exactly as the same job run without a kill: the same best, to the
 // bit, with every evaluation recorded once and those recorded before the kill not run again.
+// The job is a population search on 2 threads (its batches finish out of order); the
+// uninterrupted one runs on 1, so the check is also that the worker count changes nothing.
 TEST(Loopback, ATunerJobResumesAfterKill9AndEndsAsTheUninterruptedJob) {
-  constexpr int kBudget = 80;
+  constexpr int kBudget = 96;  // the first population of 24 and 3 generations
   const auto data_dir = MakeTemporaryDirectory("kill9").string();
-  const v1::SubmitJobRequest request = JumpJobRequest(kBudget, "isres", 7);
+  v1::SubmitJobRequest request = JumpJobRequest(kBudget, "gaco", 7);
+  request.mutable_spec()->set_workers(2);
   std::string name;
   int done_before_kill = 0;
   {
@@ -137,7 +140,7 @@ TEST(Loopback, ATunerJobResumesAfterKill9AndEndsAsTheUninterruptedJob) {
     ASSERT_TRUE(SubmitJob(*tuner, request, op).ok());
     name = op.name();
     op = PollJob(*tuner, name,
-                 [](const v1::TuningMetadata& m) { return m.evaluations_done() >= 15; });
+                 [](const v1::TuningMetadata& m) { return m.evaluations_done() >= 30; });
     ASSERT_FALSE(op.done()) << "the job ended before the kill";
     done_before_kill = MetadataOf(op).evaluations_done();
     EXPECT_EQ(kurmetd.SignalAndWait(SIGKILL, std::chrono::seconds(10)), -SIGKILL);
@@ -154,6 +157,7 @@ TEST(Loopback, ATunerJobResumesAfterKill9AndEndsAsTheUninterruptedJob) {
   EXPECT_EQ(m.evaluations_done(), kBudget);
 
   google::longrunning::Operation op;
+  request.mutable_spec()->set_workers(1);
   ASSERT_TRUE(SubmitJob(*tuner, request, op).ok());
   const google::longrunning::Operation whole = WaitJobDone(*tuner, op.name());
   ASSERT_EQ(MetadataOf(whole).state(), v1::JOB_STATE_SUCCEEDED);
