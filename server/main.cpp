@@ -57,6 +57,14 @@ int main(int argc, char** argv) {
                  "Tuner jobs that may wait; a submit beyond is refused (RESOURCE_EXHAUSTED)")
       ->capture_default_str()
       ->check(CLI::Range(0, 10000));
+  std::string mpi_launcher = "mpirun";
+  app.add_option("--mpi-launcher", mpi_launcher,
+                 "How tuner jobs with backend mpi start their workers: the command and its "
+                 "options, split at spaces (e.g. \"mpirun --hostfile hosts\"); -np N and "
+                 "kurmet-worker are added")
+      ->capture_default_str();
+  app.add_option("--worker", options.worker_path,
+                 "The kurmet-worker program for backend mpi (default: beside kurmetd)");
   app.add_flag("--realtime", options.realtime,
                "Pace the simulated robot to the wall clock (default: as fast as it goes)");
   app.add_option("--hold-s", options.hold_s,
@@ -71,6 +79,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitUsage;
+  }
+  options.mpi_launcher.clear();
+  for (std::size_t at = 0; at < mpi_launcher.size();) {
+    const std::size_t end = std::min(mpi_launcher.find(' ', at), mpi_launcher.size());
+    if (end > at) options.mpi_launcher.push_back(mpi_launcher.substr(at, end - at));
+    at = end + 1;
   }
   // Logs on stderr: stdout carries only the "listening on" line.
   spdlog::set_default_logger(spdlog::stderr_color_mt("kurmetd"));

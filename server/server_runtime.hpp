@@ -30,6 +30,8 @@ struct ServerOptions {
   std::filesystem::path data_dir;  // empty: operations and tuner jobs kept in memory only
   int max_concurrent_jobs = 1;     // tuner jobs running at once
   int max_queued_jobs = 16;        // tuner jobs waiting; beyond, RESOURCE_EXHAUSTED
+  std::vector<std::string> mpi_launcher = {"mpirun"};  // for jobs with backend "mpi"
+  std::string worker_path;  // kurmet-worker; empty: beside the running program
   bool realtime = false;
   double hold_s = 0.1;
 };

@@ -66,6 +66,7 @@ tuner::JobSpec JobSpecFromProto(const v1::JobSpec& p) {
   if (p.has_target_objective()) o.target_objective = p.target_objective();
   o.max_stall_evaluations = p.max_stall_evaluations();
   o.workers = p.workers();
+  if (!p.backend().empty()) spec.backend = p.backend();
   o.population = p.population();
   tuner::CheckJobSpec(spec);
   return spec;
@@ -85,6 +86,7 @@ v1::JobSpec JobSpecToProto(const tuner::JobSpec& spec) {
   if (!std::isnan(o.target_objective)) p.set_target_objective(o.target_objective);
   p.set_max_stall_evaluations(o.max_stall_evaluations);
   p.set_workers(o.workers);
+  p.set_backend(spec.backend);
   p.set_population(o.population);
   return p;
 }
@@ -92,6 +94,7 @@ v1::JobSpec JobSpecToProto(const tuner::JobSpec& spec) {
 std::string RequestFieldOf(const tuner::InvalidJob& error) {
   const std::string& f = error.field();
   if (f == "kind") return "spec.jump";
+  if (f == "backend") return "spec.backend";
   if (f == "params_yaml" || f == "plant_set") return "spec.jump." + f;
   return "spec." + f;
 }

@@ -8,11 +8,13 @@ find_package(SQLite3 REQUIRED)
 find_package(pagmo REQUIRED)
 add_library(kurmet_tuner
   batch_evaluator.cpp
+  evaluation_wire.cpp
   job_manager.cpp
   job_problem.cpp
   job_spec.cpp
   job_store.cpp
   jump_tuning.cpp
+  mpi_evaluator.cpp
   nlopt_search.cpp
   optimiser.cpp
   population_search.cpp
@@ -23,3 +25,7 @@ target_include_directories(kurmet_tuner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kurmet_tuner PUBLIC kurmet_control PUBLIC nlohmann_json::nlohmann_json
                       PRIVATE kurmet_warnings NLopt::nlopt Pagmo::pagmo SQLite::SQLite3
                       spdlog::spdlog)
+add_subdirectory(worker)
+if(KURMET_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -4,6 +4,9 @@
 
 #include <charconv>
 
+#include "tuner/batch_evaluator.hpp"
+#include "tuner/mpi_evaluator.hpp"
+
 namespace kurmet::tuner {
 namespace {
 
@@ -238,6 +241,17 @@ void JobManager::Run(Entry& entry) {
   try {
     const JobProblem jp = MakeJobProblem(spec, options_.environment);
     OptimiseHooks hooks;
+    std::unique_ptr<MpiEvaluator> mpi;
+    if (spec.backend == "mpi") {
+      const JobEnvironment& env = options_.environment;
+      mpi = std::make_unique<MpiEvaluator>(
+          MpiLaunch{env.mpi_launcher, env.worker_path, ResolveWorkers(spec.optimiser.workers)},
+          spec, env);
+      hooks.batch_evaluator = [&](const std::vector<EvaluationRecord*>& batch,
+                                  const std::function<void(EvaluationRecord&)>& done) {
+        mpi->Evaluate(batch, done);
+      };
+    }
     hooks.recorded = store_.Evaluations(number);
     const int replayed = static_cast<int>(hooks.recorded.size());
     Publish(entry, [&](JobSnapshot& s) { s.evaluations_replayed = replayed; });

@@ -20,6 +20,9 @@ struct JobEnvironment {
   std::string plant_path;            // empty: plant/kurmet.yaml in the configs directory
   std::vector<std::string> plant_set;
   std::string integrator = "default";
+  // The MPI backend: the launcher and its options, and the kurmet-worker program.
+  std::vector<std::string> mpi_launcher = {"mpirun"};
+  std::string worker_path;
 };
 
 struct JobProblem {

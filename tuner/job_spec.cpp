@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tuner/population_search.hpp"
+
 namespace kurmet::tuner {
 namespace {
 
@@ -51,6 +53,13 @@ void CheckJobSpec(const JobSpec& spec) {
                                                   std::to_string(kMaxEvaluations) +
                                                   "] (0: no limit)");
   }
+  if (spec.backend != "threads" && spec.backend != "mpi") {
+    throw InvalidJob("backend", "'" + spec.backend.substr(0, 40) + "' is not one of threads, mpi");
+  }
+  if (spec.backend == "mpi" && !IsPopulationAlgorithm(o.algorithm)) {
+    throw InvalidJob("backend", "mpi evaluates a population search's batches; " + o.algorithm +
+                                    " evaluates one at a time (use threads)");
+  }
   if (o.workers < 0 || o.workers > kMaxWorkers) {
     throw InvalidJob("workers", std::to_string(o.workers) + " is outside the allowed range [0, " +
                                     std::to_string(kMaxWorkers) + "] (0: every core)");
@@ -70,6 +79,7 @@ nlohmann::json JobSpecToJson(const JobSpec& spec) {
   const OptimiserSettings& o = spec.optimiser;
   nlohmann::json j;
   j["kind"] = spec.kind;
+  j["backend"] = spec.backend;
   j["algorithm"] = o.algorithm;
   j["max_evaluations"] = o.max_evaluations;
   j["max_seconds"] = o.max_seconds;
@@ -91,6 +101,7 @@ JobSpec JobSpecFromJson(const nlohmann::json& j) {
     JobSpec spec;
     OptimiserSettings& o = spec.optimiser;
     spec.kind = j.at("kind").get<std::string>();
+    spec.backend = j.at("backend").get<std::string>();
     o.algorithm = j.at("algorithm").get<std::string>();
     o.max_evaluations = j.at("max_evaluations").get<int>();
     o.max_seconds = j.at("max_seconds").get<double>();

@@ -15,6 +15,9 @@ namespace kurmet::tuner {
 struct JobSpec {
   std::string kind = "jump";  // one of JobKinds()
   OptimiserSettings optimiser;
+  // Where a population search's batches are evaluated: "threads" (optimiser.workers threads
+  // of the server) or "mpi" (optimiser.workers OpenMPI ranks, tuner/mpi_evaluator.hpp).
+  std::string backend = "threads";
   // jump: the baseline jump parameter file's text (empty: configs/jump/table-5-1.yaml).
   std::string params_yaml;
   // Plant overrides for the job's own simulated robot, "dotted.key=value", applied after

@@ -78,6 +78,12 @@ struct OptimiseHooks {
   /// thread and out of index order (one call at a time): where a job records it, so that a
   /// batch cut short by a kill loses only the evaluations still running.
   std::function<void(const EvaluationRecord&)> finished;
+  /// Evaluates a population's batch in place of the thread pool (the MPI workers): fills
+  /// each record's evaluation and duration (index, seed and x are set), calling done as
+  /// each ends.
+  std::function<void(const std::vector<EvaluationRecord*>& batch,
+                     const std::function<void(EvaluationRecord&)>& done)>
+      batch_evaluator;
 };
 
 /// NLopt's "cobyla", "bobyqa", "neldermead", "isres", "esch", "crs2", "direct", then the

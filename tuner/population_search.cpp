@@ -53,8 +53,14 @@ struct Shared {
     }
     if (!to_run.empty()) {
       book.CheckBudget(static_cast<int>(to_run.size()));
-      ParallelFor(static_cast<int>(to_run.size()), workers,
-                  [&](int i) { book.Evaluate(batch[to_run[static_cast<std::size_t>(i)]]); });
+      if (book.hooks().batch_evaluator) {
+        std::vector<EvaluationRecord*> elsewhere;
+        for (std::size_t k : to_run) elsewhere.push_back(&batch[k]);
+        book.hooks().batch_evaluator(elsewhere, [&](EvaluationRecord& r) { book.Finished(r); });
+      } else {
+        ParallelFor(static_cast<int>(to_run.size()), workers,
+                    [&](int i) { book.Evaluate(batch[to_run[static_cast<std::size_t>(i)]]); });
+      }
     }
     pagmo::vector_double out;
     for (EvaluationRecord& r : batch) {

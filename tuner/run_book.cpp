@@ -80,10 +80,13 @@ void RunBook::Evaluate(EvaluationRecord& r) const {
   const auto start = std::chrono::steady_clock::now();
   r.evaluation = problem_.Evaluate(r.x, r.seed);
   r.duration_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (hooks_.finished) {
-    std::lock_guard lock(finished_mutex_);
-    hooks_.finished(r);
-  }
+  Finished(r);
+}
+
+void RunBook::Finished(const EvaluationRecord& r) const {
+  if (!hooks_.finished) return;
+  std::lock_guard lock(finished_mutex_);
+  hooks_.finished(r);
 }
 
 const EvaluationRecord& RunBook::Finish(EvaluationRecord r) {

@@ -43,6 +43,9 @@ class RunBook {
   /// Runs the problem on r (x and seed set), timing it, then calls the finished hook. Safe
   /// to call from several threads at once.
   void Evaluate(EvaluationRecord& r) const;
+  /// Calls the finished hook (one call at a time) for an evaluation that ran elsewhere.
+  void Finished(const EvaluationRecord& r) const;
+  const OptimiseHooks& hooks() const { return hooks_; }
   /// Checks what the problem returned (the number of constraints, finite values), then
   /// appends r to the history, updates the best and calls progress. Calls must come in
   /// index order.

@@ -284,6 +284,12 @@ void AddTuneJumpOptions(CLI::App& command, TuneJumpOptions& o) {
   command.add_option("--population", o.population, "A population search's size (0: 24)")
       ->check(CLI::Range(0, 10000));
   command
+      .add_option("--backend", o.backend,
+                  "Where a population search's generations are evaluated: threads of the server, "
+                  "or --workers OpenMPI ranks (kurmetd --mpi-launcher)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"threads", "mpi"}));
+  command
       .add_option("--params", o.params_path,
                   "Baseline jump parameters (default: the server's configs/jump/table-5-1.yaml)")
       ->type_name("FILE");
@@ -323,6 +329,7 @@ int RunTuneJump(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptio
   spec.set_max_stall_evaluations(o.max_stall_evaluations);
   spec.set_workers(o.workers);
   spec.set_population(o.population);
+  spec.set_backend(o.backend);
   auto stub = v1::TunerService::NewStub(channel);
   google::longrunning::Operation submitted;
   {

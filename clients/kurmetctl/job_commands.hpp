@@ -21,6 +21,7 @@ struct TuneJumpOptions {
   int max_stall_evaluations = 0;
   int workers = 0;  // every core of the server
   int population = 0;
+  std::string backend = "threads";
   std::string params_path;  // the baseline; empty: the server's configs/jump/table-5-1.yaml
   std::vector<std::string> job_plant_set;
   std::string request_id;

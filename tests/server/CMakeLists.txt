@@ -37,6 +37,9 @@ add_executable(kurmet_server_tests in_process_target.cpp in_process_test.cpp ser
                $<TARGET_OBJECTS:kurmet_service_contract_tests>)
 target_link_libraries(kurmet_server_tests PRIVATE kurmet_server_test_support kurmet_server
                       kurmet_warnings GTest::gtest_main)
+target_compile_definitions(kurmet_server_tests PRIVATE
+                           KURMET_WORKER_PATH="$<TARGET_FILE:kurmet-worker>")
+add_dependencies(kurmet_server_tests kurmet-worker)
 gtest_discover_tests(kurmet_server_tests
   TEST_PREFIX "server.in_process."
   PROPERTIES LABELS fast TIMEOUT 300

@@ -182,5 +182,40 @@ TEST_F(TunerServiceTest, AFullQueueIsResourceExhaustedAndARetriedRequestIdIsTheS
   EXPECT_EQ(MetadataOf(WaitJobDone(*tuner, running.name())).state(), v1::JOB_STATE_CANCELLED);
 }
 
+TEST_F(TunerServiceTest, AJobOnMpiWorkersEndsAsTheSameJobOnThreads) {
+  server::ServerOptions options = InProcessServerTest::Options();
+  options.mpi_launcher = {"mpirun", "--allow-run-as-root", "--oversubscribe"};
+  options.worker_path = KURMET_WORKER_PATH;
+  server::ServerRuntime mpi_server(options);
+  auto tuner = v1::TunerService::NewStub(mpi_server.InProcessChannel());
+  std::vector<v1::TuningResult> results;
+  for (const char* backend : {"mpi", "threads"}) {
+    SCOPED_TRACE(backend);
+    auto request = JumpJobRequest(48, "pso_gen", 4);
+    request.mutable_spec()->set_backend(backend);
+    request.mutable_spec()->set_workers(2);
+    google::longrunning::Operation op;
+    ASSERT_TRUE(SubmitJob(*tuner, request, op).ok());
+    op = WaitJobDone(*tuner, op.name());
+    ASSERT_EQ(MetadataOf(op).state(), v1::JOB_STATE_SUCCEEDED) << op.error().message();
+    EXPECT_EQ(MetadataOf(op).spec().backend(), backend);
+    results.push_back(ResultOf(op));
+  }
+  EXPECT_EQ(results[0].evaluations(), 48);
+  EXPECT_EQ(results[0].best_index(), results[1].best_index());
+  EXPECT_EQ(results[0].best_objective(), results[1].best_objective());
+  ASSERT_EQ(results[0].best_params_size(), results[1].best_params_size());
+  for (int i = 0; i < results[0].best_params_size(); ++i) {
+    EXPECT_EQ(results[0].best_params(i).value(), results[1].best_params(i).value());
+  }
+  // mpi for an algorithm that evaluates one at a time is refused, naming the field.
+  auto cobyla = JumpJobRequest(10, "cobyla");
+  cobyla.mutable_spec()->set_backend("mpi");
+  google::longrunning::Operation op;
+  const grpc::Status refused = SubmitJob(*tuner, cobyla, op);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(ErrorInfoOf(refused).metadata["field"], "spec.backend");
+}
+
 }  // namespace
 }  // namespace kurmet::testing

@@ -1,0 +1,161 @@
+// kurmet-tuner-bench: how fast the tuner evaluates jump tuning, printed as Markdown
+// (docs/PERFORMANCE.md §2b).
+//
+//   kurmet-tuner-bench [--section throughput|search] [--rounds N] [--batch N]
+//
+// throughput: one batch of jump evaluations (points spread over the bounds by a fixed
+//   generator) on 1 thread, the baseline, then on 2 threads and on every core, in
+//   alternating rounds; evaluations per second and their ratio to the baseline of the same
+//   round, and whether every parallel result equals the baseline's to the bit.
+// search: a pso_gen job's search from Table 5.1 on 2 threads (the Optimise call a job
+//   makes): wall time to the first safe jump of 0.80 m and to the end, the best safe jump.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "plant/config_location.hpp"
+#include "plant/plant_config.hpp"
+#include "tuner/batch_evaluator.hpp"
+#include "tuner/jump_tuning.hpp"
+#include "tuner/optimiser.hpp"
+
+namespace {
+
+using namespace kurmet;
+using Clock = std::chrono::steady_clock;
+
+tuner::JumpTuningSettings Nominal() {
+  tuner::JumpTuningSettings s;
+  s.model = std::make_shared<const plant::PlantModel>(
+      plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
+  s.integrator = plant::NamedIntegrator("default");
+  s.hopping = control::LoadHoppingParameters(control::DefaultHoppingConfigPath());
+  s.baseline = control::LoadJumpParameters(control::DefaultJumpParametersPath());
+  return s;
+}
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+bool SameBits(const tuner::Evaluation& a, const tuner::Evaluation& b) {
+  return a.ok == b.ok && std::memcmp(&a.objective, &b.objective, sizeof(double)) == 0 &&
+         a.constraints == b.constraints;
+}
+
+void Throughput(int rounds, int batch_size) {
+  const tuner::JumpTuningProblem problem(Nominal());
+  const std::vector<double> lo = problem.lower(), hi = problem.upper();
+  std::mt19937_64 generator(20261220);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<std::vector<double>> points(static_cast<std::size_t>(batch_size));
+  for (auto& x : points) {
+    for (std::size_t i = 0; i < lo.size(); ++i) x.push_back(lo[i] + unit(generator) * (hi[i] - lo[i]));
+  }
+  const int cores = tuner::ResolveWorkers(0);
+  std::vector<int> worker_counts = {1, 2};
+  if (cores > 2) worker_counts.push_back(cores);
+  std::printf("Jump tuning throughput: a batch of %d evaluations (points spread over the bounds), "
+              "%d rounds, %d cores\n\n",
+              batch_size, rounds, cores);
+  std::printf("| round | threads | wall (s) | evaluations / s | ratio to 1 thread | results as 1 "
+              "thread's |\n|---|---|---|---|---|---|\n");
+  for (int round = 1; round <= rounds; ++round) {
+    std::vector<tuner::Evaluation> baseline;
+    double baseline_rate = 0;
+    for (int workers : worker_counts) {
+      std::vector<tuner::Evaluation> results(points.size());
+      const auto start = Clock::now();
+      tuner::ParallelFor(batch_size, workers, [&](int i) {
+        results[static_cast<std::size_t>(i)] =
+            problem.Evaluate(points[static_cast<std::size_t>(i)], static_cast<std::uint64_t>(i));
+      });
+      const double wall = Seconds(start);
+      const double rate = batch_size / wall;
+      bool same = true;
+      if (workers == 1) {
+        baseline = results;
+        baseline_rate = rate;
+      } else {
+        for (std::size_t i = 0; i < results.size(); ++i) same = same && SameBits(results[i], baseline[i]);
+      }
+      std::printf("| %d | %d | %.2f | %.1f | %.2f | %s |\n", round, workers, wall, rate,
+                  rate / baseline_rate, workers == 1 ? "(baseline)" : same ? "identical" : "DIFFERENT");
+    }
+  }
+}
+
+void Search() {
+  const tuner::JumpTuningProblem problem(Nominal());
+  tuner::OptimiserSettings s;
+  s.algorithm = "pso_gen";
+  s.max_evaluations = 12000;
+  s.workers = 2;
+  s.seed = 2;
+  const auto start = Clock::now();
+  double first_safe_080_s = NAN;
+  int first_safe_080_index = 0;
+  const tuner::OptimiseResult r = tuner::Optimise(
+      problem, s, [&](const tuner::EvaluationRecord& latest, const tuner::EvaluationRecord&) {
+        if (std::isnan(first_safe_080_s) && latest.evaluation.ok &&
+            tuner::Violation(latest.evaluation) <= 0.0 && -latest.evaluation.objective >= 0.80) {
+          first_safe_080_s = Seconds(start);
+          first_safe_080_index = latest.index;
+        }
+      });
+  const double total = Seconds(start);
+  const tuner::Evaluation baseline = problem.Evaluate(problem.start(), 0);
+  std::printf("Jump tuning search: pso_gen, %d evaluations, seed %llu, 2 threads\n\n", r.evaluations,
+              static_cast<unsigned long long>(s.seed));
+  std::printf("| what | value |\n|---|---|\n");
+  std::printf("| Table 5.1 evaluated the same way | %.4f m (%s) |\n", -baseline.objective,
+              tuner::Violation(baseline) <= 0.0 ? "safe" : "unsafe");
+  std::printf("| first safe jump of at least 0.80 m | evaluation %d, after %.1f s |\n",
+              first_safe_080_index, first_safe_080_s);
+  std::printf("| best safe jump | %.4f m (evaluation %d), %s |\n", -r.best.evaluation.objective,
+              r.best.index, r.feasible ? "safe" : "NOT safe");
+  std::printf("| best against Table 5.1 | %+.1f %% |\n",
+              100.0 * (-r.best.evaluation.objective / -baseline.objective - 1.0));
+  std::printf("| wall time of the search | %.1f s (%.1f evaluations / s) |\n", total,
+              r.evaluations / total);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> sections;
+  int rounds = 3, batch = 48;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--section" && i + 1 < argc) {
+      sections.emplace_back(argv[++i]);
+    } else if (a == "--rounds" && i + 1 < argc) {
+      rounds = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--batch" && i + 1 < argc) {
+      batch = std::max(1, std::atoi(argv[++i]));
+    } else {
+      std::fprintf(stderr,
+                   "usage: kurmet-tuner-bench [--section throughput|search]... [--rounds N] "
+                   "[--batch N]\n");
+      return 2;
+    }
+  }
+  if (sections.empty()) sections = {"throughput", "search"};
+  for (const std::string& s : sections) {
+    if (s == "throughput") {
+      Throughput(rounds, batch);
+    } else if (s == "search") {
+      Search();
+    } else {
+      std::fprintf(stderr, "kurmet-tuner-bench: unknown section '%s'\n", s.c_str());
+      return 2;
+    }
+    std::printf("\n");
+  }
+  return 0;
+}
