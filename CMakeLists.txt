@@ -84,7 +84,7 @@ add_subdirectory(clients)
 # cmake --install build --prefix DIR: the programs, the configs (configs/CMakeLists.txt) and
 # the Python lab example with its generated stubs beside it. The programs link Debian's
 # shared libraries only and carry no RUNPATH once installed.
-install(TARGETS kurmetd kurmetctl kurmet-sim RUNTIME DESTINATION ${KURMET_INSTALL_BIN_DIR})
+install(TARGETS kurmetd kurmetctl kurmet-sim kurmet-worker RUNTIME DESTINATION ${KURMET_INSTALL_BIN_DIR})
 install(PROGRAMS clients/python/kurmet_drop_to_csv.py DESTINATION ${KURMET_INSTALL_PYTHON_DIR})
 install(DIRECTORY ${CMAKE_BINARY_DIR}/python/ DESTINATION ${KURMET_INSTALL_PYTHON_DIR}
         FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)

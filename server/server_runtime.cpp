@@ -98,9 +98,8 @@ ServerRuntime::ServerRuntime(const ServerOptions& options, std::unique_ptr<Robot
   tuner::JobManagerOptions job_options;
   job_options.max_concurrent = options.max_concurrent_jobs;
   job_options.max_queued = options.max_queued_jobs;
-  job_options.environment = {options.config_dir,     options.plant_path,
-                             options.plant_set,      options.integrator,
-                             options.mpi_launcher,   options.worker_path};
+  job_options.environment = {options.config_dir, options.plant_path,   options.plant_set,
+                             options.integrator, options.mpi_launcher, options.worker_path};
   if (job_options.environment.worker_path.empty()) {
     std::error_code error;
     const auto self = std::filesystem::read_symlink("/proc/self/exe", error);

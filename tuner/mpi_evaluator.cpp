@@ -94,7 +94,8 @@ void MpiEvaluator::Evaluate(const std::vector<EvaluationRecord*>& records,
   std::string write_error;
   std::thread writer([&] {
     try {
-      for (const EvaluationRecord* r : records) wire::WriteFrame(to_relay_, wire::EncodeRequest(*r));
+      for (const EvaluationRecord* r : records)
+        wire::WriteFrame(to_relay_, wire::EncodeRequest(*r));
     } catch (const std::exception& e) {
       write_error = e.what();
     }

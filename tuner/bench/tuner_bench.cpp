@@ -4,9 +4,11 @@
 //   kurmet-tuner-bench [--section throughput|search] [--rounds N] [--batch N]
 //
 // throughput: one batch of jump evaluations (points spread over the bounds by a fixed
-//   generator) on 1 thread, the baseline, then on 2 threads and on every core, in
-//   alternating rounds; evaluations per second and their ratio to the baseline of the same
-//   round, and whether every parallel result equals the baseline's to the bit.
+//   generator) on 1 thread, the baseline, then on 2 threads, on every core, and on 2
+//   OpenMPI workers (mpirun --allow-run-as-root --oversubscribe -np 3 kurmet-worker, started
+//   once before the rounds), in alternating rounds; evaluations per second and their ratio
+//   to the baseline of the same round, and whether every result equals the baseline's to
+//   the bit.
 // search: a pso_gen job's search from Table 5.1 on 2 threads (the Optimise call a job
 //   makes): wall time to the first safe jump of 0.80 m and to the end, the best safe jump.
 #include <algorithm>
@@ -18,10 +20,16 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
 #include "plant/config_location.hpp"
 #include "plant/plant_config.hpp"
+
+#include <filesystem>
+
 #include "tuner/batch_evaluator.hpp"
+#include "tuner/job_problem.hpp"
 #include "tuner/jump_tuning.hpp"
+#include "tuner/mpi_evaluator.hpp"
 #include "tuner/optimiser.hpp"
 
 namespace {
@@ -55,16 +63,35 @@ void Throughput(int rounds, int batch_size) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<std::vector<double>> points(static_cast<std::size_t>(batch_size));
   for (auto& x : points) {
-    for (std::size_t i = 0; i < lo.size(); ++i) x.push_back(lo[i] + unit(generator) * (hi[i] - lo[i]));
+    for (std::size_t i = 0; i < lo.size(); ++i)
+      x.push_back(lo[i] + unit(generator) * (hi[i] - lo[i]));
   }
   const int cores = tuner::ResolveWorkers(0);
   std::vector<int> worker_counts = {1, 2};
   if (cores > 2) worker_counts.push_back(cores);
-  std::printf("Jump tuning throughput: a batch of %d evaluations (points spread over the bounds), "
-              "%d rounds, %d cores\n\n",
-              batch_size, rounds, cores);
-  std::printf("| round | threads | wall (s) | evaluations / s | ratio to 1 thread | results as 1 "
-              "thread's |\n|---|---|---|---|---|---|\n");
+  // The MPI workers evaluate the same problem, rebuilt from a jump job's spec.
+  tuner::JobSpec spec;
+  spec.kind = "jump";
+  tuner::MpiLaunch launch;
+  launch.launcher = {"mpirun", "--allow-run-as-root", "--oversubscribe"};
+  launch.worker_path =
+      (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "kurmet-worker").string();
+  launch.workers = 2;
+  const auto mpi_start = Clock::now();
+  tuner::MpiEvaluator mpi(launch, spec, tuner::JobEnvironment{});
+  std::vector<tuner::EvaluationRecord> warm(1);
+  warm[0].index = 1;
+  warm[0].x = points[0];
+  mpi.Evaluate({&warm[0]}, [](tuner::EvaluationRecord&) {});
+  std::printf("(the MPI job took %.2f s to start and answer its first evaluation)\n\n",
+              Seconds(mpi_start));
+  std::printf(
+      "Jump tuning throughput: a batch of %d evaluations (points spread over the bounds), "
+      "%d rounds, %d cores\n\n",
+      batch_size, rounds, cores);
+  std::printf(
+      "| round | threads | wall (s) | evaluations / s | ratio to 1 thread | results as 1 "
+      "thread's |\n|---|---|---|---|---|---|\n");
   for (int round = 1; round <= rounds; ++round) {
     std::vector<tuner::Evaluation> baseline;
     double baseline_rate = 0;
@@ -82,11 +109,33 @@ void Throughput(int rounds, int batch_size) {
         baseline = results;
         baseline_rate = rate;
       } else {
-        for (std::size_t i = 0; i < results.size(); ++i) same = same && SameBits(results[i], baseline[i]);
+        for (std::size_t i = 0; i < results.size(); ++i)
+          same = same && SameBits(results[i], baseline[i]);
       }
       std::printf("| %d | %d | %.2f | %.1f | %.2f | %s |\n", round, workers, wall, rate,
-                  rate / baseline_rate, workers == 1 ? "(baseline)" : same ? "identical" : "DIFFERENT");
+                  rate / baseline_rate,
+                  workers == 1 ? "(baseline)"
+                  : same       ? "identical"
+                               : "DIFFERENT");
     }
+    std::vector<tuner::EvaluationRecord> records(points.size());
+    std::vector<tuner::EvaluationRecord*> batch;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      records[i].index = static_cast<int>(i);
+      records[i].seed = i;
+      records[i].x = points[i];
+      batch.push_back(&records[i]);
+    }
+    const auto start = Clock::now();
+    mpi.Evaluate(batch, [](tuner::EvaluationRecord&) {});
+    const double wall = Seconds(start);
+    bool same = true;
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      same = same && SameBits(records[i].evaluation, baseline[i]);
+    }
+    std::printf("| %d | 2 MPI workers | %.2f | %.1f | %.2f | %s |\n", round, wall,
+                batch_size / wall, batch_size / wall / baseline_rate,
+                same ? "identical" : "DIFFERENT");
   }
 }
 
@@ -110,8 +159,8 @@ void Search() {
       });
   const double total = Seconds(start);
   const tuner::Evaluation baseline = problem.Evaluate(problem.start(), 0);
-  std::printf("Jump tuning search: pso_gen, %d evaluations, seed %llu, 2 threads\n\n", r.evaluations,
-              static_cast<unsigned long long>(s.seed));
+  std::printf("Jump tuning search: pso_gen, %d evaluations, seed %llu, 2 threads\n\n",
+              r.evaluations, static_cast<unsigned long long>(s.seed));
   std::printf("| what | value |\n|---|---|\n");
   std::printf("| Table 5.1 evaluated the same way | %.4f m (%s) |\n", -baseline.objective,
               tuner::Violation(baseline) <= 0.0 ? "safe" : "unsafe");

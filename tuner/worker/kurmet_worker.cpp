@@ -8,6 +8,7 @@
 // died) rank 0 waits for the evaluations in flight, stops the others, and all exit.
 #include <mpi.h>
 #include <poll.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -20,6 +21,15 @@
 #include "tuner/job_problem.hpp"
 #include "tuner/mpi_evaluator.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+// OpenMPI does not free what its components allocate (libmpi, its dlopen'ed plugins, some
+// before main); LeakSanitizer would report that at every exit of this program. The problem
+// it evaluates is leak-checked where the tests run it in process.
+extern "C" int __lsan_is_turned_off() {
+  return 1;
+}
+#endif
+
 namespace {
 
 using namespace kurmet::tuner;
@@ -27,14 +37,32 @@ using namespace kurmet::tuner;
 constexpr int kTagRequest = 1;
 constexpr int kTagResult = 2;
 constexpr int kTagStop = 3;
-constexpr int kPollMs = 1;
+// How long an idle rank sleeps between looks for work: OpenMPI's blocking calls spin, which
+// on a shared machine takes the cores the busy ranks (and the server) need.
+constexpr long kIdleSleepNs = 200'000;
+
+void IdleSleep() {
+  const timespec t{0, kIdleSleepNs};
+  ::nanosleep(&t, nullptr);
+}
+
+// Waits, sleeping between looks, for a message from `from` with `tag`.
+MPI_Status WaitFor(int from, int tag) {
+  int ready = 0;
+  MPI_Status status;
+  for (;;) {
+    MPI_Iprobe(from, tag, MPI_COMM_WORLD, &ready, &status);
+    if (ready) return status;
+    IdleSleep();
+  }
+}
 
 void SendBytes(const std::string& bytes, int to, int tag) {
   MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);
 }
 
 std::string ReceiveBytes(int from, int tag, MPI_Status& status) {
-  MPI_Probe(from, tag, MPI_COMM_WORLD, &status);
+  status = WaitFor(from, tag);
   int size = 0;
   MPI_Get_count(&status, MPI_BYTE, &size);
   std::string bytes(static_cast<std::size_t>(size), '\0');
@@ -81,7 +109,8 @@ int Relay(int ranks) {
     }
     if (input_open) {
       pollfd p{STDIN_FILENO, POLLIN, 0};
-      if (::poll(&p, 1, in_flight > 0 ? kPollMs : -1) > 0) {
+      const timespec pause{0, kIdleSleepNs};
+      if (::ppoll(&p, 1, in_flight > 0 ? &pause : nullptr, nullptr) > 0) {
         std::string request;
         if (wire::ReadFrame(STDIN_FILENO, request)) {
           pending.push_back(std::move(request));
@@ -90,7 +119,7 @@ int Relay(int ranks) {
         }
       }
     } else if (in_flight > 0) {
-      ::usleep(kPollMs * 1000);
+      IdleSleep();
     }
   }
   for (int r = 1; r < ranks; ++r) SendBytes("", r, kTagStop);
@@ -112,8 +141,7 @@ int Work() {
     EvaluationRecord r = wire::DecodeRequest(bytes);
     const auto start = std::chrono::steady_clock::now();
     r.evaluation = problem.problem->Evaluate(r.x, r.seed);
-    r.duration_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.duration_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     SendBytes(wire::EncodeResult(r), 0, kTagResult);
   }
 }
@@ -121,6 +149,14 @@ int Work() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    std::printf(
+        "kurmet-worker: the OpenMPI workers of a kurmet tuner job, started by kurmetd as\n"
+        "  LAUNCHER -np N+1 kurmet-worker   (kurmetd --mpi-launcher, default mpirun)\n"
+        "Rank 0 relays the job's requests from stdin to ranks 1..N and their results to\n"
+        "stdout; it is not run by hand.\n");
+    return 0;
+  }
   MPI_Init(&argc, &argv);
   int rank = 0, ranks = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
