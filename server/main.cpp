@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-queued-jobs", options.max_queued_jobs,
                  "Tuner jobs that may wait; a submit beyond is refused (RESOURCE_EXHAUSTED)")
       ->capture_default_str()
-      ->check(CLI::Range(0, 10000));
+      ->check(CLI::Range(1, 10000));
   std::string mpi_launcher = "mpirun";
   app.add_option("--mpi-launcher", mpi_launcher,
                  "How tuner jobs with backend mpi start their workers: the command and its "

@@ -134,6 +134,9 @@ grpc::Status OperationsServiceImpl::WaitOperation(
   if (const auto number = tuner::JobManager::NumberOf(request->name())) {
     const auto job = WaitForJob(jobs_, *number, deadline, *context);
     if (!job) return log.Done(NotFound(request->name()));
+    if (!tuner::IsFinal(job->job.state) && jobs_.stopping()) {
+      return log.Done(ShuttingDownStatus(*job));
+    }
     *response = JobToOperation(*job);
     return log.Done(grpc::Status::OK, job->name + (response->done() ? " done" : " still running"));
   }

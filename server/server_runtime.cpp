@@ -92,8 +92,8 @@ ServerRuntime::ServerRuntime(const ServerOptions& options, std::unique_ptr<Robot
   } catch (const std::exception& e) {
     throw StartupError(e.what());
   }
-  if (options.max_concurrent_jobs < 1 || options.max_queued_jobs < 0) {
-    throw StartupError("--max-concurrent-jobs must be at least 1 and --max-queued-jobs at least 0");
+  if (options.max_concurrent_jobs < 1 || options.max_queued_jobs < 1) {
+    throw StartupError("--max-concurrent-jobs and --max-queued-jobs must be at least 1");
   }
   tuner::JobManagerOptions job_options;
   job_options.max_concurrent = options.max_concurrent_jobs;

@@ -21,7 +21,24 @@ std::string Shown(const std::string& name) {
   return name.size() <= kNameShown ? name : name.substr(0, kNameShown) + "...";
 }
 
+constexpr std::size_t kMessageShown = 400;
+
+std::string Cut(const std::string& message) {
+  return message.size() <= kMessageShown ? message : message.substr(0, kMessageShown) + "...";
+}
+
+constexpr int kDefaultEvaluationPage = 1000;
+constexpr int kMaxEvaluationPage = 10000;
+
 }  // namespace
+
+grpc::Status ShuttingDownStatus(const tuner::JobSnapshot& job) {
+  return ToGrpcStatus(ServiceError{grpc::StatusCode::UNAVAILABLE,
+                                   reason::kServerShuttingDown,
+                                   "the server is shutting down; the job resumes when it starts "
+                                   "again",
+                                   {{"operation", job.name}}});
+}
 
 grpc::Status JobNotFound(const std::string& name) {
   return ToGrpcStatus(ServiceError{grpc::StatusCode::NOT_FOUND,
@@ -34,7 +51,7 @@ std::optional<tuner::JobSnapshot> WaitForJob(const tuner::JobManager& jobs, long
                                              std::chrono::system_clock::time_point deadline,
                                              const grpc::ServerContext& context) {
   auto job = jobs.Get(number);
-  while (job && !tuner::IsFinal(job->job.state) && !context.IsCancelled()) {
+  while (job && !tuner::IsFinal(job->job.state) && !context.IsCancelled() && !jobs.stopping()) {
     const auto now = std::chrono::system_clock::now();
     if (now >= deadline) break;
     const auto slice = std::min<std::chrono::system_clock::duration>(deadline - now, kSlice);
@@ -62,6 +79,12 @@ grpc::Status TunerServiceImpl::SubmitJob(grpc::ServerContext* context,
   } catch (const tuner::QueueFull& e) {
     return log.Done(ToGrpcStatus(
         ServiceError{grpc::StatusCode::RESOURCE_EXHAUSTED, reason::kQueueFull, e.what(), {}}));
+  } catch (const tuner::ShuttingDown& e) {
+    return log.Done(ToGrpcStatus(
+        ServiceError{grpc::StatusCode::UNAVAILABLE, reason::kServerShuttingDown, e.what(), {}}));
+  } catch (const std::exception& e) {  // the server's own inputs (its plant, its configs)
+    return log.Done(ToGrpcStatus(ServiceError{
+        grpc::StatusCode::FAILED_PRECONDITION, reason::kJobFailed, Cut(e.what()), {}}));
   }
   return log.Done(grpc::Status::OK, response->name());
 }
@@ -123,6 +146,8 @@ grpc::Status TunerServiceImpl::WaitJob(grpc::ServerContext* context,
   const auto number = tuner::JobManager::NumberOf(request->name());
   const auto job = number ? WaitForJob(jobs_, *number, deadline, *context) : std::nullopt;
   if (!job) return log.Done(JobNotFound(request->name()));
+  if (!tuner::IsFinal(job->job.state) && jobs_.stopping())
+    return log.Done(ShuttingDownStatus(*job));
   *response = JobToOperation(*job);
   return log.Done(grpc::Status::OK, job->name + (response->done() ? " done" : " still running"));
 }
@@ -160,13 +185,7 @@ grpc::Status TunerServiceImpl::WatchJob(
     if (context->IsCancelled()) {
       return log.Done(grpc::Status(grpc::StatusCode::CANCELLED, "the client cancelled"));
     }
-    if (jobs_.stopping()) {
-      return log.Done(ToGrpcStatus(ServiceError{grpc::StatusCode::UNAVAILABLE,
-                                                reason::kServerShuttingDown,
-                                                "the server is shutting down; the job resumes "
-                                                "when it starts again",
-                                                {{"operation", job->name}}}));
-    }
+    if (jobs_.stopping()) return log.Done(ShuttingDownStatus(*job));
     job = jobs_.WaitForChange(*number, sent, std::chrono::steady_clock::now() + kSlice);
   }
 }
@@ -178,6 +197,26 @@ grpc::Status TunerServiceImpl::ListEvaluations(grpc::ServerContext* context,
   const auto number = tuner::JobManager::NumberOf(request->name());
   const auto job = number ? jobs_.Get(*number) : std::nullopt;
   if (!job) return log.Done(JobNotFound(request->name()));
+  if (request->page_size() < 0 || request->page_size() > kMaxEvaluationPage) {
+    return log.Done(ToGrpcStatus(
+        InvalidField("page_size", reason::kFieldOutOfRange,
+                     std::to_string(request->page_size()) + " is outside the allowed range [0, " +
+                         std::to_string(kMaxEvaluationPage) +
+                         "] (0: " + std::to_string(kDefaultEvaluationPage) + ")")));
+  }
+  int after = 0;
+  if (!request->page_token().empty()) {
+    try {
+      after = std::stoi(request->page_token());
+    } catch (const std::exception&) {
+      after = -1;
+    }
+    if (after < 0) {
+      return log.Done(ToGrpcStatus(
+          InvalidField("page_token", reason::kFieldOutOfRange, "not a token this server issued")));
+    }
+  }
+  const int page = request->page_size() == 0 ? kDefaultEvaluationPage : request->page_size();
   try {
     const tuner::JobProblem problem = tuner::MakeJobProblem(job->spec, jobs_.environment());
     for (const auto& n : problem.problem->parameter_names()) response->add_parameter_names(n);
@@ -185,7 +224,11 @@ grpc::Status TunerServiceImpl::ListEvaluations(grpc::ServerContext* context,
   } catch (const std::exception&) {
     // The names are for display; a job whose inputs no longer load still has its table.
   }
-  for (const tuner::EvaluationRecord& r : jobs_.Evaluations(*number)) {
+  const std::vector<tuner::EvaluationRecord> rows = jobs_.Evaluations(*number, after, page);
+  if (static_cast<int>(rows.size()) == page) {
+    response->set_next_page_token(std::to_string(rows.back().index));
+  }
+  for (const tuner::EvaluationRecord& r : rows) {
     v1::EvaluationRow* row = response->add_evaluations();
     row->set_index(r.index);
     row->set_seed(r.seed);

@@ -35,8 +35,13 @@ class TunerServiceImpl final : public v1::TunerService::Service {
 /// characters in the message, so that a huge name cannot overflow the trailer.
 grpc::Status JobNotFound(const std::string& name);
 
-/// Waits for the job in slices until it is done, the deadline passes or the call is
-/// cancelled; nullopt if there is no such job. Shared by WaitJob and Operations.
+/// UNAVAILABLE / SERVER_SHUTTING_DOWN for a call about a job that was not done when the
+/// server began to shut down.
+grpc::Status ShuttingDownStatus(const tuner::JobSnapshot& job);
+
+/// Waits for the job in slices until it is done, the deadline passes, the call is
+/// cancelled or the server shuts down; nullopt if there is no such job. Shared by WaitJob
+/// and Operations.
 std::optional<tuner::JobSnapshot> WaitForJob(const tuner::JobManager& jobs, long number,
                                              std::chrono::system_clock::time_point deadline,
                                              const grpc::ServerContext& context);

@@ -68,10 +68,16 @@ JobManager::JobManager(JobStore& store, JobManagerOptions options)
         s.job.state = JobState::kFailed;
         s.job.error = std::string("its stored spec cannot be read: ") + e.what();
         s.job.end_time = Now();
-        store_.Update(s.job);
+        Commit(s.job);
       }
     }
     BestFromResult(s);
+    if (!IsFinal(s.job.state) && s.job.cancel_requested) {
+      s.job.state = JobState::kCancelled;
+      s.job.error = "cancelled by request; the server stopped before the job ended";
+      s.job.end_time = Now();
+      Commit(s.job);
+    }
     if (!IsFinal(s.job.state)) {
       queue_.push_back(s.job.number);
       spdlog::info("tuner: {} ({}) will resume from {} recorded evaluations", s.name,
@@ -114,7 +120,7 @@ JobSnapshot JobManager::Submit(const JobSpec& spec, const std::string& request_i
   MakeJobProblem(spec, options_.environment);  // every input loads, or InvalidJob
   std::lock_guard lock(mutex_);
   if (auto found = existing()) return *found;
-  if (stopping_) throw QueueFull("the server is shutting down");
+  if (stopping_) throw ShuttingDown("the server is shutting down; submit the job again later");
   if (static_cast<int>(queue_.size()) >= options_.max_queued) {
     throw QueueFull(std::to_string(queue_.size()) +
                     " jobs are queued, the most the server takes (" +
@@ -160,16 +166,17 @@ std::optional<JobSnapshot> JobManager::Cancel(long number) {
   Entry& entry = *it->second;
   if (IsFinal(entry.snapshot.job.state)) return entry.snapshot;
   entry.cancel_requested = true;
+  entry.snapshot.job.cancel_requested = true;
   const auto queued = std::find(queue_.begin(), queue_.end(), number);
   if (queued != queue_.end()) {
     queue_.erase(queued);
     entry.snapshot.job.state = JobState::kCancelled;
     entry.snapshot.job.error = "cancelled by request before it ran";
     entry.snapshot.job.end_time = Now();
-    ++entry.snapshot.version;
-    store_.Update(entry.snapshot.job);
-    changed_.notify_all();
   }
+  ++entry.snapshot.version;
+  Commit(entry.snapshot.job);  // a cancel survives a restart: the job does not resume
+  changed_.notify_all();
   return entry.snapshot;
 }
 
@@ -194,8 +201,9 @@ const JobEnvironment& JobManager::environment() const {
   return options_.environment;
 }
 
-std::vector<EvaluationRecord> JobManager::Evaluations(long number) const {
-  return store_.Evaluations(number);
+std::vector<EvaluationRecord> JobManager::Evaluations(long number, int after_index,
+                                                      int limit) const {
+  return store_.Evaluations(number, after_index, limit);
 }
 
 void JobManager::Work() {
@@ -221,9 +229,20 @@ void JobManager::Publish(Entry& entry, const std::function<void(JobSnapshot&)>& 
   changed_.notify_all();
 }
 
+void JobManager::Commit(const StoredJob& job) {
+  try {
+    store_.Update(job);
+  } catch (const std::exception& e) {
+    // The job goes on in memory; what the store missed is logged (a full disk, a lock held
+    // too long). At the next start the job is as the store last had it.
+    spdlog::error("tuner: {}: the store did not take its state: {}", NameOf(job.number), e.what());
+  }
+}
+
 void JobManager::Run(Entry& entry) {
   const long number = entry.snapshot.job.number;
   JobSpec spec;
+  StoredJob job;
   Publish(entry, [&](JobSnapshot& s) {
     s.job.state = JobState::kRunning;
     if (s.job.start_time == 0) {
@@ -235,12 +254,31 @@ void JobManager::Run(Entry& entry) {
     s.evaluation_seconds = 0;
     s.has_best = false;
     spec = s.spec;
+    job = s.job;
   });
-  store_.Update(Get(number)->job);
-  StoredJob final_job;
+  // The job as it ends, committed to the store before anyone is shown it.
+  const auto finish = [&](const std::function<void(StoredJob&)>& change) {
+    StoredJob done = Get(number)->job;
+    change(done);
+    done.end_time = Now();
+    Commit(done);
+    Publish(entry, [&](JobSnapshot& s) { s.job = done; });
+    spdlog::info("tuner: {} {}{}", NameOf(number), JobStateName(done.state),
+                 done.error.empty() ? "" : ": " + done.error);
+  };
   try {
     const JobProblem jp = MakeJobProblem(spec, options_.environment);
+    if (job.fingerprint.empty()) {
+      job.fingerprint = jp.fingerprint;
+    } else if (job.fingerprint != jp.fingerprint) {
+      throw std::runtime_error(
+          "the server's configuration for this job (its plant, hopping or jump files, or "
+          "their overrides) changed since it started: it cannot resume; submit it again");
+    }
+    Publish(entry, [&](JobSnapshot& s) { s.job.fingerprint = job.fingerprint; });
+    Commit(Get(number)->job);
     OptimiseHooks hooks;
+    hooks.cancelled = [&] { return entry.cancel_requested || stop_jobs_; };
     std::unique_ptr<MpiEvaluator> mpi;
     if (spec.backend == "mpi") {
       const JobEnvironment& env = options_.environment;
@@ -249,13 +287,12 @@ void JobManager::Run(Entry& entry) {
           spec, env);
       hooks.batch_evaluator = [&](const std::vector<EvaluationRecord*>& batch,
                                   const std::function<void(EvaluationRecord&)>& done) {
-        mpi->Evaluate(batch, done);
+        mpi->Evaluate(batch, done, hooks.cancelled);
       };
     }
     hooks.recorded = store_.Evaluations(number);
     const int replayed = static_cast<int>(hooks.recorded.size());
     Publish(entry, [&](JobSnapshot& s) { s.evaluations_replayed = replayed; });
-    hooks.cancelled = [&] { return entry.cancel_requested || stop_jobs_; };
     const auto run_start = std::chrono::steady_clock::now();
     hooks.finished = [&](const EvaluationRecord& r) { store_.AppendEvaluation(number, r); };
     hooks.progress = [&](const EvaluationRecord& latest, const EvaluationRecord& best) {
@@ -279,30 +316,21 @@ void JobManager::Run(Entry& entry) {
       return;  // still running in the store
     }
     const std::string result = JobResult(jp, r).dump();
-    Publish(entry, [&](JobSnapshot& s) {
-      s.job.result_json = result;
-      s.job.end_time = Now();
+    finish([&](StoredJob& done) {
+      done.result_json = result;
       if (r.stop_reason == "cancelled") {
-        s.job.state = JobState::kCancelled;
-        s.job.error =
-            "cancelled by request after " + std::to_string(r.evaluations) + " evaluations";
+        done.state = JobState::kCancelled;
+        done.error = "cancelled by request after " + std::to_string(r.evaluations) + " evaluations";
       } else {
-        s.job.state = JobState::kSucceeded;
+        done.state = JobState::kSucceeded;
       }
-      final_job = s.job;
-      store_.Update(s.job);  // before anyone sees it finished
     });
   } catch (const std::exception& e) {
-    Publish(entry, [&](JobSnapshot& s) {
-      s.job.state = JobState::kFailed;
-      s.job.error = e.what();
-      s.job.end_time = Now();
-      final_job = s.job;
-      store_.Update(s.job);  // before anyone sees it finished
+    finish([&](StoredJob& done) {
+      done.state = JobState::kFailed;
+      done.error = e.what();
     });
   }
-  spdlog::info("tuner: {} {}{}", NameOf(number), JobStateName(final_job.state),
-               final_job.error.empty() ? "" : ": " + final_job.error);
 }
 
 }  // namespace kurmet::tuner

@@ -5,7 +5,9 @@
 // converged), failed (its problem or record would not run) or cancelled. Jobs that were
 // queued or running when the server stopped, by an orderly shutdown or by kill -9, are
 // queued again when a manager starts on the same store and resume from their recorded
-// evaluations, none of which runs again. Thread-safe.
+// evaluations, none of which runs again; unless they were cancelled, or the server's inputs
+// for them changed (then they fail). A job's state is committed to the store before it is
+// shown. Thread-safe.
 #pragma once
 
 #include <atomic>
@@ -38,6 +40,12 @@ class QueueFull : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A submit after Shutdown began.
+class ShuttingDown : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// A job as it is now.
 struct JobSnapshot {
   StoredJob job;
@@ -64,21 +72,23 @@ class JobManager {
   JobManager& operator=(const JobManager&) = delete;
 
   /// Queues a job, or returns the existing one submitted with the same request_id (then
-  /// the spec is not looked at). Throws InvalidJob (the spec, its kind's inputs) or
-  /// QueueFull.
+  /// the spec is not looked at). Throws InvalidJob (the spec, its kind's inputs),
+  /// QueueFull, ShuttingDown, or std::runtime_error (the server's own inputs do not load).
   JobSnapshot Submit(const JobSpec& spec, const std::string& request_id);
   std::optional<JobSnapshot> Get(long number) const;
   /// Every job, oldest first.
   std::vector<JobSnapshot> List() const;
-  /// A queued job ends cancelled at once; a running one after its current evaluation. A
-  /// finished job stays as it is. nullopt: no such job.
+  /// A queued job ends cancelled at once; a running one after its current evaluation (a
+  /// population search: its current batch). The cancel is stored, so a job cancelled while
+  /// it runs does not resume after a restart. A finished job stays as it is. nullopt: no
+  /// such job.
   std::optional<JobSnapshot> Cancel(long number);
   /// The job once its version is above after_version or it is finished, or as it is at
   /// the deadline. nullopt: no such job.
   std::optional<JobSnapshot> WaitForChange(long number, long after_version,
                                            std::chrono::steady_clock::time_point deadline) const;
-  /// The job's evaluations so far, by index.
-  std::vector<EvaluationRecord> Evaluations(long number) const;
+  /// The job's evaluations so far, by index: those after after_index, at most limit (0: all).
+  std::vector<EvaluationRecord> Evaluations(long number, int after_index = 0, int limit = 0) const;
   const JobEnvironment& environment() const;
   /// Shutdown has begun.
   bool stopping() const;
@@ -99,6 +109,8 @@ class JobManager {
   void Work();
   void Run(Entry& entry);
   void Publish(Entry& entry, const std::function<void(JobSnapshot&)>& change);
+  /// Writes the job's row; a failure is logged, not thrown.
+  void Commit(const StoredJob& job);
 
   JobStore& store_;
   const JobManagerOptions options_;

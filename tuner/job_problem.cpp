@@ -1,7 +1,9 @@
 #include "tuner/job_problem.hpp"
 
 #include <cmath>
+#include <cstdio>
 
+#include "control/fuzzy/atomic_file.hpp"
 #include "control/jump/jump_parameters.hpp"
 #include "plant/plant_config.hpp"
 #include "tuner/jump_tuning.hpp"
@@ -20,31 +22,68 @@ double Metric(const Evaluation& e, const std::string& name) {
   return std::nan("");
 }
 
+// FNV-1a over the parts, each followed by its length so that no two lists of parts join
+// into the same bytes.
+class Digest {
+ public:
+  void Add(const std::string& part) {
+    for (unsigned char c : part + "#" + std::to_string(part.size()) + "#") {
+      h_ = (h_ ^ c) * 0x100000001b3ULL;
+    }
+  }
+  std::string Hex() const {
+    char text[17];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h_));
+    return text;
+  }
+
+ private:
+  std::uint64_t h_ = 0xcbf29ce484222325ULL;
+};
+
 JobProblem MakeJumpProblem(const JobSpec& spec, const JobEnvironment& env) {
   JumpTuningSettings settings;
+  Digest digest;
+  digest.Add(spec.kind);
+  std::string plant_path;
+  try {
+    plant_path =
+        env.plant_path.empty() ? plant::DefaultPlantConfigPath(env.config_dir) : env.plant_path;
+    digest.Add(control::fuzzy::ReadWholeFile(plant_path));
+    // The server's plant first: its failure is not the request's.
+    plant::LoadPlantModel(plant_path, env.plant_set);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("the server's plant does not load: ") + e.what());
+  }
   std::vector<std::string> plant_set = env.plant_set;
   plant_set.insert(plant_set.end(), spec.plant_set.begin(), spec.plant_set.end());
+  for (const std::string& s : plant_set) digest.Add(s);
   try {
-    const std::string path =
-        env.plant_path.empty() ? plant::DefaultPlantConfigPath(env.config_dir) : env.plant_path;
     settings.model =
-        std::make_shared<const plant::PlantModel>(plant::LoadPlantModel(path, plant_set));
+        std::make_shared<const plant::PlantModel>(plant::LoadPlantModel(plant_path, plant_set));
   } catch (const std::exception& e) {
     throw InvalidJob("plant_set", e.what());
   }
   settings.integrator = plant::NamedIntegrator(env.integrator);
-  settings.hopping =
-      control::LoadHoppingParameters(control::DefaultHoppingConfigPath(env.config_dir));
+  digest.Add(env.integrator);
+  const auto hopping_path = control::DefaultHoppingConfigPath(env.config_dir);
+  settings.hopping = control::LoadHoppingParameters(hopping_path);
+  digest.Add(control::fuzzy::ReadWholeFile(hopping_path));
   try {
-    settings.baseline =
-        spec.params_yaml.empty()
-            ? control::LoadJumpParameters(control::DefaultJumpParametersPath(env.config_dir))
-            : control::ParseJumpParameters(spec.params_yaml, "params_yaml");
+    if (spec.params_yaml.empty()) {
+      const auto path = control::DefaultJumpParametersPath(env.config_dir);
+      settings.baseline = control::LoadJumpParameters(path);
+      digest.Add(control::fuzzy::ReadWholeFile(path));
+    } else {
+      settings.baseline = control::ParseJumpParameters(spec.params_yaml, "params_yaml");
+      digest.Add(spec.params_yaml);
+    }
   } catch (const std::exception& e) {
     throw InvalidJob("params_yaml", e.what());
   }
   auto problem = std::make_shared<const JumpTuningProblem>(settings);
   JobProblem jp;
+  jp.fingerprint = digest.Hex();
   jp.add_to_result = [problem, spec](const OptimiseResult& r, nlohmann::json& out) {
     // Table 5.1 (or the given baseline) evaluated the same way, for the comparison.
     const Evaluation baseline = problem->Evaluate(problem->start(), 0);

@@ -27,13 +27,18 @@ struct JobEnvironment {
 
 struct JobProblem {
   std::shared_ptr<const Problem> problem;
+  /// A digest (FNV-1a, hex) of every input the problem was built from: the kind, the plant
+  /// file's text and every override, the integrator, the state machine's and the baseline's
+  /// files. The same on every start while they stay the same.
+  std::string fingerprint;
   /// The kind's own entries of the result (jump: primary_height_m,
   /// baseline_primary_height_m, params_yaml when the best is safe).
   std::function<void(const OptimiseResult& result, nlohmann::json& out)> add_to_result;
 };
 
 /// Throws InvalidJob naming the spec field (params_yaml, plant_set, ...) when the kind's
-/// inputs do not load.
+/// inputs do not load, std::runtime_error when the server's own (its plant, its configs) do
+/// not.
 JobProblem MakeJobProblem(const JobSpec& spec, const JobEnvironment& environment);
 
 /// The result every kind shares: evaluations, stop_reason, constraints_ok, best_index,

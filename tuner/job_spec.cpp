@@ -13,6 +13,9 @@ constexpr double kMaxSeconds = 7 * 24 * 3600.0;
 constexpr int kMaxWorkers = 256;
 constexpr int kMinPopulation = 5;  // what de and cmaes need
 constexpr int kMaxPopulation = 10000;
+constexpr std::size_t kMaxParamsYaml = 1 << 20;
+constexpr std::size_t kMaxPlantSet = 64;
+constexpr std::size_t kMaxPlantSetEntry = 256;
 
 std::string Allowed(const std::vector<std::string>& names) {
   std::string s;
@@ -69,6 +72,27 @@ void CheckJobSpec(const JobSpec& spec) {
                                        " is outside the allowed range [" +
                                        std::to_string(kMinPopulation) + ", " +
                                        std::to_string(kMaxPopulation) + "] (0: the default)");
+  }
+  if (IsPopulationAlgorithm(o.algorithm) && o.max_evaluations < kMinPopulation) {
+    throw InvalidJob("max_evaluations", std::to_string(o.max_evaluations) +
+                                            " is below a population search's smallest "
+                                            "population, " +
+                                            std::to_string(kMinPopulation));
+  }
+  if (spec.params_yaml.size() > kMaxParamsYaml) {
+    throw InvalidJob("params_yaml", std::to_string(spec.params_yaml.size()) + " bytes; at most " +
+                                        std::to_string(kMaxParamsYaml));
+  }
+  if (spec.plant_set.size() > kMaxPlantSet) {
+    throw InvalidJob("plant_set", std::to_string(spec.plant_set.size()) + " entries; at most " +
+                                      std::to_string(kMaxPlantSet));
+  }
+  for (const std::string& entry : spec.plant_set) {
+    if (entry.size() > kMaxPlantSetEntry) {
+      throw InvalidJob("plant_set", "an entry of " + std::to_string(entry.size()) +
+                                        " characters; at most " +
+                                        std::to_string(kMaxPlantSetEntry));
+    }
   }
   if (std::isinf(o.target_objective)) {
     throw InvalidJob("target_objective", "must be a finite number (or unset)");

@@ -29,11 +29,16 @@ struct JobSpec {
 /// "params_yaml", ...), the message says what is allowed.
 class InvalidJob : public std::invalid_argument {
  public:
+  /// The message is cut to kMaxMessage characters: it may quote what the client sent.
   InvalidJob(std::string field, const std::string& message)
-      : std::invalid_argument(field + ": " + message), field_(std::move(field)) {}
+      : std::invalid_argument(Cut(field + ": " + message)), field_(std::move(field)) {}
   const std::string& field() const { return field_; }
 
  private:
+  static constexpr std::size_t kMaxMessage = 400;
+  static std::string Cut(const std::string& m) {
+    return m.size() <= kMaxMessage ? m : m.substr(0, kMaxMessage) + "...";
+  }
   std::string field_;
 };
 

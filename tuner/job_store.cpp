@@ -1,6 +1,11 @@
 #include "tuner/job_store.hpp"
 
+#include <fcntl.h>
 #include <sqlite3.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 
 #include <cstring>
 #include <limits>
@@ -24,7 +29,9 @@ CREATE TABLE IF NOT EXISTS jobs(
   end_time REAL NOT NULL DEFAULT 0,
   resumes INTEGER NOT NULL DEFAULT 0,
   result TEXT NOT NULL DEFAULT '',
-  error TEXT NOT NULL DEFAULT '');
+  error TEXT NOT NULL DEFAULT '',
+  cancel_requested INTEGER NOT NULL DEFAULT 0,
+  fingerprint TEXT NOT NULL DEFAULT '');
 CREATE TABLE IF NOT EXISTS evaluations(
   job INTEGER NOT NULL REFERENCES jobs(number),
   idx INTEGER NOT NULL,
@@ -32,7 +39,7 @@ CREATE TABLE IF NOT EXISTS evaluations(
   seed INTEGER NOT NULL,
   ok INTEGER NOT NULL,
   failure TEXT NOT NULL,
-  objective REAL NOT NULL,
+  objective BLOB NOT NULL,
   constraints BLOB NOT NULL,
   metrics TEXT NOT NULL,
   duration_s REAL NOT NULL,
@@ -96,7 +103,7 @@ class Statement {
 
 constexpr const char* kJobColumns =
     "number, request_id, kind, spec, state, create_time, start_time, end_time, resumes, "
-    "result, error";
+    "result, error, cancel_requested, fingerprint";
 
 StoredJob JobFromRow(const Statement& s) {
   StoredJob j;
@@ -115,6 +122,8 @@ StoredJob JobFromRow(const Statement& s) {
   j.resumes = static_cast<int>(s.Int(8));
   j.result_json = s.Text(9);
   j.error = s.Text(10);
+  j.cancel_requested = s.Int(11) != 0;
+  j.fingerprint = s.Text(12);
   return j;
 }
 
@@ -151,11 +160,28 @@ bool IsFinal(JobState state) {
 
 JobStore::JobStore(const std::filesystem::path& path)
     : path_(path.empty() ? ":memory:" : path.string()) {
+  if (!path.empty()) {
+    // One process at a time: two would both resume the same jobs.
+    const std::string lock_path = path_ + ".lock";
+    lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (lock_fd_ < 0) {
+      throw std::runtime_error(lock_path +
+                               ": cannot open the tuner database's lock: " + std::strerror(errno));
+    }
+    if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(lock_fd_);
+      lock_fd_ = -1;
+      throw std::runtime_error(path_ +
+                               ": the tuner database is in use by another process (a "
+                               "kurmetd or kurmetctl --local on the same --data-dir)");
+    }
+  }
   if (sqlite3_open_v2(path_.c_str(), &db_,
                       SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
                       nullptr) != SQLITE_OK) {
     const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
+    if (lock_fd_ >= 0) ::close(lock_fd_);
     throw std::runtime_error(path_ + ": cannot open the tuner database: " + message);
   }
   try {
@@ -175,12 +201,14 @@ JobStore::JobStore(const std::filesystem::path& path)
   } catch (const std::exception& e) {
     sqlite3_close(db_);
     db_ = nullptr;
+    if (lock_fd_ >= 0) ::close(lock_fd_);
     throw std::runtime_error(path_ + ": not a kurmet tuner database (" + e.what() + ")");
   }
 }
 
 JobStore::~JobStore() {
   sqlite3_close(db_);
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the lock
 }
 
 void JobStore::Execute(const char* sql) const {
@@ -237,7 +265,8 @@ void JobStore::Update(const StoredJob& job) {
   std::lock_guard lock(mutex_);
   Statement s(db_,
               "UPDATE jobs SET state = ?2, start_time = ?3, end_time = ?4, resumes = ?5, "
-              "result = ?6, error = ?7 WHERE number = ?1");
+              "result = ?6, error = ?7, cancel_requested = ?8, fingerprint = ?9 "
+              "WHERE number = ?1");
   s.Bind(1, job.number);
   s.Bind(2, std::string(JobStateName(job.state)));
   s.Bind(3, job.start_time);
@@ -245,6 +274,8 @@ void JobStore::Update(const StoredJob& job) {
   s.Bind(5, job.resumes);
   s.Bind(6, job.result_json);
   s.Bind(7, job.error);
+  s.Bind(8, job.cancel_requested ? 1 : 0);
+  s.Bind(9, job.fingerprint);
   s.Step();
 }
 
@@ -261,19 +292,21 @@ void JobStore::AppendEvaluation(long job, const EvaluationRecord& r) {
   s.Bind(4, static_cast<long>(r.seed));  // the same 64 bits, read back the same way
   s.Bind(5, r.evaluation.ok ? 1 : 0);
   s.Bind(6, r.evaluation.failure);
-  s.Bind(7, r.evaluation.objective);
+  s.Bind(7, std::vector<double>{r.evaluation.objective});  // NaN included, bit for bit
   s.Bind(8, r.evaluation.constraints);
   s.Bind(9, metrics.dump());
   s.Bind(10, r.duration_s);
   s.Step();
 }
 
-std::vector<EvaluationRecord> JobStore::Evaluations(long job) const {
+std::vector<EvaluationRecord> JobStore::Evaluations(long job, int after_index, int limit) const {
   std::lock_guard lock(mutex_);
   Statement s(db_,
               "SELECT idx, x, seed, ok, failure, objective, constraints, metrics, duration_s "
-              "FROM evaluations WHERE job = ?1 ORDER BY idx");
+              "FROM evaluations WHERE job = ?1 AND idx > ?2 ORDER BY idx LIMIT ?3");
   s.Bind(1, job);
+  s.Bind(2, after_index);
+  s.Bind(3, limit > 0 ? limit : -1);
   std::vector<EvaluationRecord> records;
   while (s.Step()) {
     EvaluationRecord r;
@@ -282,7 +315,9 @@ std::vector<EvaluationRecord> JobStore::Evaluations(long job) const {
     r.seed = static_cast<std::uint64_t>(s.Int(2));
     r.evaluation.ok = s.Int(3) != 0;
     r.evaluation.failure = s.Text(4);
-    r.evaluation.objective = s.Real(5);
+    const std::vector<double> objective = s.Doubles(5);
+    r.evaluation.objective =
+        objective.empty() ? std::numeric_limits<double>::quiet_NaN() : objective.front();
     r.evaluation.constraints = s.Doubles(6);
     for (const auto& m : nlohmann::json::parse(s.Text(7))) {
       // A metric that was not a number is stored as null.

@@ -6,7 +6,6 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -310,14 +309,12 @@ int RunTuneJump(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptio
   request.set_request_id(o.request_id);
   v1::JobSpec& spec = *request.mutable_spec();
   if (!o.params_path.empty()) {
-    std::ifstream in(o.params_path);
-    std::stringstream text;
-    text << in.rdbuf();
-    if (!in) {
-      std::cerr << "kurmetctl tune jump: --params " << o.params_path << ": cannot read it\n";
+    try {
+      spec.mutable_jump()->set_params_yaml(control::fuzzy::ReadWholeFile(o.params_path));
+    } catch (const std::exception& e) {
+      std::cerr << "kurmetctl tune jump: --params: " << e.what() << "\n";
       return kExitUsage;
     }
-    spec.mutable_jump()->set_params_yaml(text.str());
   } else {
     spec.mutable_jump();
   }
@@ -412,31 +409,39 @@ int RunJobs(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& 
     return kExitOk;
   }
   if (o.action == "evaluations") {
+    // A page at a time; the header from the first.
     v1::ListEvaluationsRequest request;
     request.set_name(name);
-    v1::ListEvaluationsResponse response;
-    grpc::ClientContext context;
-    SetDeadline(context, g.timeout_s);
-    const grpc::Status rpc = stub->ListEvaluations(&context, request, &response);
-    if (!rpc.ok()) return ReportError(command.c_str(), g, rpc);
-    std::cout << std::setprecision(17) << "index,seed,ok,objective";
-    for (const auto& n : response.parameter_names()) std::cout << "," << n;
-    for (const auto& n : response.constraint_names()) std::cout << ",constraint." << n;
-    std::cout << ",duration_s,failure\n";
-    for (const auto& row : response.evaluations()) {
-      std::cout << row.index() << "," << row.seed() << "," << (row.ok() ? 1 : 0) << ","
-                << row.objective();
-      for (double x : row.x()) std::cout << "," << x;
-      for (int k = 0; k < response.constraint_names_size(); ++k) {
-        std::cout << ",";
-        if (k < row.constraints_size()) std::cout << row.constraints(k);
+    bool header = true;
+    do {
+      v1::ListEvaluationsResponse response;
+      grpc::ClientContext context;
+      SetDeadline(context, g.timeout_s);
+      const grpc::Status rpc = stub->ListEvaluations(&context, request, &response);
+      if (!rpc.ok()) return ReportError(command.c_str(), g, rpc);
+      if (header) {
+        std::cout << std::setprecision(17) << "index,seed,ok,objective";
+        for (const auto& n : response.parameter_names()) std::cout << "," << n;
+        for (const auto& n : response.constraint_names()) std::cout << ",constraint." << n;
+        std::cout << ",duration_s,failure\n";
+        header = false;
       }
-      std::string failure = row.failure();
-      for (char& c : failure) {
-        if (c == ',' || c == '\n') c = ';';
+      for (const auto& row : response.evaluations()) {
+        std::cout << row.index() << "," << row.seed() << "," << (row.ok() ? 1 : 0) << ","
+                  << row.objective();
+        for (double x : row.x()) std::cout << "," << x;
+        for (int k = 0; k < response.constraint_names_size(); ++k) {
+          std::cout << ",";
+          if (k < row.constraints_size()) std::cout << row.constraints(k);
+        }
+        std::string failure = row.failure();
+        for (char& c : failure) {
+          if (c == ',' || c == '\n') c = ';';
+        }
+        std::cout << "," << row.duration_s() << "," << failure << "\n";
       }
-      std::cout << "," << row.duration_s() << "," << failure << "\n";
-    }
+      request.set_page_token(response.next_page_token());
+    } while (!request.page_token().empty());
     return kExitOk;
   }
   google::longrunning::Operation op;

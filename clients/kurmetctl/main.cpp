@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
 
   // Tuning: jobs of the server's tuner (TunerService); with --local, of an in-process one.
   CLI::App* tune_cmd = app.add_subcommand(
-      "tune", "Submit a tuner job (NLopt) to the server; --wait watches it to its end");
+      "tune", "Submit a tuner job (NLopt, pagmo2) to the server; --wait watches it to its end");
   tune_cmd->require_subcommand(1);
   ctl::TuneJumpOptions tune_jump;
   CLI::App* tune_jump_cmd = tune_cmd->add_subcommand(

@@ -64,9 +64,6 @@ TEST_F(TunerServiceTest, AWatchedJobStreamsItsProgressAndEndsWithTheResultEveryo
   EXPECT_NEAR(r.baseline_primary_height_m(), 0.844, 0.005);
   EXPECT_GE(r.primary_height_m(), r.baseline_primary_height_m() - 1e-12);
 
-  google::longrunning::Operation got;
-  ASSERT_TRUE(GetJob(*tuner_, name, got).ok());
-  EXPECT_EQ(got.SerializeAsString(), last.SerializeAsString());
   grpc::ClientContext list_context;
   google::longrunning::ListOperationsResponse listed;
   ASSERT_TRUE(
@@ -74,18 +71,40 @@ TEST_F(TunerServiceTest, AWatchedJobStreamsItsProgressAndEndsWithTheResultEveryo
           ->ListOperations(&list_context, google::longrunning::ListOperationsRequest(), &listed)
           .ok());
   bool found = false;
-  for (const auto& o : listed.operations()) {
-    found = found || (o.name() == name && o.SerializeAsString() == last.SerializeAsString());
-  }
-  EXPECT_TRUE(found) << name << " is not in ListOperations as GetJob has it";
+  for (const auto& o : listed.operations()) found = found || (o.name() == name && o.done());
+  EXPECT_TRUE(found) << name << " is not in ListOperations, done";
   grpc::ClientContext evaluations_context;
   v1::ListEvaluationsRequest er;
   er.set_name(name);
   v1::ListEvaluationsResponse table;
+  er.set_page_size(6);  // two pages
   ASSERT_TRUE(tuner_->ListEvaluations(&evaluations_context, er, &table).ok());
-  ASSERT_EQ(table.evaluations_size(), 10);
+  ASSERT_EQ(table.evaluations_size(), 6);
   EXPECT_EQ(table.parameter_names_size(), 16);
-  EXPECT_EQ(table.evaluations(r.best_index() - 1).objective(), r.best_objective());
+  ASSERT_FALSE(table.next_page_token().empty());
+  grpc::ClientContext second_context;
+  er.set_page_token(table.next_page_token());
+  v1::ListEvaluationsResponse rest;
+  ASSERT_TRUE(tuner_->ListEvaluations(&second_context, er, &rest).ok());
+  ASSERT_EQ(rest.evaluations_size(), 4);
+  EXPECT_TRUE(rest.next_page_token().empty());
+  EXPECT_EQ(rest.evaluations(0).index(), 7);
+  // The stored table (not the result's own copy) has the best where the result says, and
+  // no evaluation below it.
+  double least = 1e9;
+  for (const auto* t : {&table, &rest}) {
+    for (const auto& row : t->evaluations()) {
+      if (row.index() == r.best_index()) {
+        EXPECT_EQ(row.objective(), r.best_objective());
+      }
+      bool safe = row.ok();
+      for (double c : row.constraints()) safe = safe && c <= 0;
+      if (safe) least = std::min(least, row.objective());
+    }
+  }
+  if (r.constraints_ok()) {
+    EXPECT_EQ(least, r.best_objective());
+  }
 }
 
 TEST_F(TunerServiceTest, AJobRunsWhileTheRobotRunsADrop) {

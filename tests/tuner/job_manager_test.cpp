@@ -112,7 +112,7 @@ TEST(JobManager, TheQueueRefusesBeyondItsSizeAndCancelEndsQueuedAndRunningJobs) 
   JobManager jobs(store, options);
   const long running = jobs.Submit(Spec(100000), "").job.number;
   auto s = jobs.Get(running);
-  while (s->job.state != JobState::kRunning) {
+  while (s->evaluations_done < 1) {  // running, and an evaluation made before the cancel
     s = jobs.WaitForChange(running, s->version, std::chrono::steady_clock::now() + 1s);
   }
   const long queued = jobs.Submit(Spec(5), "").job.number;
@@ -129,6 +129,52 @@ TEST(JobManager, TheQueueRefusesBeyondItsSizeAndCancelEndsQueuedAndRunningJobs) 
   EXPECT_LT(cancelled.evaluations_done, 100000);
   EXPECT_EQ(store.EvaluationCount(running), cancelled.evaluations_done);
   EXPECT_EQ(WaitDone(jobs, tagged).job.state, JobState::kSucceeded);
+}
+
+// A job left running in the store, as a server killed in the middle leaves it.
+long LeaveRunning(JobStore& store, const JobSpec& spec, bool cancel_requested,
+                  const std::string& fingerprint) {
+  StoredJob job;
+  job.kind = spec.kind;
+  job.spec_json = JobSpecToJson(spec).dump();
+  job.create_time = 1;
+  job = store.Insert(job).first;
+  job.state = JobState::kRunning;
+  job.start_time = 2;
+  job.cancel_requested = cancel_requested;
+  job.fingerprint = fingerprint;
+  store.Update(job);
+  return job.number;
+}
+
+TEST(JobManager, AJobCancelledWhileItRanDoesNotResume) {
+  const auto path = TempStore("cancelled");
+  long number = 0;
+  {
+    JobStore store(path);
+    number = LeaveRunning(store, Spec(50), true, "");
+  }
+  JobStore store(path);
+  JobManager jobs(store, {});
+  const JobSnapshot s = *jobs.Get(number);
+  EXPECT_EQ(s.job.state, JobState::kCancelled);
+  EXPECT_EQ(store.Get(number)->state, JobState::kCancelled);
+  EXPECT_EQ(store.EvaluationCount(number), 0);
+}
+
+TEST(JobManager, AJobWhoseServerInputsChangedFailsInsteadOfResuming) {
+  const auto path = TempStore("fingerprint");
+  long number = 0;
+  {
+    JobStore store(path);
+    number = LeaveRunning(store, Spec(50), false, "0123456789abcdef");  // not this plant's
+  }
+  JobStore store(path);
+  JobManager jobs(store, {});
+  const JobSnapshot s = WaitDone(jobs, number);
+  EXPECT_EQ(s.job.state, JobState::kFailed);
+  EXPECT_NE(s.job.error.find("changed since it started"), std::string::npos) << s.job.error;
+  EXPECT_EQ(store.EvaluationCount(number), 0);
 }
 
 TEST(JobManager, BadSpecsAreRefusedNamingTheirField) {
@@ -158,6 +204,14 @@ TEST(JobManager, BadSpecsAreRefusedNamingTheirField) {
   s = Spec(5);
   s.kind = "hop";
   EXPECT_EQ(field_of(s), "kind");
+  s = Spec(4, "de");  // below a population's 5
+  EXPECT_EQ(field_of(s), "max_evaluations");
+  s = Spec(5);
+  s.plant_set = {std::string(20000, 'x')};  // and the message does not quote it whole
+  EXPECT_EQ(field_of(s), "plant_set");
+  s = Spec(50);
+  s.backend = "mpi";  // cobyla evaluates one at a time
+  EXPECT_EQ(field_of(s), "backend");
   EXPECT_TRUE(store.List().empty());  // nothing refused was stored
 }
 

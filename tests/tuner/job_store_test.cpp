@@ -28,7 +28,8 @@ EvaluationRecord Record(int index) {
   r.seed = 0xfedcba9876543210ULL + static_cast<std::uint64_t>(index);  // above INT64_MAX
   r.evaluation.ok = index % 2 == 1;
   r.evaluation.failure = r.evaluation.ok ? "" : "diverged";
-  r.evaluation.objective = -0.8437 * index;
+  // A NaN objective (a problem that returned one) is stored and read back bit for bit.
+  r.evaluation.objective = index == 3 ? std::nan("7") : -0.8437 * index;
   // A failed evaluation has no constraint values.
   if (r.evaluation.ok) r.evaluation.constraints = {std::nextafter(0.0, 1.0), -2.5};
   r.evaluation.metrics = {{"primary_height_m", 0.8437}, {"undefined", std::nan("")}};
@@ -57,7 +58,8 @@ TEST(JobStore, EvaluationsReadBackBitForBit) {
     EXPECT_TRUE(std::signbit(got.x[2]));  // -0.0 stays negative zero
     EXPECT_EQ(got.evaluation.ok, want.evaluation.ok);
     EXPECT_EQ(got.evaluation.failure, want.evaluation.failure);
-    EXPECT_EQ(got.evaluation.objective, want.evaluation.objective);
+    EXPECT_EQ(std::memcmp(&got.evaluation.objective, &want.evaluation.objective, sizeof(double)),
+              0);
     EXPECT_EQ(got.evaluation.constraints, want.evaluation.constraints);
     ASSERT_EQ(got.evaluation.metrics.size(), 2u);
     EXPECT_EQ(got.evaluation.metrics[0], want.evaluation.metrics[0]);
@@ -99,6 +101,21 @@ TEST(JobStore, ARetriedRequestIdIsTheSameJobAndAFileKeepsItsJobs) {
   EXPECT_EQ(jobs[0].state, JobState::kSucceeded);
   EXPECT_EQ(jobs[0].request_id, "lab-42");
   EXPECT_EQ(reopened.EvaluationCount(first), 1);
+}
+
+TEST(JobStore, OneProcessAtATimeHoldsAFile) {
+  const auto path = TempPath("lock");
+  {
+    JobStore first(path);
+    try {
+      JobStore second(path);  // as a second server on the same --data-dir would
+      FAIL() << "opened twice";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("in use"), std::string::npos) << e.what();
+    }
+  }
+  JobStore after(path);  // the first one gone, the file opens again
+  EXPECT_TRUE(after.List().empty());
 }
 
 TEST(JobStore, AFileThatIsNotATunerDatabaseIsAnErrorNamingIt) {

@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include "tuner/job_problem.hpp"
+#include "tuner/run_book.hpp"
 
 namespace kurmet::tuner {
 namespace {
@@ -71,6 +74,33 @@ TEST(MpiEvaluator, AWorkerProgramThatIsNotThereIsAnErrorNotAHang) {
   r.x = MakeJobProblem(spec, JobEnvironment{}).problem->start();
   std::vector<EvaluationRecord*> batch = {&r};
   EXPECT_THROW(mpi.Evaluate(batch, [](EvaluationRecord&) {}), std::runtime_error);
+}
+
+TEST(MpiEvaluator, ACancelEndsTheWaitForALauncherThatHangsAndTheLauncherIsStopped) {
+  MpiLaunch launch = Loopback();
+  // A launcher that never starts the job (a dead host, a queue that never grants).
+  launch.launcher = {"sh", "-c", "exec sleep 60", "sh"};
+  launch.exit_grace_s = 0.5;
+  const JobSpec spec = PsoSpec();
+  const auto start = std::chrono::steady_clock::now();
+  {
+    MpiEvaluator mpi(launch, spec, JobEnvironment{});
+    EvaluationRecord r;
+    r.index = 1;
+    r.x = MakeJobProblem(spec, JobEnvironment{}).problem->start();
+    std::vector<EvaluationRecord*> batch = {&r};
+    const auto cancelled = [&] {
+      return std::chrono::steady_clock::now() - start > std::chrono::milliseconds(300);
+    };
+    try {
+      mpi.Evaluate(
+          batch, [](EvaluationRecord&) {}, cancelled);
+      FAIL() << "returned without an answer";
+    } catch (const StopRequest& stop) {
+      EXPECT_EQ(stop.reason, "cancelled");
+    }
+  }  // the destructor closes the pipes, waits 0.5 s, then stops the process group
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
 }
 
 }  // namespace

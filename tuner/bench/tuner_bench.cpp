@@ -21,14 +21,11 @@
 #include <vector>
 
 #include <unistd.h>
-#include "plant/config_location.hpp"
-#include "plant/plant_config.hpp"
 
 #include <filesystem>
 
 #include "tuner/batch_evaluator.hpp"
 #include "tuner/job_problem.hpp"
-#include "tuner/jump_tuning.hpp"
 #include "tuner/mpi_evaluator.hpp"
 #include "tuner/optimiser.hpp"
 
@@ -37,14 +34,11 @@ namespace {
 using namespace kurmet;
 using Clock = std::chrono::steady_clock;
 
-tuner::JumpTuningSettings Nominal() {
-  tuner::JumpTuningSettings s;
-  s.model = std::make_shared<const plant::PlantModel>(
-      plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
-  s.integrator = plant::NamedIntegrator("default");
-  s.hopping = control::LoadHoppingParameters(control::DefaultHoppingConfigPath());
-  s.baseline = control::LoadJumpParameters(control::DefaultJumpParametersPath());
-  return s;
+// The jump tuning problem a job of the default spec gets: Table 5.1 on the nominal plant.
+std::shared_ptr<const tuner::Problem> NominalJumpProblem() {
+  tuner::JobSpec spec;
+  spec.kind = "jump";
+  return tuner::MakeJobProblem(spec, tuner::JobEnvironment{}).problem;
 }
 
 double Seconds(Clock::time_point since) {
@@ -57,7 +51,8 @@ bool SameBits(const tuner::Evaluation& a, const tuner::Evaluation& b) {
 }
 
 void Throughput(int rounds, int batch_size) {
-  const tuner::JumpTuningProblem problem(Nominal());
+  const auto problem_ptr = NominalJumpProblem();
+  const tuner::Problem& problem = *problem_ptr;
   const std::vector<double> lo = problem.lower(), hi = problem.upper();
   std::mt19937_64 generator(20261220);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -140,7 +135,8 @@ void Throughput(int rounds, int batch_size) {
 }
 
 void Search() {
-  const tuner::JumpTuningProblem problem(Nominal());
+  const auto problem_ptr = NominalJumpProblem();
+  const tuner::Problem& problem = *problem_ptr;
   tuner::OptimiserSettings s;
   s.algorithm = "pso_gen";
   s.max_evaluations = 12000;

@@ -127,6 +127,9 @@ int Relay(int ranks) {
 }
 
 int Work() {
+  // Only the relay's stdout carries frames: anything an evaluating rank prints goes to
+  // stderr.
+  ::dup2(STDERR_FILENO, STDOUT_FILENO);
   std::string text;
   Broadcast(text);
   if (text.empty()) return 1;
