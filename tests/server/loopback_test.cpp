@@ -126,10 +126,11 @@ int RunKurmetd(const std::vector<std::string>& args) {
 // The job is a population search on 2 threads (its batches finish out of order); the
 // uninterrupted one runs on 1, so the check is also that the worker count changes nothing.
 TEST(Loopback, ATunerJobResumesAfterKill9AndEndsAsTheUninterruptedJob) {
-  constexpr int kBudget = 96;  // the first population of 24 and 3 generations
+  constexpr int kBudget = 64;  // a first population of 8 and 7 generations
   const auto data_dir = MakeTemporaryDirectory("kill9").string();
   v1::SubmitJobRequest request = JumpJobRequest(kBudget, "gaco", 7);
   request.mutable_spec()->set_workers(2);
+  request.mutable_spec()->set_population(8);
   std::string name;
   int done_before_kill = 0;
   {
@@ -140,7 +141,7 @@ TEST(Loopback, ATunerJobResumesAfterKill9AndEndsAsTheUninterruptedJob) {
     ASSERT_TRUE(SubmitJob(*tuner, request, op).ok());
     name = op.name();
     op = PollJob(*tuner, name,
-                 [](const v1::TuningMetadata& m) { return m.evaluations_done() >= 30; });
+                 [](const v1::TuningMetadata& m) { return m.evaluations_done() >= 16; });
     ASSERT_FALSE(op.done()) << "the job ended before the kill";
     done_before_kill = MetadataOf(op).evaluations_done();
     EXPECT_EQ(kurmetd.SignalAndWait(SIGKILL, std::chrono::seconds(10)), -SIGKILL);

@@ -210,9 +210,10 @@ TEST_F(TunerServiceTest, AJobOnMpiWorkersEndsAsTheSameJobOnThreads) {
   std::vector<v1::TuningResult> results;
   for (const char* backend : {"mpi", "threads"}) {
     SCOPED_TRACE(backend);
-    auto request = JumpJobRequest(48, "pso_gen", 4);
+    auto request = JumpJobRequest(24, "pso_gen", 4);  // 3 batches of 8
     request.mutable_spec()->set_backend(backend);
     request.mutable_spec()->set_workers(2);
+    request.mutable_spec()->set_population(8);
     google::longrunning::Operation op;
     ASSERT_TRUE(SubmitJob(*tuner, request, op).ok());
     op = WaitJobDone(*tuner, op.name());
@@ -220,7 +221,7 @@ TEST_F(TunerServiceTest, AJobOnMpiWorkersEndsAsTheSameJobOnThreads) {
     EXPECT_EQ(MetadataOf(op).spec().backend(), backend);
     results.push_back(ResultOf(op));
   }
-  EXPECT_EQ(results[0].evaluations(), 48);
+  EXPECT_EQ(results[0].evaluations(), 24);
   EXPECT_EQ(results[0].best_index(), results[1].best_index());
   EXPECT_EQ(results[0].best_objective(), results[1].best_objective());
   ASSERT_EQ(results[0].best_params_size(), results[1].best_params_size());

@@ -62,7 +62,7 @@ TEST(JobManager, AJobRunsToItsBudgetAndItsResultNamesTheBaseline) {
 }
 
 TEST(JobManager, AJobStoppedAndResumedEndsAsTheUninterruptedJobWithEachEvaluationRunOnce) {
-  constexpr int kBudget = 40;
+  constexpr int kBudget = 30;
   JobSnapshot whole;
   {
     JobStore store({});

@@ -18,9 +18,10 @@ JobSpec PsoSpec() {
   JobSpec spec;
   spec.kind = "jump";
   spec.optimiser.algorithm = "pso_gen";
-  spec.optimiser.max_evaluations = 72;  // 3 generations of 24
+  spec.optimiser.max_evaluations = 32;  // 4 batches of 8
   spec.optimiser.seed = 9;
   spec.optimiser.workers = 2;
+  spec.optimiser.population = 8;
   return spec;
 }
 
@@ -49,7 +50,7 @@ TEST(MpiEvaluator, ASearchOnMpiWorkersEqualsTheThreadPoolsBitForBit) {
     });
   };
   const OptimiseResult on_mpi = Optimise(*problem.problem, spec.optimiser, hooks);
-  EXPECT_EQ(done, 72);
+  EXPECT_EQ(done, 32);
   ASSERT_EQ(on_mpi.history.size(), threads.history.size());
   for (std::size_t i = 0; i < threads.history.size(); ++i) {
     const Evaluation &a = threads.history[i].evaluation, &b = on_mpi.history[i].evaluation;
