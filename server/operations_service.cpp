@@ -15,15 +15,8 @@ constexpr int kMaxPageSize = 1000;
 // operation as it is; AIP-151 callers loop).
 constexpr std::chrono::seconds kDefaultWait{60};
 
-constexpr std::size_t kNameShown = 64;
-
-// The name cut short: an unbounded name must not overflow the trailer.
 grpc::Status NotFound(const std::string& name) {
-  const std::string shown = name.size() <= kNameShown ? name : name.substr(0, kNameShown) + "...";
-  return ToGrpcStatus(ServiceError{grpc::StatusCode::NOT_FOUND,
-                                   reason::kOperationNotFound,
-                                   "no operation named '" + shown + "'",
-                                   {{"operation", shown}}});
+  return NotFoundStatus("operation", name);
 }
 
 }  // namespace

@@ -63,6 +63,18 @@ ServiceError InvalidField(const std::string& field, const std::string& reason_co
                       {{"field", field}, {"fields", field}, {"problem", field + ": " + message}}};
 }
 
+std::string Shortened(const std::string& text, std::size_t max_chars) {
+  return text.size() <= max_chars ? text : text.substr(0, max_chars) + "...";
+}
+
+grpc::Status NotFoundStatus(const std::string& what, const std::string& name) {
+  const std::string shown = Shortened(name, kNameShown);
+  return ToGrpcStatus(ServiceError{grpc::StatusCode::NOT_FOUND,
+                                   reason::kOperationNotFound,
+                                   "no " + what + " named '" + shown + "'",
+                                   {{"operation", shown}}});
+}
+
 const char* StatusCodeName(grpc::StatusCode code) {
   switch (code) {
     case grpc::StatusCode::OK:

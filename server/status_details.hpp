@@ -61,6 +61,17 @@ std::optional<ServiceError> InvalidArgumentFromProblems(const std::vector<std::s
 ServiceError InvalidField(const std::string& field, const std::string& reason_code,
                           const std::string& message);
 
+/// text, or its first max_chars characters and "...": what an error message quotes of a
+/// request (a name, a loader's message), so that an unbounded input cannot overflow the
+/// trailer.
+std::string Shortened(const std::string& text, std::size_t max_chars);
+/// How many characters of a name a message quotes.
+inline constexpr std::size_t kNameShown = 64;
+
+/// NOT_FOUND / OPERATION_NOT_FOUND: "no <what> named '<name>'", the name Shortened to
+/// kNameShown characters (metadata "operation" the same).
+grpc::Status NotFoundStatus(const std::string& what, const std::string& name);
+
 /// "INVALID_ARGUMENT", "ABORTED", ...: the canonical name of a code.
 const char* StatusCodeName(grpc::StatusCode code);
 

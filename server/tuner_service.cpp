@@ -11,21 +11,12 @@ namespace kurmet::server {
 namespace {
 
 constexpr std::size_t kMaxRequestIdLength = 128;
-constexpr std::size_t kNameShown = 64;
 constexpr double kDefaultWaitS = 60;
 constexpr double kDefaultWatchIntervalS = 0.2;
 constexpr double kMaxWatchIntervalS = 60;
 constexpr std::chrono::milliseconds kSlice{200};
 
-std::string Shown(const std::string& name) {
-  return name.size() <= kNameShown ? name : name.substr(0, kNameShown) + "...";
-}
-
 constexpr std::size_t kMessageShown = 400;
-
-std::string Cut(const std::string& message) {
-  return message.size() <= kMessageShown ? message : message.substr(0, kMessageShown) + "...";
-}
 
 constexpr int kDefaultEvaluationPage = 1000;
 constexpr int kMaxEvaluationPage = 10000;
@@ -38,13 +29,6 @@ grpc::Status ShuttingDownStatus(const tuner::JobSnapshot& job) {
                                    "the server is shutting down; the job resumes when it starts "
                                    "again",
                                    {{"operation", job.name}}});
-}
-
-grpc::Status JobNotFound(const std::string& name) {
-  return ToGrpcStatus(ServiceError{grpc::StatusCode::NOT_FOUND,
-                                   reason::kOperationNotFound,
-                                   "no job named '" + Shown(name) + "'",
-                                   {{"operation", Shown(name)}}});
 }
 
 std::optional<tuner::JobSnapshot> WaitForJob(const tuner::JobManager& jobs, long number,
@@ -83,8 +67,10 @@ grpc::Status TunerServiceImpl::SubmitJob(grpc::ServerContext* context,
     return log.Done(ToGrpcStatus(
         ServiceError{grpc::StatusCode::UNAVAILABLE, reason::kServerShuttingDown, e.what(), {}}));
   } catch (const std::exception& e) {  // the server's own inputs (its plant, its configs)
-    return log.Done(ToGrpcStatus(ServiceError{
-        grpc::StatusCode::FAILED_PRECONDITION, reason::kJobFailed, Cut(e.what()), {}}));
+    return log.Done(ToGrpcStatus(ServiceError{grpc::StatusCode::FAILED_PRECONDITION,
+                                              reason::kJobFailed,
+                                              Shortened(e.what(), kMessageShown),
+                                              {}}));
   }
   return log.Done(grpc::Status::OK, response->name());
 }
@@ -95,7 +81,7 @@ grpc::Status TunerServiceImpl::GetJob(grpc::ServerContext* context,
   RequestLog log("GetJob", context);
   const auto number = tuner::JobManager::NumberOf(request->name());
   const auto job = number ? jobs_.Get(*number) : std::nullopt;
-  if (!job) return log.Done(JobNotFound(request->name()));
+  if (!job) return log.Done(NotFoundStatus("job", request->name()));
   *response = JobToOperation(*job);
   return log.Done(grpc::Status::OK, job->name);
 }
@@ -124,7 +110,7 @@ grpc::Status TunerServiceImpl::CancelJob(grpc::ServerContext* context,
   RequestLog log("CancelJob", context);
   const auto number = tuner::JobManager::NumberOf(request->name());
   const auto job = number ? jobs_.Cancel(*number) : std::nullopt;
-  if (!job) return log.Done(JobNotFound(request->name()));
+  if (!job) return log.Done(NotFoundStatus("job", request->name()));
   *response = JobToOperation(*job);
   return log.Done(grpc::Status::OK, job->name);
 }
@@ -145,7 +131,7 @@ grpc::Status TunerServiceImpl::WaitJob(grpc::ServerContext* context,
                        std::chrono::duration<double>(std::min(timeout_s, 24 * 3600.0))));
   const auto number = tuner::JobManager::NumberOf(request->name());
   const auto job = number ? WaitForJob(jobs_, *number, deadline, *context) : std::nullopt;
-  if (!job) return log.Done(JobNotFound(request->name()));
+  if (!job) return log.Done(NotFoundStatus("job", request->name()));
   if (!tuner::IsFinal(job->job.state) && jobs_.stopping())
     return log.Done(ShuttingDownStatus(*job));
   *response = JobToOperation(*job);
@@ -166,7 +152,7 @@ grpc::Status TunerServiceImpl::WatchJob(
           request->min_interval_s() == 0 ? kDefaultWatchIntervalS : request->min_interval_s()));
   const auto number = tuner::JobManager::NumberOf(request->name());
   auto job = number ? jobs_.Get(*number) : std::nullopt;
-  if (!job) return log.Done(JobNotFound(request->name()));
+  if (!job) return log.Done(NotFoundStatus("job", request->name()));
   long sent = -1;
   for (;;) {
     if (job->version != sent) {
@@ -196,7 +182,7 @@ grpc::Status TunerServiceImpl::ListEvaluations(grpc::ServerContext* context,
   RequestLog log("ListEvaluations", context);
   const auto number = tuner::JobManager::NumberOf(request->name());
   const auto job = number ? jobs_.Get(*number) : std::nullopt;
-  if (!job) return log.Done(JobNotFound(request->name()));
+  if (!job) return log.Done(NotFoundStatus("job", request->name()));
   if (request->page_size() < 0 || request->page_size() > kMaxEvaluationPage) {
     return log.Done(ToGrpcStatus(
         InvalidField("page_size", reason::kFieldOutOfRange,

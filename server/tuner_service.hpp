@@ -31,10 +31,6 @@ class TunerServiceImpl final : public v1::TunerService::Service {
   tuner::JobManager& jobs_;
 };
 
-/// NOT_FOUND / OPERATION_NOT_FOUND for a name no job has; the name is cut to its first 64
-/// characters in the message, so that a huge name cannot overflow the trailer.
-grpc::Status JobNotFound(const std::string& name);
-
 /// UNAVAILABLE / SERVER_SHUTTING_DOWN for a call about a job that was not done when the
 /// server began to shut down.
 grpc::Status ShuttingDownStatus(const tuner::JobSnapshot& job);

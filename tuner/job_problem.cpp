@@ -51,18 +51,21 @@ JobProblem MakeJumpProblem(const JobSpec& spec, const JobEnvironment& env) {
         env.plant_path.empty() ? plant::DefaultPlantConfigPath(env.config_dir) : env.plant_path;
     digest.Add(control::fuzzy::ReadWholeFile(plant_path));
     // The server's plant first: its failure is not the request's.
-    plant::LoadPlantModel(plant_path, env.plant_set);
+    settings.model =
+        std::make_shared<const plant::PlantModel>(plant::LoadPlantModel(plant_path, env.plant_set));
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("the server's plant does not load: ") + e.what());
   }
   std::vector<std::string> plant_set = env.plant_set;
   plant_set.insert(plant_set.end(), spec.plant_set.begin(), spec.plant_set.end());
   for (const std::string& s : plant_set) digest.Add(s);
-  try {
-    settings.model =
-        std::make_shared<const plant::PlantModel>(plant::LoadPlantModel(plant_path, plant_set));
-  } catch (const std::exception& e) {
-    throw InvalidJob("plant_set", e.what());
+  if (!spec.plant_set.empty()) {
+    try {
+      settings.model =
+          std::make_shared<const plant::PlantModel>(plant::LoadPlantModel(plant_path, plant_set));
+    } catch (const std::exception& e) {
+      throw InvalidJob("plant_set", e.what());
+    }
   }
   settings.integrator = plant::NamedIntegrator(env.integrator);
   digest.Add(env.integrator);

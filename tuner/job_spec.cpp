@@ -8,11 +8,6 @@
 namespace kurmet::tuner {
 namespace {
 
-constexpr int kMaxEvaluations = 1000000;
-constexpr double kMaxSeconds = 7 * 24 * 3600.0;
-constexpr int kMaxWorkers = 256;
-constexpr int kMinPopulation = 5;  // what de and cmaes need
-constexpr int kMaxPopulation = 10000;
 constexpr std::size_t kMaxParamsYaml = 1 << 20;
 constexpr std::size_t kMaxPlantSet = 64;
 constexpr std::size_t kMaxPlantSetEntry = 256;
@@ -36,25 +31,10 @@ void CheckJobSpec(const JobSpec& spec) {
                      "'" + spec.kind.substr(0, 40) + "' is not one of " + Allowed(JobKinds()));
   }
   const OptimiserSettings& o = spec.optimiser;
-  if (std::find(Algorithms().begin(), Algorithms().end(), o.algorithm) == Algorithms().end()) {
-    throw InvalidJob("algorithm",
-                     "'" + o.algorithm.substr(0, 40) + "' is not one of " + Allowed(Algorithms()));
-  }
-  if (o.max_evaluations < 1 || o.max_evaluations > kMaxEvaluations) {
-    throw InvalidJob("max_evaluations", std::to_string(o.max_evaluations) +
-                                            " is outside the allowed range [1, " +
-                                            std::to_string(kMaxEvaluations) + "]");
-  }
-  if (!(o.max_seconds >= 0 && o.max_seconds <= kMaxSeconds)) {
-    throw InvalidJob("max_seconds", std::to_string(o.max_seconds) +
-                                        " is outside the allowed range [0, " +
-                                        std::to_string(kMaxSeconds) + "] (0: no limit)");
-  }
-  if (o.max_stall_evaluations < 0 || o.max_stall_evaluations > kMaxEvaluations) {
-    throw InvalidJob("max_stall_evaluations", std::to_string(o.max_stall_evaluations) +
-                                                  " is outside the allowed range [0, " +
-                                                  std::to_string(kMaxEvaluations) +
-                                                  "] (0: no limit)");
+  try {
+    CheckSettings(o);
+  } catch (const InvalidSetting& e) {
+    throw InvalidJob(e);
   }
   if (spec.backend != "threads" && spec.backend != "mpi") {
     throw InvalidJob("backend", "'" + spec.backend.substr(0, 40) + "' is not one of threads, mpi");
@@ -62,22 +42,6 @@ void CheckJobSpec(const JobSpec& spec) {
   if (spec.backend == "mpi" && !IsPopulationAlgorithm(o.algorithm)) {
     throw InvalidJob("backend", "mpi evaluates a population search's batches; " + o.algorithm +
                                     " evaluates one at a time (use threads)");
-  }
-  if (o.workers < 0 || o.workers > kMaxWorkers) {
-    throw InvalidJob("workers", std::to_string(o.workers) + " is outside the allowed range [0, " +
-                                    std::to_string(kMaxWorkers) + "] (0: every core)");
-  }
-  if (o.population != 0 && (o.population < kMinPopulation || o.population > kMaxPopulation)) {
-    throw InvalidJob("population", std::to_string(o.population) +
-                                       " is outside the allowed range [" +
-                                       std::to_string(kMinPopulation) + ", " +
-                                       std::to_string(kMaxPopulation) + "] (0: the default)");
-  }
-  if (IsPopulationAlgorithm(o.algorithm) && o.max_evaluations < kMinPopulation) {
-    throw InvalidJob("max_evaluations", std::to_string(o.max_evaluations) +
-                                            " is below a population search's smallest "
-                                            "population, " +
-                                            std::to_string(kMinPopulation));
   }
   if (spec.params_yaml.size() > kMaxParamsYaml) {
     throw InvalidJob("params_yaml", std::to_string(spec.params_yaml.size()) + " bytes; at most " +
@@ -93,9 +57,6 @@ void CheckJobSpec(const JobSpec& spec) {
                                         " characters; at most " +
                                         std::to_string(kMaxPlantSetEntry));
     }
-  }
-  if (std::isinf(o.target_objective)) {
-    throw InvalidJob("target_objective", "must be a finite number (or unset)");
   }
 }
 

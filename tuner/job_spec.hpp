@@ -26,26 +26,19 @@ struct JobSpec {
 };
 
 /// A job spec that cannot run: field names the spec field ("max_evaluations",
-/// "params_yaml", ...), the message says what is allowed.
-class InvalidJob : public std::invalid_argument {
+/// "params_yaml", ...), the message says what is allowed (cut short: it may quote what the
+/// client sent).
+class InvalidJob : public InvalidSetting {
  public:
-  /// The message is cut to kMaxMessage characters: it may quote what the client sent.
-  InvalidJob(std::string field, const std::string& message)
-      : std::invalid_argument(Cut(field + ": " + message)), field_(std::move(field)) {}
-  const std::string& field() const { return field_; }
-
- private:
-  static constexpr std::size_t kMaxMessage = 400;
-  static std::string Cut(const std::string& m) {
-    return m.size() <= kMaxMessage ? m : m.substr(0, kMaxMessage) + "...";
-  }
-  std::string field_;
+  using InvalidSetting::InvalidSetting;
+  explicit InvalidJob(const InvalidSetting& setting) : InvalidSetting(setting) {}
 };
 
 /// The kinds a job may be: "jump".
 const std::vector<std::string>& JobKinds();
 
-/// The spec's budget and settings, checked before anything runs; throws InvalidJob.
+/// The spec's kind, inputs and optimiser settings (CheckSettings), checked before anything
+/// runs; throws InvalidJob.
 void CheckJobSpec(const JobSpec& spec);
 
 nlohmann::json JobSpecToJson(const JobSpec& spec);

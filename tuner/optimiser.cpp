@@ -1,6 +1,7 @@
 #include "tuner/optimiser.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "tuner/nlopt_search.hpp"
@@ -17,7 +18,58 @@ std::uint64_t Mix(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
+constexpr int kMaxEvaluations = 1000000;
+constexpr double kMaxSeconds = 7 * 24 * 3600.0;
+constexpr int kMaxWorkers = 256;
+constexpr int kMinPopulation = 5;  // what de and cmaes need
+constexpr int kMaxPopulation = 10000;
+
+std::string Range(const std::string& value, const std::string& lo, const std::string& hi,
+                  const std::string& zero_means = {}) {
+  return value + " is outside the allowed range [" + lo + ", " + hi + "]" +
+         (zero_means.empty() ? "" : " (0: " + zero_means + ")");
+}
+
 }  // namespace
+
+void CheckSettings(const OptimiserSettings& o) {
+  if (std::find(Algorithms().begin(), Algorithms().end(), o.algorithm) == Algorithms().end()) {
+    std::string names;
+    for (const std::string& name : Algorithms()) names += (names.empty() ? "" : ", ") + name;
+    throw InvalidSetting("algorithm", o.algorithm.substr(0, 40) + " is not one of " + names);
+  }
+  const std::string max_evaluations = std::to_string(kMaxEvaluations);
+  if (o.max_evaluations < 1 || o.max_evaluations > kMaxEvaluations) {
+    throw InvalidSetting("max_evaluations",
+                         Range(std::to_string(o.max_evaluations), "1", max_evaluations));
+  }
+  if (IsPopulationAlgorithm(o.algorithm) && o.max_evaluations < kMinPopulation) {
+    throw InvalidSetting("max_evaluations", std::to_string(o.max_evaluations) +
+                                                " is below a population search's smallest "
+                                                "population, " +
+                                                std::to_string(kMinPopulation));
+  }
+  if (!(o.max_seconds >= 0 && o.max_seconds <= kMaxSeconds)) {
+    throw InvalidSetting("max_seconds", Range(std::to_string(o.max_seconds), "0",
+                                              std::to_string(kMaxSeconds), "no limit"));
+  }
+  if (o.max_stall_evaluations < 0 || o.max_stall_evaluations > kMaxEvaluations) {
+    throw InvalidSetting("max_stall_evaluations", Range(std::to_string(o.max_stall_evaluations),
+                                                        "0", max_evaluations, "no limit"));
+  }
+  if (o.workers < 0 || o.workers > kMaxWorkers) {
+    throw InvalidSetting("workers", Range(std::to_string(o.workers), "0",
+                                          std::to_string(kMaxWorkers), "every core"));
+  }
+  if (o.population != 0 && (o.population < kMinPopulation || o.population > kMaxPopulation)) {
+    throw InvalidSetting("population",
+                         Range(std::to_string(o.population), std::to_string(kMinPopulation),
+                               std::to_string(kMaxPopulation), "the default"));
+  }
+  if (std::isinf(o.target_objective)) {
+    throw InvalidSetting("target_objective", "must be a finite number (or unset)");
+  }
+}
 
 const std::vector<std::string>& Algorithms() {
   static const std::vector<std::string> names = [] {
@@ -46,27 +98,7 @@ OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& setting
 
 OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& settings,
                         const OptimiseHooks& hooks) {
-  if (std::find(Algorithms().begin(), Algorithms().end(), settings.algorithm) ==
-      Algorithms().end()) {
-    std::string names;
-    for (const std::string& name : Algorithms()) names += (names.empty() ? "" : ", ") + name;
-    throw std::invalid_argument("algorithm: " + settings.algorithm + " is not one of " + names);
-  }
-  if (!(settings.max_seconds >= 0)) {
-    throw std::invalid_argument("max_seconds: " + std::to_string(settings.max_seconds) +
-                                " is below 0");
-  }
-  if (settings.max_stall_evaluations < 0) {
-    throw std::invalid_argument(
-        "max_stall_evaluations: " + std::to_string(settings.max_stall_evaluations) + " is below 0");
-  }
-  if (settings.max_evaluations < 1) {
-    throw std::invalid_argument("max_evaluations: " + std::to_string(settings.max_evaluations) +
-                                " is below 1");
-  }
-  if (settings.workers < 0) {
-    throw std::invalid_argument("workers: " + std::to_string(settings.workers) + " is below 0");
-  }
+  CheckSettings(settings);
   const std::vector<double> lo = problem.lower(), hi = problem.upper();
   const std::vector<double> x = problem.start();
   const std::size_t n = x.size();

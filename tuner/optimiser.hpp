@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,27 @@ struct OptimiseHooks {
       batch_evaluator;
 };
 
+/// A setting outside its allowed range: field() names it ("max_evaluations", ...), what()
+/// is "field: the value and the allowed range", cut to kMaxMessage characters (a job's
+/// message may quote what a client sent).
+class InvalidSetting : public std::invalid_argument {
+ public:
+  InvalidSetting(std::string field, const std::string& message)
+      : std::invalid_argument(Cut(field + ": " + message)), field_(std::move(field)) {}
+  const std::string& field() const { return field_; }
+
+ private:
+  static constexpr std::size_t kMaxMessage = 400;
+  static std::string Cut(const std::string& m) {
+    return m.size() <= kMaxMessage ? m : m.substr(0, kMaxMessage) + "...";
+  }
+  std::string field_;
+};
+
+/// Every setting against its allowed range (the algorithm one of Algorithms(), the budgets,
+/// workers, population); throws InvalidSetting. Optimise calls it first.
+void CheckSettings(const OptimiserSettings& settings);
+
 /// NLopt's "cobyla", "bobyqa", "neldermead", "isres", "esch", "crs2", "direct", then the
 /// population searches (PopulationAlgorithms()).
 const std::vector<std::string>& Algorithms();
@@ -96,8 +118,8 @@ std::uint64_t EvaluationSeed(std::uint64_t seed, int index);
 /// so that seeds equal modulo 2^32 still search differently.
 std::uint32_t SearchSeed(std::uint64_t seed);
 
-/// Runs the algorithm from problem.start() within its bounds. Throws std::invalid_argument
-/// for an unknown algorithm, a start outside the bounds or no evaluation budget, before any
+/// Runs the algorithm from problem.start() within its bounds. Throws InvalidSetting
+/// (CheckSettings) or std::invalid_argument for a start outside the bounds, before any
 /// evaluation; rethrows what an evaluation or a hook threw.
 OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& settings,
                         const OptimiseHooks& hooks);

@@ -31,7 +31,6 @@ bool NativeConstraints(const std::string& algorithm) {
 struct Shared {
   Shared(const Problem& p, const OptimiserSettings& s, const OptimiseHooks& h)
       : problem(p),
-        settings(s),
         book(p, s, h),
         native(NativeConstraints(s.algorithm)),
         workers(ResolveWorkers(s.workers)),
@@ -79,7 +78,6 @@ struct Shared {
   }
 
   const Problem& problem;
-  const OptimiserSettings& settings;
   RunBook book;
   const bool native;
   const int workers;

@@ -53,7 +53,6 @@ class RunBook {
 
   /// The result so far (evaluations, feasible filled in).
   OptimiseResult TakeResult(std::string stop_reason);
-  int begun() const { return begun_; }
   const OptimiseResult& result() const { return result_; }
 
  private:

@@ -30,17 +30,17 @@ std::mutex interrupt_mutex;
 grpc::ClientContext* interrupt_context = nullptr;
 std::atomic<bool> interrupt_fired{false};
 
-std::string Lower(std::string name, const std::string& prefix) {
+std::string StateName(v1::MotionState s) {
+  return EnumValueName(v1::MotionState_Name(s), "MOTION_STATE_");
+}
+
+}  // namespace
+
+std::string EnumValueName(std::string name, const std::string& prefix) {
   if (name.rfind(prefix, 0) == 0) name = name.substr(prefix.size());
   for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return name;
 }
-
-std::string StateName(v1::MotionState s) {
-  return Lower(v1::MotionState_Name(s), "MOTION_STATE_");
-}
-
-}  // namespace
 
 void SetDeadline(grpc::ClientContext& context, double seconds) {
   context.set_deadline(std::chrono::system_clock::now() +

@@ -21,6 +21,10 @@ struct GlobalOptions {
   double timeout_s = 10;  // deadline of unary calls
 };
 
+/// An enum value's name as the CLI prints it: without prefix, in lower case
+/// ("MOTION_STATE_IDLE" -> "idle").
+std::string EnumValueName(std::string name, const std::string& prefix);
+
 /// The call's deadline, seconds from now.
 void SetDeadline(grpc::ClientContext& context, double seconds);
 /// Reports a failed call on stderr ("kurmetctl COMMAND: CODE (REASON): message", and as

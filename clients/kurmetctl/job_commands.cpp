@@ -37,10 +37,7 @@ std::string JobName(const std::string& id) {
 }
 
 std::string JobStateName(v1::JobState s) {
-  std::string name = v1::JobState_Name(s);
-  name = name.substr(std::string("JOB_STATE_").size());
-  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return name;
+  return EnumValueName(v1::JobState_Name(s), "JOB_STATE_");
 }
 
 nlohmann::json Values(const google::protobuf::RepeatedPtrField<v1::NamedValue>& values) {
