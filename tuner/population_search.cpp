@@ -41,29 +41,15 @@ struct Shared {
   // vectors: [objective, constraints...] for gaco, the penalised objective otherwise.
   pagmo::vector_double Batch(const pagmo::vector_double& xs) {
     const std::size_t count = xs.size() / dimension;
-    std::vector<EvaluationRecord> batch;
-    std::vector<std::size_t> to_run;
-    batch.reserve(count);
+    std::vector<std::vector<double>> points;
+    points.reserve(count);
     for (std::size_t k = 0; k < count; ++k) {
       const auto first = xs.begin() + static_cast<std::ptrdiff_t>(k * dimension);
-      batch.push_back(
-          book.Begin(std::vector<double>(first, first + static_cast<std::ptrdiff_t>(dimension))));
-      if (!batch.back().replayed) to_run.push_back(k);
-    }
-    if (!to_run.empty()) {
-      book.CheckBudget(static_cast<int>(to_run.size()));
-      if (book.hooks().batch_evaluator) {
-        std::vector<EvaluationRecord*> elsewhere;
-        for (std::size_t k : to_run) elsewhere.push_back(&batch[k]);
-        book.hooks().batch_evaluator(elsewhere, [&](EvaluationRecord& r) { book.Finished(r); });
-      } else {
-        ParallelFor(static_cast<int>(to_run.size()), workers,
-                    [&](int i) { book.Evaluate(batch[to_run[static_cast<std::size_t>(i)]]); });
-      }
+      points.emplace_back(first, first + static_cast<std::ptrdiff_t>(dimension));
     }
     pagmo::vector_double out;
-    for (EvaluationRecord& r : batch) {
-      const Evaluation& e = book.Finish(std::move(r)).evaluation;
+    for (const EvaluationRecord* r : book.RunBatch(points, workers)) {
+      const Evaluation& e = r->evaluation;
       if (!native) {
         out.push_back(PenalisedObjective(e));
       } else if (e.ok) {

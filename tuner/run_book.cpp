@@ -6,6 +6,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "tuner/batch_evaluator.hpp"
+
 namespace kurmet::tuner {
 namespace {
 
@@ -107,6 +109,35 @@ const EvaluationRecord& RunBook::Finish(EvaluationRecord r) {
   if (result_.history.size() == 1 || Better(latest, result_.best)) result_.best = latest;
   if (hooks_.progress) hooks_.progress(latest, result_.best);
   return latest;
+}
+
+std::vector<const EvaluationRecord*> RunBook::RunBatch(
+    const std::vector<std::vector<double>>& points, int workers) {
+  std::vector<EvaluationRecord> batch;
+  std::vector<std::size_t> to_run;
+  batch.reserve(points.size());
+  for (const std::vector<double>& x : points) {
+    batch.push_back(Begin(x));
+    if (!batch.back().replayed) to_run.push_back(batch.size() - 1);
+  }
+  if (!to_run.empty()) {
+    CheckBudget(static_cast<int>(to_run.size()));
+    if (hooks_.batch_evaluator) {
+      std::vector<EvaluationRecord*> elsewhere;
+      for (std::size_t k : to_run) elsewhere.push_back(&batch[k]);
+      hooks_.batch_evaluator(elsewhere, [&](EvaluationRecord& r) { Finished(r); });
+    } else {
+      ParallelFor(static_cast<int>(to_run.size()), workers,
+                  [&](int i) { Evaluate(batch[to_run[static_cast<std::size_t>(i)]]); });
+    }
+  }
+  // Pointers once every record is in: the history may grow (and move) while they go in.
+  const std::size_t first = result_.history.size();
+  for (EvaluationRecord& r : batch) Finish(std::move(r));
+  std::vector<const EvaluationRecord*> finished;
+  for (std::size_t k = first; k < result_.history.size(); ++k)
+    finished.push_back(&result_.history[k]);
+  return finished;
 }
 
 OptimiseResult RunBook::TakeResult(std::string stop_reason) {

@@ -51,6 +51,13 @@ class RunBook {
   /// index order.
   const EvaluationRecord& Finish(EvaluationRecord r);
 
+  /// Begins an evaluation for each point, runs those the record does not hold in one batch
+  /// (the batch_evaluator hook, else `workers` threads), then finishes them in index order;
+  /// returns them as they stand in the history. Throws StopRequest before running any when a
+  /// budget is spent.
+  std::vector<const EvaluationRecord*> RunBatch(const std::vector<std::vector<double>>& points,
+                                                int workers);
+
   /// The result so far (evaluations, feasible filled in).
   OptimiseResult TakeResult(std::string stop_reason);
   const OptimiseResult& result() const { return result_; }
