@@ -6,11 +6,13 @@ add_library(kurmet_plant
   ground_contact.cpp
   held_pose.cpp
   integrator.cpp
+  parameter_access.cpp
   plant_config.cpp
   plant_dynamics.cpp
   plant_model.cpp
   plant_sample.cpp
   plant_simulator.cpp
+  plant_yaml_edit.cpp
   rigid_body_inertia.cpp
   root_locator.cpp
   sensors.cpp

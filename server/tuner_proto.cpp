@@ -42,6 +42,22 @@ v1::TuningResult ResultToProto(const std::string& result_json) {
   r.set_baseline_primary_height_m(Number(j, "baseline_primary_height_m"));
   r.set_baseline_constraints_ok(j.value("baseline_constraints_ok", false));
   r.set_params_yaml(j.value("params_yaml", ""));
+  if (j.contains("fitted")) {
+    for (const auto& [key, f] : j.at("fitted").items()) {
+      v1::FittedParameter* p = r.add_fitted();
+      p->set_key(key);
+      p->set_value(Number(f, "value"));
+      p->set_start(Number(f, "start"));
+      const nlohmann::json& ci = f.at("ci95");
+      p->set_ci95_low(ci.at(0).is_number() ? ci.at(0).get<double>() : std::nan(""));
+      p->set_ci95_high(ci.at(1).is_number() ? ci.at(1).get<double>() : std::nan(""));
+      p->set_identifiable(f.value("identifiable", false));
+      p->set_why(f.value("why", ""));
+    }
+  }
+  r.set_residual_rms(Number(j, "residual_rms"));
+  r.set_simulation_noise_rms(Number(j, "simulation_noise_rms"));
+  r.set_plant_yaml(j.value("plant_yaml", ""));
   return r;
 }
 
@@ -55,8 +71,21 @@ tuner::JobSpec JobSpecFromProto(const v1::JobSpec& p) {
       spec.params_yaml = p.jump().params_yaml();
       spec.plant_set.assign(p.jump().plant_set().begin(), p.jump().plant_set().end());
       break;
+    case v1::JobSpec::kCalibrate: {
+      const v1::CalibrationSpec& c = p.calibrate();
+      spec.kind = "calibrate";
+      spec.optimiser.algorithm = "ipopt";
+      spec.calibration.log_csv = c.log_csv();
+      spec.calibration.fit.assign(c.fit().begin(), c.fit().end());
+      if (c.has_torso_height_m()) spec.calibration.torso_height_m = c.torso_height_m();
+      if (c.has_thigh_deg()) spec.calibration.thigh_deg = c.thigh_deg();
+      if (c.has_shank_deg()) spec.calibration.shank_deg = c.shank_deg();
+      if (c.stride() != 0) spec.calibration.stride = c.stride();
+      spec.plant_set.assign(c.plant_set().begin(), c.plant_set().end());
+      break;
+    }
     case v1::JobSpec::KIND_NOT_SET:
-      throw tuner::InvalidJob("kind", "no kind is set; set one of: jump");
+      throw tuner::InvalidJob("kind", "no kind is set; set one of: jump, calibrate");
   }
   tuner::OptimiserSettings& o = spec.optimiser;
   if (!p.algorithm().empty()) o.algorithm = p.algorithm();
@@ -77,6 +106,17 @@ v1::JobSpec JobSpecToProto(const tuner::JobSpec& spec) {
   if (spec.kind == "jump") {
     p.mutable_jump()->set_params_yaml(spec.params_yaml);
     for (const std::string& s : spec.plant_set) p.mutable_jump()->add_plant_set(s);
+  } else if (spec.kind == "calibrate") {
+    v1::CalibrationSpec* c = p.mutable_calibrate();
+    // The log is the job's input, kept with it; the metadata carries its size, not its text
+    // (every watch update would repeat megabytes).
+    c->set_log_csv("(" + std::to_string(spec.calibration.log_csv.size()) + " bytes)");
+    for (const std::string& key : spec.calibration.fit) c->add_fit(key);
+    c->set_torso_height_m(spec.calibration.torso_height_m);
+    c->set_thigh_deg(spec.calibration.thigh_deg);
+    c->set_shank_deg(spec.calibration.shank_deg);
+    c->set_stride(spec.calibration.stride);
+    for (const std::string& s : spec.plant_set) c->add_plant_set(s);
   }
   const tuner::OptimiserSettings& o = spec.optimiser;
   p.set_algorithm(o.algorithm);
@@ -91,11 +131,17 @@ v1::JobSpec JobSpecToProto(const tuner::JobSpec& spec) {
   return p;
 }
 
-std::string RequestFieldOf(const tuner::InvalidJob& error) {
+std::string RequestFieldOf(const tuner::InvalidJob& error, const v1::JobSpec& requested) {
+  const std::string kind = requested.kind_case() == v1::JobSpec::kCalibrate ? "calibrate" : "jump";
   const std::string& f = error.field();
   if (f == "kind") return "spec.jump";
   if (f == "backend") return "spec.backend";
-  if (f == "params_yaml" || f == "plant_set") return "spec.jump." + f;
+  static const char* const kKindFields[] = {"params_yaml", "plant_set", "log_csv",
+                                            "fit",         "stride",    "torso_height_m",
+                                            "thigh_deg",   "shank_deg", "duration_s"};
+  for (const char* k : kKindFields) {
+    if (f == k) return "spec." + kind + "." + f;
+  }
   return "spec." + f;
 }
 

@@ -15,9 +15,9 @@ namespace kurmet::server {
 tuner::JobSpec JobSpecFromProto(const v1::JobSpec& spec);
 v1::JobSpec JobSpecToProto(const tuner::JobSpec& spec);
 
-/// The request field an InvalidJob's spec field is: "spec.max_evaluations",
-/// "spec.jump.params_yaml", ...
-std::string RequestFieldOf(const tuner::InvalidJob& error);
+/// The request field an InvalidJob's spec field is, in the requested kind:
+/// "spec.max_evaluations", "spec.jump.params_yaml", "spec.calibrate.log_csv", ...
+std::string RequestFieldOf(const tuner::InvalidJob& error, const v1::JobSpec& requested);
 
 /// done once the job is finished: response a TuningResult when it succeeded, error
 /// CANCELLED / JOB_CANCELLED or INTERNAL / JOB_FAILED otherwise; metadata a TuningMetadata.

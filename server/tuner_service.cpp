@@ -58,8 +58,8 @@ grpc::Status TunerServiceImpl::SubmitJob(grpc::ServerContext* context,
     const tuner::JobSpec spec = JobSpecFromProto(request->spec());
     *response = JobToOperation(jobs_.Submit(spec, request->request_id()));
   } catch (const tuner::InvalidJob& e) {
-    return log.Done(
-        ToGrpcStatus(InvalidField(RequestFieldOf(e), reason::kFieldOutOfRange, e.what())));
+    return log.Done(ToGrpcStatus(
+        InvalidField(RequestFieldOf(e, request->spec()), reason::kFieldOutOfRange, e.what())));
   } catch (const tuner::QueueFull& e) {
     return log.Done(ToGrpcStatus(
         ServiceError{grpc::StatusCode::RESOURCE_EXHAUSTED, reason::kQueueFull, e.what(), {}}));

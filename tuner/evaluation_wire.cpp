@@ -122,6 +122,7 @@ std::string EncodeResult(const EvaluationRecord& r) {
     w.Put(value);
   }
   w.Put(r.duration_s);
+  w.Put(r.evaluation.residuals);
   return w.Take();
 }
 
@@ -140,6 +141,7 @@ EvaluationRecord DecodeResult(const std::string& bytes) {
     r.evaluation.metrics.emplace_back(std::move(name), value);
   }
   r.duration_s = rd.Get<double>();
+  r.evaluation.residuals = rd.Doubles();
   return r;
 }
 

@@ -2,10 +2,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "control/fuzzy/atomic_file.hpp"
 #include "control/jump/jump_parameters.hpp"
 #include "plant/plant_config.hpp"
+#include "plant/plant_yaml_edit.hpp"
+#include "tuner/calibration.hpp"
 #include "tuner/jump_tuning.hpp"
 
 namespace kurmet::tuner {
@@ -41,32 +44,46 @@ class Digest {
   std::uint64_t h_ = 0xcbf29ce484222325ULL;
 };
 
-JobProblem MakeJumpProblem(const JobSpec& spec, const JobEnvironment& env) {
-  JumpTuningSettings settings;
-  Digest digest;
-  digest.Add(spec.kind);
+// The job's plant: the server's file with the server's overrides, then the spec's (their
+// failure is the request's), each part added to the digest.
+struct JobPlant {
+  std::string text;                    // the server's plant file
+  std::vector<std::string> plant_set;  // the server's overrides, then the spec's
+  plant::PlantParameters parameters;
+};
+
+JobPlant LoadJobPlant(const JobSpec& spec, const JobEnvironment& env, Digest& digest) {
+  JobPlant jp;
   std::string plant_path;
   try {
     plant_path =
         env.plant_path.empty() ? plant::DefaultPlantConfigPath(env.config_dir) : env.plant_path;
-    digest.Add(control::fuzzy::ReadWholeFile(plant_path));
+    jp.text = control::fuzzy::ReadWholeFile(plant_path);
+    digest.Add(jp.text);
     // The server's plant first: its failure is not the request's.
-    settings.model =
-        std::make_shared<const plant::PlantModel>(plant::LoadPlantModel(plant_path, env.plant_set));
+    jp.parameters = plant::ParsePlantParameters(jp.text, plant_path, env.plant_set);
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("the server's plant does not load: ") + e.what());
   }
-  std::vector<std::string> plant_set = env.plant_set;
-  plant_set.insert(plant_set.end(), spec.plant_set.begin(), spec.plant_set.end());
-  for (const std::string& s : plant_set) digest.Add(s);
+  jp.plant_set = env.plant_set;
+  jp.plant_set.insert(jp.plant_set.end(), spec.plant_set.begin(), spec.plant_set.end());
+  for (const std::string& s : jp.plant_set) digest.Add(s);
   if (!spec.plant_set.empty()) {
     try {
-      settings.model =
-          std::make_shared<const plant::PlantModel>(plant::LoadPlantModel(plant_path, plant_set));
+      jp.parameters = plant::ParsePlantParameters(jp.text, plant_path, jp.plant_set);
     } catch (const std::exception& e) {
       throw InvalidJob("plant_set", e.what());
     }
   }
+  return jp;
+}
+
+JobProblem MakeJumpProblem(const JobSpec& spec, const JobEnvironment& env) {
+  JumpTuningSettings settings;
+  Digest digest;
+  digest.Add(spec.kind);
+  settings.model = std::make_shared<const plant::PlantModel>(
+      plant::BuildPlantModel(LoadJobPlant(spec, env, digest).parameters));
   settings.integrator = plant::NamedIntegrator(env.integrator);
   digest.Add(env.integrator);
   const auto hopping_path = control::DefaultHoppingConfigPath(env.config_dir);
@@ -108,11 +125,73 @@ JobProblem MakeJumpProblem(const JobSpec& spec, const JobEnvironment& env) {
   return jp;
 }
 
+JobProblem MakeCalibrationProblem(const JobSpec& spec, const JobEnvironment& env) {
+  const JobSpec::Calibration& c = spec.calibration;
+  Digest digest;
+  digest.Add(spec.kind);
+  JobPlant plant = LoadJobPlant(spec, env, digest);
+  CalibrationSettings settings;
+  settings.plant = plant.parameters;
+  settings.integrator = plant::NamedIntegrator(env.integrator);
+  digest.Add(env.integrator);
+  settings.drop.torso_height_m = c.torso_height_m;
+  settings.drop.thigh_deg = c.thigh_deg;
+  settings.drop.shank_deg = c.shank_deg;
+  settings.stride = c.stride;
+  if (!c.fit.empty()) settings.fit = c.fit;
+  for (const std::string& key : settings.fit) digest.Add(key);
+  for (double v : {c.torso_height_m, c.thigh_deg, c.shank_deg}) digest.Add(plant::YamlNumber(v));
+  digest.Add(std::to_string(c.stride));
+  digest.Add(c.log_csv);
+  try {
+    settings.log = ParseDropLog(c.log_csv, "log_csv");
+  } catch (const std::invalid_argument& e) {
+    throw InvalidJob("log_csv", e.what());
+  }
+  std::shared_ptr<const CalibrationProblem> problem;
+  try {
+    problem = std::make_shared<const CalibrationProblem>(std::move(settings));
+  } catch (const InvalidCalibration& e) {
+    throw InvalidJob(e);  // its fields are the spec's
+  }
+  JobProblem jp;
+  jp.fingerprint = digest.Hex();
+  jp.add_to_result = [problem, plant](const OptimiseResult& r, nlohmann::json& out) {
+    if (!r.best.evaluation.ok) return;
+    const CalibrationReport report = ReportCalibration(*problem, r);
+    nlohmann::json fitted = nlohmann::json::object();
+    std::vector<std::pair<std::string, std::string>> edits;
+    for (const std::string& entry : plant.plant_set) {
+      const std::size_t eq = entry.find('=');
+      if (eq != std::string::npos) edits.emplace_back(entry.substr(0, eq), entry.substr(eq + 1));
+    }
+    for (const FittedParameter& f : report.fitted) {
+      fitted[f.key] = {{"value", f.value},
+                       {"start", f.start},
+                       {"ci95", {Number(f.ci95_low), Number(f.ci95_high)}},
+                       {"identifiable", f.identifiable},
+                       {"why", f.why}};
+      std::erase_if(edits, [&](const auto& e) { return e.first == f.key; });
+      edits.emplace_back(f.key, plant::YamlNumber(f.value));
+    }
+    out["fitted"] = fitted;
+    out["residual_rms"] = Number(report.residual_rms);
+    out["simulation_noise_rms"] = Number(report.simulation_noise_rms);
+    out["plant_yaml"] = "# Calibrated by a kurmet tuner job against a logged drop: " +
+                        std::to_string(report.fitted.size()) + " values fitted, residual rms " +
+                        plant::YamlNumber(report.residual_rms) + " sensor resolutions.\n" +
+                        plant::EditPlantYaml(plant.text, "plant_yaml", edits);
+  };
+  jp.problem = problem;
+  return jp;
+}
+
 }  // namespace
 
 JobProblem MakeJobProblem(const JobSpec& spec, const JobEnvironment& environment) {
   CheckJobSpec(spec);
-  return MakeJumpProblem(spec, environment);  // the only kind so far (CheckJobSpec)
+  if (spec.kind == "calibrate") return MakeCalibrationProblem(spec, environment);
+  return MakeJumpProblem(spec, environment);
 }
 
 nlohmann::json JobResult(const JobProblem& jp, const OptimiseResult& r) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tuner/ipopt_search.hpp"
 #include "tuner/population_search.hpp"
 
 namespace kurmet::tuner {
@@ -11,6 +12,9 @@ namespace {
 constexpr std::size_t kMaxParamsYaml = 1 << 20;
 constexpr std::size_t kMaxPlantSet = 64;
 constexpr std::size_t kMaxPlantSetEntry = 256;
+constexpr std::size_t kMaxLogCsv = 3 << 20;  // within gRPC's 4 MB message
+constexpr std::size_t kMaxFit = 64;
+constexpr std::size_t kMaxFitKey = 128;
 
 std::string Allowed(const std::vector<std::string>& names) {
   std::string s;
@@ -21,7 +25,7 @@ std::string Allowed(const std::vector<std::string>& names) {
 }  // namespace
 
 const std::vector<std::string>& JobKinds() {
-  static const std::vector<std::string> kinds = {"jump"};
+  static const std::vector<std::string> kinds = {"jump", "calibrate"};
   return kinds;
 }
 
@@ -39,9 +43,12 @@ void CheckJobSpec(const JobSpec& spec) {
   if (spec.backend != "threads" && spec.backend != "mpi") {
     throw InvalidJob("backend", "'" + spec.backend.substr(0, 40) + "' is not one of threads, mpi");
   }
-  if (spec.backend == "mpi" && !IsPopulationAlgorithm(o.algorithm)) {
-    throw InvalidJob("backend", "mpi evaluates a population search's batches; " + o.algorithm +
-                                    " evaluates one at a time (use threads)");
+  if (spec.backend == "mpi" && !IsPopulationAlgorithm(o.algorithm) &&
+      !IsIpoptAlgorithm(o.algorithm)) {
+    throw InvalidJob("backend",
+                     "mpi evaluates the batches of a population search or of "
+                     "ipopt's derivatives; " +
+                         o.algorithm + " evaluates one at a time (use threads)");
   }
   if (spec.params_yaml.size() > kMaxParamsYaml) {
     throw InvalidJob("params_yaml", std::to_string(spec.params_yaml.size()) + " bytes; at most " +
@@ -57,6 +64,28 @@ void CheckJobSpec(const JobSpec& spec) {
                                         " characters; at most " +
                                         std::to_string(kMaxPlantSetEntry));
     }
+  }
+  const JobSpec::Calibration& c = spec.calibration;
+  if (spec.kind != "calibrate") return;
+  if (c.log_csv.empty()) throw InvalidJob("log_csv", "is empty; a calibration needs a logged drop");
+  if (c.log_csv.size() > kMaxLogCsv) {
+    throw InvalidJob("log_csv", std::to_string(c.log_csv.size()) + " bytes; at most " +
+                                    std::to_string(kMaxLogCsv));
+  }
+  if (c.fit.size() > kMaxFit) {
+    throw InvalidJob("fit",
+                     std::to_string(c.fit.size()) + " keys; at most " + std::to_string(kMaxFit));
+  }
+  for (const std::string& key : c.fit) {
+    if (key.empty() || key.size() > kMaxFitKey) {
+      throw InvalidJob("fit", "a key of " + std::to_string(key.size()) +
+                                  " characters; allowed 1 to " + std::to_string(kMaxFitKey));
+    }
+  }
+  for (const auto& [name, value] :
+       {std::pair{"torso_height_m", c.torso_height_m}, std::pair{"thigh_deg", c.thigh_deg},
+        std::pair{"shank_deg", c.shank_deg}}) {
+    if (!std::isfinite(value)) throw InvalidJob(name, "must be a finite number");
   }
 }
 
@@ -78,6 +107,15 @@ nlohmann::json JobSpecToJson(const JobSpec& spec) {
   j["constraint_tolerance"] = o.constraint_tolerance;
   j["params_yaml"] = spec.params_yaml;
   j["plant_set"] = spec.plant_set;
+  if (spec.kind == "calibrate") {
+    const JobSpec::Calibration& c = spec.calibration;
+    j["calibration"] = {{"log_csv", c.log_csv},
+                        {"fit", c.fit},
+                        {"torso_height_m", c.torso_height_m},
+                        {"thigh_deg", c.thigh_deg},
+                        {"shank_deg", c.shank_deg},
+                        {"stride", c.stride}};
+  }
   return j;
 }
 
@@ -101,6 +139,16 @@ JobSpec JobSpecFromJson(const nlohmann::json& j) {
     o.constraint_tolerance = j.at("constraint_tolerance").get<double>();
     spec.params_yaml = j.at("params_yaml").get<std::string>();
     spec.plant_set = j.at("plant_set").get<std::vector<std::string>>();
+    if (spec.kind == "calibrate") {
+      const nlohmann::json& c = j.at("calibration");
+      JobSpec::Calibration& out = spec.calibration;
+      out.log_csv = c.at("log_csv").get<std::string>();
+      out.fit = c.at("fit").get<std::vector<std::string>>();
+      out.torso_height_m = c.at("torso_height_m").get<double>();
+      out.thigh_deg = c.at("thigh_deg").get<double>();
+      out.shank_deg = c.at("shank_deg").get<double>();
+      out.stride = c.at("stride").get<int>();
+    }
     return spec;
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(std::string("not a stored job spec: ") + e.what());

@@ -23,18 +23,27 @@ struct JobSpec {
   // Plant overrides for the job's own simulated robot, "dotted.key=value", applied after
   // the server's.
   std::vector<std::string> plant_set;
+  // calibrate (tuner/calibration.hpp): the logged drop and what to fit to it.
+  struct Calibration {
+    std::string log_csv;           // the columns of `kurmetctl drop --csv`
+    std::vector<std::string> fit;  // dotted plant keys; empty: Sec. 2.5.2's nine
+    double torso_height_m = 0.60;  // the drop's pose (Sec. 2.5.2's by default)
+    double thigh_deg = -10.0;
+    double shank_deg = 10.0;
+    int stride = 5;  // every stride-th row of the log is compared
+  } calibration;
 };
 
 /// A job spec that cannot run: field names the spec field ("max_evaluations",
-/// "params_yaml", ...), the message says what is allowed (cut short: it may quote what the
-/// client sent).
+/// "params_yaml", "log_csv", "fit", ...), the message says what is allowed (cut short: it may quote
+/// what the client sent).
 class InvalidJob : public InvalidSetting {
  public:
   using InvalidSetting::InvalidSetting;
   explicit InvalidJob(const InvalidSetting& setting) : InvalidSetting(setting) {}
 };
 
-/// The kinds a job may be: "jump".
+/// The kinds a job may be: "jump", "calibrate".
 const std::vector<std::string>& JobKinds();
 
 /// The spec's kind, inputs and optimiser settings (CheckSettings), checked before anything

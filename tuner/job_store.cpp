@@ -15,7 +15,9 @@
 namespace kurmet::tuner {
 namespace {
 
-constexpr int kSchemaVersion = 1;
+// 2: evaluations.residuals (a least-squares problem's), added to a version 1 database in
+// place.
+constexpr int kSchemaVersion = 2;
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS jobs(
@@ -43,6 +45,7 @@ CREATE TABLE IF NOT EXISTS evaluations(
   constraints BLOB NOT NULL,
   metrics TEXT NOT NULL,
   duration_s REAL NOT NULL,
+  residuals BLOB NOT NULL DEFAULT x'',
   PRIMARY KEY(job, idx));
 )sql";
 
@@ -192,9 +195,12 @@ JobStore::JobStore(const std::filesystem::path& path)
     Statement version(db_, "PRAGMA user_version");
     version.Step();
     const long found = version.Int(0);
-    if (found != 0 && found != kSchemaVersion) {
+    if (found != 0 && found != 1 && found != kSchemaVersion) {
       throw std::runtime_error("schema version " + std::to_string(found) + ", this build reads " +
-                               std::to_string(kSchemaVersion));
+                               "1 to " + std::to_string(kSchemaVersion));
+    }
+    if (found == 1) {
+      Execute("ALTER TABLE evaluations ADD COLUMN residuals BLOB NOT NULL DEFAULT x''");
     }
     Execute(kSchema);
     Execute(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
@@ -283,9 +289,10 @@ void JobStore::AppendEvaluation(long job, const EvaluationRecord& r) {
   nlohmann::json metrics = nlohmann::json::array();
   for (const auto& [name, value] : r.evaluation.metrics) metrics.push_back({name, value});
   std::lock_guard lock(mutex_);
-  Statement s(db_,
-              "INSERT INTO evaluations(job, idx, x, seed, ok, failure, objective, constraints, "
-              "metrics, duration_s) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+  Statement s(
+      db_,
+      "INSERT INTO evaluations(job, idx, x, seed, ok, failure, objective, constraints, "
+      "metrics, duration_s, residuals) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
   s.Bind(1, job);
   s.Bind(2, r.index);
   s.Bind(3, r.x);
@@ -296,13 +303,15 @@ void JobStore::AppendEvaluation(long job, const EvaluationRecord& r) {
   s.Bind(8, r.evaluation.constraints);
   s.Bind(9, metrics.dump());
   s.Bind(10, r.duration_s);
+  s.Bind(11, r.evaluation.residuals);
   s.Step();
 }
 
 std::vector<EvaluationRecord> JobStore::Evaluations(long job, int after_index, int limit) const {
   std::lock_guard lock(mutex_);
   Statement s(db_,
-              "SELECT idx, x, seed, ok, failure, objective, constraints, metrics, duration_s "
+              "SELECT idx, x, seed, ok, failure, objective, constraints, metrics, duration_s, "
+              "residuals "
               "FROM evaluations WHERE job = ?1 AND idx > ?2 ORDER BY idx LIMIT ?3");
   s.Bind(1, job);
   s.Bind(2, after_index);
@@ -326,6 +335,7 @@ std::vector<EvaluationRecord> JobStore::Evaluations(long job, int after_index, i
           m.at(1).is_number() ? m.at(1).get<double>() : std::numeric_limits<double>::quiet_NaN());
     }
     r.duration_s = s.Real(8);
+    r.evaluation.residuals = s.Doubles(9);
     records.push_back(std::move(r));
   }
   return records;

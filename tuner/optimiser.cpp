@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tuner/ipopt_search.hpp"
 #include "tuner/nlopt_search.hpp"
 #include "tuner/population_search.hpp"
 
@@ -69,12 +70,14 @@ void CheckSettings(const OptimiserSettings& o) {
   if (std::isinf(o.target_objective)) {
     throw InvalidSetting("target_objective", "must be a finite number (or unset)");
   }
+  CheckMultiObjectiveSettings(o);
 }
 
 const std::vector<std::string>& Algorithms() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n = NloptAlgorithms();
     for (const std::string& a : PopulationAlgorithms()) n.push_back(a);
+    n.emplace_back("ipopt");
     return n;
   }();
   return names;
@@ -111,6 +114,7 @@ OptimiseResult Optimise(const Problem& problem, const OptimiserSettings& setting
   }
   if (IsPopulationAlgorithm(settings.algorithm))
     return OptimisePopulation(problem, settings, hooks);
+  if (IsIpoptAlgorithm(settings.algorithm)) return OptimiseIpopt(problem, settings, hooks);
   return OptimiseNlopt(problem, settings, hooks);
 }
 

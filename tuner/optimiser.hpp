@@ -1,6 +1,7 @@
 // One optimiser interface over NLopt's local (COBYLA, BOBYQA, Nelder-Mead) and global
-// (ISRES, ESCH, CRS2, DIRECT) algorithms and pagmo2's population searches (tuner/
-// population_search.hpp). COBYLA, ISRES and gaco take the constraints natively; the others
+// (ISRES, ESCH, CRS2, DIRECT) algorithms, pagmo2's population searches (tuner/
+// population_search.hpp) and Ipopt (tuner/ipopt_search.hpp, least squares among others).
+// COBYLA, ISRES, gaco and Ipopt take the constraints natively; the others
 // see a penalised objective, objective + 1e4 x (sum of the positive constraint values)^2,
 // and a failed evaluation as 1e6. NLopt's evaluations run one at a time in its order; a
 // population's run in batches on settings.workers threads. Each evaluation gets the seed
@@ -9,6 +10,12 @@
 // at or below 0, exactly) of least objective, else the one of least violation. A non-finite
 // objective or constraint makes a failed evaluation; an exception from the problem or a hook stops
 // the search and comes out of Optimise.
+//
+// Multi-objective: nsga2 minimises the problem's objective and settings.extra_objectives
+// (metrics the problem reports; a leading '-' maximises one) together, each penalised as
+// above (a failed evaluation: 1e6 on every one). Its result's pareto_front lists the
+// non-dominated feasible evaluations of the run; its best is, as for any run, the feasible
+// one of least (first) objective.
 //
 // Resuming: NLopt's algorithms are deterministic given their seed and the values they are
 // given, so a run handed the evaluations an earlier run of the same settings recorded asks
@@ -44,6 +51,12 @@ struct OptimiserSettings {
   // A local algorithm's first steps: this fraction of each parameter's bound range.
   double initial_step_fraction = 0.1;
   double constraint_tolerance = 1e-6;  // NLopt's, for its iterates (not the report's)
+  // A multi-objective search's (nsga2's) further objectives, after the problem's own: each
+  // a metric the problem reports (Evaluation::metrics) by name, minimised ("peak_current_a"),
+  // or maximised with a leading '-' ("-smallest_joint_margin_rad"). nsga2 needs at least
+  // one; the other algorithms take none. An evaluation that does not report one, or reports
+  // it not finite, is a failed one.
+  std::vector<std::string> extra_objectives;
 };
 
 struct EvaluationRecord {
@@ -63,6 +76,14 @@ struct OptimiseResult {
   // "round-off limited", "cancelled", "stopped"
   std::string stop_reason;
   std::vector<EvaluationRecord> history;
+  // A multi-objective run's Pareto front: the indices (EvaluationRecord::index) of the
+  // non-dominated feasible evaluations of the whole history, in ascending first objective
+  // (tuner/pareto_front.hpp). Empty for a single-objective run.
+  std::vector<int> pareto_front;
+  // A least-squares run's (Ipopt's) Jacobian of the residuals at best.x, by forward
+  // differences: column j is d(residuals)/d(x_j), in x's units. Empty when it was not
+  // computed (another algorithm, or the budget ended first).
+  std::vector<std::vector<double>> residual_jacobian;
 };
 
 struct OptimiseHooks {
@@ -105,11 +126,11 @@ class InvalidSetting : public std::invalid_argument {
 };
 
 /// Every setting against its allowed range (the algorithm one of Algorithms(), the budgets,
-/// workers, population); throws InvalidSetting. Optimise calls it first.
+/// workers, population, extra objectives); throws InvalidSetting. Optimise calls it first.
 void CheckSettings(const OptimiserSettings& settings);
 
 /// NLopt's "cobyla", "bobyqa", "neldermead", "isres", "esch", "crs2", "direct", then the
-/// population searches (PopulationAlgorithms()).
+/// population searches (PopulationAlgorithms()), then "ipopt" (tuner/ipopt_search.hpp).
 const std::vector<std::string>& Algorithms();
 
 /// The seed of evaluation index (1-based) of a run seeded with seed.

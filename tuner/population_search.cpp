@@ -4,6 +4,7 @@
 #include <pagmo/algorithms/cmaes.hpp>
 #include <pagmo/algorithms/de.hpp>
 #include <pagmo/algorithms/gaco.hpp>
+#include <pagmo/algorithms/nsga2.hpp>
 #include <pagmo/algorithms/pso_gen.hpp>
 #include <pagmo/algorithms/sga.hpp>
 #include <pagmo/batch_evaluators/member_bfe.hpp>
@@ -15,12 +16,12 @@
 #include <memory>
 
 #include "tuner/batch_evaluator.hpp"
+#include "tuner/pareto_front.hpp"
 #include "tuner/run_book.hpp"
 
 namespace kurmet::tuner {
 namespace {
 
-constexpr int kDefaultPopulation = 24;
 constexpr unsigned kGacoMaxKernel = 63;  // pagmo's default solution archive
 
 bool NativeConstraints(const std::string& algorithm) {
@@ -33,12 +34,14 @@ struct Shared {
       : problem(p),
         book(p, s, h),
         native(NativeConstraints(s.algorithm)),
+        extra_objectives(s.extra_objectives),
         workers(ResolveWorkers(s.workers)),
         dimension(p.lower().size()),
         constraints(p.constraint_names().size()) {}
 
   // Evaluates the batch (replaying what the record holds) and returns pagmo's fitness
-  // vectors: [objective, constraints...] for gaco, the penalised objective otherwise.
+  // vectors: [objective, constraints...] for gaco, [objective, extra objectives...] each
+  // penalised for nsga2, the penalised objective otherwise.
   pagmo::vector_double Batch(const pagmo::vector_double& xs) {
     const std::size_t count = xs.size() / dimension;
     std::vector<std::vector<double>> points;
@@ -50,7 +53,16 @@ struct Shared {
     pagmo::vector_double out;
     for (const EvaluationRecord* r : book.RunBatch(points, workers)) {
       const Evaluation& e = r->evaluation;
-      if (!native) {
+      std::vector<double> objectives;
+      if (!extra_objectives.empty()) {
+        // RunBook::Finish has failed an evaluation without every objective.
+        if (ObjectiveVector(e, extra_objectives, &objectives)) {
+          const double penalty = Penalty(e);
+          for (const double f : objectives) out.push_back(f + penalty);
+        } else {
+          out.insert(out.end(), extra_objectives.size() + 1, kFailedObjective);
+        }
+      } else if (!native) {
         out.push_back(PenalisedObjective(e));
       } else if (e.ok) {
         out.push_back(e.objective);
@@ -66,6 +78,7 @@ struct Shared {
   const Problem& problem;
   RunBook book;
   const bool native;
+  const std::vector<std::string> extra_objectives;  // nsga2's; empty: one objective
   const int workers;
   const std::size_t dimension;
   const std::size_t constraints;
@@ -83,6 +96,7 @@ struct PagmoProblem {
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
     return {shared->problem.lower(), shared->problem.upper()};
   }
+  pagmo::vector_double::size_type get_nobj() const { return 1 + shared->extra_objectives.size(); }
   pagmo::vector_double::size_type get_nic() const {
     return shared->native ? shared->constraints : 0;
   }
@@ -92,7 +106,7 @@ struct PagmoProblem {
 };
 
 pagmo::algorithm MakeAlgorithm(const std::string& name, unsigned generations, unsigned seed,
-                               unsigned population) {
+                               unsigned population, std::size_t dimension) {
   if (name == "gaco") {
     pagmo::gaco a(generations, std::min(kGacoMaxKernel, population), 1.0, 0., 0.01, 1u, 7u, 100000u,
                   100000u, 0., false, seed);
@@ -101,6 +115,13 @@ pagmo::algorithm MakeAlgorithm(const std::string& name, unsigned generations, un
   }
   if (name == "pso_gen") {
     pagmo::pso_gen a(generations, 0.7298, 2.05, 2.05, 0.5, 5u, 2u, 4u, false, seed);
+    a.set_bfe(pagmo::bfe(pagmo::member_bfe{}));
+    return pagmo::algorithm(a);
+  }
+  if (name == "nsga2") {
+    // Deb's operators (simulated binary crossover, polynomial mutation) with his usual
+    // mutation rate, one parameter in dimension per child.
+    pagmo::nsga2 a(generations, 0.95, 20., 1.0 / static_cast<double>(dimension), 20., seed);
     a.set_bfe(pagmo::bfe(pagmo::member_bfe{}));
     return pagmo::algorithm(a);
   }
@@ -119,13 +140,67 @@ pagmo::algorithm MakeAlgorithm(const std::string& name, unsigned generations, un
 }  // namespace
 
 const std::vector<std::string>& PopulationAlgorithms() {
-  static const std::vector<std::string> names = {"gaco", "pso_gen", "sga", "de", "cmaes"};
+  static const std::vector<std::string> names = {"gaco", "pso_gen", "sga", "de", "cmaes", "nsga2"};
   return names;
 }
 
 bool IsPopulationAlgorithm(const std::string& name) {
   const auto& names = PopulationAlgorithms();
   return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+bool IsMultiObjectiveAlgorithm(const std::string& name) {
+  return name == "nsga2";
+}
+
+void CheckMultiObjectiveSettings(const OptimiserSettings& o) {
+  const std::vector<std::string>& extra = o.extra_objectives;
+  const std::string form =
+      "a metric the problem reports, by name (minimised), or '-' and its name (maximised), "
+      "e.g. peak_current_a, -smallest_joint_margin_rad";
+  if (!IsMultiObjectiveAlgorithm(o.algorithm)) {
+    if (!extra.empty()) {
+      throw InvalidSetting("extra_objectives", o.algorithm +
+                                                   " has one objective: only nsga2 takes "
+                                                   "further objectives");
+    }
+    return;
+  }
+  if (extra.empty()) {
+    throw InvalidSetting(
+        "extra_objectives",
+        "nsga2 needs at least one further objective besides the problem's: " + form);
+  }
+  if (extra.size() > kMaxExtraObjectives) {
+    throw InvalidSetting("extra_objectives", std::to_string(extra.size()) +
+                                                 " objectives; at most " +
+                                                 std::to_string(kMaxExtraObjectives));
+  }
+  for (std::size_t k = 0; k < extra.size(); ++k) {
+    if (!IsObjectiveName(extra[k])) {
+      throw InvalidSetting("extra_objectives", "'" + extra[k].substr(0, 40) +
+                                                   "' is not of the form: " + form +
+                                                   " (letters, digits, '_' or '.', at most " +
+                                                   std::to_string(kMaxMetricName) + ")");
+    }
+    for (std::size_t j = 0; j < k; ++j) {
+      if (ObjectiveMetric(extra[j]) == ObjectiveMetric(extra[k])) {
+        throw InvalidSetting("extra_objectives",
+                             "the metric " + ObjectiveMetric(extra[k]) + " is listed twice");
+      }
+    }
+  }
+  const int size = o.population > 0 ? o.population : kDefaultPopulation;
+  if (size % 4 != 0) {
+    throw InvalidSetting("population", std::to_string(size) +
+                                           " is not a multiple of 4: nsga2's population must "
+                                           "be one, and at least 5 (pagmo's rule)");
+  }
+  if (o.max_evaluations < size) {
+    throw InvalidSetting("max_evaluations",
+                         std::to_string(o.max_evaluations) + " is below nsga2's population, " +
+                             std::to_string(size) + " (its generations are whole)");
+  }
 }
 
 OptimiseResult OptimisePopulation(const Problem& problem, const OptimiserSettings& settings,
@@ -143,7 +218,8 @@ OptimiseResult OptimisePopulation(const Problem& problem, const OptimiserSetting
     pagmo::population population(p, pagmo::bfe(pagmo::member_bfe{}),
                                  static_cast<pagmo::population::size_type>(size), seed);
     if (generations > 0) {
-      population = MakeAlgorithm(settings.algorithm, generations, seed, static_cast<unsigned>(size))
+      population = MakeAlgorithm(settings.algorithm, generations, seed, static_cast<unsigned>(size),
+                                 problem.lower().size())
                        .evolve(population);
     }
     reason =
@@ -153,7 +229,10 @@ OptimiseResult OptimisePopulation(const Problem& problem, const OptimiserSetting
   } catch (const StopRequest& stop) {
     reason = stop.reason;
   }
-  return shared->book.TakeResult(reason);
+  OptimiseResult result = shared->book.TakeResult(reason);
+  if (!settings.extra_objectives.empty())
+    result.pareto_front = ParetoFront(result.history, settings.extra_objectives);
+  return result;
 }
 
 }  // namespace kurmet::tuner

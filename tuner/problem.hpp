@@ -4,8 +4,10 @@
 // an exception out of Evaluate.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace kurmet::tuner {
@@ -17,6 +19,9 @@ struct Evaluation {
   std::vector<double> constraints;  // one per constraint name, each satisfied when <= 0
   // What the problem measured besides (the jump's heights, ...), by name, for the report.
   std::vector<std::pair<std::string, double>> metrics;
+  // A least-squares problem's weighted residuals (residual_count() of them); its objective is
+  // then half their mean square. Empty for other problems.
+  std::vector<double> residuals;
 };
 
 class Problem {
@@ -30,6 +35,12 @@ class Problem {
   virtual std::vector<std::string> constraint_names() const = 0;
   /// The same x and seed give the same evaluation.
   virtual Evaluation Evaluate(const std::vector<double>& x, std::uint64_t seed) const = 0;
+  /// A least-squares problem's number of residuals (0: not one): what lets Ipopt use the
+  /// Gauss-Newton Hessian of their Jacobian.
+  virtual std::size_t residual_count() const { return 0; }
+  /// The step of a finite difference (Ipopt's derivatives), as a fraction of each
+  /// parameter's bound range: above the noise the problem's evaluations carry.
+  virtual double difference_step() const { return 1e-4; }
 };
 
 /// The largest constraint value, 0 if all are satisfied (a failed evaluation: +infinity).

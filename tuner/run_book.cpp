@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "tuner/batch_evaluator.hpp"
+#include "tuner/pareto_front.hpp"
 
 namespace kurmet::tuner {
 namespace {
@@ -18,11 +19,15 @@ bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
 
 }  // namespace
 
-double PenalisedObjective(const Evaluation& e) {
-  if (!e.ok) return kFailedObjective;
+double Penalty(const Evaluation& e) {
   double positive = 0;
   for (double c : e.constraints) positive += std::max(0.0, c);
-  return e.objective + kPenaltyWeight * positive * positive;
+  return kPenaltyWeight * positive * positive;
+}
+
+double PenalisedObjective(const Evaluation& e) {
+  if (!e.ok) return kFailedObjective;
+  return e.objective + Penalty(e);
 }
 
 bool Better(const EvaluationRecord& a, const EvaluationRecord& b) {
@@ -104,6 +109,11 @@ const EvaluationRecord& RunBook::Finish(EvaluationRecord r) {
     e.ok = false;
     e.failure = "the objective or a constraint is not a finite number";
   }
+  std::vector<double> objectives;
+  if (e.ok && !settings_.extra_objectives.empty() &&
+      !ObjectiveVector(e, settings_.extra_objectives, &objectives, &e.failure)) {
+    e.ok = false;
+  }
   result_.history.push_back(std::move(r));
   const EvaluationRecord& latest = result_.history.back();
   if (result_.history.size() == 1 || Better(latest, result_.best)) result_.best = latest;
@@ -112,7 +122,7 @@ const EvaluationRecord& RunBook::Finish(EvaluationRecord r) {
 }
 
 std::vector<const EvaluationRecord*> RunBook::RunBatch(
-    const std::vector<std::vector<double>>& points, int workers) {
+    const std::vector<std::vector<double>>& points, int workers, bool only_when_cancelled) {
   std::vector<EvaluationRecord> batch;
   std::vector<std::size_t> to_run;
   batch.reserve(points.size());
@@ -121,7 +131,11 @@ std::vector<const EvaluationRecord*> RunBook::RunBatch(
     if (!batch.back().replayed) to_run.push_back(batch.size() - 1);
   }
   if (!to_run.empty()) {
-    CheckBudget(static_cast<int>(to_run.size()));
+    if (!only_when_cancelled) {
+      CheckBudget(static_cast<int>(to_run.size()));
+    } else if (hooks_.cancelled && hooks_.cancelled()) {
+      throw StopRequest{"cancelled"};
+    }
     if (hooks_.batch_evaluator) {
       std::vector<EvaluationRecord*> elsewhere;
       for (std::size_t k : to_run) elsewhere.push_back(&batch[k]);

@@ -14,9 +14,11 @@
 namespace kurmet::tuner {
 
 /// What an algorithm without native constraints minimises: objective + kPenaltyWeight x
-/// (sum of the positive constraint values)^2; a failed evaluation is kFailedObjective.
+/// (sum of the positive constraint values)^2 (Penalty, added to every objective of a
+/// multi-objective run); a failed evaluation is kFailedObjective (on every objective).
 inline constexpr double kPenaltyWeight = 1e4;
 inline constexpr double kFailedObjective = 1e6;  // above any objective of a run that completes
+double Penalty(const Evaluation& e);
 double PenalisedObjective(const Evaluation& e);
 
 /// Thrown by RunBook::CheckBudget: a stop the run asks for itself ("max time",
@@ -46,17 +48,18 @@ class RunBook {
   /// Calls the finished hook (one call at a time) for an evaluation that ran elsewhere.
   void Finished(const EvaluationRecord& r) const;
   const OptimiseHooks& hooks() const { return hooks_; }
-  /// Checks what the problem returned (the number of constraints, finite values), then
-  /// appends r to the history, updates the best and calls progress. Calls must come in
-  /// index order.
+  /// Checks what the problem returned (the number of constraints, finite values, the
+  /// metrics settings.extra_objectives name), then appends r to the history, updates the
+  /// best and calls progress. Calls must come in index order.
   const EvaluationRecord& Finish(EvaluationRecord r);
 
   /// Begins an evaluation for each point, runs those the record does not hold in one batch
   /// (the batch_evaluator hook, else `workers` threads), then finishes them in index order;
   /// returns them as they stand in the history. Throws StopRequest before running any when a
-  /// budget is spent.
+  /// budget is spent (only_when_cancelled: only when the run is cancelled, for a batch the
+  /// backend kept room for after its stop).
   std::vector<const EvaluationRecord*> RunBatch(const std::vector<std::vector<double>>& points,
-                                                int workers);
+                                                int workers, bool only_when_cancelled = false);
 
   /// The result so far (evaluations, feasible filled in).
   OptimiseResult TakeResult(std::string stop_reason);

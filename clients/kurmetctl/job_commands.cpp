@@ -119,9 +119,42 @@ struct Job {
       rj["baseline_primary_height_m"] = JsonNumber(r.baseline_primary_height_m());
       rj["baseline_constraints_ok"] = r.baseline_constraints_ok();
       rj["params_yaml"] = r.params_yaml();
+      if (r.fitted_size() > 0) {
+        nlohmann::json fitted = nlohmann::json::object();
+        for (const v1::FittedParameter& f : r.fitted()) {
+          fitted[f.key()] = {{"value", JsonNumber(f.value())},
+                             {"start", JsonNumber(f.start())},
+                             {"ci95", {JsonNumber(f.ci95_low()), JsonNumber(f.ci95_high())}},
+                             {"identifiable", f.identifiable()},
+                             {"why", f.why()}};
+        }
+        rj["fitted"] = fitted;
+        rj["residual_rms"] = JsonNumber(r.residual_rms());
+        rj["simulation_noise_rms"] = JsonNumber(r.simulation_noise_rms());
+        rj["plant_yaml"] = r.plant_yaml();
+      }
       j["result"] = rj;
     }
     return j;
+  }
+
+  /// A calibration's table: each value, its start and interval, and why it is not
+  /// identifiable where it is not.
+  void PrintFitted(std::ostream& out) const {
+    const v1::TuningResult& r = result;
+    out << std::left << std::setw(kNameWidth) << "residual rms (sensor resolutions)" << std::right
+        << std::setw(10) << r.residual_rms() << "   (the simulation's own noise "
+        << r.simulation_noise_rms() << ")\n\n";
+    out << std::left << std::setw(kNameWidth) << "parameter" << std::right << std::setw(12)
+        << "fitted" << std::setw(12) << "start"
+        << "   95 % interval\n"
+        << std::defaultfloat << std::setprecision(5);
+    for (const v1::FittedParameter& f : r.fitted()) {
+      out << std::left << std::setw(kNameWidth) << f.key() << std::right << std::setw(12)
+          << f.value() << std::setw(12) << f.start() << "   [" << f.ci95_low() << ", "
+          << f.ci95_high() << "]" << (f.identifiable() ? "" : "  not identifiable: " + f.why())
+          << "\n";
+    }
   }
 
   /// One line: name, state, evaluations, best.
@@ -130,9 +163,12 @@ struct Job {
     s << operation.name() << "  " << JobStateName(metadata.state()) << "  "
       << metadata.evaluations_done() << "/" << metadata.max_evaluations() << " evaluations";
     const double primary = ValueOf(metadata.best_metrics(), "primary_height_m");
+    const double residual = ValueOf(metadata.best_metrics(), "residual_rms");
     if (metadata.has_best() && std::isfinite(primary)) {
       s << "  best primary " << std::fixed << std::setprecision(3) << primary << " m"
         << (metadata.best_constraints_ok() ? " (safe)" : " (unsafe)");
+    } else if (metadata.has_best() && std::isfinite(residual)) {
+      s << "  best residual rms " << std::fixed << std::setprecision(3) << residual;
     }
     if (operation.has_error()) s << "  " << operation.error().message();
     return s.str();
@@ -144,6 +180,10 @@ struct Job {
     const v1::TuningResult& r = result;
     out << "stopped: " << r.stop_reason() << "; best is evaluation " << r.best_index() << "\n\n"
         << std::fixed << std::setprecision(4);
+    if (r.fitted_size() > 0) {
+      PrintFitted(out);
+      return;
+    }
     out << std::left << std::setw(kNameWidth) << "primary_height_m" << std::right << std::setw(10)
         << r.primary_height_m() << "   (baseline " << r.baseline_primary_height_m()
         << (r.baseline_constraints_ok() ? ", safe)" : ", unsafe)") << "\n";
@@ -233,15 +273,19 @@ grpc::Status Watch(v1::TunerService::Stub& stub, const std::string& name, bool j
   return status;
 }
 
-int WriteTunedFile(const Job& job, const std::string& path, const char* command) {
+// The job's file: a jump job's best safe parameters, a calibration's fitted plant.
+int WriteTunedFile(const Job& job, const std::string& path, const std::string& command) {
   if (path.empty()) return kExitOk;
-  if (!job.has_result || !job.result.constraints_ok() || job.result.params_yaml().empty()) {
+  const bool calibration = job.has_result && !job.result.plant_yaml().empty();
+  if (!calibration &&
+      (!job.has_result || !job.result.constraints_ok() || job.result.params_yaml().empty())) {
     std::cerr << "kurmetctl " << command
               << ": no evaluation satisfied every constraint: nothing written to " << path << "\n";
     return kExitError;
   }
   try {
-    control::fuzzy::WriteFileAtomically(path, job.result.params_yaml());
+    control::fuzzy::WriteFileAtomically(
+        path, calibration ? job.result.plant_yaml() : job.result.params_yaml());
   } catch (const std::exception& e) {
     std::cerr << "kurmetctl " << command << ": " << e.what() << "\n";
     return kExitError;
@@ -252,11 +296,11 @@ int WriteTunedFile(const Job& job, const std::string& path, const char* command)
 
 }  // namespace
 
-void AddTuneJumpOptions(CLI::App& command, TuneJumpOptions& o) {
+void AddTuneOptions(CLI::App& command, TuneOptions& o, const std::string& kind) {
   command
       .add_option("--algorithm", o.algorithm,
-                  "NLopt (cobyla, bobyqa, neldermead, isres, esch, crs2, direct) or pagmo2 "
-                  "(gaco, pso_gen, sga, de, cmaes)")
+                  "NLopt (cobyla, bobyqa, neldermead, isres, esch, crs2, direct), pagmo2 "
+                  "(gaco, pso_gen, sga, de, cmaes) or ipopt")
       ->capture_default_str()
       ->check(CLI::IsMember(tuner::Algorithms()));
   command.add_option("--max-evals", o.max_evaluations, "Evaluations at most")
@@ -269,26 +313,50 @@ void AddTuneJumpOptions(CLI::App& command, TuneJumpOptions& o) {
   command
       .add_option("--max-stall", o.max_stall_evaluations,
                   "Stop after this many evaluations without improvement (0: never)")
+      ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   command.add_option("--seed", o.seed, "Seed of the job (global algorithms)")
       ->capture_default_str();
   command
       .add_option("--workers", o.workers,
-                  "Threads evaluating a population's generation (0: every core of the server)")
+                  "Threads evaluating a batch: a population's generation, ipopt's differences "
+                  "(0: every core of the server)")
       ->capture_default_str()
       ->check(CLI::Range(0, 256));
   command.add_option("--population", o.population, "A population search's size (0: 24)")
       ->check(CLI::Range(0, 10000));
   command
       .add_option("--backend", o.backend,
-                  "Where a population search's generations are evaluated: threads of the server, "
-                  "or --workers OpenMPI ranks (kurmetd --mpi-launcher)")
+                  "Where batches are evaluated: threads of the server, or --workers OpenMPI "
+                  "ranks (kurmetd --mpi-launcher)")
       ->capture_default_str()
       ->check(CLI::IsMember({"threads", "mpi"}));
-  command
-      .add_option("--params", o.params_path,
-                  "Baseline jump parameters (default: the server's configs/jump/table-5-1.yaml)")
-      ->type_name("FILE");
+  if (kind == "jump") {
+    command
+        .add_option("--params", o.params_path,
+                    "Baseline jump parameters (default: the server's "
+                    "configs/jump/table-5-1.yaml)")
+        ->type_name("FILE");
+  } else {
+    command
+        .add_option("--log", o.log_path,
+                    "The logged drop: CSV with the columns of `kurmetctl drop --csv` (the "
+                    "sensor columns suffice)")
+        ->type_name("FILE.csv")
+        ->required();
+    command
+        .add_option("--fit", o.fit,
+                    "Plant keys to fit, dotted as --plant-set names them (default: Sec. "
+                    "2.5.2's nine)")
+        ->delimiter(',')
+        ->type_name("KEY,KEY,...");
+    command.add_option("--height", o.torso_height_m,
+                       "Torso height the log's drop was released from (m; default 0.60)");
+    command.add_option("--thigh-deg", o.thigh_deg, "Its thigh link angle (deg; default -10)");
+    command.add_option("--shank-deg", o.shank_deg, "Its shank link angle (deg; default 10)");
+    command.add_option("--stride", o.stride, "Compare every N-th row of the log (0: 5)")
+        ->check(CLI::Range(0, 1000));
+  }
   command.add_option("--job-plant-set", o.job_plant_set,
                      "Plant override for the job's own robot, dotted.key=value (repeatable)");
   command.add_option("--request-id", o.request_id,
@@ -296,26 +364,38 @@ void AddTuneJumpOptions(CLI::App& command, TuneJumpOptions& o) {
   command.add_flag("--wait", o.wait, "Watch the job to its end (always, with --local)");
   command
       .add_option("--out", o.out_path,
-                  "With --wait: write the best safe jump parameters here (YAML)")
+                  kind == "jump" ? "With --wait: write the best safe jump parameters here (YAML)"
+                                 : "With --wait: write the fitted plant here (YAML)")
       ->type_name("FILE");
 }
 
-int RunTuneJump(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
-                const TuneJumpOptions& o) {
+int RunTune(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
+            const TuneOptions& o, const std::string& kind) {
+  const std::string command = "tune " + kind;
   v1::SubmitJobRequest request;
   request.set_request_id(o.request_id);
   v1::JobSpec& spec = *request.mutable_spec();
-  if (!o.params_path.empty()) {
-    try {
-      spec.mutable_jump()->set_params_yaml(control::fuzzy::ReadWholeFile(o.params_path));
-    } catch (const std::exception& e) {
-      std::cerr << "kurmetctl tune jump: --params: " << e.what() << "\n";
-      return kExitUsage;
+  try {
+    if (kind == "jump") {
+      v1::JumpTuningSpec& jump = *spec.mutable_jump();
+      if (!o.params_path.empty())
+        jump.set_params_yaml(control::fuzzy::ReadWholeFile(o.params_path));
+      for (const std::string& s : o.job_plant_set) jump.add_plant_set(s);
+    } else {
+      v1::CalibrationSpec& c = *spec.mutable_calibrate();
+      c.set_log_csv(control::fuzzy::ReadWholeFile(o.log_path));
+      for (const std::string& key : o.fit) c.add_fit(key);
+      if (o.torso_height_m) c.set_torso_height_m(*o.torso_height_m);
+      if (o.thigh_deg) c.set_thigh_deg(*o.thigh_deg);
+      if (o.shank_deg) c.set_shank_deg(*o.shank_deg);
+      c.set_stride(o.stride);
+      for (const std::string& s : o.job_plant_set) c.add_plant_set(s);
     }
-  } else {
-    spec.mutable_jump();
+  } catch (const std::exception& e) {
+    std::cerr << "kurmetctl " << command << ": " << (kind == "jump" ? "--params: " : "--log: ")
+              << e.what() << "\n";
+    return kExitUsage;
   }
-  for (const std::string& s : o.job_plant_set) spec.mutable_jump()->add_plant_set(s);
   spec.set_algorithm(o.algorithm);
   spec.set_max_evaluations(o.max_evaluations);
   spec.set_max_seconds(o.max_seconds);
@@ -330,7 +410,7 @@ int RunTuneJump(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptio
     grpc::ClientContext context;
     SetDeadline(context, g.timeout_s);
     const grpc::Status rpc = stub->SubmitJob(&context, request, &submitted);
-    if (!rpc.ok()) return ReportError("tune jump", g, rpc);
+    if (!rpc.ok()) return ReportError(command.c_str(), g, rpc);
   }
   if (!o.wait && !g.local) {
     PrintJob(g, Job(submitted), false);
@@ -338,14 +418,14 @@ int RunTuneJump(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptio
   }
   std::optional<Job> last;
   const grpc::Status watched = Watch(*stub, submitted.name(), false, last);
-  if (!watched.ok()) return ReportError("tune jump", g, watched);
+  if (!watched.ok()) return ReportError(command.c_str(), g, watched);
   if (!last || !last->operation.done()) {
-    std::cerr << "kurmetctl tune jump: the watch ended before the job did\n";
+    std::cerr << "kurmetctl " << command << ": the watch ended before the job did\n";
     return kExitError;
   }
   PrintJob(g, *last, true);
   if (last->metadata.state() != v1::JOB_STATE_SUCCEEDED) return kExitError;
-  if (!o.out_path.empty()) return WriteTunedFile(*last, o.out_path, "tune jump");
+  if (!o.out_path.empty()) return WriteTunedFile(*last, o.out_path, command);
   return last->result.constraints_ok() ? kExitOk : kExitError;
 }
 

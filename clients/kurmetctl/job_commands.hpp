@@ -1,11 +1,12 @@
-// kurmetctl's tuner commands over TunerService: `tune jump` submits a job (and with --wait,
-// or always with --local, watches it to its end and writes the tuned file), `jobs
+// kurmetctl's tuner commands over TunerService: `tune jump|calibrate` submits a job (and with
+// --wait, or always with --local, watches it to its end and writes the tuned file), `jobs
 // list|get|watch|cancel|result|wait|evaluations` look after jobs. A job prints as one JSON
 // object with --json: {"name", "done", "error", "metadata": {...}, "result": {...}}.
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,8 +14,9 @@
 
 namespace kurmet::ctl {
 
-struct TuneJumpOptions {
-  std::string algorithm = "cobyla";
+/// `tune jump` and `tune calibrate`: the job's budget and settings, then each kind's inputs.
+struct TuneOptions {
+  std::string algorithm;  // the kind's default: cobyla (jump), ipopt (calibrate)
   int max_evaluations = 300;
   double max_seconds = 0;
   std::uint64_t seed = 1;
@@ -22,16 +24,24 @@ struct TuneJumpOptions {
   int workers = 0;  // every core of the server
   int population = 0;
   std::string backend = "threads";
-  std::string params_path;  // the baseline; empty: the server's configs/jump/table-5-1.yaml
   std::vector<std::string> job_plant_set;
   std::string request_id;
-  std::string out_path;  // with --wait: the tuned file, written only when it is safe
+  std::string out_path;  // with --wait: the tuned file (jump: only when it is safe)
   bool wait = false;
+  // jump: the baseline; empty: the server's configs/jump/table-5-1.yaml.
+  std::string params_path;
+  // calibrate: the logged drop (CSV), the plant keys to fit (empty: Sec. 2.5.2's nine), the
+  // drop's pose (unset: Sec. 2.5.2's) and the rows compared (0: every 5th).
+  std::string log_path;
+  std::vector<std::string> fit;
+  std::optional<double> torso_height_m, thigh_deg, shank_deg;
+  int stride = 0;
 };
 
-void AddTuneJumpOptions(CLI::App& command, TuneJumpOptions& options);
-int RunTuneJump(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
-                const TuneJumpOptions& options);
+/// kind: "jump" or "calibrate".
+void AddTuneOptions(CLI::App& command, TuneOptions& options, const std::string& kind);
+int RunTune(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
+            const TuneOptions& options, const std::string& kind);
 
 struct JobsOptions {
   std::string action;    // list, get, watch, cancel, result, wait, evaluations

@@ -106,14 +106,24 @@ int main(int argc, char** argv) {
 
   // Tuning: jobs of the server's tuner (TunerService); with --local, of an in-process one.
   CLI::App* tune_cmd = app.add_subcommand(
-      "tune", "Submit a tuner job (NLopt, pagmo2) to the server; --wait watches it to its end");
+      "tune",
+      "Submit a tuner job (NLopt, pagmo2, Ipopt) to the server; --wait watches it to its end");
   tune_cmd->require_subcommand(1);
-  ctl::TuneJumpOptions tune_jump;
+  ctl::TuneOptions tune_jump;
+  tune_jump.algorithm = "cobyla";
   CLI::App* tune_jump_cmd = tune_cmd->add_subcommand(
       "jump",
       "The highest safe primary jump over Table 5.1's primary and recovery values, from the "
       "drop launch on the server's plant");
-  ctl::AddTuneJumpOptions(*tune_jump_cmd, tune_jump);
+  ctl::AddTuneOptions(*tune_jump_cmd, tune_jump, "jump");
+  ctl::TuneOptions tune_calibrate;
+  tune_calibrate.algorithm = "ipopt";
+  tune_calibrate.max_stall_evaluations = 60;  // the drop's servos make the fit's last steps noisy
+  CLI::App* tune_calibrate_cmd = tune_cmd->add_subcommand(
+      "calibrate",
+      "Fit the plant's unknown parameters (Sec. 2.5.2) to a logged drop by least squares "
+      "(Ipopt); the result is a plant file");
+  ctl::AddTuneOptions(*tune_calibrate_cmd, tune_calibrate, "calibrate");
   ctl::JobsOptions jobs;
   CLI::App* jobs_cmd = nullptr;
   ctl::AddJobsCommand(app, jobs, jobs_cmd);
@@ -200,7 +210,9 @@ int main(int argc, char** argv) {
   }
   if (telemetry_cmd->parsed()) code = ctl::RunTelemetry(channel, global, telemetry);
   if (stop_cmd->parsed()) code = ctl::RunStop(channel, global);
-  if (tune_jump_cmd->parsed()) code = ctl::RunTuneJump(channel, global, tune_jump);
+  if (tune_jump_cmd->parsed()) code = ctl::RunTune(channel, global, tune_jump, "jump");
+  if (tune_calibrate_cmd->parsed())
+    code = ctl::RunTune(channel, global, tune_calibrate, "calibrate");
   if (jobs_cmd->parsed()) code = ctl::RunJobs(channel, global, jobs);
   if (operations_cmd->parsed())
     code = ctl::RunOperations(channel, global, operation_name, operation_wait);

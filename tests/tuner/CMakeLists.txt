@@ -1,9 +1,10 @@
 # tests/tuner: the optimiser interface (and its resume and budgets) on a problem solved by
-# hand, jump tuning's problem, the job store, the job manager, and the MPI evaluator on
-# loopback (mpirun -np 3).
+# hand, the multi-objective search and its Pareto front (ZDT1), jump tuning's problem, the
+# job store, the job manager, and the MPI evaluator on loopback (mpirun -np 3).
 add_executable(kurmet_tuner_tests optimiser_test.cpp optimiser_resume_test.cpp
-               population_search_test.cpp jump_tuning_test.cpp job_store_test.cpp
-               job_manager_test.cpp mpi_evaluator_test.cpp)
+               population_search_test.cpp pareto_search_test.cpp jump_tuning_test.cpp
+               job_store_test.cpp job_manager_test.cpp mpi_evaluator_test.cpp
+               ipopt_search_test.cpp calibration_test.cpp)
 target_compile_definitions(kurmet_tuner_tests PRIVATE
                            KURMET_WORKER_PATH="$<TARGET_FILE:kurmet-worker>")
 add_dependencies(kurmet_tuner_tests kurmet-worker)

@@ -1,7 +1,8 @@
 // kurmet-tuner-bench: how fast the tuner evaluates jump tuning, printed as Markdown
-// (docs/PERFORMANCE.md §2b).
+// (docs/PERFORMANCE.md §2b), and the jump's trade-offs (docs/CONTROL.md §5).
 //
-//   kurmet-tuner-bench [--section throughput|search] [--rounds N] [--batch N]
+//   kurmet-tuner-bench [--section throughput|search|pareto] [--rounds N] [--batch N]
+//                      [--evaluations N] [--out-dir DIR]
 //
 // throughput: one batch of jump evaluations (points spread over the bounds by a fixed
 //   generator) on 1 thread, the baseline, then on 2 threads, on every core, and on 2
@@ -11,6 +12,12 @@
 //   the bit.
 // search: a pso_gen job's search from Table 5.1 on 2 threads (the Optimise call a job
 //   makes): wall time to the first safe jump of 0.80 m and to the end, the best safe jump.
+// pareto: an nsga2 search of the same problem on 2 threads (population 48, --evaluations,
+//   default 36000, seed 1) over the primary TOF (the objective), the peak PD current
+//   (minimised) and the smallest joint margin (maximised); its Pareto front of safe jumps
+//   as DIR/jump-pareto-front.csv and DIR/jump-pareto-front.png (TOF against peak current,
+//   coloured by margin, over the other safe evaluations; gnuplot), and the trade-offs it
+//   shows. Not in the default sections (about 2.5 minutes).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,6 +31,7 @@
 
 #include <filesystem>
 
+#include "clients/common/plot.hpp"
 #include "tuner/batch_evaluator.hpp"
 #include "tuner/job_problem.hpp"
 #include "tuner/mpi_evaluator.hpp"
@@ -170,11 +178,178 @@ void Search() {
               r.evaluations / total);
 }
 
+double MetricOf(const tuner::Evaluation& e, const std::string& name) {
+  for (const auto& [n, v] : e.metrics) {
+    if (n == name) return v;
+  }
+  return NAN;
+}
+
+// A jump's line of the front's table: its TOF, current and margin.
+std::string JumpLine(const tuner::EvaluationRecord& r) {
+  char line[160];
+  std::snprintf(line, sizeof line, "%.3f m, %.0f A, margin %.3f rad (evaluation %d)",
+                MetricOf(r.evaluation, "primary_height_m"),
+                MetricOf(r.evaluation, "peak_current_a"),
+                MetricOf(r.evaluation, "smallest_joint_margin_rad"), r.index);
+  return line;
+}
+
+// "height current margin" rows for gnuplot.
+std::string PlotRow(const tuner::Evaluation& e) {
+  char row[96];
+  std::snprintf(row, sizeof row, "%.6f %.3f %.6f\n", MetricOf(e, "primary_height_m"),
+                MetricOf(e, "peak_current_a"), MetricOf(e, "smallest_joint_margin_rad"));
+  return row;
+}
+
+void Pareto(int evaluations, const std::filesystem::path& out_dir) {
+  const auto problem_ptr = NominalJumpProblem();
+  const tuner::Problem& problem = *problem_ptr;
+  tuner::OptimiserSettings s;
+  s.algorithm = "nsga2";
+  s.extra_objectives = {"peak_current_a", "-smallest_joint_margin_rad"};
+  s.population = 48;
+  s.max_evaluations = evaluations;
+  s.workers = 2;
+  s.seed = 1;
+  const auto start = Clock::now();
+  const tuner::OptimiseResult r = tuner::Optimise(problem, s);
+  const double total = Seconds(start);
+  const tuner::Evaluation baseline = problem.Evaluate(problem.start(), 0);
+  const auto record = [&](int index) -> const tuner::EvaluationRecord& {
+    return r.history.at(static_cast<std::size_t>(index - 1));
+  };
+  int safe = 0;
+  std::string safe_rows;
+  for (const tuner::EvaluationRecord& h : r.history) {
+    if (!h.evaluation.ok || tuner::Violation(h.evaluation) > 0.0) continue;
+    ++safe;
+    safe_rows += PlotRow(h.evaluation);
+  }
+
+  // The front as CSV: its metrics, then its parameters.
+  std::filesystem::create_directories(out_dir);
+  const std::filesystem::path csv_path = out_dir / "jump-pareto-front.csv";
+  std::string csv =
+      "index,primary_height_m,peak_current_a,smallest_joint_margin_rad,recovery_tof_height_m";
+  for (const std::string& name : problem.parameter_names()) csv += "," + name;
+  csv += "\n";
+  std::string front_rows;
+  for (const int index : r.pareto_front) {
+    const tuner::EvaluationRecord& m = record(index);
+    char line[160];
+    std::snprintf(line, sizeof line, "%d,%.6f,%.3f,%.6f,%.6f", index,
+                  MetricOf(m.evaluation, "primary_height_m"),
+                  MetricOf(m.evaluation, "peak_current_a"),
+                  MetricOf(m.evaluation, "smallest_joint_margin_rad"),
+                  MetricOf(m.evaluation, "recovery_tof_height_m"));
+    csv += line;
+    for (const double x : m.x) {
+      std::snprintf(line, sizeof line, ",%.17g", x);
+      csv += line;
+    }
+    csv += "\n";
+    front_rows += PlotRow(m.evaluation);
+  }
+  if (FILE* f = std::fopen(csv_path.c_str(), "wb")) {
+    std::fwrite(csv.data(), 1, csv.size(), f);
+    std::fclose(f);
+  } else {
+    std::fprintf(stderr, "kurmet-tuner-bench: cannot write %s\n", csv_path.c_str());
+  }
+
+  // The figure: TOF against current, the front coloured by margin over the other safe jumps.
+  clients::GnuplotPlot plot;
+  plot.width_px = 1400;
+  plot.height_px = 1000;
+  plot.data = {
+      {"front.dat", front_rows}, {"safe.dat", safe_rows}, {"table.dat", PlotRow(baseline)}};
+  char title[200];
+  std::snprintf(title, sizeof title,
+                "Jump tuning, nsga2: the Pareto front of %zu safe jumps (%d evaluations, "
+                "population %d, seed %llu)",
+                r.pareto_front.size(), r.evaluations, s.population,
+                static_cast<unsigned long long>(s.seed));
+  plot.script = std::string("set title ") + clients::GnuplotQuoted(title) +
+                " noenhanced\n"
+                "set xlabel 'peak PD current asked for, both jumps (A)'\n"
+                "set ylabel 'primary jump TOF height (m)'\n"
+                "set cblabel 'smallest hip / knee margin to a limit, both jumps (rad)'\n"
+                "set palette defined (0 '#b2182b', 0.5 '#f4a582', 1 '#2166ac')\n"
+                "set grid\nset key bottom right box opaque\n"
+                "set xrange [0:*]\nset offsets 0, 0, graph 0.04, graph 0.02\n"
+                "plot 'safe.dat' using 2:1 with points pt 7 ps 0.35 lc rgb '#bbbbbb' "
+                "title 'other safe evaluations', \\\n"
+                "     'front.dat' using 2:1:3 with points pt 7 ps 1.3 lc palette "
+                "title 'Pareto front (safe)', \\\n"
+                "     'table.dat' using 2:1 with points pt 6 ps 2.5 lw 2 lc rgb 'black' "
+                "title 'Table 5.1 (unsafe: knee in its stop)'\n";
+  const std::filesystem::path png_path = out_dir / "jump-pareto-front.png";
+  std::string plot_note = png_path.string();
+  try {
+    clients::PlotPng(plot, png_path);
+  } catch (const clients::PlotError& e) {
+    plot_note = std::string("not drawn: ") + e.what();
+  }
+
+  // The trade-offs, from the front (whatever is least in current above a height, or most
+  // in margin, is on it or tied with a member).
+  const auto least_current_above = [&](double height_m) -> std::string {
+    const tuner::EvaluationRecord* found = nullptr;
+    for (const int index : r.pareto_front) {
+      const tuner::EvaluationRecord& m = record(index);
+      if (MetricOf(m.evaluation, "primary_height_m") < height_m) continue;
+      if (!found ||
+          MetricOf(m.evaluation, "peak_current_a") < MetricOf(found->evaluation, "peak_current_a"))
+        found = &m;
+    }
+    return found ? JumpLine(*found) : "none";
+  };
+  const auto most_margin_above = [&](double height_m) -> std::string {
+    const tuner::EvaluationRecord* found = nullptr;
+    for (const int index : r.pareto_front) {
+      const tuner::EvaluationRecord& m = record(index);
+      if (MetricOf(m.evaluation, "primary_height_m") < height_m) continue;
+      if (!found || MetricOf(m.evaluation, "smallest_joint_margin_rad") >
+                        MetricOf(found->evaluation, "smallest_joint_margin_rad"))
+        found = &m;
+    }
+    return found ? JumpLine(*found) : "none";
+  };
+  std::printf(
+      "Jump tuning trade-offs: nsga2, %d evaluations (population %d), seed %llu, 2 threads; "
+      "objectives: primary TOF (max), peak PD current (min), smallest joint margin (max)\n\n",
+      r.evaluations, s.population, static_cast<unsigned long long>(s.seed));
+  std::printf("| what | value |\n|---|---|\n");
+  std::printf("| Table 5.1 evaluated the same way | %.3f m, %.0f A, margin %.3f rad (%s) |\n",
+              MetricOf(baseline, "primary_height_m"), MetricOf(baseline, "peak_current_a"),
+              MetricOf(baseline, "smallest_joint_margin_rad"),
+              tuner::Violation(baseline) <= 0.0 ? "safe" : "unsafe");
+  std::printf("| safe evaluations | %d of %d |\n", safe, r.evaluations);
+  std::printf("| Pareto front | %zu safe jumps |\n", r.pareto_front.size());
+  std::printf("| the highest safe jump (the best) | %s |\n",
+              r.feasible ? JumpLine(r.best).c_str() : "none");
+  for (const double h : {0.70, 0.75, 0.80, 0.85}) {
+    std::printf("| the least current of a safe jump of %.2f m or more | %s |\n", h,
+                least_current_above(h).c_str());
+  }
+  std::printf("| the least current of any safe jump | %s |\n", least_current_above(0).c_str());
+  for (const double h : {0.75, 0.80}) {
+    std::printf("| the largest margin of a safe jump of %.2f m or more | %s |\n", h,
+                most_margin_above(h).c_str());
+  }
+  std::printf("| the front | %s |\n| the plot | %s |\n", csv_path.c_str(), plot_note.c_str());
+  std::printf("| wall time of the search | %.1f s (%.1f evaluations / s) |\n", total,
+              r.evaluations / total);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> sections;
-  int rounds = 3, batch = 48;
+  int rounds = 3, batch = 48, evaluations = 36000;
+  std::filesystem::path out_dir = ".";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--section" && i + 1 < argc) {
@@ -183,10 +358,14 @@ int main(int argc, char** argv) {
       rounds = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--batch" && i + 1 < argc) {
       batch = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--evaluations" && i + 1 < argc) {
+      evaluations = std::max(48, std::atoi(argv[++i]));
+    } else if (a == "--out-dir" && i + 1 < argc) {
+      out_dir = argv[++i];
     } else {
       std::fprintf(stderr,
-                   "usage: kurmet-tuner-bench [--section throughput|search]... [--rounds N] "
-                   "[--batch N]\n");
+                   "usage: kurmet-tuner-bench [--section throughput|search|pareto]... "
+                   "[--rounds N] [--batch N] [--evaluations N] [--out-dir DIR]\n");
       return 2;
     }
   }
@@ -196,6 +375,8 @@ int main(int argc, char** argv) {
       Throughput(rounds, batch);
     } else if (s == "search") {
       Search();
+    } else if (s == "pareto") {
+      Pareto(evaluations, out_dir);
     } else {
       std::fprintf(stderr, "kurmet-tuner-bench: unknown section '%s'\n", s.c_str());
       return 2;

@@ -2,4 +2,5 @@
 # libopenmpi-dev), launched by the server as `mpirun ... kurmet-worker`.
 find_package(MPI REQUIRED COMPONENTS CXX)
 add_executable(kurmet-worker kurmet_worker.cpp)
-target_link_libraries(kurmet-worker PRIVATE kurmet_tuner kurmet_warnings MPI::MPI_CXX)
+# OpenMPI first, so that its MPI_Init is the one found (tuner/CMakeLists.txt on Ipopt's MUMPS).
+target_link_libraries(kurmet-worker PRIVATE MPI::MPI_CXX kurmet_tuner kurmet_warnings)

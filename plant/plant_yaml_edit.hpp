@@ -1,0 +1,22 @@
+// Edits of a plant configuration's text that keep its layout and comments: each value
+// replaced by key, as --plant-set names it ("usea.pretension_torque_nm"), with YAML text
+// ("2.4", "[0.1, 0, 0]"). What a fit writes back as a plant file a lab reads and diffs.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace kurmet::plant {
+
+/// The text with every (dotted key, YAML value text) replaced, then parsed again as a plant
+/// configuration (source_name in its messages) to check it loads. Throws
+/// std::invalid_argument naming a key the text does not hold as a block mapping entry, and
+/// ConfigError if the edited text does not load.
+std::string EditPlantYaml(const std::string& text, const std::string& source_name,
+                          const std::vector<std::pair<std::string, std::string>>& edits);
+
+/// The shortest text that reads back as exactly v.
+std::string YamlNumber(double v);
+
+}  // namespace kurmet::plant
