@@ -10,7 +10,8 @@ SimulatedRun RunOnSimulatedRobot(std::shared_ptr<const plant::PlantModel> model,
                                  const plant::IntegratorSettings& integrator,
                                  Controller& controller,
                                  const std::function<void(const plant::PlantSample&)>& on_sample,
-                                 const RunSettings& settings) {
+                                 const RunSettings& settings,
+                                 const std::function<bool()>& stop_requested) {
   plant::SimulatedRobot robot(model, integrator);
   SimulatedRun result;
   HopEventDetector truth(
@@ -28,6 +29,7 @@ SimulatedRun RunOnSimulatedRobot(std::shared_ptr<const plant::PlantModel> model,
     result.true_torso_height_m = o.torso_height_m;
     if (on_sample) on_sample(plant::SamplePlant(sim));
   };
+  hooks.stop_requested = stop_requested;
   result.run = RunController(robot, *model, controller, hooks, settings);
   if (robot.prepared()) result.integrator_stats = robot.simulator().integrator_stats();
   return result;

@@ -21,11 +21,12 @@ struct SimulatedRun {
   plant::IntegratorStats integrator_stats;
 };
 
-/// on_sample (optional) receives the ground truth at every tick, t = 0 first.
+/// on_sample (optional) receives the ground truth at every tick, t = 0 first; stop_requested
+/// (optional) is the runner's stop request.
 SimulatedRun RunOnSimulatedRobot(
     std::shared_ptr<const plant::PlantModel> model, const plant::IntegratorSettings& integrator,
     Controller& controller, const std::function<void(const plant::PlantSample&)>& on_sample = {},
-    const RunSettings& settings = {});
+    const RunSettings& settings = {}, const std::function<bool()>& stop_requested = {});
 
 /// The first top of flight among the events (NaN if none): the height a drop or a scripted
 /// hop reaches.

@@ -58,6 +58,15 @@ v1::TuningResult ResultToProto(const std::string& result_json) {
   r.set_residual_rms(Number(j, "residual_rms"));
   r.set_simulation_noise_rms(Number(j, "simulation_noise_rms"));
   r.set_plant_yaml(j.value("plant_yaml", ""));
+  if (j.contains("pareto_front")) {
+    for (const nlohmann::json& point : j.at("pareto_front")) {
+      v1::ParetoPoint* p = r.add_pareto_front();
+      p->set_index(point.at("index").get<int>());
+      AddValues(point.at("params"), p->mutable_params());
+      AddValues(point.at("objectives"), p->mutable_objectives());
+    }
+    r.set_pareto_front_total(j.value("pareto_front_total", r.pareto_front_size()));
+  }
   return r;
 }
 
@@ -94,9 +103,11 @@ tuner::JobSpec JobSpecFromProto(const v1::JobSpec& p) {
   o.seed = p.seed() == 0 ? 1 : p.seed();
   if (p.has_target_objective()) o.target_objective = p.target_objective();
   o.max_stall_evaluations = p.max_stall_evaluations();
+  o.evaluation_timeout_s = p.evaluation_timeout_s();
   o.workers = p.workers();
   if (!p.backend().empty()) spec.backend = p.backend();
   o.population = p.population();
+  o.extra_objectives.assign(p.extra_objectives().begin(), p.extra_objectives().end());
   tuner::CheckJobSpec(spec);
   return spec;
 }
@@ -125,9 +136,11 @@ v1::JobSpec JobSpecToProto(const tuner::JobSpec& spec) {
   p.set_seed(o.seed);
   if (!std::isnan(o.target_objective)) p.set_target_objective(o.target_objective);
   p.set_max_stall_evaluations(o.max_stall_evaluations);
+  p.set_evaluation_timeout_s(o.evaluation_timeout_s);
   p.set_workers(o.workers);
   p.set_backend(spec.backend);
   p.set_population(o.population);
+  for (const std::string& objective : o.extra_objectives) p.add_extra_objectives(objective);
   return p;
 }
 

@@ -16,6 +16,7 @@ add_library(kurmet_tuner
   batch_evaluator.cpp
   calibration.cpp
   drop_log.cpp
+  evaluation_deadline.cpp
   evaluation_wire.cpp
   ipopt_search.cpp
   job_manager.cpp

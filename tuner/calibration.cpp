@@ -10,6 +10,7 @@
 #include "plant/parameter_access.hpp"
 #include "plant/plant_config.hpp"
 #include "plant/plant_model.hpp"
+#include "tuner/evaluation_deadline.hpp"
 
 namespace kurmet::tuner {
 namespace {
@@ -21,6 +22,7 @@ constexpr double kCorrelated = 0.95;
 constexpr double kAtBound = 1e-3;  // of the bound range
 constexpr double kZ95 = 1.959963984540054;
 constexpr double kNoiseProbe = 1e-9;  // of the bound range
+constexpr int kNoiseProbes = 4;
 constexpr double kAboveNoise = 3.0;
 
 }  // namespace
@@ -122,11 +124,17 @@ Evaluation CalibrationProblem::Evaluate(const std::vector<double>& x, std::uint6
     long tick = 0;
     const std::unique_ptr<control::SequenceController> controller = settings_.drop.MakeController();
     const control::SimulatedRun run = control::RunOnSimulatedRobot(
-        model, settings_.integrator, *controller, [&](const plant::PlantSample& sample) {
+        model, settings_.integrator, *controller,
+        [&](const plant::PlantSample& sample) {
           while (next < ticks_.size() && ticks_[next] == tick)
             simulated[next++] = DropLogChannels(sample);
           ++tick;
-        });
+        },
+        {}, [] { return EvaluationDeadline::Passed(); });
+    if (run.run.end == control::RunResult::End::kStopped) {
+      e.failure = EvaluationDeadline::Failure();
+      return e;
+    }
     if (run.run.end != control::RunResult::End::kCompleted || next != rows_.size()) {
       e.failure = std::string("the simulated drop did not complete: ") +
                   control::RunEndName(run.run.end) + ": " + run.run.message;
@@ -222,16 +230,20 @@ CalibrationReport ReportCalibration(const CalibrationProblem& problem,
       }
     }
   }
-  // The simulation's own noise: how far the residuals move when every parameter moves by
-  // kNoiseProbe of its range, far below any effect a parameter has.
-  std::vector<double> probe = result.best.x;
-  for (std::size_t j = 0; j < n; ++j) probe[j] += kNoiseProbe * (hi[j] - lo[j]);
-  const Evaluation probed = problem.Evaluate(probe, result.best.seed);
+  // The simulation's own noise: how far the residuals move when every parameter moves by a
+  // few kNoiseProbe of its range, far below any effect a parameter has; the mean square over
+  // kNoiseProbes such moves (one is a single draw of a jumpy function).
   double moved = 0;
-  if (probed.ok && probed.residuals.size() == count) {
-    for (std::size_t i = 0; i < count; ++i)
-      moved +=
-          (probed.residuals[i] - best.residuals[i]) * (probed.residuals[i] - best.residuals[i]);
+  for (int k = 1; k <= kNoiseProbes; ++k) {
+    std::vector<double> probe = result.best.x;
+    const double sign = k % 2 == 0 ? -1.0 : 1.0;
+    for (std::size_t j = 0; j < n; ++j) probe[j] += sign * k * kNoiseProbe * (hi[j] - lo[j]);
+    const Evaluation probed = problem.Evaluate(probe, result.best.seed);
+    if (!probed.ok || probed.residuals.size() != count) continue;
+    for (std::size_t i = 0; i < count; ++i) {
+      const double d = probed.residuals[i] - best.residuals[i];
+      moved += d * d / kNoiseProbes;
+    }
   }
   report.simulation_noise_rms = std::sqrt(moved / static_cast<double>(count));
   for (std::size_t j = 0; j < n; ++j) {

@@ -54,6 +54,7 @@ class CalibrationProblem final : public Problem {
   std::vector<double> start() const override { return start_; }
   /// mu_k - mu_s when both are fitted (the loader's friction order), else none.
   std::vector<std::string> constraint_names() const override;
+  std::vector<std::string> metric_names() const override { return {"residual_rms"}; }
   std::size_t residual_count() const override { return rows_.size() * kDropLogChannels; }
   Evaluation Evaluate(const std::vector<double>& x, std::uint64_t seed) const override;
   /// 1 % of the bound range: the drop's position servos act on quantised encoder counts, so
@@ -92,17 +93,18 @@ struct FittedParameter {
 struct CalibrationReport {
   std::vector<FittedParameter> fitted;
   double residual_rms = 0;  // of the weighted residuals (in sensor resolutions)
-  // How far the residuals move (rms, in resolutions) when the parameters move by 1e-9 of their
-  // ranges: the simulation's own noise (its position servos act on quantised counts). A
-  // parameter whose difference step moves them no more than 3 x this has no visible effect.
+  // How far the residuals move (rms, in resolutions, over 4 probes) when the parameters move
+  // by a few 1e-9 of their ranges: the simulation's own noise (its position servos act on
+  // quantised counts). A parameter whose difference step moves them no more than 3 x this
+  // has no visible effect.
   double simulation_noise_rms = 0;
   // Per channel (DropLogColumns), rad: the fitted simulation against the log.
   std::array<double, kDropLogChannels> channel_rms_rad{};
 };
 
 /// Reads the fit's result: values, intervals and identifiability from
-/// result.residual_jacobian, and the simulation's noise from one more evaluation next to the
-/// best (not an optimiser's evaluation: it is not recorded). The best evaluation must have
+/// result.residual_jacobian, and the simulation's noise from 4 more evaluations next to the
+/// best (not an optimiser's evaluations: they are not recorded). The best evaluation must have
 /// succeeded.
 CalibrationReport ReportCalibration(const CalibrationProblem& problem,
                                     const OptimiseResult& result);

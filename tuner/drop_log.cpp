@@ -27,6 +27,11 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
   return cells;
 }
 
+// "source: " before a message, nothing for an unnamed source.
+std::string Prefix(const std::string& source) {
+  return source.empty() ? "" : source + ": ";
+}
+
 std::string Shown(const std::string& text) {
   return text.size() <= 40 ? "'" + text + "'" : "'" + text.substr(0, 40) + "...'";
 }
@@ -44,13 +49,13 @@ const std::array<const char*, kDropLogChannels>& DropLogColumns() {
 DropLog ParseDropLog(const std::string& csv, const std::string& source) {
   std::istringstream in(csv);
   std::string line;
-  if (!std::getline(in, line)) throw std::invalid_argument(source + ": the log is empty");
+  if (!std::getline(in, line)) throw std::invalid_argument(Prefix(source) + "the log is empty");
   const std::vector<std::string> header = SplitCsvLine(line);
   auto column = [&](const char* name) {
     for (std::size_t i = 0; i < header.size(); ++i) {
       if (header[i] == name) return i;
     }
-    throw std::invalid_argument(source + ": line 1: no column '" + name +
+    throw std::invalid_argument(Prefix(source) + "line 1: no column '" + name +
                                 "' (a drop log has the columns of kurmet-sim drop --csv)");
   };
   const std::size_t time = column(kTimeColumn);
@@ -63,14 +68,14 @@ DropLog ParseDropLog(const std::string& csv, const std::string& source) {
     ++line_number;
     if (line.empty() || line == "\r") continue;
     if (log.t_s.size() == kMaxDropLogRows) {
-      throw std::invalid_argument(source + ": more than " + std::to_string(kMaxDropLogRows) +
+      throw std::invalid_argument(Prefix(source) + "more than " + std::to_string(kMaxDropLogRows) +
                                   " rows (the allowed range is " + std::to_string(kMinDropLogRows) +
                                   " to " + std::to_string(kMaxDropLogRows) + ")");
     }
     const std::vector<std::string> cells = SplitCsvLine(line);
     auto number = [&](std::size_t index, const char* name) {
       const std::string where =
-          source + ": line " + std::to_string(line_number) + ", column '" + name + "': ";
+          Prefix(source) + "line " + std::to_string(line_number) + ", column '" + name + "': ";
       if (index >= cells.size()) throw std::invalid_argument(where + "missing");
       const std::string& text = cells[index];
       char* end = nullptr;
@@ -84,7 +89,8 @@ DropLog ParseDropLog(const std::string& csv, const std::string& source) {
       return v;
     };
     const double t = number(time, kTimeColumn);
-    const std::string where = source + ": line " + std::to_string(line_number) + ", column 't_s': ";
+    const std::string where =
+        Prefix(source) + "line " + std::to_string(line_number) + ", column 't_s': ";
     if (log.t_s.empty() && std::abs(t) > 1e-3) {
       throw std::invalid_argument(where + std::to_string(t) +
                                   " s: the log starts at the release, t = 0 (within 1 ms)");
@@ -100,7 +106,7 @@ DropLog ParseDropLog(const std::string& csv, const std::string& source) {
     log.values.push_back(values);
   }
   if (log.t_s.size() < kMinDropLogRows) {
-    throw std::invalid_argument(source + ": " + std::to_string(log.t_s.size()) +
+    throw std::invalid_argument(Prefix(source) + std::to_string(log.t_s.size()) +
                                 " rows; a drop log needs at least " +
                                 std::to_string(kMinDropLogRows));
   }

@@ -30,8 +30,8 @@ struct DropLog {
 inline constexpr std::size_t kMaxDropLogRows = 120000;  // two minutes at 1 kHz
 inline constexpr std::size_t kMinDropLogRows = 10;
 
-/// Throws std::invalid_argument naming the source, the line and the column: a missing
-/// column, a value that is not a finite number, a time that does not increase or does not
+/// Throws std::invalid_argument naming the source (unless empty), the line and the column: a
+/// missing column, a value that is not a finite number, a time that does not increase or does not
 /// start at 0 (within a tick), fewer than kMinDropLogRows or more than kMaxDropLogRows rows.
 DropLog ParseDropLog(const std::string& csv, const std::string& source);
 

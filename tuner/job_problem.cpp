@@ -1,5 +1,6 @@
 #include "tuner/job_problem.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <utility>
@@ -10,6 +11,7 @@
 #include "plant/plant_yaml_edit.hpp"
 #include "tuner/calibration.hpp"
 #include "tuner/jump_tuning.hpp"
+#include "tuner/pareto_front.hpp"
 
 namespace kurmet::tuner {
 namespace {
@@ -144,7 +146,7 @@ JobProblem MakeCalibrationProblem(const JobSpec& spec, const JobEnvironment& env
   digest.Add(std::to_string(c.stride));
   digest.Add(c.log_csv);
   try {
-    settings.log = ParseDropLog(c.log_csv, "log_csv");
+    settings.log = ParseDropLog(c.log_csv, "");  // InvalidJob names log_csv
   } catch (const std::invalid_argument& e) {
     throw InvalidJob("log_csv", e.what());
   }
@@ -186,12 +188,55 @@ JobProblem MakeCalibrationProblem(const JobSpec& spec, const JobEnvironment& env
   return jp;
 }
 
+// The front's first kMaxResultParetoPoints (it is in ascending objective), each with its
+// parameters and objectives.
+nlohmann::json ParetoPoints(const JobProblem& jp, const OptimiseResult& r) {
+  const std::vector<std::string> names = jp.problem->parameter_names();
+  nlohmann::json points = nlohmann::json::array();
+  for (const int index : r.pareto_front) {
+    if (points.size() == kMaxResultParetoPoints) break;
+    // Evaluation i is history[i - 1] (a run's history is in index order).
+    auto found =
+        r.history.begin() + std::clamp<std::ptrdiff_t>(index - 1, 0, std::ssize(r.history));
+    if (found == r.history.end() || found->index != index) {
+      found = std::find_if(r.history.begin(), r.history.end(),
+                           [&](const EvaluationRecord& h) { return h.index == index; });
+      if (found == r.history.end()) continue;
+    }
+    nlohmann::json params = nlohmann::json::array();
+    for (std::size_t i = 0; i < names.size() && i < found->x.size(); ++i) {
+      params.push_back({names[i], found->x[i]});
+    }
+    nlohmann::json objectives = nlohmann::json::array();
+    objectives.push_back({"objective", Number(found->evaluation.objective)});
+    for (const std::string& objective : jp.extra_objectives) {
+      const std::string metric = ObjectiveMetric(objective);
+      objectives.push_back({metric, Number(Metric(found->evaluation, metric))});
+    }
+    points.push_back({{"index", index}, {"params", params}, {"objectives", objectives}});
+  }
+  return points;
+}
+
 }  // namespace
 
 JobProblem MakeJobProblem(const JobSpec& spec, const JobEnvironment& environment) {
   CheckJobSpec(spec);
-  if (spec.kind == "calibrate") return MakeCalibrationProblem(spec, environment);
-  return MakeJumpProblem(spec, environment);
+  JobProblem jp = spec.kind == "calibrate" ? MakeCalibrationProblem(spec, environment)
+                                           : MakeJumpProblem(spec, environment);
+  // An objective the problem does not report would fail every evaluation: refused now.
+  const std::vector<std::string> metrics = jp.problem->metric_names();
+  for (const std::string& objective : spec.optimiser.extra_objectives) {
+    const std::string metric = ObjectiveMetric(objective);
+    if (!metrics.empty() && std::find(metrics.begin(), metrics.end(), metric) == metrics.end()) {
+      std::string names;
+      for (const std::string& m : metrics) names += (names.empty() ? "" : ", ") + m;
+      throw InvalidJob("extra_objectives", "'" + metric.substr(0, 40) + "' is not a metric " +
+                                               spec.kind + " reports: " + names);
+    }
+  }
+  jp.extra_objectives = spec.optimiser.extra_objectives;
+  return jp;
 }
 
 nlohmann::json JobResult(const JobProblem& jp, const OptimiseResult& r) {
@@ -215,6 +260,10 @@ nlohmann::json JobResult(const JobProblem& jp, const OptimiseResult& r) {
   out["metrics"] = nlohmann::json::array();
   for (const auto& [name, value] : r.best.evaluation.metrics) {
     out["metrics"].push_back({name, Number(value)});
+  }
+  if (!r.pareto_front.empty()) {
+    out["pareto_front_total"] = r.pareto_front.size();
+    out["pareto_front"] = ParetoPoints(jp, r);
   }
   if (jp.add_to_result && r.evaluations > 0) jp.add_to_result(r, out);
   return out;

@@ -34,16 +34,29 @@ struct JobProblem {
   /// The kind's own entries of the result (jump: primary_height_m,
   /// baseline_primary_height_m, params_yaml when the best is safe).
   std::function<void(const OptimiseResult& result, nlohmann::json& out)> add_to_result;
+  /// The spec's optimiser.extra_objectives: what a multi-objective result's Pareto front
+  /// reports beside the objective.
+  std::vector<std::string> extra_objectives;
 };
 
+/// The most Pareto points a job's result keeps (a front can have thousands): those of
+/// least objective; pareto_front_total says how many the whole front had.
+inline constexpr std::size_t kMaxResultParetoPoints = 1000;
+
 /// Throws InvalidJob naming the spec field (params_yaml, plant_set, ...) when the kind's
-/// inputs do not load, std::runtime_error when the server's own (its plant, its configs) do
-/// not.
+/// inputs do not load (extra_objectives: one names a metric the kind's problem does not
+/// declare, Problem::metric_names), std::runtime_error when the server's own (its plant, its
+/// configs) do not.
 JobProblem MakeJobProblem(const JobSpec& spec, const JobEnvironment& environment);
 
 /// The result every kind shares: evaluations, stop_reason, constraints_ok, best_index,
 /// best_objective, and best_params, constraints and metrics as arrays of [name, value] in
-/// the problem's order (a value that is not a number is null); then the kind's own entries.
+/// the problem's order (a value that is not a number is null); a multi-objective run's
+/// front, when it has one: pareto_front_total and pareto_front, at most
+/// kMaxResultParetoPoints of {"index", "params": [[name, value], ...], "objectives":
+/// [["objective", value], [metric, value], ...]} in ascending objective (each extra
+/// objective by its metric's name, its value as the problem reported it: a maximised one is
+/// not negated); then the kind's own entries.
 nlohmann::json JobResult(const JobProblem& problem, const OptimiseResult& result);
 
 }  // namespace kurmet::tuner

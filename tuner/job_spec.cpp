@@ -100,11 +100,13 @@ nlohmann::json JobSpecToJson(const JobSpec& spec) {
   j["target_objective"] =
       std::isnan(o.target_objective) ? nlohmann::json() : nlohmann::json(o.target_objective);
   j["max_stall_evaluations"] = o.max_stall_evaluations;
+  j["evaluation_timeout_s"] = o.evaluation_timeout_s;
   j["seed"] = o.seed;
   j["workers"] = o.workers;
   j["population"] = o.population;
   j["initial_step_fraction"] = o.initial_step_fraction;
   j["constraint_tolerance"] = o.constraint_tolerance;
+  j["extra_objectives"] = o.extra_objectives;
   j["params_yaml"] = spec.params_yaml;
   j["plant_set"] = spec.plant_set;
   if (spec.kind == "calibrate") {
@@ -132,11 +134,16 @@ JobSpec JobSpecFromJson(const nlohmann::json& j) {
       o.target_objective = j.at("target_objective").get<double>();
     }
     o.max_stall_evaluations = j.at("max_stall_evaluations").get<int>();
+    o.evaluation_timeout_s = j.value("evaluation_timeout_s", 0.0);  // none before it existed
     o.seed = j.at("seed").get<std::uint64_t>();
     o.workers = j.at("workers").get<int>();
     o.population = j.at("population").get<int>();
     o.initial_step_fraction = j.at("initial_step_fraction").get<double>();
     o.constraint_tolerance = j.at("constraint_tolerance").get<double>();
+    // Specs stored before multi-objective jobs have no extra objectives.
+    if (j.contains("extra_objectives")) {
+      o.extra_objectives = j.at("extra_objectives").get<std::vector<std::string>>();
+    }
     spec.params_yaml = j.at("params_yaml").get<std::string>();
     spec.plant_set = j.at("plant_set").get<std::vector<std::string>>();
     if (spec.kind == "calibrate") {

@@ -14,6 +14,8 @@ namespace kurmet::tuner {
 
 struct JobSpec {
   std::string kind = "jump";  // one of JobKinds()
+  // extra_objectives among them: an nsga2 job's further objectives, the result's Pareto
+  // front's (stored specs from before have none).
   OptimiserSettings optimiser;
   // Where a population search's batches are evaluated: "threads" (optimiser.workers threads
   // of the server) or "mpi" (optimiser.workers OpenMPI ranks, tuner/mpi_evaluator.hpp).

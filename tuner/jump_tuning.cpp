@@ -6,6 +6,7 @@
 
 #include "control/jump/high_jump.hpp"
 #include "control/runner.hpp"
+#include "tuner/evaluation_deadline.hpp"
 
 namespace kurmet::tuner {
 namespace {
@@ -95,6 +96,11 @@ std::vector<std::string> JumpTuningProblem::constraint_names() const {
           "current_folded_back", "recovery_tof_below_range_m", "recovery_tof_above_range_m"};
 }
 
+std::vector<std::string> JumpTuningProblem::metric_names() const {
+  return {"primary_height_m", "recovery_tof_height_m", "peak_current_a",
+          "smallest_joint_margin_rad"};
+}
+
 JumpParameters JumpTuningProblem::ParametersAt(const std::vector<double>& x) const {
   JumpParameters j = settings_.baseline;
   std::size_t i = 0;
@@ -113,7 +119,14 @@ Evaluation JumpTuningProblem::Evaluate(const std::vector<double>& x, std::uint64
     control::HighJumpController controller(settings_.hopping, ParametersAt(x), *settings_.model,
                                            jump);
     plant::SimulatedRobot robot(settings_.model, settings_.integrator);
-    const control::RunResult run = control::RunController(robot, *settings_.model, controller);
+    control::RunHooks hooks;
+    hooks.stop_requested = [] { return EvaluationDeadline::Passed(); };
+    const control::RunResult run =
+        control::RunController(robot, *settings_.model, controller, hooks);
+    if (run.end == control::RunResult::End::kStopped) {
+      e.failure = EvaluationDeadline::Failure();
+      return e;
+    }
     if (run.end != control::RunResult::End::kCompleted || controller.records().size() != 2) {
       e.failure = std::string(control::RunEndName(run.end)) + ": " + run.message;
       return e;

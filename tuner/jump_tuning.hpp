@@ -37,6 +37,9 @@ class JumpTuningProblem final : public Problem {
   std::vector<double> upper() const override;
   std::vector<double> start() const override;  // the baseline's values
   std::vector<std::string> constraint_names() const override;
+  /// primary_height_m, recovery_tof_height_m, peak_current_a (the larger jump's),
+  /// smallest_joint_margin_rad (the left hip's and knee's over both).
+  std::vector<std::string> metric_names() const override;
   Evaluation Evaluate(const std::vector<double>& x, std::uint64_t seed) const override;
 
   /// The baseline with x's values in place.

@@ -58,6 +58,10 @@ void CheckSettings(const OptimiserSettings& o) {
     throw InvalidSetting("max_stall_evaluations", Range(std::to_string(o.max_stall_evaluations),
                                                         "0", max_evaluations, "no limit"));
   }
+  if (!(o.evaluation_timeout_s >= 0 && o.evaluation_timeout_s <= kMaxSeconds)) {
+    throw InvalidSetting("evaluation_timeout_s", Range(std::to_string(o.evaluation_timeout_s), "0",
+                                                       std::to_string(kMaxSeconds), "no limit"));
+  }
   if (o.workers < 0 || o.workers > kMaxWorkers) {
     throw InvalidSetting("workers", Range(std::to_string(o.workers), "0",
                                           std::to_string(kMaxWorkers), "every core"));

@@ -45,6 +45,10 @@ struct OptimiserSettings {
   double target_objective = std::numeric_limits<double>::quiet_NaN();
   // Stop after this many evaluations in a row without a better best (0: never).
   int max_stall_evaluations = 0;
+  // An evaluation that runs longer than this (wall time, s) stops and is a failed one (0: no
+  // limit); the problem's simulation asks EvaluationDeadline (tuner/evaluation_deadline.hpp).
+  // A timed-out evaluation is recorded as failed, so a resumed run replays it as such.
+  double evaluation_timeout_s = 0;
   std::uint64_t seed = 1;
   int workers = 1;     // threads evaluating a population's batch; 0: every core
   int population = 0;  // a population search's size; 0: its default

@@ -33,6 +33,9 @@ class Problem {
   /// Where a local search starts (the baseline).
   virtual std::vector<double> start() const = 0;
   virtual std::vector<std::string> constraint_names() const = 0;
+  /// The names of the metrics every evaluation that runs reports (Evaluation::metrics), which
+  /// a multi-objective search may take as objectives; empty: not declared (not checked).
+  virtual std::vector<std::string> metric_names() const { return {}; }
   /// The same x and seed give the same evaluation.
   virtual Evaluation Evaluate(const std::vector<double>& x, std::uint64_t seed) const = 0;
   /// A least-squares problem's number of residuals (0: not one): what lets Ipopt use the

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "tuner/batch_evaluator.hpp"
+#include "tuner/evaluation_deadline.hpp"
 #include "tuner/pareto_front.hpp"
 
 namespace kurmet::tuner {
@@ -85,7 +86,10 @@ void RunBook::CheckBudget(int pending) const {
 
 void RunBook::Evaluate(EvaluationRecord& r) const {
   const auto start = std::chrono::steady_clock::now();
-  r.evaluation = problem_.Evaluate(r.x, r.seed);
+  {
+    const EvaluationDeadline deadline(settings_.evaluation_timeout_s);
+    r.evaluation = problem_.Evaluate(r.x, r.seed);
+  }
   r.duration_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   Finished(r);
 }

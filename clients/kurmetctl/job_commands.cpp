@@ -5,6 +5,7 @@
 #include <grpcpp/client_context.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -27,6 +28,7 @@ using clients::kExitUsage;
 
 constexpr double kWaitSliceS = 60;  // one WaitJob call; `jobs wait` repeats it
 constexpr int kNameWidth = 46;      // of the report's name column
+constexpr int kParetoRows = 20;     // of the report's Pareto front
 
 std::string JobName(const std::string& id) {
   if (!id.empty() && id.find_first_not_of("0123456789") == std::string::npos) {
@@ -133,6 +135,16 @@ struct Job {
         rj["simulation_noise_rms"] = JsonNumber(r.simulation_noise_rms());
         rj["plant_yaml"] = r.plant_yaml();
       }
+      if (r.pareto_front_size() > 0) {
+        nlohmann::json front = nlohmann::json::array();
+        for (const v1::ParetoPoint& p : r.pareto_front()) {
+          front.push_back({{"index", p.index()},
+                           {"params", Values(p.params())},
+                           {"objectives", Values(p.objectives())}});
+        }
+        rj["pareto_front"] = front;
+        rj["pareto_front_total"] = r.pareto_front_total();
+      }
       j["result"] = rj;
     }
     return j;
@@ -154,6 +166,42 @@ struct Job {
           << f.value() << std::setw(12) << f.start() << "   [" << f.ci95_low() << ", "
           << f.ci95_high() << "]" << (f.identifiable() ? "" : "  not identifiable: " + f.why())
           << "\n";
+    }
+  }
+
+  /// A multi-objective job's front: its objectives for at most kParetoRows points spread
+  /// evenly over it (in ascending objective, the first and the last among them).
+  void PrintParetoFront(std::ostream& out) const {
+    const v1::TuningResult& r = result;
+    const int n = r.pareto_front_size();
+    out << "\nPareto front: " << r.pareto_front_total()
+        << " safe evaluations, none dominated by another"
+        << (r.pareto_front_total() > n
+                ? " (the result keeps the " + std::to_string(n) + " of least objective)"
+                : "")
+        << "\n";
+    // A column per objective, as wide as its name.
+    std::vector<int> widths;
+    out << std::right << std::setw(8) << "index";
+    for (const auto& v : r.pareto_front(0).objectives()) {
+      widths.push_back(std::max(12, static_cast<int>(v.name().size()) + 2));
+      out << std::setw(widths.back()) << v.name();
+    }
+    out << "\n";
+    const int rows = std::min(n, kParetoRows);
+    for (int k = 0; k < rows; ++k) {
+      const int i = rows == 1 ? 0 : static_cast<int>(std::lround(k * (n - 1.0) / (rows - 1)));
+      const v1::ParetoPoint& p = r.pareto_front(i);
+      out << std::setw(8) << p.index();
+      for (int c = 0; c < p.objectives_size() && c < std::ssize(widths); ++c) {
+        out << std::setw(widths[static_cast<std::size_t>(c)]) << p.objectives(c).value();
+      }
+      out << "\n";
+    }
+    if (n > rows) {
+      out << "(" << n - rows
+          << " more between these; `kurmetctl jobs result ID --pareto-csv FILE` writes them "
+             "all)\n";
     }
   }
 
@@ -201,6 +249,7 @@ struct Job {
       out << std::left << std::setw(kNameWidth) << v.name() << std::right << std::setw(10)
           << v.value() << "\n";
     }
+    if (r.pareto_front_size() > 0) PrintParetoFront(out);
     out.unsetf(std::ios::floatfield);
   }
 };
@@ -294,13 +343,46 @@ int WriteTunedFile(const Job& job, const std::string& path, const std::string& c
   return kExitOk;
 }
 
+// A multi-objective job's Pareto front as CSV: index, the objectives, the parameters.
+int WriteParetoCsv(const Job& job, const std::string& path, const std::string& command) {
+  if (path.empty()) return kExitOk;
+  if (!job.has_result || job.result.pareto_front_size() == 0) {
+    std::cerr << "kurmetctl " << command
+              << ": the job has no Pareto front (only an nsga2 job with safe evaluations has "
+                 "one): nothing written to "
+              << path << "\n";
+    return kExitError;
+  }
+  const v1::TuningResult& r = job.result;
+  std::ostringstream csv;
+  csv << std::setprecision(17) << "index";
+  for (const auto& v : r.pareto_front(0).objectives()) csv << "," << v.name();
+  for (const auto& v : r.pareto_front(0).params()) csv << "," << v.name();
+  csv << "\n";
+  for (const v1::ParetoPoint& p : r.pareto_front()) {
+    csv << p.index();
+    for (const auto& v : p.objectives()) csv << "," << v.value();
+    for (const auto& v : p.params()) csv << "," << v.value();
+    csv << "\n";
+  }
+  try {
+    control::fuzzy::WriteFileAtomically(path, csv.str());
+  } catch (const std::exception& e) {
+    std::cerr << "kurmetctl " << command << ": " << e.what() << "\n";
+    return kExitError;
+  }
+  std::cerr << "wrote " << path << " (" << r.pareto_front_size() << " points)\n";
+  return kExitOk;
+}
+
 }  // namespace
 
 void AddTuneOptions(CLI::App& command, TuneOptions& o, const std::string& kind) {
   command
       .add_option("--algorithm", o.algorithm,
                   "NLopt (cobyla, bobyqa, neldermead, isres, esch, crs2, direct), pagmo2 "
-                  "(gaco, pso_gen, sga, de, cmaes) or ipopt")
+                  "(gaco, pso_gen, sga, de, cmaes; nsga2, multi-objective: --objective) or "
+                  "ipopt")
       ->capture_default_str()
       ->check(CLI::IsMember(tuner::Algorithms()));
   command.add_option("--max-evals", o.max_evaluations, "Evaluations at most")
@@ -315,6 +397,11 @@ void AddTuneOptions(CLI::App& command, TuneOptions& o, const std::string& kind) 
                   "Stop after this many evaluations without improvement (0: never)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  command
+      .add_option("--eval-timeout", o.evaluation_timeout_s,
+                  "An evaluation running longer than this is stopped and recorded as failed (s; "
+                  "0: no limit)")
+      ->check(CLI::Range(0.0, 604800.0));
   command.add_option("--seed", o.seed, "Seed of the job (global algorithms)")
       ->capture_default_str();
   command
@@ -331,6 +418,19 @@ void AddTuneOptions(CLI::App& command, TuneOptions& o, const std::string& kind) 
                   "ranks (kurmetd --mpi-launcher)")
       ->capture_default_str()
       ->check(CLI::IsMember({"threads", "mpi"}));
+  command
+      .add_option("--objective", o.objectives,
+                  std::string("nsga2's further objective besides the job's own (at least one): "
+                              "a metric by name, minimised, or '-' and its name, maximised ") +
+                      (kind == "jump" ? "(primary_height_m, peak_current_a, "
+                                        "smallest_joint_margin_rad, recovery_tof_height_m; e.g. "
+                                        "--objective peak_current_a --objective "
+                                        "-smallest_joint_margin_rad)"
+                                      : "(residual_rms)") +
+                      "; repeat --objective for each (a '-' value right after it is its "
+                      "value), or give a comma list")
+      ->delimiter(',')
+      ->type_name("[-]METRIC");
   if (kind == "jump") {
     command
         .add_option("--params", o.params_path,
@@ -367,6 +467,11 @@ void AddTuneOptions(CLI::App& command, TuneOptions& o, const std::string& kind) 
                   kind == "jump" ? "With --wait: write the best safe jump parameters here (YAML)"
                                  : "With --wait: write the fitted plant here (YAML)")
       ->type_name("FILE");
+  command
+      .add_option("--pareto-csv", o.pareto_csv_path,
+                  "With --wait, nsga2: write the Pareto front here (CSV: index, the "
+                  "objectives, the parameters)")
+      ->type_name("FILE.csv");
 }
 
 int RunTune(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
@@ -401,9 +506,11 @@ int RunTune(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& 
   spec.set_max_seconds(o.max_seconds);
   spec.set_seed(o.seed);
   spec.set_max_stall_evaluations(o.max_stall_evaluations);
+  spec.set_evaluation_timeout_s(o.evaluation_timeout_s);
   spec.set_workers(o.workers);
   spec.set_population(o.population);
   spec.set_backend(o.backend);
+  for (const std::string& objective : o.objectives) spec.add_extra_objectives(objective);
   auto stub = v1::TunerService::NewStub(channel);
   google::longrunning::Operation submitted;
   {
@@ -425,15 +532,16 @@ int RunTune(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& 
   }
   PrintJob(g, *last, true);
   if (last->metadata.state() != v1::JOB_STATE_SUCCEEDED) return kExitError;
-  if (!o.out_path.empty()) return WriteTunedFile(*last, o.out_path, command);
-  return last->result.constraints_ok() ? kExitOk : kExitError;
+  const int front = WriteParetoCsv(*last, o.pareto_csv_path, command);
+  if (!o.out_path.empty()) return std::max(front, WriteTunedFile(*last, o.out_path, command));
+  return front != kExitOk || !last->result.constraints_ok() ? kExitError : kExitOk;
 }
 
 void AddJobsCommand(CLI::App& app, JobsOptions& o, CLI::App*& command) {
   command = app.add_subcommand(
       "jobs",
-      "The tuner's jobs: list, get ID, watch ID, cancel ID, result ID [--out FILE], wait ID, "
-      "evaluations ID (CSV)");
+      "The tuner's jobs: list, get ID, watch ID, cancel ID, result ID [--out FILE] "
+      "[--pareto-csv FILE], wait ID, evaluations ID (CSV)");
   command->add_option("action", o.action, "list, get, watch, cancel, result, wait, evaluations")
       ->required()
       ->check(CLI::IsMember({"list", "get", "watch", "cancel", "result", "wait", "evaluations"}));
@@ -442,6 +550,11 @@ void AddJobsCommand(CLI::App& app, JobsOptions& o, CLI::App*& command) {
       ->check(CLI::IsMember({"queued", "running", "succeeded", "failed", "cancelled"}));
   command->add_option("--out", o.out_path, "result: write the tuned parameter file here")
       ->type_name("FILE");
+  command
+      ->add_option("--pareto-csv", o.pareto_csv_path,
+                   "result: write an nsga2 job's Pareto front here (CSV: index, the objectives, "
+                   "the parameters)")
+      ->type_name("FILE.csv");
 }
 
 int RunJobs(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
@@ -557,7 +670,8 @@ int RunJobs(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& 
       return kExitError;
     }
     PrintJob(g, job, true);
-    return WriteTunedFile(job, o.out_path, "jobs result");
+    const int front = WriteParetoCsv(job, o.pareto_csv_path, "jobs result");
+    return std::max(front, WriteTunedFile(job, o.out_path, "jobs result"));
   }
   PrintJob(g, job, o.action != "cancel");
   return kExitOk;

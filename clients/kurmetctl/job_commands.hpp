@@ -1,7 +1,9 @@
 // kurmetctl's tuner commands over TunerService: `tune jump|calibrate` submits a job (and with
 // --wait, or always with --local, watches it to its end and writes the tuned file), `jobs
 // list|get|watch|cancel|result|wait|evaluations` look after jobs. A job prints as one JSON
-// object with --json: {"name", "done", "error", "metadata": {...}, "result": {...}}.
+// object with --json: {"name", "done", "error", "metadata": {...}, "result": {...}}; an
+// nsga2 job's result has "pareto_front": [{"index", "params": {...}, "objectives": {...}}]
+// and "pareto_front_total".
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -21,12 +23,16 @@ struct TuneOptions {
   double max_seconds = 0;
   std::uint64_t seed = 1;
   int max_stall_evaluations = 0;
-  int workers = 0;  // every core of the server
+  double evaluation_timeout_s = 0;  // 0: none
+  int workers = 0;                  // every core of the server
   int population = 0;
   std::string backend = "threads";
+  // nsga2's further objectives: metrics by name, a leading '-' maximises one.
+  std::vector<std::string> objectives;
   std::vector<std::string> job_plant_set;
   std::string request_id;
-  std::string out_path;  // with --wait: the tuned file (jump: only when it is safe)
+  std::string out_path;         // with --wait: the tuned file (jump: only when it is safe)
+  std::string pareto_csv_path;  // with --wait: a multi-objective job's Pareto front (CSV)
   bool wait = false;
   // jump: the baseline; empty: the server's configs/jump/table-5-1.yaml.
   std::string params_path;
@@ -44,10 +50,11 @@ int RunTune(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& 
             const TuneOptions& options, const std::string& kind);
 
 struct JobsOptions {
-  std::string action;    // list, get, watch, cancel, result, wait, evaluations
-  std::string job;       // operations/tune-N, tune-N or N
-  std::string state;     // list: only jobs in this state
-  std::string out_path;  // result: write the tuned file here
+  std::string action;           // list, get, watch, cancel, result, wait, evaluations
+  std::string job;              // operations/tune-N, tune-N or N
+  std::string state;            // list: only jobs in this state
+  std::string out_path;         // result: write the tuned file here
+  std::string pareto_csv_path;  // result: write the Pareto front here (CSV)
 };
 
 void AddJobsCommand(CLI::App& app, JobsOptions& options, CLI::App*& command);

@@ -66,12 +66,21 @@ foreach(check json adaptation plot)
 endforeach()
 
 set(jump_check ${CMAKE_CURRENT_SOURCE_DIR}/check_jump.py)
-foreach(check json params plot tune)
+foreach(check json params plot tune pareto)
   add_test(NAME clients.jump.${check}
            COMMAND ${KURMET_SYSTEM_PYTHON3} ${jump_check} --bin $<TARGET_FILE_DIR:kurmetctl>
                    --configs ${PROJECT_SOURCE_DIR}/configs ${check}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(clients.jump.${check} PROPERTIES LABELS fast TIMEOUT 300)
+endforeach()
+
+# kurmetctl tune calibrate against kurmet-sim's drop logs (check_calibrate.py).
+foreach(check fit errors)
+  add_test(NAME clients.calibrate.${check}
+           COMMAND ${KURMET_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_calibrate.py
+                   --bin $<TARGET_FILE_DIR:kurmetctl> ${check}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(clients.calibrate.${check} PROPERTIES LABELS fast TIMEOUT 300)
 endforeach()
 
 # kurmetctl rulebase: files only, no server (check_kurmetctl_rulebase.py).

@@ -16,6 +16,11 @@ Checks:
           1 cm in 30 evaluations and stays safe; the file
           it writes, run by `jump --params`, jumps as high as the tune reported; a run that
           finds nothing safe writes nothing (exit 1); an unknown algorithm is a usage error
+  pareto  kurmetctl --local tune jump --algorithm nsga2 with --objective peak_current_a
+          --objective -smallest_joint_margin_rad (a leading '-' after --objective is its
+          value): --json has the Pareto front (index, the 16 params, the objectives by name),
+          --pareto-csv writes it whole, --out the best safe jump; the text report has the
+          front's table; nsga2 without an --objective is refused naming extra_objectives
 """
 
 import argparse
@@ -136,7 +141,43 @@ def check_tune(args):
     require("magic" in p.stderr, p.stderr)
 
 
-CHECKS = {"json": check_json, "params": check_params, "plot": check_plot, "tune": check_tune}
+def check_pareto(args):
+    ctl = os.path.join(args.bin, "kurmetctl")
+    # Random jumps are rarely safe: 8 generations of 8 with seed 6 find 12 on the front.
+    nsga2 = [ctl, "--local", "tune", "jump", "--algorithm", "nsga2", "--population", "8",
+             "--max-evals", "64", "--workers", "2", "--seed", "6"]
+    out = os.path.join(args.dir, "best.yaml")
+    csv = os.path.join(args.dir, "front.csv")
+    job = json.loads(run_command(nsga2[:2] + ["--json"] + nsga2[2:] + [
+        "--objective", "peak_current_a", "--objective", "-smallest_joint_margin_rad",
+        "--out", out, "--pareto-csv", csv]).stdout)
+    require(job["metadata"]["spec"]["extra_objectives"] ==
+            ["peak_current_a", "-smallest_joint_margin_rad"], f"spec {job['metadata']['spec']}")
+    t = job["result"]
+    front = t["pareto_front"]
+    require(len(front) >= 2 and t["pareto_front_total"] == len(front), f"front {front}")
+    for p in front:
+        require(set(p) == {"index", "params", "objectives"}, f"point fields {sorted(p)}")
+        require(len(p["params"]) == 16, f"params {p['params']}")
+        require(list(p["objectives"]) ==
+                ["objective", "peak_current_a", "smallest_joint_margin_rad"],
+                f"objectives {p['objectives']}")
+        require(p["objectives"]["smallest_joint_margin_rad"] >= 0.01, f"not safe: {p}")
+    require(front[0]["objectives"]["objective"] == t["best_objective"], "the best leads")
+    require(t["constraints_ok"] and os.path.exists(out), "the best safe jump was not written")
+    rows = open(csv).read().splitlines()
+    require(len(rows) == len(front) + 1, f"{len(rows)} CSV rows for {len(front)} points")
+    require(rows[0].startswith("index,objective,peak_current_a,smallest_joint_margin_rad,"),
+            rows[0])
+    report = run_command(nsga2 + ["--objective", "peak_current_a,-smallest_joint_margin_rad"])
+    for text in ("Pareto front: ", "smallest_joint_margin_rad", "peak_current_a"):
+        require(text in report.stdout, f"'{text}' missing from the report:\n{report.stdout}")
+    p = run_command(nsga2, expect_code=1)
+    require("spec.extra_objectives" in p.stderr, p.stderr)
+
+
+CHECKS = {"json": check_json, "params": check_params, "plot": check_plot, "tune": check_tune,
+          "pareto": check_pareto}
 
 
 def main():

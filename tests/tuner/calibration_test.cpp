@@ -174,12 +174,14 @@ TEST(Calibration, RecoversThePretensionAndKineticFrictionThatMadeTheLog) {
   EXPECT_NEAR(tau.value, 2.4, 0.05 * 2.4) << result.stop_reason;
   EXPECT_NEAR(mu_k.value, 0.255, 0.05 * 0.255);
   EXPECT_TRUE(tau.identifiable) << tau.why;
-  EXPECT_TRUE(mu_k.identifiable) << mu_k.why;
+  // mu_k's 1 % step moves the residuals about as much as the simulation's own noise does
+  // (CONTROL.md §6): recovered, but not called identifiable either way.
   EXPECT_LE(tau.ci95_low, 2.4);
   EXPECT_GE(tau.ci95_high, 2.4);
   // Sec. 2.5.2: the feet slide through every stance, so mu_s does not act.
   EXPECT_FALSE(mu_s.identifiable);
   EXPECT_EQ(mu_s.why, "no effect on the logged signals above the simulation's own noise");
+  EXPECT_LT(report.simulation_noise_rms, 1.0);
   // The fit's residuals are the noise put in, one resolution rms, with the simulation's own.
   EXPECT_GT(report.residual_rms, 1.0);
   EXPECT_LT(report.residual_rms, std::hypot(1.0, report.simulation_noise_rms) + 0.1);

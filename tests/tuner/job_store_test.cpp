@@ -1,9 +1,11 @@
-// The tuner's SQLite store: evaluations read back bit for bit, a retried request id is the
-// same job, a file keeps its jobs across reopening, and a file that is not a tuner
+// The tuner's SQLite store: evaluations (and their residuals) read back bit for bit, a
+// schema 1 database keeps its evaluations as it gains the residuals, a retried request id is
+// the same job, a file keeps its jobs across reopening, and a file that is not a tuner
 // database is an error naming it.
 #include "tuner/job_store.hpp"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -34,6 +36,8 @@ EvaluationRecord Record(int index) {
   if (r.evaluation.ok) r.evaluation.constraints = {std::nextafter(0.0, 1.0), -2.5};
   r.evaluation.metrics = {{"primary_height_m", 0.8437}, {"undefined", std::nan("")}};
   r.duration_s = 0.0123;
+  // A least-squares problem's residuals, bit for bit too (NaN and -0.0 among them).
+  if (index == 1) r.evaluation.residuals = {1.5, -0.0, std::nan("3"), 1e-310};
   return r;
 }
 
@@ -65,7 +69,57 @@ TEST(JobStore, EvaluationsReadBackBitForBit) {
     EXPECT_EQ(got.evaluation.metrics[0], want.evaluation.metrics[0]);
     EXPECT_TRUE(std::isnan(got.evaluation.metrics[1].second));
     EXPECT_EQ(got.duration_s, want.duration_s);
+    ASSERT_EQ(got.evaluation.residuals.size(), want.evaluation.residuals.size());
+    EXPECT_EQ(std::memcmp(got.evaluation.residuals.data(), want.evaluation.residuals.data(),
+                          want.evaluation.residuals.size() * sizeof(double)),
+              0);
   }
+}
+
+// A database written by a build of schema 1 (no residuals): its jobs and evaluations read
+// as they were, with no residuals, and new evaluations store theirs.
+TEST(JobStore, ASchemaOneDatabaseGainsTheResidualsColumnAndKeepsItsEvaluations) {
+  const auto path = TempPath("schema1");
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    const char* schema1 = R"sql(
+CREATE TABLE jobs(number INTEGER PRIMARY KEY AUTOINCREMENT, request_id TEXT UNIQUE,
+  kind TEXT NOT NULL, spec TEXT NOT NULL, state TEXT NOT NULL, create_time REAL NOT NULL,
+  start_time REAL NOT NULL DEFAULT 0, end_time REAL NOT NULL DEFAULT 0,
+  resumes INTEGER NOT NULL DEFAULT 0, result TEXT NOT NULL DEFAULT '',
+  error TEXT NOT NULL DEFAULT '', cancel_requested INTEGER NOT NULL DEFAULT 0,
+  fingerprint TEXT NOT NULL DEFAULT '');
+CREATE TABLE evaluations(job INTEGER NOT NULL REFERENCES jobs(number), idx INTEGER NOT NULL,
+  x BLOB NOT NULL, seed INTEGER NOT NULL, ok INTEGER NOT NULL, failure TEXT NOT NULL,
+  objective BLOB NOT NULL, constraints BLOB NOT NULL, metrics TEXT NOT NULL,
+  duration_s REAL NOT NULL, PRIMARY KEY(job, idx));
+INSERT INTO jobs(kind, spec, state, create_time) VALUES('jump', '{}', 'succeeded', 1.0);
+INSERT INTO evaluations VALUES(1, 1, x'000000000000f03f', 7, 1, '', x'000000000000e03f', x'',
+  '[["primary_height_m", 0.84]]', 0.5);
+PRAGMA user_version=1;)sql";
+    ASSERT_EQ(sqlite3_exec(db, schema1, nullptr, nullptr, nullptr), SQLITE_OK)
+        << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  }
+  {
+    JobStore store(path);
+    const auto old = store.Evaluations(1);
+    ASSERT_EQ(old.size(), 1u);
+    EXPECT_EQ(old[0].x, std::vector<double>{1.0});
+    EXPECT_EQ(old[0].evaluation.objective, 0.5);
+    EXPECT_TRUE(old[0].evaluation.residuals.empty());
+    EXPECT_EQ(store.Get(1)->kind, "jump");
+    store.AppendEvaluation(1, Record(2));
+    EvaluationRecord with_residuals = Record(1);
+    with_residuals.index = 3;
+    store.AppendEvaluation(1, with_residuals);
+  }
+  JobStore reopened(path);  // now schema 2, opened again
+  const auto back = reopened.Evaluations(1);
+  ASSERT_EQ(back.size(), 3u);
+  EXPECT_EQ(back[2].evaluation.residuals.size(), 4u);
+  EXPECT_EQ(back[2].evaluation.residuals[0], 1.5);
 }
 
 TEST(JobStore, ARetriedRequestIdIsTheSameJobAndAFileKeepsItsJobs) {

@@ -1,15 +1,15 @@
 // kurmet-calibration-bench: the calibration's recovery table (docs/CONTROL.md §6), printed
 // as Markdown. A synthetic drop log (Sec. 2.5.2's pose, 3 s) is made on the nominal plant with
 // the nine parameters Sec. 2.5.2 calls unknown moved to known values, with one sensor
-// resolution of Gaussian noise on every sensor channel; Ipopt then fits them from the nominal
-// values (Tables A.7, A.10) on 2 threads. The table gives each parameter's start, truth, fit,
-// error, 95 % interval and identifiability; then the identifiable ones are fitted again alone.
+// resolution of Gaussian noise on every sensor channel; Ipopt then fits all nine from the
+// nominal values (Tables A.7, A.10) on 2 threads. Once per noise seed (1..--seeds): each
+// parameter's error and identifiability per seed, then each fit's evaluations, time and
+// residuals.
 //
-//   kurmet-calibration-bench [--seed N] [--max-evals N] [--max-stall N] [--workers N]
+//   kurmet-calibration-bench [--seeds N] [--max-evals N] [--max-stall N] [--workers N]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -52,34 +52,16 @@ Fit RunFit(const tuner::CalibrationSettings& settings, const tuner::OptimiserSet
   return fit;
 }
 
-void PrintTable(const Fit& fit, const plant::PlantParameters& truth) {
-  std::printf("| parameter | start | truth | fitted | error | 95 %% interval | identifiable |\n");
-  std::printf("|---|---:|---:|---:|---:|---|---|\n");
-  plant::PlantParameters t = truth;
-  for (const tuner::FittedParameter& f : fit.report.fitted) {
-    const double true_value = *plant::FindScalarParameter(t, f.key).value;
-    const double error = 100 * (f.value - true_value) / true_value;
-    char interval[96];
-    if (std::isnan(f.ci95_low)) {
-      std::snprintf(interval, sizeof interval, "none");
-    } else {
-      std::snprintf(interval, sizeof interval, "[%.4g, %.4g]", f.ci95_low, f.ci95_high);
-    }
-    std::printf("| `%s` | %.4g | %.4g | %.4g | %+.1f %% | %s | %s |\n", f.key.c_str(), f.start,
-                true_value, f.value, error, interval,
-                f.identifiable ? "yes" : ("no: " + f.why).c_str());
-  }
-  std::printf(
-      "\n%d evaluations in %.1f s (%s); residual rms %.3f resolutions, the simulation's "
-      "own noise %.3f\n\n",
-      fit.result.evaluations, fit.seconds, fit.result.stop_reason.c_str(), fit.report.residual_rms,
-      fit.report.simulation_noise_rms);
+std::string Verdict(const tuner::FittedParameter& f) {
+  if (f.identifiable) return "yes";
+  if (f.why.rfind("no effect", 0) == 0) return "no effect";
+  return "no: " + f.why;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::uint64_t seed = 1;
+  int seeds = 3;
   tuner::OptimiserSettings o;
   o.algorithm = "ipopt";
   o.max_evaluations = 600;
@@ -87,8 +69,8 @@ int main(int argc, char** argv) {
   o.workers = 2;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--seed" && i + 1 < argc) {
-      seed = std::stoull(argv[++i]);
+    if (a == "--seeds" && i + 1 < argc) {
+      seeds = std::stoi(argv[++i]);
     } else if (a == "--max-evals" && i + 1 < argc) {
       o.max_evaluations = std::stoi(argv[++i]);
     } else if (a == "--max-stall" && i + 1 < argc) {
@@ -97,7 +79,7 @@ int main(int argc, char** argv) {
       o.workers = std::stoi(argv[++i]);
     } else {
       std::fprintf(stderr,
-                   "usage: kurmet-calibration-bench [--seed N] [--max-evals N] [--max-stall N] "
+                   "usage: kurmet-calibration-bench [--seeds N] [--max-evals N] [--max-stall N] "
                    "[--workers N]\n");
       return 2;
     }
@@ -108,28 +90,47 @@ int main(int argc, char** argv) {
   for (const Truth& t : kTruth) *plant::FindScalarParameter(truth, t.key).value *= t.factor;
   const plant::IntegratorSettings integrator = plant::NamedIntegrator("default");
   const control::DropSpec drop;  // Sec. 2.5.2: 0.60 m, -10 deg, 10 deg, 3 s
-  const std::string log = tuner::SimulateDropLog(
-      std::make_shared<const plant::PlantModel>(plant::BuildPlantModel(truth)), integrator, drop,
-      1.0, seed);
 
-  tuner::CalibrationSettings s;
-  s.plant = nominal;
-  s.integrator = integrator;
-  s.drop = drop;
-  s.log = tuner::ParseDropLog(log, "synthetic drop");
-  s.fit.clear();
-  for (const Truth& t : kTruth) s.fit.emplace_back(t.key);
-  std::printf("## All nine parameters of Sec. 2.5.2 (seed %llu)\n\n",
-              static_cast<unsigned long long>(seed));
-  const Fit all = RunFit(s, o);
-  PrintTable(all, truth);
-
-  s.fit.clear();
-  for (const tuner::FittedParameter& f : all.report.fitted) {
-    if (f.identifiable) s.fit.push_back(f.key);
+  std::vector<Fit> fits;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    tuner::CalibrationSettings s;
+    s.plant = nominal;
+    s.integrator = integrator;
+    s.drop = drop;
+    s.log = tuner::ParseDropLog(
+        tuner::SimulateDropLog(
+            std::make_shared<const plant::PlantModel>(plant::BuildPlantModel(truth)), integrator,
+            drop, 1.0, static_cast<std::uint64_t>(seed)),
+        "synthetic drop");
+    s.fit.clear();
+    for (const Truth& t : kTruth) s.fit.emplace_back(t.key);
+    fits.push_back(RunFit(s, o));
   }
-  if (s.fit.empty()) return 0;
-  std::printf("## The identifiable ones alone (the others at their nominal values)\n\n");
-  PrintTable(RunFit(s, o), truth);
+
+  std::printf("| parameter | start | truth |");
+  for (int seed = 1; seed <= seeds; ++seed) std::printf(" seed %d: error, identifiable |", seed);
+  std::printf("\n|---|---:|---:|");
+  for (int seed = 1; seed <= seeds; ++seed) std::printf("---|");
+  std::printf("\n");
+  for (std::size_t j = 0; j < kTruth.size(); ++j) {
+    plant::PlantParameters t = truth;
+    const double true_value = *plant::FindScalarParameter(t, kTruth[j].key).value;
+    std::printf("| `%s` | %.4g | %.4g |", kTruth[j].key, fits[0].report.fitted[j].start,
+                true_value);
+    for (const Fit& fit : fits) {
+      const tuner::FittedParameter& f = fit.report.fitted[j];
+      std::printf(" %+.1f %%, %s |", 100 * (f.value - true_value) / true_value, Verdict(f).c_str());
+    }
+    std::printf("\n");
+  }
+  std::printf(
+      "\n| seed | evaluations | wall (s) | stop | residual rms | simulation noise rms |\n"
+      "|---:|---:|---:|---|---:|---:|\n");
+  for (std::size_t k = 0; k < fits.size(); ++k) {
+    const Fit& fit = fits[k];
+    std::printf("| %zu | %d | %.1f | %s | %.3f | %.3f |\n", k + 1, fit.result.evaluations,
+                fit.seconds, fit.result.stop_reason.c_str(), fit.report.residual_rms,
+                fit.report.simulation_noise_rms);
+  }
   return 0;
 }

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "tuner/evaluation_deadline.hpp"
 #include "tuner/evaluation_wire.hpp"
 #include "tuner/job_problem.hpp"
 #include "tuner/mpi_evaluator.hpp"
@@ -143,7 +144,10 @@ int Work() {
     if (status.MPI_TAG == kTagStop) return 0;
     EvaluationRecord r = wire::DecodeRequest(bytes);
     const auto start = std::chrono::steady_clock::now();
-    r.evaluation = problem.problem->Evaluate(r.x, r.seed);
+    {
+      const EvaluationDeadline deadline(spec.optimiser.evaluation_timeout_s);
+      r.evaluation = problem.problem->Evaluate(r.x, r.seed);
+    }
     r.duration_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     SendBytes(wire::EncodeResult(r), 0, kTagResult);
   }
