@@ -37,7 +37,8 @@ std::string YamlNumber(double v) {
 
 std::string EditPlantYaml(const std::string& text, const std::string& source_name,
                           const std::vector<std::pair<std::string, std::string>>& edits) {
-  std::map<std::string, std::string> pending(edits.begin(), edits.end());
+  std::map<std::string, std::string> pending;
+  for (const auto& [key, value] : edits) pending[key] = value;  // the last one wins, as loading
   std::istringstream in(text);
   std::ostringstream out;
   std::vector<Entry> parents;

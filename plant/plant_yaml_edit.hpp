@@ -9,7 +9,8 @@
 
 namespace kurmet::plant {
 
-/// The text with every (dotted key, YAML value text) replaced, then parsed again as a plant
+/// The text with every (dotted key, YAML value text) replaced (a key given twice: the later
+/// value, as --plant-set overrides apply), then parsed again as a plant
 /// configuration (source_name in its messages) to check it loads. Throws
 /// std::invalid_argument naming a key the text does not hold as a block mapping entry, and
 /// ConfigError if the edited text does not load.

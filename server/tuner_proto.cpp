@@ -43,7 +43,11 @@ v1::TuningResult ResultToProto(const std::string& result_json) {
   r.set_baseline_constraints_ok(j.value("baseline_constraints_ok", false));
   r.set_params_yaml(j.value("params_yaml", ""));
   if (j.contains("fitted")) {
-    for (const auto& [key, f] : j.at("fitted").items()) {
+    // In the problem's order (best_params'), not the JSON object's.
+    for (const auto& param : j.at("best_params")) {
+      const std::string key = param.at(0).get<std::string>();
+      if (!j.at("fitted").contains(key)) continue;
+      const nlohmann::json& f = j.at("fitted").at(key);
       v1::FittedParameter* p = r.add_fitted();
       p->set_key(key);
       p->set_value(Number(f, "value"));
@@ -79,6 +83,7 @@ tuner::JobSpec JobSpecFromProto(const v1::JobSpec& p) {
       spec.kind = "jump";
       spec.params_yaml = p.jump().params_yaml();
       spec.plant_set.assign(p.jump().plant_set().begin(), p.jump().plant_set().end());
+      spec.launches.assign(p.jump().launches().begin(), p.jump().launches().end());
       break;
     case v1::JobSpec::kCalibrate: {
       const v1::CalibrationSpec& c = p.calibrate();
@@ -117,6 +122,7 @@ v1::JobSpec JobSpecToProto(const tuner::JobSpec& spec) {
   if (spec.kind == "jump") {
     p.mutable_jump()->set_params_yaml(spec.params_yaml);
     for (const std::string& s : spec.plant_set) p.mutable_jump()->add_plant_set(s);
+    for (const std::string& s : spec.launches) p.mutable_jump()->add_launches(s);
   } else if (spec.kind == "calibrate") {
     v1::CalibrationSpec* c = p.mutable_calibrate();
     // The log is the job's input, kept with it; the metadata carries its size, not its text
@@ -149,9 +155,9 @@ std::string RequestFieldOf(const tuner::InvalidJob& error, const v1::JobSpec& re
   const std::string& f = error.field();
   if (f == "kind") return "spec.jump";
   if (f == "backend") return "spec.backend";
-  static const char* const kKindFields[] = {"params_yaml", "plant_set", "log_csv",
-                                            "fit",         "stride",    "torso_height_m",
-                                            "thigh_deg",   "shank_deg", "duration_s"};
+  static const char* const kKindFields[] = {
+      "params_yaml",    "plant_set", "log_csv",   "fit",        "stride",
+      "torso_height_m", "thigh_deg", "shank_deg", "duration_s", "launches"};
   for (const char* k : kKindFields) {
     if (f == k) return "spec." + kind + "." + f;
   }

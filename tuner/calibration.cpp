@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <set>
 
@@ -17,6 +18,7 @@ namespace {
 
 constexpr double kMaxBoundFactor = 1e3;
 constexpr int kMaxStride = 1000;
+constexpr std::size_t kMaxResiduals = 100000;    // 800 kB per evaluation, stored with each
 constexpr double kIdentifiableHalfWidth = 0.10;  // of the value
 constexpr double kCorrelated = 0.95;
 constexpr double kAtBound = 1e-3;  // of the bound range
@@ -83,9 +85,11 @@ CalibrationProblem::CalibrationProblem(CalibrationSettings settings)
     // "field: message", the field one of the drop's (torso_height_m, thigh_deg, shank_deg).
     const std::string& first = problems.front();
     const std::size_t colon = first.find(": ");
-    throw colon == std::string::npos
-        ? InvalidCalibration("drop", first)
-        : InvalidCalibration(first.substr(0, colon), first.substr(colon + 2));
+    const std::string field =
+        colon == std::string::npos ? "torso_height_m" : first.substr(0, colon);
+    // The duration is the log's: its problem is the log's.
+    throw InvalidCalibration(field == "duration_s" ? "log_csv" : field,
+                             colon == std::string::npos ? first : first.substr(colon + 2));
   }
   settings_.drop = drop;
   resolution_ = DropLogResolution(model);
@@ -93,6 +97,14 @@ CalibrationProblem::CalibrationProblem(CalibrationSettings settings)
   for (std::size_t row = 0; row < s.log.t_s.size(); row += static_cast<std::size_t>(s.stride)) {
     rows_.push_back(row);
     ticks_.push_back(std::lround(s.log.t_s[row] / period));
+  }
+  const std::size_t residuals = rows_.size() * kDropLogChannels;
+  if (residuals > kMaxResiduals || residuals <= s.fit.size()) {
+    throw InvalidCalibration(
+        "stride", std::to_string(rows_.size()) + " rows compared (" + std::to_string(residuals) +
+                      " residuals); allowed more than the " + std::to_string(s.fit.size()) +
+                      " fitted parameters and at most " + std::to_string(kMaxResiduals) +
+                      ": a larger stride or a shorter log");
   }
 }
 
@@ -164,52 +176,34 @@ Evaluation CalibrationProblem::Evaluate(const std::vector<double>& x, std::uint6
   return e;
 }
 
-CalibrationReport ReportCalibration(const CalibrationProblem& problem,
-                                    const OptimiseResult& result) {
-  const Evaluation& best = result.best.evaluation;
-  if (result.history.empty() || !best.ok) {
-    throw std::runtime_error("the calibration has no successful evaluation to report");
-  }
-  CalibrationReport report;
-  const std::vector<std::string> names = problem.parameter_names();
-  const std::vector<double> lo = problem.lower(), hi = problem.upper(), x0 = problem.start();
-  const std::size_t n = names.size(), count = best.residuals.size();
+std::vector<FittedParameter> AssessFit(const FitStatistics& fit) {
+  const std::size_t n = fit.names.size(), count = fit.residuals.size();
   double sum = 0;
-  for (double r : best.residuals) sum += r * r;
-  report.residual_rms = std::sqrt(sum / static_cast<double>(count));
-  const auto resolution =
-      DropLogResolution(plant::BuildPlantModel(problem.ParametersAt(result.best.x)));
-  for (std::size_t c = 0; c < kDropLogChannels; ++c) {
-    double s = 0;
-    for (std::size_t i = c; i < count; i += kDropLogChannels)
-      s += best.residuals[i] * best.residuals[i];
-    report.channel_rms_rad[c] =
-        resolution[c] * std::sqrt(s / static_cast<double>(count / kDropLogChannels));
-  }
+  for (double r : fit.residuals) sum += r * r;
+  const double moved = fit.noise_square_norm;
 
-  // The covariance s^2 (J^T J)^-1 in the parameters' own units, by the eigenvectors of
-  // J^T J scaled to the values (directions J leaves flat have no finite variance).
+  // The covariance s^2 (J^T J)^-1 in relative units (J scaled by the values), by the
+  // eigenvectors of J^T J: directions J leaves flat have no finite variance.
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  Eigen::VectorXd variance = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(n), nan);
-  Eigen::MatrixXd correlation =
-      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-  Eigen::VectorXd sensitivity = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
-  const auto& jac = result.residual_jacobian;
+  const auto en = static_cast<Eigen::Index>(n);
+  Eigen::VectorXd variance = Eigen::VectorXd::Constant(en, nan);
+  Eigen::MatrixXd correlation = Eigen::MatrixXd::Zero(en, en);
+  Eigen::VectorXd sensitivity = Eigen::VectorXd::Zero(en);
+  const auto& jac = fit.jacobian;
   const bool have_jacobian = jac.size() == n && count > n;
   const double s2 = have_jacobian ? sum / static_cast<double>(count - n) : 1.0;
   if (have_jacobian) {
-    Eigen::MatrixXd J(static_cast<Eigen::Index>(count), static_cast<Eigen::Index>(n));
+    Eigen::MatrixXd J(static_cast<Eigen::Index>(count), en);
     for (std::size_t j = 0; j < n; ++j) {
       for (std::size_t i = 0; i < count; ++i)
         J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
-            jac[j][i] * result.best.x[j];  // per relative change of the value
+            jac[j][i] * fit.x[j];  // per relative change of the value
     }
     sensitivity = J.colwise().norm().transpose();
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(J.transpose() * J);
     const Eigen::VectorXd lambda = eigen.eigenvalues();
     const double floor = lambda.maxCoeff() * 1e-12;
-    Eigen::MatrixXd inverse =
-        Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    Eigen::MatrixXd inverse = Eigen::MatrixXd::Zero(en, en);
     std::vector<bool> flat(n, false);
     for (Eigen::Index k = 0; k < lambda.size(); ++k) {
       const Eigen::VectorXd v = eigen.eigenvectors().col(k);
@@ -230,45 +224,33 @@ CalibrationReport ReportCalibration(const CalibrationProblem& problem,
       }
     }
   }
-  // The simulation's own noise: how far the residuals move when every parameter moves by a
-  // few kNoiseProbe of its range, far below any effect a parameter has; the mean square over
-  // kNoiseProbes such moves (one is a single draw of a jumpy function).
-  double moved = 0;
-  for (int k = 1; k <= kNoiseProbes; ++k) {
-    std::vector<double> probe = result.best.x;
-    const double sign = k % 2 == 0 ? -1.0 : 1.0;
-    for (std::size_t j = 0; j < n; ++j) probe[j] += sign * k * kNoiseProbe * (hi[j] - lo[j]);
-    const Evaluation probed = problem.Evaluate(probe, result.best.seed);
-    if (!probed.ok || probed.residuals.size() != count) continue;
-    for (std::size_t i = 0; i < count; ++i) {
-      const double d = probed.residuals[i] - best.residuals[i];
-      moved += d * d / kNoiseProbes;
-    }
-  }
-  report.simulation_noise_rms = std::sqrt(moved / static_cast<double>(count));
+  std::vector<FittedParameter> fitted;
   for (std::size_t j = 0; j < n; ++j) {
     const auto jj = static_cast<Eigen::Index>(j);
     FittedParameter f;
-    f.key = names[j];
-    f.value = result.best.x[j];
-    f.start = x0[j];
-    // The half-width, relative to the value: 1.96 standard errors of the residuals' scatter,
-    // plus the most the simulation's own noise (norm sqrt(moved)) can move the fit in this
-    // parameter, sqrt(moved x (J^T J)^-1_jj) (Cauchy-Schwarz on (J^T J)^-1 J^T dr).
+    f.key = fit.names[j];
+    f.value = fit.x[j];
+    f.start = fit.start[j];
+    // 1.96 standard errors of the residuals' scatter, plus the most the simulation's own
+    // noise (norm sqrt(moved)) can move the fit in this parameter, sqrt(moved x
+    // (J^T J)^-1_jj) (Cauchy-Schwarz on (J^T J)^-1 J^T dr); relative, times the value.
     const double half_width =
         (kZ95 * std::sqrt(variance(jj)) + std::sqrt(moved * variance(jj) / s2)) * f.value;
     f.ci95_low = f.value - half_width;
     f.ci95_high = f.value + half_width;
-    const double range = hi[j] - lo[j];
+    const double range = fit.upper[j] - fit.lower[j];
     if (!have_jacobian) {
-      f.why = "no Jacobian at the best point (the budget ended first)";
-    } else if (sensitivity(jj) / f.value * problem.difference_step() * range <=
+      f.why =
+          "no Jacobian at the best point (its differences failed, the budget ended first, "
+          "or the algorithm is not ipopt)";
+    } else if (sensitivity(jj) / f.value * fit.difference_step * range <=
                kAboveNoise * std::sqrt(moved)) {
       // The difference step moved the residuals no more than the simulation's noise does.
       f.why = "no effect on the logged signals above the simulation's own noise";
     } else if (std::isnan(variance(jj))) {
       f.why = "its effect on the log is a combination of the others'";
-    } else if (f.value - lo[j] < kAtBound * range || hi[j] - f.value < kAtBound * range) {
+    } else if (f.value - fit.lower[j] < kAtBound * range ||
+               fit.upper[j] - f.value < kAtBound * range) {
       f.why = "at its bound";
     } else if (half_width > kIdentifiableHalfWidth * f.value) {
       std::size_t partner = j;
@@ -280,15 +262,62 @@ CalibrationReport ReportCalibration(const CalibrationProblem& problem,
         }
       }
       const double rho = partner == j ? 0 : correlation(jj, static_cast<Eigen::Index>(partner));
-      f.why =
-          std::abs(rho) >= kCorrelated
-              ? "correlated with " + names[partner] + " (" + std::to_string(rho).substr(0, 5) + ")"
-              : "a weak effect on the log (the 95 % interval is wider than +-10 %)";
+      char shown[16];
+      std::snprintf(shown, sizeof shown, "%.3f", rho);
+      f.why = std::abs(rho) >= kCorrelated
+                  ? "correlated with " + fit.names[partner] + " (" + shown + ")"
+                  : "a weak effect on the log (the 95 % interval is wider than +-10 %)";
     } else {
       f.identifiable = true;
     }
-    report.fitted.push_back(std::move(f));
+    fitted.push_back(std::move(f));
   }
+  return fitted;
+}
+
+CalibrationReport ReportCalibration(const CalibrationProblem& problem,
+                                    const OptimiseResult& result) {
+  const Evaluation& best = result.best.evaluation;
+  if (result.history.empty() || !best.ok) {
+    throw std::runtime_error("the calibration has no successful evaluation to report");
+  }
+  FitStatistics fit;
+  fit.names = problem.parameter_names();
+  fit.x = result.best.x;
+  fit.start = problem.start();
+  fit.lower = problem.lower();
+  fit.upper = problem.upper();
+  fit.residuals = best.residuals;
+  fit.jacobian = result.residual_jacobian;
+  fit.difference_step = problem.difference_step();
+  const std::size_t n = fit.names.size(), count = best.residuals.size();
+  // The simulation's own noise: how far the residuals move when every parameter moves by a
+  // few kNoiseProbe of its range, far below any effect a parameter has; the mean square over
+  // kNoiseProbes such moves (one is a single draw of a jumpy function).
+  double moved = 0;
+  int probes = 0;
+  for (int k = 1; k <= kNoiseProbes; ++k) {
+    std::vector<double> probe = result.best.x;
+    const double sign = k % 2 == 0 ? -1.0 : 1.0;
+    for (std::size_t j = 0; j < n; ++j)
+      probe[j] += sign * k * kNoiseProbe * (fit.upper[j] - fit.lower[j]);
+    const Evaluation probed = problem.Evaluate(probe, result.best.seed);
+    if (!probed.ok || probed.residuals.size() != count) continue;
+    ++probes;
+    for (std::size_t i = 0; i < count; ++i) {
+      const double d = probed.residuals[i] - best.residuals[i];
+      moved += d * d;
+    }
+  }
+  if (probes > 0) moved /= probes;
+  fit.noise_square_norm = moved;
+
+  CalibrationReport report;
+  double sum = 0;
+  for (double r : best.residuals) sum += r * r;
+  report.residual_rms = std::sqrt(sum / static_cast<double>(count));
+  report.simulation_noise_rms = std::sqrt(moved / static_cast<double>(count));
+  report.fitted = AssessFit(fit);
   return report;
 }
 

@@ -44,8 +44,9 @@ class InvalidCalibration : public InvalidSetting {
 class CalibrationProblem final : public Problem {
  public:
   /// Throws InvalidCalibration: a fit key that is not a real plant parameter (or twice), a
-  /// start of 0 for a key scaled by bound_factor, a bad stride or bound_factor, a drop pose
-  /// the plant cannot hold.
+  /// start of 0 for a key scaled by bound_factor, a bad stride or bound_factor, more than
+  /// 100000 residuals or no more than the fitted parameters (stride), a drop pose the plant
+  /// cannot hold, a log longer than a drop may last (log_csv).
   explicit CalibrationProblem(CalibrationSettings settings);
 
   std::vector<std::string> parameter_names() const override { return settings_.fit; }
@@ -98,9 +99,23 @@ struct CalibrationReport {
   // quantised counts). A parameter whose difference step moves them no more than 3 x this
   // has no visible effect.
   double simulation_noise_rms = 0;
-  // Per channel (DropLogColumns), rad: the fitted simulation against the log.
-  std::array<double, kDropLogChannels> channel_rms_rad{};
 };
+
+/// What a least-squares fit's assessment reads: the parameters (names, best values, starts,
+/// bounds), the weighted residuals at the best and their Jacobian there (columns per
+/// parameter, in its units), the difference step (a fraction of each range) and the
+/// simulation's noise: the mean square norm of the residuals' change under tiny moves.
+struct FitStatistics {
+  std::vector<std::string> names;
+  std::vector<double> x, start, lower, upper;
+  std::vector<double> residuals;
+  std::vector<std::vector<double>> jacobian;
+  double difference_step = 0;
+  double noise_square_norm = 0;
+};
+
+/// Each parameter's 95 % interval and identifiability (FittedParameter) from the fit.
+std::vector<FittedParameter> AssessFit(const FitStatistics& fit);
 
 /// Reads the fit's result: values, intervals and identifiability from
 /// result.residual_jacobian, and the simulation's noise from 4 more evaluations next to the

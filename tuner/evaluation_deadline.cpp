@@ -34,4 +34,13 @@ std::string EvaluationDeadline::Failure() {
   return text;
 }
 
+void EvaluateWithin(const Problem& problem, double timeout_s, EvaluationRecord& r) {
+  const auto start = std::chrono::steady_clock::now();
+  {
+    const EvaluationDeadline deadline(timeout_s);
+    r.evaluation = problem.Evaluate(r.x, r.seed);
+  }
+  r.duration_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 }  // namespace kurmet::tuner

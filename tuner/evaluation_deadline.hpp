@@ -8,6 +8,8 @@
 #include <chrono>
 #include <string>
 
+#include "tuner/optimiser.hpp"
+
 namespace kurmet::tuner {
 
 class EvaluationDeadline {
@@ -29,5 +31,9 @@ class EvaluationDeadline {
   Clock::time_point previous_deadline_;
   double previous_timeout_s_;
 };
+
+/// Evaluates the problem at r.x and r.seed within timeout_s (0: none), timing it: fills
+/// r.evaluation and r.duration_s. What a run and an MPI worker do with each evaluation.
+void EvaluateWithin(const Problem& problem, double timeout_s, EvaluationRecord& r);
 
 }  // namespace kurmet::tuner

@@ -3,6 +3,7 @@
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <map>
@@ -23,6 +24,7 @@ std::mutex& IpoptMutex() {
 
 // What the run knows at one point: its evaluation and, once asked for, its derivatives.
 struct Point {
+  std::vector<double> z;  // where Ipopt asked (x = ToX(z) is the key)
   Evaluation value;
   bool has_derivatives = false;
   std::vector<std::vector<double>> d_residuals;    // [j][i]: d r_i / d z_j
@@ -51,11 +53,10 @@ class IpoptRun final : public Ipopt::TNLP {
   const std::string& stop_reason() const { return stop_reason_; }
   const std::exception_ptr& error() const { return error_; }
 
-  /// The residuals' Jacobian at x in x's units, if the run computed it there.
+  /// The residuals' Jacobian at x (an evaluated point, bit for bit) in x's units, if the run
+  /// computed it there.
   std::vector<std::vector<double>> JacobianAt(const std::vector<double>& x) const {
-    std::vector<double> z(n_);
-    for (std::size_t j = 0; j < n_; ++j) z[j] = (x[j] - lo_[j]) / (hi_[j] - lo_[j]);
-    const auto found = points_.find(z);
+    const auto found = points_.find(x);
     if (found == points_.end() || !found->second.has_derivatives || residuals_ == 0) return {};
     std::vector<std::vector<double>> jacobian = found->second.d_residuals;
     for (std::size_t j = 0; j < n_; ++j) {
@@ -64,17 +65,18 @@ class IpoptRun final : public Ipopt::TNLP {
     return jacobian;
   }
 
-  /// Computes the derivatives at x (its evaluation recorded first) if the run has not.
-  /// Computes the derivatives at x (evaluated) if the run has not, after Ipopt has stopped:
-  /// within the evaluations the run kept for it, unless the run is cancelled.
+  /// Computes the derivatives at x (an evaluated point) if the run has not, after Ipopt has
+  /// stopped: within the evaluations the run kept for them. A cancel met there is the run's
+  /// stop reason.
   void Differentiate(const std::vector<double>& x) {
-    if (error_) return;
-    std::vector<double> z(n_);
-    for (std::size_t j = 0; j < n_; ++j) z[j] = (x[j] - lo_[j]) / (hi_[j] - lo_[j]);
+    const auto found = points_.find(x);
+    if (error_ || found == points_.end()) return;
     final_batch_ = true;
+    const std::vector<double> z = found->second.z;
     try {
       Derivatives(z.data());
-    } catch (const StopRequest&) {
+    } catch (const StopRequest& stop) {
+      if (stop.reason == "cancelled") stop_reason_ = stop.reason;
     } catch (const FailedEvaluation&) {
     } catch (...) {
       error_ = std::current_exception();
@@ -207,9 +209,12 @@ class IpoptRun final : public Ipopt::TNLP {
 
   struct FailedEvaluation {};
 
+  // Within the bounds whatever Ipopt asks (its bound_relax_factor is 0, but a problem must
+  // never see a point outside them).
   std::vector<double> ToX(const std::vector<double>& z) const {
     std::vector<double> x(n_);
-    for (std::size_t j = 0; j < n_; ++j) x[j] = lo_[j] + z[j] * (hi_[j] - lo_[j]);
+    for (std::size_t j = 0; j < n_; ++j)
+      x[j] = std::clamp(lo_[j] + z[j] * (hi_[j] - lo_[j]), lo_[j], hi_[j]);
     return x;
   }
 
@@ -237,11 +242,13 @@ class IpoptRun final : public Ipopt::TNLP {
   }
 
   Point& PointAt(const Ipopt::Number* z) {
-    std::vector<double> key(z, z + n_);
+    std::vector<double> at(z, z + n_);
+    std::vector<double> key = ToX(at);
     auto found = points_.find(key);
     if (found == points_.end()) {
       Point p;
-      p.value = std::move(Run({key}).front());
+      p.value = std::move(Run({at}).front());
+      p.z = std::move(at);
       found = points_.emplace(std::move(key), std::move(p)).first;
     }
     return found->second;
@@ -319,7 +326,7 @@ class IpoptRun final : public Ipopt::TNLP {
   const std::size_t reserved_;  // evaluations kept for the Jacobian at the best point
   bool final_batch_ = false;    // that Jacobian's batch
   std::unique_lock<std::mutex>& ipopt_lock_;
-  std::map<std::vector<double>, Point> points_;  // by z, bit for bit
+  std::map<std::vector<double>, Point> points_;  // by x, bit for bit
   std::string stop_reason_;
   std::exception_ptr error_;
 };
@@ -365,6 +372,7 @@ OptimiseResult OptimiseIpopt(const Problem& problem, const OptimiserSettings& se
   app->Options()->SetNumericValue("acceptable_tol", 1e-5);
   app->Options()->SetIntegerValue("acceptable_iter", 3);
   app->Options()->SetStringValue("mu_strategy", "adaptive");
+  app->Options()->SetNumericValue("bound_relax_factor", 0.0);  // the bounds are the problem's
   app->Options()->SetStringValue("hessian_approximation",
                                  problem.residual_count() > 0 ? "exact" : "limited-memory");
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
@@ -372,6 +380,7 @@ OptimiseResult OptimiseIpopt(const Problem& problem, const OptimiserSettings& se
   }
   const Ipopt::ApplicationReturnStatus status =
       app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(run)));
+  app = nullptr;  // its MUMPS is freed here, within the lock
   lock.unlock();
   if (run->error()) std::rethrow_exception(run->error());
   std::string reason = run->stop_reason().empty() ? Reason(status) : run->stop_reason();
@@ -388,6 +397,7 @@ OptimiseResult OptimiseIpopt(const Problem& problem, const OptimiserSettings& se
       jacobian = run->JacobianAt(best);
     }
   }
+  if (run->stop_reason() == "cancelled") reason = "cancelled";  // met in the final batch
   OptimiseResult result = run->book().TakeResult(std::move(reason));
   result.residual_jacobian = std::move(jacobian);
   return result;

@@ -6,7 +6,10 @@
 #include <utility>
 
 #include "control/fuzzy/atomic_file.hpp"
+#include "control/fuzzy/rulebase_file.hpp"
+#include "control/hop_sequence.hpp"
 #include "control/jump/jump_parameters.hpp"
+#include "plant/config_location.hpp"
 #include "plant/plant_config.hpp"
 #include "plant/plant_yaml_edit.hpp"
 #include "tuner/calibration.hpp"
@@ -18,13 +21,6 @@ namespace {
 
 nlohmann::json Number(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
-
-double Metric(const Evaluation& e, const std::string& name) {
-  for (const auto& [n, v] : e.metrics) {
-    if (n == name) return v;
-  }
-  return std::nan("");
 }
 
 // FNV-1a over the parts, each followed by its length so that no two lists of parts join
@@ -103,14 +99,42 @@ JobProblem MakeJumpProblem(const JobSpec& spec, const JobEnvironment& env) {
   } catch (const std::exception& e) {
     throw InvalidJob("params_yaml", e.what());
   }
-  auto problem = std::make_shared<const JumpTuningProblem>(settings);
+  settings.launches.clear();
+  for (const std::string& name : spec.launches) {
+    const auto launch = control::ParseJumpLaunch(name);
+    if (!launch) {
+      throw InvalidJob("launches",
+                       "'" + name.substr(0, 40) + "' is not one of drop, ground, hopping");
+    }
+    settings.launches.push_back(*launch);
+    digest.Add(name);
+  }
+  if (settings.launches.empty()) settings.launches = {control::JumpLaunch::kDrop};
+  if (std::find(settings.launches.begin(), settings.launches.end(),
+                control::JumpLaunch::kHopping) != settings.launches.end()) {
+    // The hopping launch hops on the server's shipped rulebase, unadapted.
+    const auto path = plant::FindConfigFile(control::kShippedRulebaseFile, env.config_dir);
+    settings.rulebase =
+        std::make_shared<const control::fuzzy::Rulebase>(control::fuzzy::ReadRulebaseFile(path));
+    settings.adaptation =
+        std::make_shared<const control::fuzzy::Adaptation>(settings.rulebase->centres());
+    digest.Add(control::fuzzy::ReadWholeFile(path));
+  }
+  std::shared_ptr<const JumpTuningProblem> problem;
+  try {
+    problem = std::make_shared<const JumpTuningProblem>(settings);
+  } catch (const std::invalid_argument& e) {
+    std::string message = e.what();  // "launches: ...": InvalidJob names the field itself
+    if (message.rfind("launches: ", 0) == 0) message.erase(0, 10);
+    throw InvalidJob("launches", message);
+  }
   JobProblem jp;
   jp.fingerprint = digest.Hex();
   jp.add_to_result = [problem, spec](const OptimiseResult& r, nlohmann::json& out) {
     // Table 5.1 (or the given baseline) evaluated the same way, for the comparison.
     const Evaluation baseline = problem->Evaluate(problem->start(), 0);
-    out["primary_height_m"] = Number(Metric(r.best.evaluation, "primary_height_m"));
-    out["baseline_primary_height_m"] = Number(Metric(baseline, "primary_height_m"));
+    out["primary_height_m"] = Number(MetricValue(r.best.evaluation, "primary_height_m"));
+    out["baseline_primary_height_m"] = Number(MetricValue(baseline, "primary_height_m"));
     out["baseline_constraints_ok"] = baseline.ok && Violation(baseline) <= 0.0;
     out["params_yaml"] =
         r.feasible
@@ -119,7 +143,7 @@ JobProblem MakeJumpProblem(const JobSpec& spec, const JobEnvironment& env) {
                   "Jump parameters tuned by a kurmet tuner job (" + spec.optimiser.algorithm +
                       ", " + std::to_string(r.evaluations) + " evaluations, seed " +
                       std::to_string(spec.optimiser.seed) + "): primary TOF " +
-                      std::to_string(Metric(r.best.evaluation, "primary_height_m")) +
+                      std::to_string(MetricValue(r.best.evaluation, "primary_height_m")) +
                       " m, every constraint satisfied.")
             : std::string();
   };
@@ -155,6 +179,15 @@ JobProblem MakeCalibrationProblem(const JobSpec& spec, const JobEnvironment& env
     problem = std::make_shared<const CalibrationProblem>(std::move(settings));
   } catch (const InvalidCalibration& e) {
     throw InvalidJob(e);  // its fields are the spec's
+  }
+  // Ipopt's least squares needs a point, its differences and those at the best.
+  const int n = static_cast<int>(problem->parameter_names().size());
+  if (spec.optimiser.algorithm == "ipopt" && spec.optimiser.max_evaluations < 2 * n + 1) {
+    throw InvalidJob("max_evaluations", std::to_string(spec.optimiser.max_evaluations) +
+                                            " is below " + std::to_string(2 * n + 1) +
+                                            ", the least an ipopt fit of " + std::to_string(n) +
+                                            " parameters needs (a point, its " + std::to_string(n) +
+                                            " differences and those at the best)");
   }
   JobProblem jp;
   jp.fingerprint = digest.Hex();
@@ -211,7 +244,7 @@ nlohmann::json ParetoPoints(const JobProblem& jp, const OptimiseResult& r) {
     objectives.push_back({"objective", Number(found->evaluation.objective)});
     for (const std::string& objective : jp.extra_objectives) {
       const std::string metric = ObjectiveMetric(objective);
-      objectives.push_back({metric, Number(Metric(found->evaluation, metric))});
+      objectives.push_back({metric, Number(MetricValue(found->evaluation, metric))});
     }
     points.push_back({{"index", index}, {"params", params}, {"objectives", objectives}});
   }

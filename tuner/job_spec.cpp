@@ -65,6 +65,10 @@ void CheckJobSpec(const JobSpec& spec) {
                                         std::to_string(kMaxPlantSetEntry));
     }
   }
+  if (spec.launches.size() > 3) {
+    throw InvalidJob("launches", std::to_string(spec.launches.size()) +
+                                     " launches; at most 3 (drop, ground, hopping)");
+  }
   const JobSpec::Calibration& c = spec.calibration;
   if (spec.kind != "calibrate") return;
   if (c.log_csv.empty()) throw InvalidJob("log_csv", "is empty; a calibration needs a logged drop");
@@ -108,6 +112,7 @@ nlohmann::json JobSpecToJson(const JobSpec& spec) {
   j["constraint_tolerance"] = o.constraint_tolerance;
   j["extra_objectives"] = o.extra_objectives;
   j["params_yaml"] = spec.params_yaml;
+  j["launches"] = spec.launches;
   j["plant_set"] = spec.plant_set;
   if (spec.kind == "calibrate") {
     const JobSpec::Calibration& c = spec.calibration;
@@ -145,6 +150,7 @@ JobSpec JobSpecFromJson(const nlohmann::json& j) {
       o.extra_objectives = j.at("extra_objectives").get<std::vector<std::string>>();
     }
     spec.params_yaml = j.at("params_yaml").get<std::string>();
+    spec.launches = j.value("launches", std::vector<std::string>{});  // none before them
     spec.plant_set = j.at("plant_set").get<std::vector<std::string>>();
     if (spec.kind == "calibrate") {
       const nlohmann::json& c = j.at("calibration");

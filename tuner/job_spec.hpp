@@ -17,11 +17,14 @@ struct JobSpec {
   // extra_objectives among them: an nsga2 job's further objectives, the result's Pareto
   // front's (stored specs from before have none).
   OptimiserSettings optimiser;
-  // Where a population search's batches are evaluated: "threads" (optimiser.workers threads
-  // of the server) or "mpi" (optimiser.workers OpenMPI ranks, tuner/mpi_evaluator.hpp).
+  // Where batches (a population's generations, ipopt's differences) are evaluated: "threads"
+  // (optimiser.workers threads of the server) or "mpi" (optimiser.workers OpenMPI ranks,
+  // tuner/mpi_evaluator.hpp).
   std::string backend = "threads";
   // jump: the baseline jump parameter file's text (empty: configs/jump/table-5-1.yaml).
   std::string params_yaml;
+  // jump: the launches each evaluation jumps from ("drop", "ground", "hopping"); empty: drop.
+  std::vector<std::string> launches;
   // Plant overrides for the job's own simulated robot, "dotted.key=value", applied after
   // the server's.
   std::vector<std::string> plant_set;

@@ -199,11 +199,19 @@ JobStore::JobStore(const std::filesystem::path& path)
       throw std::runtime_error("schema version " + std::to_string(found) + ", this build reads " +
                                "1 to " + std::to_string(kSchemaVersion));
     }
-    if (found == 1) {
-      Execute("ALTER TABLE evaluations ADD COLUMN residuals BLOB NOT NULL DEFAULT x''");
+    // One transaction: a crash part way leaves the file as it was.
+    Execute("BEGIN IMMEDIATE");
+    try {
+      if (found == 1) {
+        Execute("ALTER TABLE evaluations ADD COLUMN residuals BLOB NOT NULL DEFAULT x''");
+      }
+      Execute(kSchema);
+      Execute(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
+      Execute("COMMIT");
+    } catch (...) {
+      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+      throw;
     }
-    Execute(kSchema);
-    Execute(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
   } catch (const std::exception& e) {
     sqlite3_close(db_);
     db_ = nullptr;

@@ -4,7 +4,8 @@
 // COBYLA, ISRES, gaco and Ipopt take the constraints natively; the others
 // see a penalised objective, objective + 1e4 x (sum of the positive constraint values)^2,
 // and a failed evaluation as 1e6. NLopt's evaluations run one at a time in its order; a
-// population's run in batches on settings.workers threads. Each evaluation gets the seed
+// population's generations and Ipopt's differences run in batches on settings.workers
+// threads. Each evaluation gets the seed
 // (settings.seed, index) derives and its result its index's place, so a run is reproducible
 // and the same for any number of workers. The best evaluation is the feasible one (every constraint
 // at or below 0, exactly) of least objective, else the one of least violation. A non-finite

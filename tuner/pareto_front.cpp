@@ -31,15 +31,14 @@ bool ObjectiveVector(const Evaluation& e, const std::vector<std::string>& extra_
   values->push_back(e.objective);
   for (const std::string& objective : extra_objectives) {
     const std::string metric = ObjectiveMetric(objective);
-    const auto found = std::find_if(e.metrics.begin(), e.metrics.end(),
-                                    [&](const auto& m) { return m.first == metric; });
-    if (found == e.metrics.end()) {
+    const double* found = FindMetric(e, metric);
+    if (found == nullptr) {
       return fail("the problem did not report the metric " + metric + " (an objective)");
     }
-    if (!std::isfinite(found->second)) {
+    if (!std::isfinite(*found)) {
       return fail("the metric " + metric + " (an objective) is not a finite number");
     }
-    values->push_back(metric.size() < objective.size() ? -found->second : found->second);
+    values->push_back(metric.size() < objective.size() ? -*found : *found);
   }
   return true;
 }

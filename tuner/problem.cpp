@@ -12,4 +12,16 @@ double Violation(const Evaluation& e) {
   return worst;
 }
 
+const double* FindMetric(const Evaluation& e, const std::string& name) {
+  for (const auto& [n, v] : e.metrics) {
+    if (n == name) return &v;
+  }
+  return nullptr;
+}
+
+double MetricValue(const Evaluation& e, const std::string& name) {
+  const double* v = FindMetric(e, name);
+  return v != nullptr ? *v : std::numeric_limits<double>::quiet_NaN();
+}
+
 }  // namespace kurmet::tuner

@@ -49,4 +49,9 @@ class Problem {
 /// The largest constraint value, 0 if all are satisfied (a failed evaluation: +infinity).
 double Violation(const Evaluation& e);
 
+/// The metric by name: nullptr when the evaluation does not report it.
+const double* FindMetric(const Evaluation& e, const std::string& name);
+/// The same as a number, NaN when it is not reported.
+double MetricValue(const Evaluation& e, const std::string& name);
+
 }  // namespace kurmet::tuner

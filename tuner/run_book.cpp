@@ -1,7 +1,6 @@
 #include "tuner/run_book.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -85,12 +84,7 @@ void RunBook::CheckBudget(int pending) const {
 }
 
 void RunBook::Evaluate(EvaluationRecord& r) const {
-  const auto start = std::chrono::steady_clock::now();
-  {
-    const EvaluationDeadline deadline(settings_.evaluation_timeout_s);
-    r.evaluation = problem_.Evaluate(r.x, r.seed);
-  }
-  r.duration_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EvaluateWithin(problem_, settings_.evaluation_timeout_s, r);
   Finished(r);
 }
 
@@ -135,10 +129,15 @@ std::vector<const EvaluationRecord*> RunBook::RunBatch(
     if (!batch.back().replayed) to_run.push_back(batch.size() - 1);
   }
   if (!to_run.empty()) {
-    if (!only_when_cancelled) {
-      CheckBudget(static_cast<int>(to_run.size()));
-    } else if (hooks_.cancelled && hooks_.cancelled()) {
-      throw StopRequest{"cancelled"};
+    try {
+      if (!only_when_cancelled) {
+        CheckBudget(static_cast<int>(to_run.size()));
+      } else if (hooks_.cancelled && hooks_.cancelled()) {
+        throw StopRequest{"cancelled"};
+      }
+    } catch (const StopRequest&) {
+      begun_ -= static_cast<int>(batch.size());  // a refused batch takes no indices
+      throw;
     }
     if (hooks_.batch_evaluator) {
       std::vector<EvaluationRecord*> elsewhere;

@@ -26,9 +26,10 @@ using clients::kExitError;
 using clients::kExitOk;
 using clients::kExitUsage;
 
-constexpr double kWaitSliceS = 60;  // one WaitJob call; `jobs wait` repeats it
-constexpr int kNameWidth = 46;      // of the report's name column
-constexpr int kParetoRows = 20;     // of the report's Pareto front
+constexpr double kWaitSliceS = 60;             // one WaitJob call; `jobs wait` repeats it
+constexpr int kNameWidth = 46;                 // of the report's name column
+constexpr std::size_t kMaxLogBytes = 3 << 20;  // a calibration's log_csv, as the server allows
+constexpr int kParetoRows = 20;                // of the report's Pareto front
 
 std::string JobName(const std::string& id) {
   if (!id.empty() && id.find_first_not_of("0123456789") == std::string::npos) {
@@ -326,6 +327,11 @@ grpc::Status Watch(v1::TunerService::Stub& stub, const std::string& name, bool j
 int WriteTunedFile(const Job& job, const std::string& path, const std::string& command) {
   if (path.empty()) return kExitOk;
   const bool calibration = job.has_result && !job.result.plant_yaml().empty();
+  if (job.has_result && job.result.fitted_size() > 0 && !calibration) {
+    std::cerr << "kurmetctl " << command
+              << ": the calibration has no fitted plant: nothing written to " << path << "\n";
+    return kExitError;
+  }
   if (!calibration &&
       (!job.has_result || !job.result.constraints_ok() || job.result.params_yaml().empty())) {
     std::cerr << "kurmetctl " << command
@@ -437,6 +443,13 @@ void AddTuneOptions(CLI::App& command, TuneOptions& o, const std::string& kind) 
                     "Baseline jump parameters (default: the server's "
                     "configs/jump/table-5-1.yaml)")
         ->type_name("FILE");
+    command
+        .add_option("--launch", o.launches,
+                    "Launches each evaluation jumps from, the lowest primary counting: drop "
+                    "(default), ground (adds the crouch's values), hopping")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"drop", "ground", "hopping"}))
+        ->type_name("LAUNCH,...");
   } else {
     command
         .add_option("--log", o.log_path,
@@ -486,9 +499,16 @@ int RunTune(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& 
       if (!o.params_path.empty())
         jump.set_params_yaml(control::fuzzy::ReadWholeFile(o.params_path));
       for (const std::string& s : o.job_plant_set) jump.add_plant_set(s);
+      for (const std::string& l : o.launches) jump.add_launches(l);
     } else {
       v1::CalibrationSpec& c = *spec.mutable_calibrate();
       c.set_log_csv(control::fuzzy::ReadWholeFile(o.log_path));
+      if (c.log_csv().size() > kMaxLogBytes) {
+        std::cerr << "kurmetctl " << command << ": --log: " << o.log_path << " has "
+                  << c.log_csv().size() << " bytes; at most " << kMaxLogBytes
+                  << " (keep the sensor columns, or a shorter log)\n";
+        return kExitUsage;
+      }
       for (const std::string& key : o.fit) c.add_fit(key);
       if (o.torso_height_m) c.set_torso_height_m(*o.torso_height_m);
       if (o.thigh_deg) c.set_thigh_deg(*o.thigh_deg);

@@ -36,6 +36,7 @@ struct TuneOptions {
   bool wait = false;
   // jump: the baseline; empty: the server's configs/jump/table-5-1.yaml.
   std::string params_path;
+  std::vector<std::string> launches;  // jump: drop, ground, hopping; empty: drop
   // calibrate: the logged drop (CSV), the plant keys to fit (empty: Sec. 2.5.2's nine), the
   // drop's pose (unset: Sec. 2.5.2's) and the rows compared (0: every 5th).
   std::string log_path;

@@ -25,7 +25,10 @@ endfunction()
 kurmet_sim_test(drop_json fast drop-json)
 kurmet_sim_test(drop_table fast drop-table)
 kurmet_sim_test(drop_csv fast drop-csv ${CMAKE_CURRENT_BINARY_DIR}/drop_trajectory.csv)
-kurmet_sim_test(drop_pose_sweep fast drop-sweep)
+# Slow under the sanitizers, where drop_json runs the same code: the Release suite only.
+if(NOT KURMET_SANITIZE)
+  kurmet_sim_test(drop_pose_sweep fast drop-sweep)
+endif()
 kurmet_sim_test(scripted_hop_json fast scripted-hop-json)
 
 # Bad input exits with code 2 and names the field at fault.
@@ -66,7 +69,12 @@ foreach(check json adaptation plot)
 endforeach()
 
 set(jump_check ${CMAKE_CURRENT_SOURCE_DIR}/check_jump.py)
-foreach(check json params plot tune pareto)
+# pareto is slow under the sanitizers, where the server's nsga2 job test runs the same code.
+set(jump_checks json params plot tune)
+if(NOT KURMET_SANITIZE)
+  list(APPEND jump_checks pareto)
+endif()
+foreach(check ${jump_checks})
   add_test(NAME clients.jump.${check}
            COMMAND ${KURMET_SYSTEM_PYTHON3} ${jump_check} --bin $<TARGET_FILE_DIR:kurmetctl>
                    --configs ${PROJECT_SOURCE_DIR}/configs ${check}

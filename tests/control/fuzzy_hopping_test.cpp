@@ -2,6 +2,8 @@
 // profile files' validation and the training's independence of the thread count.
 #include <gtest/gtest.h>
 
+#include "tests/release_only.hpp"
+
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -101,6 +103,7 @@ TEST(RulebaseTraining, ThePlanSeedsEveryRuleFromAnAdjacentOne) {
 }
 
 TEST(RulebaseTraining, TheResultIsTheSameForAnyThreadCount) {
+  KURMET_RELEASE_ONLY("AHoppingStartPassGivesTheSameResultForAnyThreadCount");
   const auto model = NominalModel();
   HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
   // A small grid (16 rules) keeps this fast; the plan and the threads are the same code.

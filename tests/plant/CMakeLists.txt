@@ -10,6 +10,7 @@ set(KURMET_PLANT_FAST_TESTS
   actuator_dynamics_test.cpp
   boom_pendulum_test.cpp
   config_test.cpp
+  plant_yaml_edit_test.cpp
   conservation_test.cpp
   contact_reset_test.cpp
   dc_motor_test.cpp

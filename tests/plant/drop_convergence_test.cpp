@@ -2,6 +2,8 @@
 // production integrator against the reference, and bit-identical repeats.
 #include <gtest/gtest.h>
 
+#include "tests/release_only.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -97,6 +99,7 @@ TEST(DropConvergence, FrictionlessDropConvergesUnderStepRefinement) {
 }
 
 TEST(DropConvergence, NominalDropTofHeight) {
+  KURMET_RELEASE_ONLY("FrictionlessDropConvergesUnderStepRefinement");
   // Sec. 2.5.2's drop with Table A.10's friction: the production integrator within 0.5 mm;
   // explicit Euler at the thesis' 0.1 ms and at 0.05 ms within its own truncation error (as
   // measured on the frictionless drop, where it converges cleanly) plus the friction scatter.
@@ -123,6 +126,7 @@ TEST(DropConvergence, TofHeightIsPredictable) {
 }
 
 TEST(Determinism, IdenticalDropsGiveBitIdenticalEvents) {
+  KURMET_RELEASE_ONLY("every drop test");
   const auto model = LoadModel();
   for (const std::string name : {"default", "reference"}) {
     const DropResult a = Drop(model, NamedIntegrator(name));

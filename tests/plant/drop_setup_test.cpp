@@ -1,6 +1,8 @@
 // The drop test set-up of Sec. 2.5.2: the drop spec's validation and the held pose.
 #include <gtest/gtest.h>
 
+#include "tests/release_only.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -104,6 +106,7 @@ TEST(DropSetup, HeldPoseIsStaticWhileTheHolderHoldsTheBoom) {
 }
 
 TEST(DropSetup, GearboxSmoothingBandDoesNotChangeTheDrop) {
+  KURMET_RELEASE_ONLY("every drop test");
   // NOTES.md: smoothing Eq. 2.21 over a band must not change the results that matter. Against
   // a 100 times narrower band (closer to the thesis' switch), the first TOF height of the
   // frictionless drop (a smooth function of the model) moves by less than the 0.5 mm we accept

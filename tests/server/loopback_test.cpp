@@ -3,8 +3,10 @@
 // and the command-line start-up errors.
 #include <grpcpp/create_channel.h>
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
 #include <unistd.h>
+#include "tests/release_only.hpp"
 
 #include <csignal>
 #include <set>
@@ -126,6 +128,7 @@ int RunKurmetd(const std::vector<std::string>& args) {
 // The job is a population search on 2 threads (its batches finish out of order); the
 // uninterrupted one runs on 1, so the check is also that the worker count changes nothing.
 TEST(Loopback, ATunerJobResumesAfterKill9AndEndsAsTheUninterruptedJob) {
+  KURMET_RELEASE_ONLY("tuner.JobManager's resume test");
   constexpr int kBudget = 64;  // a first population of 8 and 7 generations
   const auto data_dir = MakeTemporaryDirectory("kill9").string();
   v1::SubmitJobRequest request = JumpJobRequest(kBudget, "gaco", 7);

@@ -3,7 +3,9 @@
 // middle and resumed on the same store, it ends as the same job run whole, to the bit, with
 // each evaluation (and its residuals) recorded once.
 #include <gtest/gtest.h>
+
 #include <unistd.h>
+#include "tests/release_only.hpp"
 
 #include <cstring>
 #include <filesystem>
@@ -73,6 +75,7 @@ TEST(CalibrationJob, FitsTheLogAndWritesAPlantFileThatLoadsWithTheFittedValues) 
 }
 
 TEST(CalibrationJob, AStoppedAndResumedJobEndsAsTheWholeJobWithItsResidualsReplayed) {
+  KURMET_RELEASE_ONLY("JobManager's resume test");
   constexpr int kBudget = 40;
   JobSnapshot whole;
   {

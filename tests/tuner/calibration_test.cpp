@@ -4,6 +4,10 @@
 // (Sec. 2.5.2): the feet slide through every stance, so static friction leaves no trace.
 #include <gtest/gtest.h>
 
+#include "tests/release_only.hpp"
+
+#include <Eigen/Dense>
+
 #include <cmath>
 #include <string>
 
@@ -152,6 +156,7 @@ TEST(Calibration, TheTruthLeavesNoResidualOnANoiseFreeLog) {
 }
 
 TEST(Calibration, RecoversThePretensionAndKineticFrictionThatMadeTheLog) {
+  KURMET_RELEASE_ONLY("CalibrationJob.FitsTheLog...");
   plant::PlantParameters truth = Nominal();
   truth.usea.pretension_torque_nm = 2.4;  // +20 % from the start, 2 N m (Table A.7)
   truth.ground.kinetic_friction = 0.255;  // -15 % from 0.3 (Table A.10)
@@ -185,6 +190,88 @@ TEST(Calibration, RecoversThePretensionAndKineticFrictionThatMadeTheLog) {
   // The fit's residuals are the noise put in, one resolution rms, with the simulation's own.
   EXPECT_GT(report.residual_rms, 1.0);
   EXPECT_LT(report.residual_rms, std::hypot(1.0, report.simulation_noise_rms) + 0.1);
+}
+
+// A linear least-squares fit, r = A (x - x_fit) + e: the intervals against s^2 (A^T A)^-1
+// computed here directly, and each reason a parameter is not identifiable.
+FitStatistics LinearFit(const std::vector<std::vector<double>>& columns) {
+  FitStatistics f;
+  const std::size_t n = columns.size(), count = columns[0].size();
+  for (std::size_t j = 0; j < n; ++j) f.names.push_back(std::string(1, char('a' + j)));
+  f.x = {2.0, 3.0, 5.0};
+  f.x.resize(n, 1.0);
+  f.start = f.x;
+  f.lower.assign(n, 0.1);
+  f.upper.assign(n, 100.0);
+  for (std::size_t i = 0; i < count; ++i)
+    f.residuals.push_back(0.1 * (static_cast<double>((i * 7) % 11) - 5.0));
+  f.jacobian = columns;
+  f.difference_step = 0.01;
+  return f;
+}
+
+std::vector<double> Column(std::size_t count, double (*g)(double)) {
+  std::vector<double> c;
+  for (std::size_t i = 0; i < count; ++i) c.push_back(g(static_cast<double>(i)));
+  return c;
+}
+
+TEST(Calibration, IntervalsAreTheGaussNewtonCovariancePlusTheNoisesMostAndNameWhyNot) {
+  constexpr std::size_t kCount = 40;
+  const auto a = Column(kCount, [](double i) { return std::sin(i); });
+  const auto b = Column(kCount, [](double i) { return std::cos(0.3 * i); });
+  const auto c = Column(kCount, [](double) { return 1.0; });
+  FitStatistics fit = LinearFit({a, b, c});
+  Eigen::MatrixXd A(kCount, 3);
+  for (std::size_t i = 0; i < kCount; ++i) {
+    A(static_cast<Eigen::Index>(i), 0) = a[i];
+    A(static_cast<Eigen::Index>(i), 1) = b[i];
+    A(static_cast<Eigen::Index>(i), 2) = c[i];
+  }
+  const Eigen::MatrixXd inverse = (A.transpose() * A).inverse();
+  double sum = 0;
+  for (double r : fit.residuals) sum += r * r;
+  const double s2 = sum / (kCount - 3);
+  for (const double noise : {0.0, 0.04}) {
+    fit.noise_square_norm = noise;
+    const std::vector<FittedParameter> out = AssessFit(fit);
+    ASSERT_EQ(out.size(), 3u);
+    for (Eigen::Index j = 0; j < 3; ++j) {
+      const double half =
+          1.959963984540054 * std::sqrt(s2 * inverse(j, j)) + std::sqrt(noise * inverse(j, j));
+      const FittedParameter& f = out[static_cast<std::size_t>(j)];
+      EXPECT_NEAR(f.ci95_high - f.value, half, 1e-9 * half) << f.key;
+      EXPECT_NEAR(f.value - f.ci95_low, half, 1e-9 * half) << f.key;
+      EXPECT_TRUE(f.identifiable) << f.key << ": " << f.why;
+    }
+  }
+
+  // b and c proportional: neither can be told from the other; a still can.
+  const auto b2 = Column(kCount, [](double i) { return 2.0 * std::cos(0.3 * i); });
+  fit = LinearFit({a, b, b2});
+  std::vector<FittedParameter> out = AssessFit(fit);
+  EXPECT_TRUE(out[0].identifiable) << out[0].why;
+  EXPECT_EQ(out[1].why, "its effect on the log is a combination of the others'");
+  EXPECT_EQ(out[2].why, "its effect on the log is a combination of the others'");
+
+  // c nearly b: both wide, each named as the other's partner.
+  const auto b3 =
+      Column(kCount, [](double i) { return std::cos(0.3 * i) + 1e-3 * std::sin(2 * i); });
+  fit = LinearFit({a, b, b3});
+  out = AssessFit(fit);
+  EXPECT_EQ(out[1].why.rfind("correlated with c (", 0), 0u) << out[1].why;
+  EXPECT_EQ(out[2].why.rfind("correlated with b (", 0), 0u) << out[2].why;
+
+  // A value on its bound; a parameter without effect above the noise.
+  fit = LinearFit({a, b, c});
+  fit.x[0] = fit.lower[0];
+  EXPECT_EQ(AssessFit(fit)[0].why, "at its bound");
+  fit = LinearFit({a, b, std::vector<double>(kCount, 1e-9)});
+  fit.noise_square_norm = 1e-6;
+  EXPECT_EQ(AssessFit(fit)[2].why,
+            "no effect on the logged signals above the simulation's own noise");
+  fit.jacobian.clear();
+  EXPECT_EQ(AssessFit(fit)[0].why.rfind("no Jacobian at the best point", 0), 0u);
 }
 
 }  // namespace

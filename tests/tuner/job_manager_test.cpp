@@ -212,6 +212,14 @@ TEST(JobManager, BadSpecsAreRefusedNamingTheirField) {
   s = Spec(50);
   s.backend = "mpi";  // cobyla evaluates one at a time
   EXPECT_EQ(field_of(s), "backend");
+  s = Spec(5);
+  s.launches = {"sideways"};
+  EXPECT_EQ(field_of(s), "launches");
+  s.launches = {"drop", "drop"};
+  EXPECT_EQ(field_of(s), "launches");
+  s = Spec(5);
+  s.optimiser.evaluation_timeout_s = -1;
+  EXPECT_EQ(field_of(s), "evaluation_timeout_s");
   EXPECT_TRUE(store.List().empty());  // nothing refused was stored
 }
 

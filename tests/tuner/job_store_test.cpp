@@ -70,9 +70,11 @@ TEST(JobStore, EvaluationsReadBackBitForBit) {
     EXPECT_TRUE(std::isnan(got.evaluation.metrics[1].second));
     EXPECT_EQ(got.duration_s, want.duration_s);
     ASSERT_EQ(got.evaluation.residuals.size(), want.evaluation.residuals.size());
-    EXPECT_EQ(std::memcmp(got.evaluation.residuals.data(), want.evaluation.residuals.data(),
-                          want.evaluation.residuals.size() * sizeof(double)),
-              0);
+    if (!want.evaluation.residuals.empty()) {  // memcmp must not see an empty vector's null
+      EXPECT_EQ(std::memcmp(got.evaluation.residuals.data(), want.evaluation.residuals.data(),
+                            want.evaluation.residuals.size() * sizeof(double)),
+                0);
+    }
   }
 }
 

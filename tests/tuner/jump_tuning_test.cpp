@@ -76,5 +76,52 @@ TEST(JumpTuning, TheFileATuningWritesReadsBackTheSame) {
   EXPECT_EQ(back.launch_height_m, j.launch_height_m);
 }
 
+TEST(JumpTuning, SeveralLaunchesCountTheLowestPrimaryAndTheWorstOfEachConstraint) {
+  JumpTuningSettings s = Nominal();
+  s.launches = {control::JumpLaunch::kDrop, control::JumpLaunch::kGround};
+  const JumpTuningProblem both(s);
+  // The ground launch's crouch is tuned too, after the primary's and recovery's 16.
+  const std::vector<std::string> names = both.parameter_names();
+  ASSERT_EQ(names.size(), 24u);
+  EXPECT_EQ(names[16], "crouch.touchdown_deflection_rad.thigh");
+  EXPECT_EQ(both.start()[22], s.baseline.crouch.thrust_comm_motor_rad);
+  const Evaluation e = both.Evaluate(both.start(), 1);
+  ASSERT_TRUE(e.ok) << e.failure;
+  auto metric = [&](const std::string& name) {
+    for (const auto& [n, v] : e.metrics) {
+      if (n == name) return v;
+    }
+    ADD_FAILURE() << "no metric " << name;
+    return 0.0;
+  };
+  // Table 5.1 from each launch (docs/CONTROL.md §5, "Each launch"): 0.844 m and 0.841 m.
+  EXPECT_NEAR(metric("primary_height_m.drop"), 0.844, 0.003);
+  EXPECT_NEAR(metric("primary_height_m.ground"), 0.841, 0.003);
+  EXPECT_EQ(metric("primary_height_m"),
+            std::min(metric("primary_height_m.drop"), metric("primary_height_m.ground")));
+  EXPECT_EQ(e.objective, -metric("primary_height_m"));
+  // Each constraint is the worse of the two launches evaluated alone.
+  JumpTuningSettings drop = Nominal(), ground = Nominal();
+  ground.launches = {control::JumpLaunch::kGround};
+  const Evaluation d = JumpTuningProblem(drop).Evaluate(JumpTuningProblem(drop).start(), 1);
+  const Evaluation g = JumpTuningProblem(ground).Evaluate(both.start(), 1);
+  ASSERT_TRUE(d.ok && g.ok);
+  ASSERT_EQ(e.constraints.size(), d.constraints.size());
+  for (std::size_t k = 0; k < e.constraints.size(); ++k)
+    EXPECT_EQ(e.constraints[k], std::max(d.constraints[k], g.constraints[k])) << k;
+  EXPECT_EQ(metric("primary_height_m.drop"), -d.objective);
+  EXPECT_EQ(metric("primary_height_m.ground"), -g.objective);
+}
+
+TEST(JumpTuning, LaunchesThatCannotRunAreRefused) {
+  JumpTuningSettings s = Nominal();
+  s.launches = {};
+  EXPECT_THROW(JumpTuningProblem{s}, std::invalid_argument);
+  s.launches = {control::JumpLaunch::kDrop, control::JumpLaunch::kDrop};
+  EXPECT_THROW(JumpTuningProblem{s}, std::invalid_argument);
+  s.launches = {control::JumpLaunch::kHopping};  // no rulebase
+  EXPECT_THROW(JumpTuningProblem{s}, std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace kurmet::tuner

@@ -178,28 +178,22 @@ void Search() {
               r.evaluations / total);
 }
 
-double MetricOf(const tuner::Evaluation& e, const std::string& name) {
-  for (const auto& [n, v] : e.metrics) {
-    if (n == name) return v;
-  }
-  return NAN;
-}
-
 // A jump's line of the front's table: its TOF, current and margin.
 std::string JumpLine(const tuner::EvaluationRecord& r) {
   char line[160];
   std::snprintf(line, sizeof line, "%.3f m, %.0f A, margin %.3f rad (evaluation %d)",
-                MetricOf(r.evaluation, "primary_height_m"),
-                MetricOf(r.evaluation, "peak_current_a"),
-                MetricOf(r.evaluation, "smallest_joint_margin_rad"), r.index);
+                tuner::MetricValue(r.evaluation, "primary_height_m"),
+                tuner::MetricValue(r.evaluation, "peak_current_a"),
+                tuner::MetricValue(r.evaluation, "smallest_joint_margin_rad"), r.index);
   return line;
 }
 
 // "height current margin" rows for gnuplot.
 std::string PlotRow(const tuner::Evaluation& e) {
   char row[96];
-  std::snprintf(row, sizeof row, "%.6f %.3f %.6f\n", MetricOf(e, "primary_height_m"),
-                MetricOf(e, "peak_current_a"), MetricOf(e, "smallest_joint_margin_rad"));
+  std::snprintf(row, sizeof row, "%.6f %.3f %.6f\n", tuner::MetricValue(e, "primary_height_m"),
+                tuner::MetricValue(e, "peak_current_a"),
+                tuner::MetricValue(e, "smallest_joint_margin_rad"));
   return row;
 }
 
@@ -240,10 +234,10 @@ void Pareto(int evaluations, const std::filesystem::path& out_dir) {
     const tuner::EvaluationRecord& m = record(index);
     char line[160];
     std::snprintf(line, sizeof line, "%d,%.6f,%.3f,%.6f,%.6f", index,
-                  MetricOf(m.evaluation, "primary_height_m"),
-                  MetricOf(m.evaluation, "peak_current_a"),
-                  MetricOf(m.evaluation, "smallest_joint_margin_rad"),
-                  MetricOf(m.evaluation, "recovery_tof_height_m"));
+                  tuner::MetricValue(m.evaluation, "primary_height_m"),
+                  tuner::MetricValue(m.evaluation, "peak_current_a"),
+                  tuner::MetricValue(m.evaluation, "smallest_joint_margin_rad"),
+                  tuner::MetricValue(m.evaluation, "recovery_tof_height_m"));
     csv += line;
     for (const double x : m.x) {
       std::snprintf(line, sizeof line, ",%.17g", x);
@@ -299,9 +293,9 @@ void Pareto(int evaluations, const std::filesystem::path& out_dir) {
     const tuner::EvaluationRecord* found = nullptr;
     for (const int index : r.pareto_front) {
       const tuner::EvaluationRecord& m = record(index);
-      if (MetricOf(m.evaluation, "primary_height_m") < height_m) continue;
-      if (!found ||
-          MetricOf(m.evaluation, "peak_current_a") < MetricOf(found->evaluation, "peak_current_a"))
+      if (tuner::MetricValue(m.evaluation, "primary_height_m") < height_m) continue;
+      if (!found || tuner::MetricValue(m.evaluation, "peak_current_a") <
+                        tuner::MetricValue(found->evaluation, "peak_current_a"))
         found = &m;
     }
     return found ? JumpLine(*found) : "none";
@@ -310,9 +304,9 @@ void Pareto(int evaluations, const std::filesystem::path& out_dir) {
     const tuner::EvaluationRecord* found = nullptr;
     for (const int index : r.pareto_front) {
       const tuner::EvaluationRecord& m = record(index);
-      if (MetricOf(m.evaluation, "primary_height_m") < height_m) continue;
-      if (!found || MetricOf(m.evaluation, "smallest_joint_margin_rad") >
-                        MetricOf(found->evaluation, "smallest_joint_margin_rad"))
+      if (tuner::MetricValue(m.evaluation, "primary_height_m") < height_m) continue;
+      if (!found || tuner::MetricValue(m.evaluation, "smallest_joint_margin_rad") >
+                        tuner::MetricValue(found->evaluation, "smallest_joint_margin_rad"))
         found = &m;
     }
     return found ? JumpLine(*found) : "none";
@@ -323,8 +317,9 @@ void Pareto(int evaluations, const std::filesystem::path& out_dir) {
       r.evaluations, s.population, static_cast<unsigned long long>(s.seed));
   std::printf("| what | value |\n|---|---|\n");
   std::printf("| Table 5.1 evaluated the same way | %.3f m, %.0f A, margin %.3f rad (%s) |\n",
-              MetricOf(baseline, "primary_height_m"), MetricOf(baseline, "peak_current_a"),
-              MetricOf(baseline, "smallest_joint_margin_rad"),
+              tuner::MetricValue(baseline, "primary_height_m"),
+              tuner::MetricValue(baseline, "peak_current_a"),
+              tuner::MetricValue(baseline, "smallest_joint_margin_rad"),
               tuner::Violation(baseline) <= 0.0 ? "safe" : "unsafe");
   std::printf("| safe evaluations | %d of %d |\n", safe, r.evaluations);
   std::printf("| Pareto front | %zu safe jumps |\n", r.pareto_front.size());

@@ -11,7 +11,6 @@
 #include <time.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <deque>
 #include <string>
@@ -143,12 +142,7 @@ int Work() {
     const std::string bytes = ReceiveBytes(0, MPI_ANY_TAG, status);
     if (status.MPI_TAG == kTagStop) return 0;
     EvaluationRecord r = wire::DecodeRequest(bytes);
-    const auto start = std::chrono::steady_clock::now();
-    {
-      const EvaluationDeadline deadline(spec.optimiser.evaluation_timeout_s);
-      r.evaluation = problem.problem->Evaluate(r.x, r.seed);
-    }
-    r.duration_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EvaluateWithin(*problem.problem, spec.optimiser.evaluation_timeout_s, r);
     SendBytes(wire::EncodeResult(r), 0, kTagResult);
   }
 }
