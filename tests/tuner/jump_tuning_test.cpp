@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "control/fuzzy/rulebase_file.hpp"
+#include "control/hop_sequence.hpp"
 #include "plant/config_location.hpp"
 #include "plant/plant_config.hpp"
 #include "tuner/optimiser.hpp"
@@ -111,6 +113,23 @@ TEST(JumpTuning, SeveralLaunchesCountTheLowestPrimaryAndTheWorstOfEachConstraint
     EXPECT_EQ(e.constraints[k], std::max(d.constraints[k], g.constraints[k])) << k;
   EXPECT_EQ(metric("primary_height_m.drop"), -d.objective);
   EXPECT_EQ(metric("primary_height_m.ground"), -g.objective);
+}
+
+TEST(JumpTuning, TheShippedAllLaunchesJumpIsSafeFromEachLaunchAndAboveTheRobots) {
+  // configs/jump/tuned-all-launches.yaml: every constraint satisfied from the drop, the
+  // ground and out of fuzzy hopping, each primary above the thesis' 0.75 m on the robot.
+  JumpTuningSettings s = Nominal();
+  s.baseline = control::LoadJumpParameters(plant::FindConfigFile("jump/tuned-all-launches.yaml"));
+  s.launches = {control::JumpLaunch::kDrop, control::JumpLaunch::kGround,
+                control::JumpLaunch::kHopping};
+  s.rulebase = std::make_shared<const control::fuzzy::Rulebase>(
+      control::fuzzy::ReadRulebaseFile(plant::FindConfigFile(control::kShippedRulebaseFile)));
+  s.adaptation = std::make_shared<const control::fuzzy::Adaptation>(s.rulebase->centres());
+  const JumpTuningProblem problem(s);
+  const Evaluation e = problem.Evaluate(problem.start(), 1);
+  ASSERT_TRUE(e.ok) << e.failure;
+  EXPECT_LE(Violation(e), 0.0);
+  EXPECT_LT(e.objective, -0.75);
 }
 
 TEST(JumpTuning, LaunchesThatCannotRunAreRefused) {
