@@ -15,6 +15,8 @@
 #include "tuner/drop_log.hpp"
 #include "tuner/job_manager.hpp"
 
+#include "tests/tuner/wait_done.hpp"
+
 namespace kurmet::tuner {
 namespace {
 
@@ -45,14 +47,7 @@ JobSpec CalibrationSpec(int evaluations) {
   return spec;
 }
 
-JobSnapshot WaitDone(const JobManager& jobs, long number) {
-  auto s = jobs.Get(number);
-  const auto deadline = std::chrono::steady_clock::now() + 300s;
-  while (s && !IsFinal(s->job.state) && std::chrono::steady_clock::now() < deadline) {
-    s = jobs.WaitForChange(number, s->version, std::chrono::steady_clock::now() + 1s);
-  }
-  return *s;
-}
+using testing::WaitDone;
 
 TEST(CalibrationJob, FitsTheLogAndWritesAPlantFileThatLoadsWithTheFittedValues) {
   JobStore store({});

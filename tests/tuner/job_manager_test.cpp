@@ -10,6 +10,8 @@
 
 #include <thread>
 
+#include "tests/tuner/wait_done.hpp"
+
 namespace kurmet::tuner {
 namespace {
 
@@ -24,14 +26,7 @@ JobSpec Spec(int evaluations, const std::string& algorithm = "cobyla") {
   return spec;
 }
 
-JobSnapshot WaitDone(const JobManager& jobs, long number) {
-  auto s = jobs.Get(number);
-  const auto deadline = std::chrono::steady_clock::now() + 300s;
-  while (s && !IsFinal(s->job.state) && std::chrono::steady_clock::now() < deadline) {
-    s = jobs.WaitForChange(number, s->version, std::chrono::steady_clock::now() + 1s);
-  }
-  return *s;
-}
+using testing::WaitDone;
 
 std::filesystem::path TempStore(const std::string& stem) {
   const auto dir = std::filesystem::temp_directory_path() /
