@@ -50,6 +50,7 @@ DropLog ParseDropLog(const std::string& csv, const std::string& source) {
   std::istringstream in(csv);
   std::string line;
   if (!std::getline(in, line)) throw std::invalid_argument(Prefix(source) + "the log is empty");
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte order mark
   const std::vector<std::string> header = SplitCsvLine(line);
   auto column = [&](const char* name) {
     for (std::size_t i = 0; i < header.size(); ++i) {

@@ -93,6 +93,9 @@ TEST(DropLog, NamesTheLineAndColumnOfWhatItCannotRead) {
     return std::string("no error");
   };
   EXPECT_EQ(error_of(""), "drop.csv: the log is empty");
+  // A header behind a UTF-8 byte order mark (a spreadsheet's export) reads as without it.
+  EXPECT_EQ(ParseDropLog("\xEF\xBB\xBF" + good, "bom.csv").values.size(),
+            ParseDropLog(good, "plain.csv").values.size());
   EXPECT_NE(error_of("t_s,boom_elevation_rad\n0,0\n").find("line 1: no column 'right_hip_rad'"),
             std::string::npos);
   // Row 3 (line 4) with its elevation made NaN, then cut short, then out of order.
