@@ -155,9 +155,9 @@ std::string RequestFieldOf(const tuner::InvalidJob& error, const v1::JobSpec& re
   const std::string& f = error.field();
   if (f == "kind") return "spec.jump";
   if (f == "backend") return "spec.backend";
-  static const char* const kKindFields[] = {
-      "params_yaml",    "plant_set", "log_csv",   "fit",        "stride",
-      "torso_height_m", "thigh_deg", "shank_deg", "duration_s", "launches"};
+  static const char* const kKindFields[] = {"params_yaml",    "plant_set", "launches",
+                                            "log_csv",        "fit",       "stride",
+                                            "torso_height_m", "thigh_deg", "shank_deg"};
   for (const char* k : kKindFields) {
     if (f == k) return "spec." + kind + "." + f;
   }

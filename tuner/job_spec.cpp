@@ -86,11 +86,8 @@ void CheckJobSpec(const JobSpec& spec) {
                                   " characters; allowed 1 to " + std::to_string(kMaxFitKey));
     }
   }
-  for (const auto& [name, value] :
-       {std::pair{"torso_height_m", c.torso_height_m}, std::pair{"thigh_deg", c.thigh_deg},
-        std::pair{"shank_deg", c.shank_deg}}) {
-    if (!std::isfinite(value)) throw InvalidJob(name, "must be a finite number");
-  }
+  // The pose (NaN included) is checked against the plant with its allowed ranges when the
+  // job's problem is built (the drop's own check, CalibrationProblem).
 }
 
 nlohmann::json JobSpecToJson(const JobSpec& spec) {

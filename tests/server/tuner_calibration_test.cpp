@@ -3,6 +3,8 @@
 // bad calibration specs are INVALID_ARGUMENT naming the request field and what is allowed.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "plant/plant_config.hpp"
 #include "plant/plant_model.hpp"
 #include "tests/server/in_process_server.hpp"
@@ -96,6 +98,12 @@ TEST_F(TunerCalibrationTest, BadSpecsNameTheirFieldAndWhatIsAllowed) {
   r.mutable_spec()->mutable_calibrate()->set_torso_height_m(5.0);
   std::tie(field, message) = Refused(r);
   EXPECT_EQ(field, "spec.calibrate.torso_height_m");
+  EXPECT_NE(message.find("allowed range"), std::string::npos) << message;
+
+  r = Request();
+  r.mutable_spec()->mutable_calibrate()->set_thigh_deg(std::nan(""));
+  std::tie(field, message) = Refused(r);
+  EXPECT_EQ(field, "spec.calibrate.thigh_deg");
   EXPECT_NE(message.find("allowed range"), std::string::npos) << message;
 
   r = Request();

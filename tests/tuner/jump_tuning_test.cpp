@@ -90,11 +90,9 @@ TEST(JumpTuning, SeveralLaunchesCountTheLowestPrimaryAndTheWorstOfEachConstraint
   const Evaluation e = both.Evaluate(both.start(), 1);
   ASSERT_TRUE(e.ok) << e.failure;
   auto metric = [&](const std::string& name) {
-    for (const auto& [n, v] : e.metrics) {
-      if (n == name) return v;
-    }
-    ADD_FAILURE() << "no metric " << name;
-    return 0.0;
+    const double* v = FindMetric(e, name);
+    if (v == nullptr) ADD_FAILURE() << "no metric " << name;
+    return v != nullptr ? *v : 0.0;
   };
   // Table 5.1 from each launch (docs/CONTROL.md §5, "Each launch"): 0.844 m and 0.841 m.
   EXPECT_NEAR(metric("primary_height_m.drop"), 0.844, 0.003);
