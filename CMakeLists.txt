@@ -4,6 +4,7 @@ project(kurmet VERSION 0.1.0 LANGUAGES CXX)
 # kurmet: simulate, control and tune the KURMET series-elastic biped.
 # Module dependency direction (enforced by the targets below):
 #   plant <- control <- tuner <- server <- clients
+# galil (the Galil DMC-4040 protocol layer) depends on plant only.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -76,6 +77,7 @@ set(KURMET_INSTALL_PYTHON_DIR share/kurmet/python)
 add_subdirectory(configs)
 add_subdirectory(proto)
 add_subdirectory(plant)
+add_subdirectory(galil)
 add_subdirectory(control)
 add_subdirectory(tuner)
 add_subdirectory(server)

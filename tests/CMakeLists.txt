@@ -2,6 +2,7 @@
 # carry the CTest label "long" (run them with ctest -L long; CI runs both).
 include(GoogleTest)
 add_subdirectory(plant)
+add_subdirectory(galil)
 add_subdirectory(control)
 add_subdirectory(tuner)
 add_subdirectory(server)
