@@ -21,6 +21,7 @@ add_library(kurmet_control
   hopping/hopping_state_machine.cpp
   hopping/motor_current_monitor.cpp
   hopping/rulebase_training.cpp
+  hopping/steady_hopping.cpp
   hopping/test_hop.cpp
   jump/high_jump.cpp
   jump/jump_parameters.cpp

@@ -35,8 +35,8 @@ std::string YamlNumber(double v) {
   return s;
 }
 
-std::string EditPlantYaml(const std::string& text, const std::string& source_name,
-                          const std::vector<std::pair<std::string, std::string>>& edits) {
+std::string EditYamlValues(const std::string& text, const std::string& source_name,
+                           const std::vector<std::pair<std::string, std::string>>& edits) {
   std::map<std::string, std::string> pending;
   for (const auto& [key, value] : edits) pending[key] = value;  // the last one wins, as loading
   std::istringstream in(text);
@@ -84,7 +84,12 @@ std::string EditPlantYaml(const std::string& text, const std::string& source_nam
                                 "' to set (the text must hold it as 'key: value' in a block "
                                 "mapping)");
   }
-  const std::string result = out.str();
+  return out.str();
+}
+
+std::string EditPlantYaml(const std::string& text, const std::string& source_name,
+                          const std::vector<std::pair<std::string, std::string>>& edits) {
+  const std::string result = EditYamlValues(text, source_name, edits);
   ParsePlantParameters(result, source_name);  // throws ConfigError if it does not load
   return result;
 }

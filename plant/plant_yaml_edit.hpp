@@ -1,6 +1,7 @@
-// Edits of a plant configuration's text that keep its layout and comments: each value
-// replaced by key, as --plant-set names it ("usea.pretension_torque_nm"), with YAML text
-// ("2.4", "[0.1, 0, 0]"). What a fit writes back as a plant file a lab reads and diffs.
+// Edits of a configuration's YAML text (a plant's, a hopping file's) that keep its layout and
+// comments: each value replaced by key, as --plant-set names it ("usea.pretension_torque_nm"),
+// with YAML text ("2.4", "[0.1, 0, 0]"). What a fit or a tuning writes back as a file a lab
+// reads and diffs.
 #pragma once
 
 #include <string>
@@ -8,6 +9,12 @@
 #include <vector>
 
 namespace kurmet::plant {
+
+/// The text with every (dotted key, YAML value text) replaced (a key given twice: the later
+/// value), any YAML file of block mappings (a plant's, a hopping configuration's). Throws
+/// std::invalid_argument naming a key the text does not hold as a block mapping entry.
+std::string EditYamlValues(const std::string& text, const std::string& source_name,
+                           const std::vector<std::pair<std::string, std::string>>& edits);
 
 /// The text with every (dotted key, YAML value text) replaced (a key given twice: the later
 /// value, as --plant-set overrides apply), then parsed again as a plant

@@ -42,6 +42,17 @@ v1::TuningResult ResultToProto(const std::string& result_json) {
   r.set_baseline_primary_height_m(Number(j, "baseline_primary_height_m"));
   r.set_baseline_constraints_ok(j.value("baseline_constraints_ok", false));
   r.set_params_yaml(j.value("params_yaml", ""));
+  r.set_thrust_at_reference_motor_rad(Number(j, "thrust_at_reference_motor_rad"));
+  r.set_baseline_thrust_at_reference_motor_rad(Number(j, "baseline_thrust_at_reference_motor_rad"));
+  r.set_stable_height_span_m(Number(j, "stable_height_span_m"));
+  r.set_baseline_stable_height_span_m(Number(j, "baseline_stable_height_span_m"));
+  r.set_rulebase_json(j.value("rulebase_json", ""));
+  r.set_rules(j.value("rules", 0));
+  r.set_rules_converged(j.value("rules_converged", 0));
+  for (const auto& rule : j.value("unconverged_rules", nlohmann::json::array())) {
+    r.add_unconverged_rules(rule.get<std::string>());
+  }
+  r.set_test_hops(j.value("test_hops", 0));
   if (j.contains("fitted")) {
     // In the problem's order (best_params'), not the JSON object's.
     for (const auto& param : j.at("best_params")) {
@@ -85,6 +96,23 @@ tuner::JobSpec JobSpecFromProto(const v1::JobSpec& p) {
       spec.plant_set.assign(p.jump().plant_set().begin(), p.jump().plant_set().end());
       spec.launches.assign(p.jump().launches().begin(), p.jump().launches().end());
       break;
+    case v1::JobSpec::kHop: {
+      const v1::HopTuningSpec& h = p.hop();
+      spec.kind = "hop";
+      spec.params_yaml = h.params_yaml();
+      spec.plant_set.assign(h.plant_set().begin(), h.plant_set().end());
+      if (!h.objective().empty()) spec.hop.objective = h.objective();
+      if (h.has_reference_height_m()) spec.hop.reference_height_m = h.reference_height_m();
+      spec.hop.thrust_levels_motor_rad.assign(h.thrust_levels_motor_rad().begin(),
+                                              h.thrust_levels_motor_rad().end());
+      break;
+    }
+    case v1::JobSpec::kTrain:
+      spec.kind = "train";
+      spec.optimiser.algorithm.clear();
+      spec.params_yaml = p.train().params_yaml();
+      spec.plant_set.assign(p.train().plant_set().begin(), p.train().plant_set().end());
+      break;
     case v1::JobSpec::kCalibrate: {
       const v1::CalibrationSpec& c = p.calibrate();
       spec.kind = "calibrate";
@@ -99,7 +127,7 @@ tuner::JobSpec JobSpecFromProto(const v1::JobSpec& p) {
       break;
     }
     case v1::JobSpec::KIND_NOT_SET:
-      throw tuner::InvalidJob("kind", "no kind is set; set one of: jump, calibrate");
+      throw tuner::InvalidJob("kind", "no kind is set; set one of: jump, hop, calibrate, train");
   }
   tuner::OptimiserSettings& o = spec.optimiser;
   if (!p.algorithm().empty()) o.algorithm = p.algorithm();
@@ -123,6 +151,16 @@ v1::JobSpec JobSpecToProto(const tuner::JobSpec& spec) {
     p.mutable_jump()->set_params_yaml(spec.params_yaml);
     for (const std::string& s : spec.plant_set) p.mutable_jump()->add_plant_set(s);
     for (const std::string& s : spec.launches) p.mutable_jump()->add_launches(s);
+  } else if (spec.kind == "hop") {
+    v1::HopTuningSpec* h = p.mutable_hop();
+    h->set_params_yaml(spec.params_yaml);
+    for (const std::string& s : spec.plant_set) h->add_plant_set(s);
+    h->set_objective(spec.hop.objective);
+    h->set_reference_height_m(spec.hop.reference_height_m);
+    for (double v : spec.hop.thrust_levels_motor_rad) h->add_thrust_levels_motor_rad(v);
+  } else if (spec.kind == "train") {
+    p.mutable_train()->set_params_yaml(spec.params_yaml);
+    for (const std::string& s : spec.plant_set) p.mutable_train()->add_plant_set(s);
   } else if (spec.kind == "calibrate") {
     v1::CalibrationSpec* c = p.mutable_calibrate();
     // The log is the job's input, kept with it; the metadata carries its size, not its text
@@ -151,13 +189,17 @@ v1::JobSpec JobSpecToProto(const tuner::JobSpec& spec) {
 }
 
 std::string RequestFieldOf(const tuner::InvalidJob& error, const v1::JobSpec& requested) {
-  const std::string kind = requested.kind_case() == v1::JobSpec::kCalibrate ? "calibrate" : "jump";
+  const std::string kind = requested.kind_case() == v1::JobSpec::kCalibrate ? "calibrate"
+                           : requested.kind_case() == v1::JobSpec::kHop     ? "hop"
+                           : requested.kind_case() == v1::JobSpec::kTrain   ? "train"
+                                                                            : "jump";
   const std::string& f = error.field();
   if (f == "kind") return "spec.jump";
   if (f == "backend") return "spec.backend";
-  static const char* const kKindFields[] = {"params_yaml",    "plant_set", "launches",
-                                            "log_csv",        "fit",       "stride",
-                                            "torso_height_m", "thigh_deg", "shank_deg"};
+  static const char* const kKindFields[] = {
+      "params_yaml", "plant_set", "launches",           "log_csv",
+      "fit",         "stride",    "torso_height_m",     "thigh_deg",
+      "shank_deg",   "objective", "reference_height_m", "thrust_levels_motor_rad"};
   for (const char* k : kKindFields) {
     if (f == k) return "spec." + kind + "." + f;
   }

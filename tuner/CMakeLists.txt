@@ -23,7 +23,9 @@ add_library(kurmet_tuner
   job_problem.cpp
   job_spec.cpp
   job_store.cpp
+  hop_tuning.cpp
   jump_tuning.cpp
+  training_job.cpp
   mpi_evaluator.cpp
   nlopt_search.cpp
   optimiser.cpp

@@ -105,7 +105,7 @@ void JobManager::Shutdown() {
   for (std::thread& t : threads_) t.join();
 }
 
-JobSnapshot JobManager::Submit(const JobSpec& spec, const std::string& request_id) {
+JobSnapshot JobManager::Submit(const JobSpec& submitted, const std::string& request_id) {
   const auto existing = [&]() -> std::optional<JobSnapshot> {
     if (request_id.empty()) return std::nullopt;
     for (const auto& [number, entry] : jobs_) {
@@ -117,7 +117,10 @@ JobSnapshot JobManager::Submit(const JobSpec& spec, const std::string& request_i
     std::lock_guard lock(mutex_);
     if (auto found = existing()) return *found;
   }
-  MakeJobProblem(spec, options_.environment);  // every input loads, or InvalidJob
+  // Every input loads, or InvalidJob. A kind that knows its evaluations (train) sets them.
+  JobSpec spec = submitted;
+  const int total = MakeJobProblem(spec, options_.environment).evaluations_total;
+  if (total > 0) spec.optimiser.max_evaluations = total;
   std::lock_guard lock(mutex_);
   if (auto found = existing()) return *found;
   if (stopping_) throw ShuttingDown("the server is shutting down; submit the job again later");
@@ -307,7 +310,7 @@ void JobManager::Run(Entry& entry) {
         s.best_metrics = best.evaluation.metrics;
       });
     };
-    const OptimiseResult r = Optimise(*jp.problem, spec.optimiser, hooks);
+    const OptimiseResult r = jp.run ? jp.run(hooks) : Optimise(*jp.problem, spec.optimiser, hooks);
     if (r.stop_reason == "cancelled" && !entry.cancel_requested) {
       spdlog::info(
           "tuner: {} stopped by the shutdown after {} evaluations; it resumes at the "

@@ -13,8 +13,10 @@
 #include "plant/plant_config.hpp"
 #include "plant/plant_yaml_edit.hpp"
 #include "tuner/calibration.hpp"
+#include "tuner/hop_tuning.hpp"
 #include "tuner/jump_tuning.hpp"
 #include "tuner/pareto_front.hpp"
+#include "tuner/training_job.hpp"
 
 namespace kurmet::tuner {
 namespace {
@@ -74,6 +76,33 @@ JobPlant LoadJobPlant(const JobSpec& spec, const JobEnvironment& env, Digest& di
     }
   }
   return jp;
+}
+
+// The hopping configuration a hop or train job starts from: the spec's params_yaml, else
+// the server's (whose failure is not the request's), its text added to the digest.
+struct JobHopping {
+  std::string text;
+  control::HoppingParameters parameters;
+};
+
+JobHopping LoadJobHopping(const JobSpec& spec, const JobEnvironment& env, Digest& digest) {
+  JobHopping h;
+  h.text = spec.params_yaml;
+  std::string name = "params_yaml";
+  if (h.text.empty()) {
+    name = control::DefaultHoppingConfigPath(env.config_dir).string();
+    h.text = control::fuzzy::ReadWholeFile(name);
+  }
+  digest.Add(h.text);
+  try {
+    h.parameters = control::ParseHoppingParameters(h.text, name);
+  } catch (const std::exception& e) {
+    if (spec.params_yaml.empty()) {
+      throw std::runtime_error(std::string("the server's hopping file does not load: ") + e.what());
+    }
+    throw InvalidJob("params_yaml", e.what());
+  }
+  return h;
 }
 
 JobProblem MakeJumpProblem(const JobSpec& spec, const JobEnvironment& env) {
@@ -148,6 +177,110 @@ JobProblem MakeJumpProblem(const JobSpec& spec, const JobEnvironment& env) {
             : std::string();
   };
   jp.problem = problem;
+  return jp;
+}
+
+JobProblem MakeHopProblem(const JobSpec& spec, const JobEnvironment& env) {
+  HopTuningSettings settings;
+  Digest digest;
+  digest.Add(spec.kind);
+  settings.model = std::make_shared<const plant::PlantModel>(
+      plant::BuildPlantModel(LoadJobPlant(spec, env, digest).parameters));
+  settings.integrator = plant::NamedIntegrator(env.integrator);
+  digest.Add(env.integrator);
+  const JobHopping hopping = LoadJobHopping(spec, env, digest);
+  settings.baseline = hopping.parameters;
+  const std::string hopping_text = hopping.text;
+  const JobSpec::Hop& h = spec.hop;
+  settings.objective = h.objective == "range" ? HopObjective::kRange : HopObjective::kEfficiency;
+  settings.reference_height_m = h.reference_height_m;
+  if (!h.thrust_levels_motor_rad.empty()) {
+    settings.thrust_levels_motor_rad = h.thrust_levels_motor_rad;
+  }
+  digest.Add(h.objective);
+  digest.Add(plant::YamlNumber(h.reference_height_m));
+  for (double v : settings.thrust_levels_motor_rad) digest.Add(plant::YamlNumber(v));
+  const auto problem = std::make_shared<const HopTuningProblem>(settings);
+  JobProblem jp;
+  jp.fingerprint = digest.Hex();
+  jp.add_to_result = [problem, spec, hopping_text](const OptimiseResult& r, nlohmann::json& out) {
+    // The baseline's state machine evaluated the same way, for the comparison.
+    const Evaluation baseline = problem->Evaluate(problem->start(), 0);
+    for (const char* m : {"thrust_at_reference_motor_rad", "stable_height_span_m"}) {
+      out[m] = Number(MetricValue(r.best.evaluation, m));
+      out[std::string("baseline_") + m] = Number(MetricValue(baseline, m));
+    }
+    out["baseline_constraints_ok"] = baseline.ok && Violation(baseline) <= 0.0;
+    out["params_yaml"] = "";
+    if (!r.feasible) return;
+    std::vector<std::pair<std::string, std::string>> edits;
+    for (const auto& [key, value] : problem->FileValuesAt(r.best.x)) {
+      edits.emplace_back(key, plant::YamlNumber(value));
+    }
+    const auto brief = [](double v) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.4g", v);
+      return std::string(text);
+    };
+    const Evaluation& best = r.best.evaluation;
+    const std::string summary =
+        spec.hop.objective == "range"
+            ? "stable from " + brief(MetricValue(best, "stable_height_low_m")) + " to " +
+                  brief(MetricValue(best, "stable_height_high_m")) + " m"
+            : brief(MetricValue(best, "thrust_at_reference_motor_rad")) +
+                  " motor rad of common thrust at " + brief(spec.hop.reference_height_m) + " m";
+    std::string text;
+    try {
+      text = plant::EditYamlValues(hopping_text, "params_yaml", edits);
+      control::ParseHoppingParameters(text, "params_yaml");  // it must load as it is
+    } catch (const std::exception& e) {
+      out["params_yaml_error"] = e.what();  // the baseline's text is not block mappings
+      return;
+    }
+    out["params_yaml"] = "# The hopping state machine tuned by a kurmet tuner job for " +
+                         spec.hop.objective + " (" + spec.optimiser.algorithm + ", " +
+                         std::to_string(r.evaluations) + " evaluations, seed " +
+                         std::to_string(spec.optimiser.seed) + "):\n# " + summary +
+                         ". Train a rulebase for it before hopping on it.\n" + text;
+  };
+  jp.problem = problem;
+  return jp;
+}
+
+JobProblem MakeTrainProblem(const JobSpec& spec, const JobEnvironment& env) {
+  Digest digest;
+  digest.Add(spec.kind);
+  const auto model = std::make_shared<const plant::PlantModel>(
+      plant::BuildPlantModel(LoadJobPlant(spec, env, digest).parameters));
+  const plant::IntegratorSettings integrator = plant::NamedIntegrator(env.integrator);
+  digest.Add(env.integrator);
+  const JobHopping hopping = LoadJobHopping(spec, env, digest);
+  const control::HoppingParameters parameters = hopping.parameters;
+  const int passes = parameters.training.hopping_start_pass ? 2 : 1;
+  int rules = 1;
+  for (const auto& c : parameters.centres) rules *= static_cast<int>(c.size());
+  JobProblem jp;
+  jp.fingerprint = digest.Hex();
+  jp.problem = std::make_shared<const RuleRecordProblem>(passes);
+  jp.evaluations_total = rules * passes;
+  const auto outcome = std::make_shared<TrainingJobOutcome>();
+  const int threads = spec.optimiser.workers;
+  jp.run = [=](const OptimiseHooks& hooks) {
+    return RunTrainingJob(model, integrator, parameters, threads, hooks, outcome.get());
+  };
+  jp.add_to_result = [outcome](const OptimiseResult&, nlohmann::json& out) {
+    const control::TrainingSummary& s = outcome->summary;
+    if (!outcome->rulebase) return;
+    out["rules"] = s.rules;
+    out["rules_converged"] = s.converged;
+    out["test_hops"] = s.test_hops;
+    nlohmann::json unconverged = nlohmann::json::array();
+    for (int flat : s.unconverged) {
+      unconverged.push_back(control::fuzzy::ToString(outcome->rulebase->Index(flat)));
+    }
+    out["unconverged_rules"] = unconverged;
+    out["rulebase_json"] = control::fuzzy::RulebaseToJson(*outcome->rulebase);
+  };
   return jp;
 }
 
@@ -256,6 +389,8 @@ nlohmann::json ParetoPoints(const JobProblem& jp, const OptimiseResult& r) {
 JobProblem MakeJobProblem(const JobSpec& spec, const JobEnvironment& environment) {
   CheckJobSpec(spec);
   JobProblem jp = spec.kind == "calibrate" ? MakeCalibrationProblem(spec, environment)
+                  : spec.kind == "hop"     ? MakeHopProblem(spec, environment)
+                  : spec.kind == "train"   ? MakeTrainProblem(spec, environment)
                                            : MakeJumpProblem(spec, environment);
   // An objective the problem does not report would fail every evaluation: refused now.
   const std::vector<std::string> metrics = jp.problem->metric_names();

@@ -32,11 +32,18 @@ struct JobProblem {
   /// files. The same on every start while they stay the same.
   std::string fingerprint;
   /// The kind's own entries of the result (jump: primary_height_m,
-  /// baseline_primary_height_m, params_yaml when the best is safe).
+  /// baseline_primary_height_m, params_yaml when the best is safe; hop:
+  /// thrust_at_reference_motor_rad, stable_height_span_m, their baseline_ values,
+  /// params_yaml when the best is safe; train: rules, rules_converged, test_hops,
+  /// unconverged_rules, rulebase_json).
   std::function<void(const OptimiseResult& result, nlohmann::json& out)> add_to_result;
   /// The spec's optimiser.extra_objectives: what a multi-objective result's Pareto front
   /// reports beside the objective.
   std::vector<std::string> extra_objectives;
+  /// A kind that is not a search (train): what runs in place of Optimise(problem, ...), with
+  /// the job's hooks; and how many evaluations it makes (the job's max_evaluations).
+  std::function<OptimiseResult(const OptimiseHooks& hooks)> run;
+  int evaluations_total = 0;  // 0: the spec's max_evaluations
 };
 
 /// The most Pareto points a job's result keeps (a front can have thousands): those of

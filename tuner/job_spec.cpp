@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+
+#include "plant/parameter_range.hpp"
 
 #include "tuner/ipopt_search.hpp"
 #include "tuner/population_search.hpp"
@@ -15,6 +18,21 @@ constexpr std::size_t kMaxPlantSetEntry = 256;
 constexpr std::size_t kMaxLogCsv = 3 << 20;  // within gRPC's 4 MB message
 constexpr std::size_t kMaxFit = 64;
 constexpr std::size_t kMaxFitKey = 128;
+constexpr std::size_t kMaxThrustLevels = 50;
+// Where a hop's height may be asked: a torso above a squat's bottom, below a high jump's TOF.
+constexpr plant::Range kReferenceHeightRange_m{0.45, 0.80};
+constexpr plant::Range kThrustLevelRange_motor_rad{0.0, 200.0};  // the jump's comm bounds
+
+// "0.9 is not within [0.45, 0.8] m" (a NaN is not within any range).
+std::string NotWithin(double v, const plant::Range& r, const char* unit) {
+  std::ostringstream s;
+  s << v << " is not within [" << r.min << ", " << r.max << "] " << unit;
+  return s.str();
+}
+
+bool Within(double v, const plant::Range& r) {
+  return v >= r.min && v <= r.max;
+}
 
 std::string Allowed(const std::vector<std::string>& names) {
   std::string s;
@@ -25,7 +43,7 @@ std::string Allowed(const std::vector<std::string>& names) {
 }  // namespace
 
 const std::vector<std::string>& JobKinds() {
-  static const std::vector<std::string> kinds = {"jump", "calibrate"};
+  static const std::vector<std::string> kinds = {"jump", "hop", "calibrate", "train"};
   return kinds;
 }
 
@@ -35,10 +53,32 @@ void CheckJobSpec(const JobSpec& spec) {
                      "'" + spec.kind.substr(0, 40) + "' is not one of " + Allowed(JobKinds()));
   }
   const OptimiserSettings& o = spec.optimiser;
-  try {
-    CheckSettings(o);
-  } catch (const InvalidSetting& e) {
-    throw InvalidJob(e);
+  if (spec.kind == "train") {
+    // Table 3.4's update (or the hopping file's training.accelerated) trains every rule.
+    if (!o.algorithm.empty()) {
+      throw InvalidJob("algorithm",
+                       "a training job takes none (its hopping file's training "
+                       "settings say how each rule is trained)");
+    }
+    if (!o.extra_objectives.empty()) {
+      throw InvalidJob("extra_objectives", "a training job has no objectives to add");
+    }
+    if (spec.backend != "threads") {
+      throw InvalidJob("backend", "a training job runs on threads of the server");
+    }
+    OptimiserSettings threads;  // its workers are the training's threads
+    threads.workers = o.workers;
+    try {
+      CheckSettings(threads);
+    } catch (const InvalidSetting& e) {
+      throw InvalidJob(e);
+    }
+  } else {
+    try {
+      CheckSettings(o);
+    } catch (const InvalidSetting& e) {
+      throw InvalidJob(e);
+    }
   }
   if (spec.backend != "threads" && spec.backend != "mpi") {
     throw InvalidJob("backend", "'" + spec.backend.substr(0, 40) + "' is not one of threads, mpi");
@@ -68,6 +108,34 @@ void CheckJobSpec(const JobSpec& spec) {
   if (spec.launches.size() > 3) {
     throw InvalidJob("launches", std::to_string(spec.launches.size()) +
                                      " launches; at most 3 (drop, ground, hopping)");
+  }
+  if (spec.kind == "hop") {
+    const JobSpec::Hop& h = spec.hop;
+    if (h.objective != "efficiency" && h.objective != "range") {
+      throw InvalidJob("objective",
+                       "'" + h.objective.substr(0, 40) + "' is not one of efficiency, range");
+    }
+    if (!Within(h.reference_height_m, kReferenceHeightRange_m)) {
+      throw InvalidJob("reference_height_m",
+                       NotWithin(h.reference_height_m, kReferenceHeightRange_m, "m"));
+    }
+    const auto& levels = h.thrust_levels_motor_rad;
+    if (!levels.empty() && (levels.size() < 2 || levels.size() > kMaxThrustLevels)) {
+      throw InvalidJob("thrust_levels_motor_rad",
+                       std::to_string(levels.size()) + " levels; allowed 2 to " +
+                           std::to_string(kMaxThrustLevels) + " (or none: the default)");
+    }
+    for (std::size_t i = 0; i < levels.size(); ++i) {
+      if (!Within(levels[i], kThrustLevelRange_motor_rad)) {
+        throw InvalidJob("thrust_levels_motor_rad",
+                         "level " + std::to_string(i + 1) + ": " +
+                             NotWithin(levels[i], kThrustLevelRange_motor_rad, "motor rad"));
+      }
+      if (i > 0 && !(levels[i] > levels[i - 1])) {
+        throw InvalidJob("thrust_levels_motor_rad", "the levels must ascend");
+      }
+    }
+    return;
   }
   const JobSpec::Calibration& c = spec.calibration;
   if (spec.kind != "calibrate") return;
@@ -111,6 +179,11 @@ nlohmann::json JobSpecToJson(const JobSpec& spec) {
   j["params_yaml"] = spec.params_yaml;
   j["launches"] = spec.launches;
   j["plant_set"] = spec.plant_set;
+  if (spec.kind == "hop") {
+    j["hop"] = {{"objective", spec.hop.objective},
+                {"reference_height_m", spec.hop.reference_height_m},
+                {"thrust_levels_motor_rad", spec.hop.thrust_levels_motor_rad}};
+  }
   if (spec.kind == "calibrate") {
     const JobSpec::Calibration& c = spec.calibration;
     j["calibration"] = {{"log_csv", c.log_csv},
@@ -149,6 +222,12 @@ JobSpec JobSpecFromJson(const nlohmann::json& j) {
     spec.params_yaml = j.at("params_yaml").get<std::string>();
     spec.launches = j.value("launches", std::vector<std::string>{});  // none before them
     spec.plant_set = j.at("plant_set").get<std::vector<std::string>>();
+    if (spec.kind == "hop") {
+      const nlohmann::json& h = j.at("hop");
+      spec.hop.objective = h.at("objective").get<std::string>();
+      spec.hop.reference_height_m = h.at("reference_height_m").get<double>();
+      spec.hop.thrust_levels_motor_rad = h.at("thrust_levels_motor_rad").get<std::vector<double>>();
+    }
     if (spec.kind == "calibrate") {
       const nlohmann::json& c = j.at("calibration");
       JobSpec::Calibration& out = spec.calibration;

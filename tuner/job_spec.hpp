@@ -21,7 +21,9 @@ struct JobSpec {
   // (optimiser.workers threads of the server) or "mpi" (optimiser.workers OpenMPI ranks,
   // tuner/mpi_evaluator.hpp).
   std::string backend = "threads";
-  // jump: the baseline jump parameter file's text (empty: configs/jump/table-5-1.yaml).
+  // jump: the baseline jump parameter file's text (empty: configs/jump/table-5-1.yaml);
+  // hop: the baseline hopping configuration's, train: the one trained for (empty:
+  // configs/control/hopping.yaml).
   std::string params_yaml;
   // jump: the launches each evaluation jumps from ("drop", "ground", "hopping"); empty: drop.
   std::vector<std::string> launches;
@@ -37,18 +39,26 @@ struct JobSpec {
     double shank_deg = 10.0;
     int stride = 5;  // every stride-th row of the log is compared
   } calibration;
+  // hop (tuner/hop_tuning.hpp): what the sweep measures and which way it is tuned.
+  struct Hop {
+    std::string objective = "efficiency";  // or "range"
+    double reference_height_m = 0.58;
+    std::vector<double> thrust_levels_motor_rad;  // ascending; empty: the problem's default
+  } hop;
 };
 
 /// A job spec that cannot run: field names the spec field ("max_evaluations",
-/// "params_yaml", "log_csv", "fit", ...), the message says what is allowed (cut short: it may quote
-/// what the client sent).
+/// "params_yaml", "log_csv", "fit", "objective", ...), the message says what is allowed (cut short:
+/// it may quote what the client sent).
 class InvalidJob : public InvalidSetting {
  public:
   using InvalidSetting::InvalidSetting;
   explicit InvalidJob(const InvalidSetting& setting) : InvalidSetting(setting) {}
 };
 
-/// The kinds a job may be: "jump", "calibrate".
+/// The kinds a job may be: "jump", "hop", "calibrate", "train". A train job takes no
+/// algorithm (empty) nor budget: it trains every rule once per pass on optimiser.workers
+/// threads, and its max_evaluations is its rules times its passes.
 const std::vector<std::string>& JobKinds();
 
 /// The spec's kind, inputs and optimiser settings (CheckSettings), checked before anything

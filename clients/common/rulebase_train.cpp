@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <mutex>
@@ -22,6 +23,11 @@ void AddTrainOptions(CLI::App& command, TrainOptions& options, bool add_json) {
   command.add_option("--threads", options.threads, "Training threads (0: every hardware thread)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1024));
+  command
+      .add_option("--hopping", options.hopping_path,
+                  "Train for this hopping configuration (a `kurmetctl tune hop` result; "
+                  "default: control/hopping.yaml of the configs directory)")
+      ->type_name("FILE");
   if (add_json) command.add_flag("--json", options.json, "Machine-readable report");
 }
 
@@ -31,8 +37,9 @@ int RunTrain(const std::string& program, const TrainOptions& options, const Plan
   plant::IntegratorSettings integrator;
   try {
     model = plant.Load();
-    parameters =
-        control::LoadHoppingParameters(control::DefaultHoppingConfigPath(plant.config_dir));
+    parameters = control::LoadHoppingParameters(
+        options.hopping_path.empty() ? control::DefaultHoppingConfigPath(plant.config_dir)
+                                     : std::filesystem::path(options.hopping_path));
     integrator = plant::NamedIntegrator("default");
   } catch (const std::exception& e) {
     std::cerr << program << ": " << e.what() << "\n";

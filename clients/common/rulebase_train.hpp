@@ -15,9 +15,12 @@ struct TrainOptions {
   std::string out_path;
   int threads = 0;  // 0: every hardware thread
   bool json = false;
+  // The hopping configuration trained for (a `tune hop` result); empty: the configs
+  // directory's control/hopping.yaml.
+  std::string hopping_path;
 };
 
-/// Adds --out (required), --threads and (unless the program has a global one) --json.
+/// Adds --out (required), --threads, --hopping and (unless the program has a global one) --json.
 void AddTrainOptions(CLI::App& command, TrainOptions& options, bool add_json);
 
 /// Trains and reports; program ("kurmet-sim train") leads the messages. The exit code.

@@ -118,8 +118,23 @@ struct Job {
       rj["best_params"] = Values(r.best_params());
       rj["constraints"] = Values(r.constraints());
       rj["metrics"] = Values(r.metrics());
-      rj["primary_height_m"] = JsonNumber(r.primary_height_m());
-      rj["baseline_primary_height_m"] = JsonNumber(r.baseline_primary_height_m());
+      if (metadata.kind() == "train") {
+        rj["rules"] = r.rules();
+        rj["rules_converged"] = r.rules_converged();
+        rj["unconverged_rules"] =
+            std::vector<std::string>(r.unconverged_rules().begin(), r.unconverged_rules().end());
+        rj["test_hops"] = r.test_hops();
+        rj["rulebase_json"] = r.rulebase_json();
+      } else if (metadata.kind() == "hop") {
+        rj["thrust_at_reference_motor_rad"] = JsonNumber(r.thrust_at_reference_motor_rad());
+        rj["baseline_thrust_at_reference_motor_rad"] =
+            JsonNumber(r.baseline_thrust_at_reference_motor_rad());
+        rj["stable_height_span_m"] = JsonNumber(r.stable_height_span_m());
+        rj["baseline_stable_height_span_m"] = JsonNumber(r.baseline_stable_height_span_m());
+      } else {
+        rj["primary_height_m"] = JsonNumber(r.primary_height_m());
+        rj["baseline_primary_height_m"] = JsonNumber(r.baseline_primary_height_m());
+      }
       rj["baseline_constraints_ok"] = r.baseline_constraints_ok();
       rj["params_yaml"] = r.params_yaml();
       if (r.fitted_size() > 0) {
@@ -213,7 +228,15 @@ struct Job {
       << metadata.evaluations_done() << "/" << metadata.max_evaluations() << " evaluations";
     const double primary = ValueOf(metadata.best_metrics(), "primary_height_m");
     const double residual = ValueOf(metadata.best_metrics(), "residual_rms");
-    if (metadata.has_best() && std::isfinite(primary)) {
+    const double span = ValueOf(metadata.best_metrics(), "stable_height_span_m");
+    const double thrust = ValueOf(metadata.best_metrics(), "thrust_at_reference_motor_rad");
+    if (metadata.kind() == "train") {
+      s << " (rules trained)";
+    } else if (metadata.has_best() && metadata.kind() == "hop") {
+      s << "  best " << std::fixed << std::setprecision(3) << "thrust " << thrust
+        << " motor rad, stable span " << span << " m"
+        << (metadata.best_constraints_ok() ? " (safe)" : " (unsafe)");
+    } else if (metadata.has_best() && std::isfinite(primary)) {
       s << "  best primary " << std::fixed << std::setprecision(3) << primary << " m"
         << (metadata.best_constraints_ok() ? " (safe)" : " (unsafe)");
     } else if (metadata.has_best() && std::isfinite(residual)) {
@@ -233,11 +256,35 @@ struct Job {
       PrintFitted(out);
       return;
     }
-    out << std::left << std::setw(kNameWidth) << "primary_height_m" << std::right << std::setw(10)
-        << r.primary_height_m() << "   (baseline " << r.baseline_primary_height_m()
-        << (r.baseline_constraints_ok() ? ", safe)" : ", unsafe)") << "\n";
+    if (metadata.kind() == "train") {
+      out << r.rules_converged() << " of " << r.rules() << " rules converged, " << r.test_hops()
+          << " test hops";
+      if (r.unconverged_rules_size() > 0) {
+        out << "; not converged (each keeps its best test hop's outputs):";
+        for (const std::string& rule : r.unconverged_rules()) out << " " << rule;
+      }
+      out << "\n";
+      out.unsetf(std::ios::floatfield);
+      return;
+    }
+    const bool hop = metadata.kind() == "hop";
+    const auto baseline = [&](const char* name, double best, double base) {
+      out << std::left << std::setw(kNameWidth) << name << std::right << std::setw(10) << best
+          << "   (baseline " << base << (r.baseline_constraints_ok() ? ", safe)" : ", unsafe)")
+          << "\n";
+    };
+    if (hop) {
+      baseline("thrust_at_reference_motor_rad", r.thrust_at_reference_motor_rad(),
+               r.baseline_thrust_at_reference_motor_rad());
+      baseline("stable_height_span_m", r.stable_height_span_m(), r.baseline_stable_height_span_m());
+    } else {
+      baseline("primary_height_m", r.primary_height_m(), r.baseline_primary_height_m());
+    }
     for (const auto& v : r.metrics()) {
-      if (v.name() == "primary_height_m") continue;
+      if (v.name() == "primary_height_m" || v.name() == "thrust_at_reference_motor_rad" ||
+          v.name() == "stable_height_span_m") {
+        continue;
+      }
       out << std::left << std::setw(kNameWidth) << v.name() << std::right << std::setw(10)
           << v.value() << "\n";
     }
@@ -323,9 +370,20 @@ grpc::Status Watch(v1::TunerService::Stub& stub, const std::string& name, bool j
   return status;
 }
 
-// The job's file: a jump job's best safe parameters, a calibration's fitted plant.
+// The job's file: a jump or hop job's best safe parameters, a calibration's fitted plant, a
+// training's rulebase.
 int WriteTunedFile(const Job& job, const std::string& path, const std::string& command) {
   if (path.empty()) return kExitOk;
+  if (job.has_result && !job.result.rulebase_json().empty()) {
+    try {
+      control::fuzzy::WriteFileAtomically(path, job.result.rulebase_json());
+    } catch (const std::exception& e) {
+      std::cerr << "kurmetctl " << command << ": " << e.what() << "\n";
+      return kExitError;
+    }
+    std::cerr << "wrote " << path << "\n";
+    return kExitOk;
+  }
   const bool calibration = job.has_result && !job.result.plant_yaml().empty();
   if (job.has_result && job.result.fitted_size() > 0 && !calibration) {
     std::cerr << "kurmetctl " << command
@@ -381,9 +439,8 @@ int WriteParetoCsv(const Job& job, const std::string& path, const std::string& c
   return kExitOk;
 }
 
-}  // namespace
-
-void AddTuneOptions(CLI::App& command, TuneOptions& o, const std::string& kind) {
+// The search's options: its algorithm, budgets, seed, parallelism and objectives.
+void AddSearchOptions(CLI::App& command, TuneOptions& o, const std::string& kind) {
   command
       .add_option("--algorithm", o.algorithm,
                   "NLopt (cobyla, bobyqa, neldermead, isres, esch, crs2, direct), pagmo2 "
@@ -428,15 +485,37 @@ void AddTuneOptions(CLI::App& command, TuneOptions& o, const std::string& kind) 
       .add_option("--objective", o.objectives,
                   std::string("nsga2's further objective besides the job's own (at least one): "
                               "a metric by name, minimised, or '-' and its name, maximised ") +
-                      (kind == "jump" ? "(primary_height_m, peak_current_a, "
-                                        "smallest_joint_margin_rad, recovery_tof_height_m; e.g. "
-                                        "--objective peak_current_a --objective "
-                                        "-smallest_joint_margin_rad)"
-                                      : "(residual_rms)") +
+                      (kind == "jump"  ? "(primary_height_m, peak_current_a, "
+                                         "smallest_joint_margin_rad, recovery_tof_height_m; e.g. "
+                                         "--objective peak_current_a --objective "
+                                         "-smallest_joint_margin_rad)"
+                       : kind == "hop" ? "(thrust_at_reference_motor_rad, stable_height_span_m, "
+                                         "velocity_sd_m_s, peak_current_a, ...; e.g. --for "
+                                         "efficiency --objective -stable_height_span_m)"
+                                       : "(residual_rms)") +
                       "; repeat --objective for each (a '-' value right after it is its "
                       "value), or give a comma list")
       ->delimiter(',')
       ->type_name("[-]METRIC");
+}
+
+}  // namespace
+
+void AddTuneOptions(CLI::App& command, TuneOptions& o, const std::string& kind) {
+  if (kind == "train") {
+    command
+        .add_option("--workers", o.workers,
+                    "Threads training rules side by side (0: every core of the server)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 256));
+    command
+        .add_option("--params", o.params_path,
+                    "The hopping configuration to train for (a `tune hop` result; default: the "
+                    "server's configs/control/hopping.yaml)")
+        ->type_name("FILE");
+  } else {
+    AddSearchOptions(command, o, kind);
+  }
   if (kind == "jump") {
     command
         .add_option("--params", o.params_path,
@@ -450,7 +529,26 @@ void AddTuneOptions(CLI::App& command, TuneOptions& o, const std::string& kind) 
         ->delimiter(',')
         ->check(CLI::IsMember({"drop", "ground", "hopping"}))
         ->type_name("LAUNCH,...");
-  } else {
+  } else if (kind == "hop") {
+    command
+        .add_option("--params", o.params_path,
+                    "Baseline hopping configuration (default: the server's "
+                    "configs/control/hopping.yaml)")
+        ->type_name("FILE");
+    command
+        .add_option("--for", o.hop_for,
+                    "efficiency: the least common thrust that holds the reference height; "
+                    "range: the widest span of stable heights")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"efficiency", "range"}));
+    command.add_option("--reference-height", o.reference_height_m,
+                       "The hop height the stable span must hold (m; default 0.58)");
+    command
+        .add_option("--thrust-levels", o.thrust_levels_motor_rad,
+                    "Common thrust levels swept, ascending (motor rad; default 10,20,...,90)")
+        ->delimiter(',')
+        ->type_name("RAD,RAD,...");
+  } else if (kind == "calibrate") {
     command
         .add_option("--log", o.log_path,
                     "The logged drop: CSV with the columns of `kurmetctl drop --csv` (the "
@@ -477,9 +575,13 @@ void AddTuneOptions(CLI::App& command, TuneOptions& o, const std::string& kind) 
   command.add_flag("--wait", o.wait, "Watch the job to its end (always, with --local)");
   command
       .add_option("--out", o.out_path,
-                  kind == "jump" ? "With --wait: write the best safe jump parameters here (YAML)"
-                                 : "With --wait: write the fitted plant here (YAML)")
+                  kind == "jump"    ? "With --wait: write the best safe jump parameters here (YAML)"
+                  : kind == "hop"   ? "With --wait: write the best safe hopping configuration here "
+                                      "(YAML; train a rulebase for it before hopping on it)"
+                  : kind == "train" ? "With --wait: write the trained rulebase here (JSON)"
+                                    : "With --wait: write the fitted plant here (YAML)")
       ->type_name("FILE");
+  if (kind == "train") return;
   command
       .add_option("--pareto-csv", o.pareto_csv_path,
                   "With --wait, nsga2: write the Pareto front here (CSV: index, the "
@@ -500,6 +602,19 @@ int RunTune(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& 
         jump.set_params_yaml(control::fuzzy::ReadWholeFile(o.params_path));
       for (const std::string& s : o.job_plant_set) jump.add_plant_set(s);
       for (const std::string& l : o.launches) jump.add_launches(l);
+    } else if (kind == "hop") {
+      v1::HopTuningSpec& hop = *spec.mutable_hop();
+      if (!o.params_path.empty()) hop.set_params_yaml(control::fuzzy::ReadWholeFile(o.params_path));
+      for (const std::string& s : o.job_plant_set) hop.add_plant_set(s);
+      hop.set_objective(o.hop_for);
+      if (o.reference_height_m) hop.set_reference_height_m(*o.reference_height_m);
+      for (double v : o.thrust_levels_motor_rad) hop.add_thrust_levels_motor_rad(v);
+    } else if (kind == "train") {
+      v1::TrainingSpec& train = *spec.mutable_train();
+      if (!o.params_path.empty()) {
+        train.set_params_yaml(control::fuzzy::ReadWholeFile(o.params_path));
+      }
+      for (const std::string& s : o.job_plant_set) train.add_plant_set(s);
     } else {
       v1::CalibrationSpec& c = *spec.mutable_calibrate();
       c.set_log_csv(control::fuzzy::ReadWholeFile(o.log_path));
@@ -517,19 +632,21 @@ int RunTune(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& 
       for (const std::string& s : o.job_plant_set) c.add_plant_set(s);
     }
   } catch (const std::exception& e) {
-    std::cerr << "kurmetctl " << command << ": " << (kind == "jump" ? "--params: " : "--log: ")
+    std::cerr << "kurmetctl " << command << ": " << (kind == "calibrate" ? "--log: " : "--params: ")
               << e.what() << "\n";
     return kExitUsage;
   }
-  spec.set_algorithm(o.algorithm);
-  spec.set_max_evaluations(o.max_evaluations);
-  spec.set_max_seconds(o.max_seconds);
-  spec.set_seed(o.seed);
-  spec.set_max_stall_evaluations(o.max_stall_evaluations);
-  spec.set_evaluation_timeout_s(o.evaluation_timeout_s);
   spec.set_workers(o.workers);
-  spec.set_population(o.population);
-  spec.set_backend(o.backend);
+  if (kind != "train") {
+    spec.set_algorithm(o.algorithm);
+    spec.set_max_evaluations(o.max_evaluations);
+    spec.set_max_seconds(o.max_seconds);
+    spec.set_seed(o.seed);
+    spec.set_max_stall_evaluations(o.max_stall_evaluations);
+    spec.set_evaluation_timeout_s(o.evaluation_timeout_s);
+    spec.set_population(o.population);
+    spec.set_backend(o.backend);
+  }
   for (const std::string& objective : o.objectives) spec.add_extra_objectives(objective);
   auto stub = v1::TunerService::NewStub(channel);
   google::longrunning::Operation submitted;

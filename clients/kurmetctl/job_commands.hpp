@@ -18,7 +18,7 @@ namespace kurmet::ctl {
 
 /// `tune jump` and `tune calibrate`: the job's budget and settings, then each kind's inputs.
 struct TuneOptions {
-  std::string algorithm;  // the kind's default: cobyla (jump), ipopt (calibrate)
+  std::string algorithm;  // the kind's default: cobyla (jump, hop), ipopt (calibrate)
   int max_evaluations = 300;
   double max_seconds = 0;
   std::uint64_t seed = 1;
@@ -34,8 +34,14 @@ struct TuneOptions {
   std::string out_path;         // with --wait: the tuned file (jump: only when it is safe)
   std::string pareto_csv_path;  // with --wait: a multi-objective job's Pareto front (CSV)
   bool wait = false;
-  // jump: the baseline; empty: the server's configs/jump/table-5-1.yaml.
+  // jump: the baseline; empty: the server's configs/jump/table-5-1.yaml. hop: the baseline
+  // hopping configuration; empty: the server's configs/control/hopping.yaml.
   std::string params_path;
+  // hop: what to tune for (efficiency, range), the reference height and the thrust levels
+  // swept (unset, empty: the server's defaults).
+  std::string hop_for = "efficiency";
+  std::optional<double> reference_height_m;
+  std::vector<double> thrust_levels_motor_rad;
   std::vector<std::string> launches;  // jump: drop, ground, hopping; empty: drop
   // calibrate: the logged drop (CSV), the plant keys to fit (empty: Sec. 2.5.2's nine), the
   // drop's pose (unset: Sec. 2.5.2's) and the rows compared (0: every 5th).
@@ -45,7 +51,7 @@ struct TuneOptions {
   int stride = 0;
 };
 
-/// kind: "jump" or "calibrate".
+/// kind: "jump", "hop" or "calibrate".
 void AddTuneOptions(CLI::App& command, TuneOptions& options, const std::string& kind);
 int RunTune(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
             const TuneOptions& options, const std::string& kind);

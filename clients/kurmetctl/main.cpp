@@ -116,6 +116,20 @@ int main(int argc, char** argv) {
       "The highest safe primary jump over Table 5.1's primary and recovery values, from the "
       "drop launch on the server's plant");
   ctl::AddTuneOptions(*tune_jump_cmd, tune_jump, "jump");
+  ctl::TuneOptions tune_hop;
+  tune_hop.algorithm = "pso_gen";  // a sweep's stable span moves in steps: a local search stalls
+  CLI::App* tune_hop_cmd = tune_cmd->add_subcommand(
+      "hop",
+      "Table 3.2's hopping state machine for efficiency (the least thrust holding a hop "
+      "height) or the widest stable range, apart from any rulebase; the result is a hopping "
+      "configuration");
+  ctl::AddTuneOptions(*tune_hop_cmd, tune_hop, "hop");
+  ctl::TuneOptions tune_train;
+  CLI::App* tune_train_cmd = tune_cmd->add_subcommand(
+      "train",
+      "Train a fuzzy rulebase (Sec. 3.5, Table 3.4) as a job of the server, for its hopping "
+      "configuration or --params; the result is a rulebase file");
+  ctl::AddTuneOptions(*tune_train_cmd, tune_train, "train");
   ctl::TuneOptions tune_calibrate;
   tune_calibrate.algorithm = "ipopt";
   tune_calibrate.max_stall_evaluations = 60;  // the drop's servos make the fit's last steps noisy
@@ -211,6 +225,8 @@ int main(int argc, char** argv) {
   if (telemetry_cmd->parsed()) code = ctl::RunTelemetry(channel, global, telemetry);
   if (stop_cmd->parsed()) code = ctl::RunStop(channel, global);
   if (tune_jump_cmd->parsed()) code = ctl::RunTune(channel, global, tune_jump, "jump");
+  if (tune_hop_cmd->parsed()) code = ctl::RunTune(channel, global, tune_hop, "hop");
+  if (tune_train_cmd->parsed()) code = ctl::RunTune(channel, global, tune_train, "train");
   if (tune_calibrate_cmd->parsed())
     code = ctl::RunTune(channel, global, tune_calibrate, "calibrate");
   if (jobs_cmd->parsed()) code = ctl::RunJobs(channel, global, jobs);

@@ -83,7 +83,8 @@ void Training(const Setup& setup, int threads) {
     p.training.accelerated = accelerated;
     control::TrainingSummary s;
     const control::fuzzy::Rulebase rb =
-        control::TrainRulebase(Model(), plant::NamedIntegrator("default"), p, {threads, {}}, &s);
+        control::TrainRulebase(Model(), plant::NamedIntegrator("default"), p,
+                               control::TrainingOptions::OnThreads(threads), &s);
     const auto& centre = rb.rule(rb.Flat(rb.CentreRule()));
     std::printf(
         "- %s: %.1f s wall, %d test hops, %d of %d rules converged; rule 2422: comm %.2f, diff "

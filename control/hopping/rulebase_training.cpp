@@ -154,12 +154,14 @@ struct RuleJob {
 /// (depends_on[rule], -1 for none) is trained; make_job gives its seed from the rulebase as
 /// it stands then. Ready rules run on the threads, so the result does not depend on their
 /// number.
-void RunTrainingPass(const std::shared_ptr<const plant::PlantModel>& model,
+/// Returns false when options.cancelled stopped it.
+bool RunTrainingPass(const std::shared_ptr<const plant::PlantModel>& model,
                      const plant::IntegratorSettings& integrator,
                      const HoppingParameters& parameters, const std::vector<int>& depends_on,
                      const std::function<RuleJob(int rule, const fuzzy::Rulebase&,
                                                  const std::vector<OutputSensitivity>&)>& make_job,
-                     int threads, const std::function<void(int rule, int test_hops)>& on_rule,
+                     int pass, const TrainingOptions& options, int threads,
+                     const std::function<void(int rule, int test_hops)>& on_rule,
                      fuzzy::Rulebase* rulebase, std::vector<OutputSensitivity>* sensitivity) {
   const int total = rulebase->size();
   std::vector<std::vector<int>> dependants(static_cast<std::size_t>(total));
@@ -174,20 +176,35 @@ void RunTrainingPass(const std::shared_ptr<const plant::PlantModel>& model,
   std::mutex mutex;
   std::condition_variable ready_changed;
   int done = 0;
+  bool stopped = false;
   auto worker = [&] {
     std::unique_lock lock(mutex);
     while (true) {
-      ready_changed.wait(lock, [&] { return !ready.empty() || done == total; });
-      if (ready.empty()) return;
+      ready_changed.wait(lock, [&] { return !ready.empty() || done == total || stopped; });
+      if (!stopped && options.cancelled && options.cancelled()) {
+        stopped = true;
+        ready_changed.notify_all();
+      }
+      if (ready.empty() || stopped) return;
       const int rule = ready.front();
       ready.pop_front();
       RuleJob job = make_job(rule, *rulebase, *sensitivity);
       const fuzzy::FuzzyInputs premise = rulebase->RuleCentre(rulebase->Index(rule));
-      lock.unlock();
+      std::optional<TrainedRule> found;
+      if (options.recorded) found = options.recorded(pass, rule);
       fuzzy::FuzzyOutputs outputs;
-      const fuzzy::RuleTraining record = TrainRule(model, integrator, parameters, premise, job.seed,
-                                                   &outputs, &job.sensitivity, job.warm_up);
-      lock.lock();
+      fuzzy::RuleTraining record;
+      if (found) {
+        outputs = found->outputs;
+        record = found->training;
+        job.sensitivity = found->sensitivity;
+      } else {
+        lock.unlock();
+        record = TrainRule(model, integrator, parameters, premise, job.seed, &outputs,
+                           &job.sensitivity, job.warm_up);
+        lock.lock();
+        if (options.on_trained) options.on_trained(pass, rule, {outputs, record, job.sensitivity});
+      }
       fuzzy::Rule& r = rulebase->mutable_rule(rule);
       // A pass in which no test hop of the rule succeeded (the warm-up hop fell, say) leaves
       // the rule as the pass before left it, its record too.
@@ -206,6 +223,7 @@ void RunTrainingPass(const std::shared_ptr<const plant::PlantModel>& model,
   std::vector<std::thread> pool;
   for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
   for (std::thread& th : pool) th.join();
+  return !stopped;
 }
 
 }  // namespace
@@ -251,7 +269,7 @@ fuzzy::Rulebase TrainRulebase(const std::shared_ptr<const plant::PlantModel>& mo
   };
 
   // Pass 1 (Table 3.4): static starts, each rule seeded from its parent in the plan.
-  RunTrainingPass(
+  bool completed = RunTrainingPass(
       model, integrator, parameters, plan.parent,
       [&](int rule, const fuzzy::Rulebase& rb, const std::vector<OutputSensitivity>& sens) {
         const int parent = plan.parent[rule];
@@ -261,14 +279,14 @@ fuzzy::Rulebase TrainRulebase(const std::shared_ptr<const plant::PlantModel>& mo
         }
         return RuleJob{rb.rule(parent).outputs, sens[parent], {}};
       },
-      threads, on_rule, &rulebase, &sensitivity);
+      1, options, threads, on_rule, &rulebase, &sensitivity);
 
-  if (t.hopping_start_pass) {
+  if (completed && t.hopping_start_pass) {
     // Pass 2: every rule again from its own first result, after a warm-up hop with the first
     // rulebase's thrust for holding (h_o, v_o); the rules no longer depend on each other.
     const fuzzy::Rulebase first = rulebase;
     pass = 2;
-    RunTrainingPass(
+    completed = RunTrainingPass(
         model, integrator, parameters, std::vector<int>(plan.parent.size(), -1),
         [&](int rule, const fuzzy::Rulebase&, const std::vector<OutputSensitivity>& sens) {
           fuzzy::FuzzyInputs hold = first.RuleCentre(first.Index(rule));
@@ -278,11 +296,12 @@ fuzzy::Rulebase TrainRulebase(const std::shared_ptr<const plant::PlantModel>& mo
           return RuleJob{first.rule(rule).outputs, sens[rule],
                          HopThrust{warm.thigh_motor_rad, warm.shank_motor_rad}};
         },
-        threads, on_rule, &rulebase, &sensitivity);
+        2, options, threads, on_rule, &rulebase, &sensitivity);
   }
 
   if (summary) {
     *summary = TrainingSummary{};
+    summary->cancelled = !completed;
     summary->rules = rulebase.size();
     summary->test_hops = test_hops;
     summary->elapsed_s = elapsed_s();

@@ -41,23 +41,46 @@ struct TrainingProgress {
   double eta_s = 0;  // of every pass, from the mean time per rule so far
 };
 
+/// How the height and velocity of the next TOF answer the outputs (comm, diff), row-major
+/// [dh/dcomm, dh/ddiff, dv/dcomm, dv/ddiff]: learnt by the accelerated update.
+using OutputSensitivity = std::array<double, 4>;
+
+/// What training one rule in one pass gave: everything a rule passes on to those seeded
+/// from it, so that a training resumed from a record of these ends as the one not stopped.
+struct TrainedRule {
+  fuzzy::FuzzyOutputs outputs;
+  fuzzy::RuleTraining training;
+  OutputSensitivity sensitivity{};
+};
+
 struct TrainingOptions {
   int threads = 0;  // 0: every hardware thread
   /// After every rule trained (from the training's threads, one call at a time).
   std::function<void(const TrainingProgress&)> on_progress;
+  /// A record of rules trained before (a resumed job): a rule found here is taken as it is,
+  /// not trained again. Called from the training's threads, one call at a time.
+  std::function<std::optional<TrainedRule>(int pass, int rule)> recorded;
+  /// After every rule trained (not those taken from the record), one call at a time, before
+  /// any rule seeded from it starts: where a job records it.
+  std::function<void(int pass, int rule, const TrainedRule&)> on_trained;
+  /// Asked before each rule starts: true stops the training after the rules under way.
+  std::function<bool()> cancelled;
+
+  static TrainingOptions OnThreads(int threads) {
+    TrainingOptions o;
+    o.threads = threads;
+    return o;
+  }
 };
 
 struct TrainingSummary {
+  bool cancelled = false;  // TrainingOptions::cancelled stopped it; the rulebase is partial
   int rules = 0;
   int converged = 0;
   int test_hops = 0;
   double elapsed_s = 0;
   std::vector<int> unconverged;  // flat indices, in flat order
 };
-
-/// How the height and velocity of the next TOF answer the outputs (comm, diff), row-major
-/// [dh/dcomm, dh/ddiff, dv/dcomm, dv/ddiff]: learnt by the accelerated update.
-using OutputSensitivity = std::array<double, 4>;
 
 /// The sensitivity Table 3.4's weights stand for: its update is a Newton step on it.
 OutputSensitivity ThesisSensitivity(const TrainingParameters& training);
@@ -74,7 +97,9 @@ fuzzy::RuleTraining TrainRule(const std::shared_ptr<const plant::PlantModel>& mo
                               fuzzy::FuzzyOutputs* outputs, OutputSensitivity* sensitivity,
                               const std::optional<HopThrust>& warm_up = {});
 
-/// Trains every rule of a rulebase over the configured centres.
+/// Trains every rule of a rulebase over the configured centres. The training plan's
+/// traversal, not the order rules finish in, decides every seed, so the result is the same
+/// for any thread count and for any mix of recorded and trained rules.
 fuzzy::Rulebase TrainRulebase(const std::shared_ptr<const plant::PlantModel>& model,
                               const plant::IntegratorSettings& integrator,
                               const HoppingParameters& parameters, const TrainingOptions& options,

@@ -111,10 +111,10 @@ TEST(RulebaseTraining, TheResultIsTheSameForAnyThreadCount) {
   params.training.max_iterations = 10;
   params.training.hopping_start_pass = false;  // the first pass alone (the next test: both)
   TrainingSummary one, two;
-  const fuzzy::Rulebase a =
-      TrainRulebase(model, plant::NamedIntegrator("default"), params, {1, {}}, &one);
-  const fuzzy::Rulebase b =
-      TrainRulebase(model, plant::NamedIntegrator("default"), params, {2, {}}, &two);
+  const fuzzy::Rulebase a = TrainRulebase(model, plant::NamedIntegrator("default"), params,
+                                          TrainingOptions::OnThreads(1), &one);
+  const fuzzy::Rulebase b = TrainRulebase(model, plant::NamedIntegrator("default"), params,
+                                          TrainingOptions::OnThreads(2), &two);
   EXPECT_EQ(one.rules, 16);
   EXPECT_EQ(fuzzy::RulebaseToJson(a), fuzzy::RulebaseToJson(b));
   EXPECT_EQ(one.test_hops, two.test_hops);
@@ -130,11 +130,12 @@ TEST(RulebaseTraining, AHoppingStartPassGivesTheSameResultForAnyThreadCount) {
   params.training.hopping_start_max_iterations = 2;
   TrainingSummary one, two;
   std::vector<TrainingProgress> progress;
+  TrainingOptions reporting = TrainingOptions::OnThreads(1);
+  reporting.on_progress = [&](const TrainingProgress& p) { progress.push_back(p); };
   const fuzzy::Rulebase a =
-      TrainRulebase(model, plant::NamedIntegrator("default"), params,
-                    {1, [&](const TrainingProgress& p) { progress.push_back(p); }}, &one);
-  const fuzzy::Rulebase b =
-      TrainRulebase(model, plant::NamedIntegrator("default"), params, {2, {}}, &two);
+      TrainRulebase(model, plant::NamedIntegrator("default"), params, reporting, &one);
+  const fuzzy::Rulebase b = TrainRulebase(model, plant::NamedIntegrator("default"), params,
+                                          TrainingOptions::OnThreads(2), &two);
   EXPECT_EQ(fuzzy::RulebaseToJson(a), fuzzy::RulebaseToJson(b));
   EXPECT_EQ(one.test_hops, two.test_hops);
   // Each of the 16 rules once in each pass, reported as such.

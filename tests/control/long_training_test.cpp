@@ -18,8 +18,8 @@ TEST(RulebaseTraining, RetrainingReproducesTheShippedRulebase) {
       plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
   const HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
   TrainingSummary summary;
-  const fuzzy::Rulebase trained =
-      TrainRulebase(model, plant::NamedIntegrator("default"), params, {2, {}}, &summary);
+  const fuzzy::Rulebase trained = TrainRulebase(model, plant::NamedIntegrator("default"), params,
+                                                TrainingOptions::OnThreads(2), &summary);
   const fuzzy::Rulebase shipped =
       fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
   ASSERT_EQ(trained.size(), shipped.size());

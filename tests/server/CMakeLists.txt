@@ -35,6 +35,7 @@ gtest_discover_tests(kurmet_server_loopback_tests
 add_executable(kurmet_server_tests in_process_target.cpp in_process_test.cpp server_units_test.cpp
                hop_sequence_test.cpp jump_sequence_test.cpp tuner_service_test.cpp
                tuner_calibration_test.cpp tuner_pareto_test.cpp
+               tuner_hop_test.cpp
                $<TARGET_OBJECTS:kurmet_service_contract_tests>)
 target_link_libraries(kurmet_server_tests PRIVATE kurmet_server_test_support kurmet_server
                       kurmet_warnings GTest::gtest_main)

@@ -197,7 +197,7 @@ TEST(JobManager, BadSpecsAreRefusedNamingTheirField) {
   s.plant_set = {"ground.no_such_key=1"};
   EXPECT_EQ(field_of(s), "plant_set");
   s = Spec(5);
-  s.kind = "hop";
+  s.kind = "walk";
   EXPECT_EQ(field_of(s), "kind");
   s = Spec(4, "de");  // below a population's 5
   EXPECT_EQ(field_of(s), "max_evaluations");

@@ -7,3 +7,6 @@ target_link_libraries(kurmet-tuner-bench PRIVATE kurmet_tuner kurmet_warnings)
 # The calibration's recovery table (docs/CONTROL.md §6).
 add_executable(kurmet-calibration-bench calibration_bench.cpp)
 target_link_libraries(kurmet-calibration-bench PRIVATE kurmet_tuner kurmet_warnings)
+# Hop tuning's sweep and results (docs/CONTROL.md §4).
+add_executable(kurmet-hop-tuning-bench hop_tuning_bench.cpp)
+target_link_libraries(kurmet-hop-tuning-bench PRIVATE kurmet_tuner kurmet_warnings)
