@@ -57,17 +57,23 @@ foot_switches:                          # @IN[1-8], record byte 6 (§3.1)
     digital_input: 2
     active_high: true
 
-# Sent to the four motor axes at connect, in the controller's units (§2.3). KP and KD are the
+# Sent to the four motor axes at connect, in the controller's units (§2.3), with OE 1 and
+# AQ n,2 for the potentiometers' inputs (galil/link_mapping.hpp). KP and KD are the
 # plant's position loop (configs/plant/kurmet.yaml position_loop: 12 A/rad, 0.08 A s/rad)
 # at the sample below, for an amplifier gain of 2 A/V (AZBDC20A8: ±20 A for ±10 V; choice,
 # not measured): KP = 12 A/rad * (2 pi / 2000 rad/count) / (2 A/V) / (9.998/32767 V) and
-# KD = KP's term for 0.08 A s/rad over one sample's error difference.
+# KD = KP's term for 0.08 A s/rad over one sample's error difference (both recomputed from
+# the plant's file in tests/galil/link_mapping_test.cpp).
 servo:
   kp: 61.75                             # 0-1023.875, step 1/8
   kd: 843.5                             # 0-4095.875, step 1/8
   ki: 0.0                               # no integral term, as the plant's loop
-  torque_limit_v: 9.998                 # TL: 20 A at 2 A/V, the amplifier's peak
-  error_limit_counts: 16384             # ER: the controller's default, 8 motor revolutions
+  torque_limit_v: 6.0                   # TL, continuous (0-9.998): 12 A at 2 A/V, the amplifier's
+                                        # continuous current (kurmet.yaml amplifier)
+  peak_torque_limit_v: 9.99             # TK, peak (0-9.99, 0 = none): 19.98 A at 2 A/V, TK's most,
+                                        # just under the amplifier's 20 A peak
+  error_limit_counts: 16384             # ER: the controller's default, 8 motor revolutions; the
+                                        # motor is turned off beyond it (OE 1, sent with it)
   sample_time_tm: 500                   # TM: a 488.28 µs sample (TM / 1024 ms, §2.3)
 
 contour:

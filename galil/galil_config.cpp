@@ -35,8 +35,6 @@ constexpr Range kOffsetRange_v{-10.0, 10.0};  // the ±10 V input range (AQ 2)
 // TM: at least 125 for 3-4 axes, in steps of 1/32768 s = 31.25 units (galil.md §2.3).
 constexpr double kSampleTimeStepTm = 31.25;
 
-constexpr const char* kMotorNames[plant::kNumMotors] = {"right_thigh", "right_shank", "left_thigh",
-                                                        "left_shank"};
 constexpr const char* kPotentiometerNames[4] = {"right_hip", "right_knee", "left_hip", "left_knee"};
 constexpr const char* kFootNames[2] = {"right", "left"};
 
@@ -76,6 +74,8 @@ void VisitGalilConfig(GalilConfig& c, Visitor& v) {
   v.Scalar("servo.kd", c.servo.kd, kDerivativeGainArg.range, "KD");
   v.Scalar("servo.ki", c.servo.ki, kIntegratorGainArg.range, "KI");
   v.Scalar("servo.torque_limit_v", c.servo.torque_limit_v, kTorqueLimitArg.range, "TL");
+  v.Scalar("servo.peak_torque_limit_v", c.servo.peak_torque_limit_v, kPeakTorqueLimitArg.range,
+           "TK");
   v.Integer("servo.error_limit_counts", c.servo.error_limit_counts, kErrorLimitArg.range, "ER");
   v.Scalar("servo.sample_time_tm", c.sample_time_tm, kSampleTimeArg.range, "TM");
   v.Integer("contour.dt", c.contour_dt, kContourTimeArg.range, "DT");

@@ -15,6 +15,11 @@
 
 namespace kurmet::galil {
 
+/// The motors' names in plant::MotorCommand's order, as the configuration's keys
+/// (motors.axis.<name>) and the link's messages name them.
+inline constexpr std::array<const char*, plant::kNumMotors> kMotorNames = {
+    "right_thigh", "right_shank", "left_thigh", "left_shank"};
+
 /// An auxiliary encoder (the TD input of an axis) and its angle: counts * 2 pi /
 /// counts_per_rev + zero_rad.
 struct AuxEncoderConfig {
@@ -24,7 +29,7 @@ struct AuxEncoderConfig {
 };
 
 /// A joint potentiometer on an analog input (@AN[n], the analog field of axis n's block, at
-/// AQ 2, ±10 V): joint angle = (volts - offset_v) / v_per_rad.
+/// AQ 2, ±10 V, which the link sets at connect): joint angle = (volts - offset_v) / v_per_rad.
 struct PotentiometerConfig {
   int analog_input = 0;  // 1-4
   double v_per_rad = 0;
@@ -39,11 +44,14 @@ struct FootSwitchConfig {
 
 /// The servo settings sent to every motor axis at connect, in the controller's units.
 struct ServoConfig {
-  double kp = 0;               // KP, proportional gain
-  double kd = 0;               // KD, derivative gain
-  double ki = 0;               // KI, integrator gain
-  double torque_limit_v = 0;   // TL, continuous torque limit
-  int error_limit_counts = 0;  // ER: the position error at which the axis faults
+  double kp = 0;                   // KP, proportional gain
+  double kd = 0;                   // KD, derivative gain
+  double ki = 0;                   // KI, integrator gain
+  double torque_limit_v = 0;       // TL, continuous torque limit
+  double peak_torque_limit_v = 0;  // TK, peak torque limit (0: none, TL limits alone)
+  /// ER: the position error beyond which the controller turns the axis' motor off, as OE 1
+  /// has it (galil.md §2.3: ER alone does not); the link sends OE 1 with ER.
+  int error_limit_counts = 0;
 };
 
 struct GalilConfig {

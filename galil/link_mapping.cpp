@@ -1,7 +1,7 @@
 #include "galil/link_mapping.hpp"
 
-#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
@@ -11,19 +11,14 @@
 namespace kurmet::galil {
 namespace {
 
-constexpr const char* kMappingMotorNames[plant::kNumMotors] = {"right_thigh", "right_shank",
-                                                               "left_thigh", "left_shank"};
-constexpr double kSampleNumberModulus = 65536.0;
+constexpr std::int64_t kSampleNumberModulus = 65536;
+// OE 1: the motor off when the position error exceeds ER (galil.md §2.3).
+constexpr double kOffOnPositionError = 1;
+// AQ n,2: analog input n reads ±10 V, the range AnalogInputVolts decodes (galil.md §2.4).
+constexpr int kAnalogRangeTenVolts = 2;
 
 double AuxAngle(const DataRecord& record, const AuxEncoderConfig& e) {
   return plant::CountsToAngle(record.axes[e.axis].aux_counts, e.counts_per_rev) + e.zero_rad;
-}
-
-/// The host ADC's code for volts, as the simulated robot's sensors quantise them.
-std::int32_t HostAdcCode(const plant::SensorParameters& s, double volts) {
-  const double full_scale = std::ldexp(1.0, s.adc_bits) - 1.0;
-  const double code = std::round((volts - s.adc_min_v) / (s.adc_max_v - s.adc_min_v) * full_scale);
-  return static_cast<std::int32_t>(std::clamp(code, 0.0, full_scale));
 }
 
 }  // namespace
@@ -62,17 +57,30 @@ plant::SensorReadings ToSensorReadings(const DataRecord& record, const GalilConf
   r.boom_pitch_counts = plant::AngleToCounts(s.boom_pitch_rad, host.boom_encoder_counts_per_rev);
   r.torso_counts = plant::AngleToCounts(s.torso_pitch_rad, host.torso_encoder_counts_per_rev);
   for (std::size_t j = 0; j < s.joint_angle_rad.size(); ++j) {
-    r.joint_potentiometer_adc[j] = HostAdcCode(
+    r.joint_potentiometer_adc[j] = plant::ToAdc(
         host, host.potentiometer_offset_v + host.potentiometer_v_per_rad * s.joint_angle_rad[j]);
   }
   r.foot_contact = s.foot_contact;
   return r;
 }
 
-std::int64_t UnwrapSampleNumber(std::int64_t previous_samples, std::uint16_t sample_number) {
-  const auto modulus = static_cast<std::int64_t>(kSampleNumberModulus);
-  const std::int64_t previous_low = ((previous_samples % modulus) + modulus) % modulus;
-  const std::int64_t step = ((sample_number - previous_low) % modulus + modulus) % modulus;
+Result<std::int64_t> UnwrapSampleNumber(std::int64_t previous_samples,
+                                        std::uint16_t sample_number) {
+  const std::int64_t m = kSampleNumberModulus;
+  const std::int64_t previous_low = ((previous_samples % m) + m) % m;
+  std::int64_t step = ((sample_number - previous_low) % m + m) % m;
+  if (step >= m / 2) step -= m;
+  if (step == 0) {
+    return Result<std::int64_t>::Problem("record with sample number " +
+                                         std::to_string(sample_number) +
+                                         " repeats the previous record's (a duplicate)");
+  }
+  if (step < 0) {
+    return Result<std::int64_t>::Problem(
+        "record with sample number " + std::to_string(sample_number) + " is " +
+        std::to_string(-step) + " samples behind the previous record's " +
+        std::to_string(previous_low) + " (a stale or reordered record)");
+  }
   return previous_samples + step;
 }
 
@@ -95,11 +103,14 @@ Result<AxisCounts> NextContourSegment(const plant::MotorCommand& command, const 
   for (int m = 0; m < plant::kNumMotors; ++m) {
     const double setpoint_rad = command.motor_setpoint_rad[m];
     const double target = MotorRadToCounts(setpoint_rad, config);
-    const std::string motor = std::string("motor ") + kMappingMotorNames[m];
+    const std::string motor = std::string("motor ") + kMotorNames[m];
     if (!std::isfinite(target) || target < kPositionRange_counts.min ||
         target > kPositionRange_counts.max) {
+      // %.6g: a message never grows with its input ("1e+300", not 301 digits).
+      char shown[32];
+      std::snprintf(shown, sizeof shown, "%.6g", setpoint_rad);
       return Result<AxisCounts>::Problem(
-          motor + ": setpoint " + std::to_string(setpoint_rad) +
+          motor + ": setpoint " + shown +
           " rad is beyond the controller's position range (+-2147483647 counts)");
     }
     const int axis = config.motor_axis[m];
@@ -135,12 +146,18 @@ Result<std::vector<std::string>> ServoSetupCommands(const GalilConfig& config) {
         {&kDerivativeGainArg, config.servo.kd},
         {&kIntegratorGainArg, config.servo.ki},
         {&kTorqueLimitArg, config.servo.torque_limit_v},
-        {&kErrorLimitArg, static_cast<double>(config.servo.error_limit_counts)}}) {
+        {&kPeakTorqueLimitArg, config.servo.peak_torque_limit_v},
+        {&kErrorLimitArg, static_cast<double>(config.servo.error_limit_counts)},
+        {&kOffOnErrorArg, kOffOnPositionError}}) {
     std::array<double, kNumAxes> per_axis;
     per_axis.fill(value);
     Result<std::string> line = FormatAxisCommand(*spec, per_axis);
     if (!line.ok()) return R::Problem(line.problem());
     lines.push_back(std::move(line.value()));
+  }
+  for (const PotentiometerConfig& p : config.potentiometers) {
+    lines.push_back("AQ " + std::to_string(p.analog_input) + "," +
+                    std::to_string(kAnalogRangeTenVolts));
   }
   return lines;
 }

@@ -43,10 +43,12 @@ RecordSensors DecodeRecordSensors(const DataRecord& record, const GalilConfig& c
 plant::SensorReadings ToSensorReadings(const DataRecord& record, const GalilConfig& config,
                                        const plant::SensorParameters& host_sensors, double t_s);
 
-/// The record's 16-bit sample counter unwrapped onto the samples counted so far: the count
-/// after previous_samples that ends in sample_number (mod 65536). Records must come less
-/// than 65536 samples apart (32 s at TM 500).
-std::int64_t UnwrapSampleNumber(std::int64_t previous_samples, std::uint16_t sample_number);
+/// The record's 16-bit sample counter unwrapped onto the samples counted so far:
+/// previous_samples plus the step from previous_samples' counter to sample_number, taken mod
+/// 65536 in [-32768, 32767]. A step <= 0 (a duplicate record, or a stale one: UDP records
+/// can come late or out of order) is a problem; the caller drops that record and keeps
+/// previous_samples. Records must come at most 32767 samples apart (16 s at TM 500).
+Result<std::int64_t> UnwrapSampleNumber(std::int64_t previous_samples, std::uint16_t sample_number);
 
 /// The motor encoder counts of a motor angle, not rounded: rad * counts_per_rev / 2 pi.
 double MotorRadToCounts(double motor_rad, const GalilConfig& config);
@@ -80,8 +82,10 @@ Result<AxisCounts> NextContourSegment(const plant::MotorCommand& command, const 
 /// The CD line of a segment: "CD 10,20,-30,40" (each increment within kContourIncrementArg).
 Result<std::string> FormatContourSegment(const AxisCounts& increments);
 
-/// The servo settings the link sends at connect, one command a line, the same value on
-/// every axis: "TM 500", "KP 61.75,61.75,61.75,61.75", then KD, KI, TL and ER.
+/// The servo settings the link sends at connect, one command a line: "TM 500", then KP, KD,
+/// KI, TL, TK and ER with the same value on every axis ("KP 61.75,61.75,61.75,61.75"),
+/// "OE 1,1,1,1" (so that an error beyond ER turns the motor off), and "AQ n,2" for each
+/// potentiometer's analog input (±10 V, as AnalogInputVolts decodes it).
 Result<std::vector<std::string>> ServoSetupCommands(const GalilConfig& config);
 
 }  // namespace kurmet::galil

@@ -49,6 +49,14 @@ std::string RangeMessageText(const plant::Range& range) {
 /// Why the controller would not take value as spec's argument, if it would not.
 std::optional<std::string> ArgumentProblem(double value, const ArgumentSpec& spec) {
   if (std::isfinite(value) && value >= spec.range.min && value <= spec.range.max) {
+    if (spec.decimals == 0 && value != std::trunc(value)) {
+      // The shortest text that reads back as value ("1.4", "1.000000000001"), so that a
+      // fraction too small for four decimals still shows.
+      char text[32];
+      const auto written = std::to_chars(text, text + sizeof text, value);
+      return std::string(text, written.ptr) + " is not an integer, allowed range " +
+             RangeMessageText(spec.range);
+    }
     return std::nullopt;
   }
   std::string shown;

@@ -39,7 +39,7 @@ Result<std::vector<double>> ParseGalilNumbers(std::string_view text);
 
 /// How a command argument is written: its command (for messages), the range the controller
 /// accepts and the decimals it keeps (the controller then rounds to its own step, e.g. KP's
-/// 1/8).
+/// 1/8). An argument with 0 decimals takes integers only.
 struct ArgumentSpec {
   std::string_view command;
   plant::Range range;
@@ -51,7 +51,10 @@ inline constexpr ArgumentSpec kProportionalGainArg{"KP", {0.0, 1023.875}, 3};
 inline constexpr ArgumentSpec kDerivativeGainArg{"KD", {0.0, 4095.875}, 3};
 inline constexpr ArgumentSpec kIntegratorGainArg{"KI", {0.0, 255.0}, 3};
 inline constexpr ArgumentSpec kTorqueLimitArg{"TL", {0.0, 9.998}, 4};
+inline constexpr ArgumentSpec kPeakTorqueLimitArg{"TK", {0.0, 9.99}, 4};  // 0: no peak limit
 inline constexpr ArgumentSpec kErrorLimitArg{"ER", {1.0, 2147483647.0}, 0};
+/// 1: the motor is turned off when the position error exceeds ER (and on AB).
+inline constexpr ArgumentSpec kOffOnErrorArg{"OE", {0.0, 3.0}, 0};
 inline constexpr ArgumentSpec kContourTimeArg{"DT", {1.0, 8.0}, 0};
 /// One contour segment's increment, counts per axis (DMC-18x6's documented range; the
 /// DMC-40x0's was not found, galil.md §7).
@@ -64,8 +67,9 @@ inline constexpr ArgumentSpec kSampleTimeArg{"TM", {125.0, 20000.0}, 2};
 std::string FormatGalilNumber(double value, int decimals);
 
 /// The argument as the controller reads it (FormatGalilNumber with spec.decimals). A
-/// non-finite value or one outside spec.range is a problem naming the command, the value
-/// and the range: "KP: 2000 is outside the allowed range [0, 1023.875]".
+/// non-finite value, one outside spec.range, or a fraction where spec takes integers only
+/// (0 decimals), is a problem naming the command, the value and the range: "KP: 2000 is
+/// outside the allowed range [0, 1023.875]", "DT: 1.4 is not an integer, allowed range [1, 8]".
 Result<std::string> FormatArgument(double value, const ArgumentSpec& spec);
 
 /// One argument per axis A, B, C, ... in order: "KP 12,14,16,20". Every argument is checked

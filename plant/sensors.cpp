@@ -7,12 +7,6 @@
 namespace kurmet::plant {
 namespace {
 
-std::int32_t ToAdc(const SensorParameters& s, double volts) {
-  const double full_scale = std::pow(2.0, s.adc_bits) - 1.0;
-  const double code = std::round((volts - s.adc_min_v) / (s.adc_max_v - s.adc_min_v) * full_scale);
-  return static_cast<std::int32_t>(std::clamp(code, 0.0, full_scale));
-}
-
 double FromAdc(const SensorParameters& s, std::int32_t code) {
   const double full_scale = std::pow(2.0, s.adc_bits) - 1.0;
   return s.adc_min_v + (s.adc_max_v - s.adc_min_v) * code / full_scale;
@@ -26,6 +20,12 @@ double CountsToAngle(std::int64_t counts, double counts_per_rev) {
 
 std::int64_t AngleToCounts(double angle_rad, double counts_per_rev) {
   return std::llround(angle_rad / (2.0 * std::numbers::pi) * counts_per_rev);
+}
+
+std::int32_t ToAdc(const SensorParameters& s, double volts) {
+  const double full_scale = std::pow(2.0, s.adc_bits) - 1.0;
+  const double code = std::round((volts - s.adc_min_v) / (s.adc_max_v - s.adc_min_v) * full_scale);
+  return static_cast<std::int32_t>(std::clamp(code, 0.0, full_scale));
 }
 
 SensorReadings EncodeSensors(const PlantModel& model, double t_s, const StateVector& y,

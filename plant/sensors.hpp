@@ -31,4 +31,8 @@ DecodedSensors DecodeSensors(const PlantModel& model, const SensorReadings& read
 double CountsToAngle(std::int64_t counts, double counts_per_rev);
 std::int64_t AngleToCounts(double angle_rad, double counts_per_rev);
 
+/// The ADC's code for volts: round((volts - adc_min_v) / (adc_max_v - adc_min_v) *
+/// (2^adc_bits - 1)), saturated to 0 .. 2^adc_bits - 1.
+std::int32_t ToAdc(const SensorParameters& s, double volts);
+
 }  // namespace kurmet::plant

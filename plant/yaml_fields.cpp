@@ -1,6 +1,7 @@
 #include "plant/yaml_fields.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -9,9 +10,11 @@
 namespace kurmet::plant {
 
 std::string RangeText(const Range& r) {
-  std::ostringstream s;
-  s << "[" << r.min << ", " << r.max << "]";
-  return s.str();
+  // Up to 10 significant digits: a bound such as 1023.875 or 2147483647 shows as it is (the
+  // stream's 6 would print 1023.88, a value the range rejects), and 0.001 or 1.2 stay short.
+  char text[64];
+  std::snprintf(text, sizeof text, "[%.10g, %.10g]", r.min, r.max);
+  return text;
 }
 
 YAML::Node ParseConfigYaml(const std::string& yaml_text, const std::string& source_name,

@@ -73,6 +73,8 @@ TEST(GalilConfig, ShippedFileLoads) {
   EXPECT_TRUE(c.foot_switches[0].active_high);
   EXPECT_EQ(c.servo.kp, 61.75);
   EXPECT_EQ(c.servo.kd, 843.5);
+  EXPECT_EQ(c.servo.torque_limit_v, 6.0);
+  EXPECT_EQ(c.servo.peak_torque_limit_v, 9.99);
   EXPECT_EQ(c.servo.error_limit_counts, 16384);
   EXPECT_EQ(c.sample_time_tm, 500.0);
   EXPECT_EQ(c.contour_dt, 1);
@@ -83,7 +85,7 @@ TEST(GalilConfig, ShippedFileLoads) {
 
 TEST(GalilConfig, MissingKeyNamesItAndWhatItExpects) {
   EXPECT_EQ(OnlyGalilProblem(ShippedWith("  kd: 843.5", "")),
-            "galil.yaml: servo.kd: missing (expected a number, allowed range [0, 4095.88])");
+            "galil.yaml: servo.kd: missing (expected a number, allowed range [0, 4095.875])");
   EXPECT_EQ(OnlyGalilProblem(ShippedWith("    right_thigh: A\n", "")),
             "galil.yaml: motors.axis.right_thigh: missing (expected an axis letter, one of A, "
             "B, C, D)");
@@ -94,7 +96,7 @@ TEST(GalilConfig, MissingKeyNamesItAndWhatItExpects) {
 
 TEST(GalilConfig, OutOfRangeValueNamesTheKeyAndTheRange) {
   EXPECT_EQ(OnlyGalilProblem(ShippedWith("kp: 61.75", "kp: 2000")),
-            "galil.yaml: servo.kp: 2000 is outside the allowed range [0, 1023.88]");
+            "galil.yaml: servo.kp: 2000 is outside the allowed range [0, 1023.875]");
   EXPECT_EQ(OnlyGalilProblem(ShippedWith("tcp_port: 23", "tcp_port: 0")),
             "galil.yaml: connection.tcp_port: 0 is outside the allowed range [1, 65535]");
   EXPECT_EQ(OnlyGalilProblem(ShippedWith("analog_input: 3", "analog_input: 5")),
@@ -102,8 +104,11 @@ TEST(GalilConfig, OutOfRangeValueNamesTheKeyAndTheRange) {
             "[1, 4]");
   EXPECT_EQ(OnlyGalilProblem(ShippedWith("dt: 1", "dt: 9")),
             "galil.yaml: contour.dt: 9 is outside the allowed range [1, 8]");
-  EXPECT_EQ(OnlyGalilProblem(ShippedWith("torque_limit_v: 9.998", "torque_limit_v: 12")),
+  EXPECT_EQ(OnlyGalilProblem(ShippedWith("torque_limit_v: 6.0", "torque_limit_v: 12")),
             "galil.yaml: servo.torque_limit_v: 12 is outside the allowed range [0, 9.998]");
+  EXPECT_EQ(
+      OnlyGalilProblem(ShippedWith("peak_torque_limit_v: 9.99", "peak_torque_limit_v: 9.998")),
+      "galil.yaml: servo.peak_torque_limit_v: 9.998 is outside the allowed range [0, 9.99]");
   EXPECT_EQ(OnlyGalilProblem(ShippedWith("sample_time_tm: 500", "sample_time_tm: 510")),
             "galil.yaml: servo.sample_time_tm: 510 is not a multiple of 31.25 (allowed range "
             "[125, 20000] in steps of 31.25)");
@@ -118,7 +123,7 @@ TEST(GalilConfig, OutOfRangeValueNamesTheKeyAndTheRange) {
             "galil.yaml: foot_switches.right.active_high: expected true or false");
   EXPECT_EQ(OnlyGalilProblem(ShippedWith("error_limit_counts: 16384", "error_limit_counts: 1.5")),
             "galil.yaml: servo.error_limit_counts: expected an integer, allowed range [1, "
-            "2.14748e+09]");
+            "2147483647]");
 }
 
 TEST(GalilConfig, AxisOrInputUsedTwice) {
@@ -156,7 +161,7 @@ TEST(GalilConfig, EveryProblemAtOnce) {
     }
     return false;
   };
-  EXPECT_TRUE(has("servo.kp: -1 is outside the allowed range [0, 1023.88]"));
+  EXPECT_TRUE(has("servo.kp: -1 is outside the allowed range [0, 1023.875]"));
   EXPECT_TRUE(has("motors.axis.left_thigh: axis B is also motors.axis.right_shank's"));
   EXPECT_TRUE(has("connection.udp_port: 70000 is outside the allowed range [1, 65535]"));
   EXPECT_TRUE(has("extra_group.surprise: unknown key"));
@@ -179,6 +184,17 @@ TEST(GalilConfig, Overrides) {
             "galil.yaml: --galil-set servo.kq: unknown key");
   EXPECT_EQ(OnlyGalilProblem(ShippedGalilText(), {"servo.kp"}),
             "galil.yaml: --galil-set servo.kp: expected dotted.key=value");
+}
+
+// The motors' keys are kMotorNames, the names the link's messages use.
+TEST(GalilConfig, MotorKeysAreTheMotorNames) {
+  const std::array<std::string, 4> axes = {"A", "B", "C", "D"};
+  for (std::size_t m = 0; m < kMotorNames.size(); ++m) {
+    const std::string key = std::string("motors.axis.") + kMotorNames[m];
+    EXPECT_EQ(OnlyGalilProblem(
+                  ShippedWith("    " + std::string(kMotorNames[m]) + ": " + axes[m] + "\n", "")),
+              "galil.yaml: " + key + ": missing (expected an axis letter, one of A, B, C, D)");
+  }
 }
 
 TEST(GalilConfig, NotYamlOrNotAFile) {

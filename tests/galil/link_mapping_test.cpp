@@ -1,7 +1,8 @@
 // The link's mapping (galil/link_mapping.hpp): a record's sensors by the configuration's
 // wiring and scales against a hand calculation, the readings the host's plant model decodes
-// back to them, and motor setpoints to contour increments with the rounding's remainder
-// carried over 10 000 ticks.
+// back to them, the sample counter unwrapped and stale records refused, motor setpoints to
+// contour increments with the rounding's remainder carried over 10 000 ticks, and the servo
+// settings sent at connect, tied to the plant's position loop.
 #include "galil/link_mapping.hpp"
 
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "galil/number_format.hpp"
 #include "plant/plant_config.hpp"
 #include "plant/plant_model.hpp"
 #include "plant/sensors.hpp"
@@ -137,16 +139,54 @@ TEST(LinkMapping, ReadingsAreWhatTheHostModelDecodes) {
 }
 
 TEST(LinkMapping, SampleCounterUnwraps) {
-  EXPECT_EQ(UnwrapSampleNumber(0, 0), 0);
-  EXPECT_EQ(UnwrapSampleNumber(0, 2), 2);
-  EXPECT_EQ(UnwrapSampleNumber(65534, 0), 65536);
-  EXPECT_EQ(UnwrapSampleNumber(65535, 1), 65537);
-  EXPECT_EQ(UnwrapSampleNumber(131072 + 10, 8), 3 * 65536 + 8);  // behind: nearly a full turn
+  EXPECT_EQ(UnwrapSampleNumber(0, 2).value(), 2);
+  EXPECT_EQ(UnwrapSampleNumber(65534, 0).value(), 65536);
+  EXPECT_EQ(UnwrapSampleNumber(65535, 1).value(), 65537);
+  EXPECT_EQ(UnwrapSampleNumber(131072 + 10, 12).value(), 131072 + 12);
+  // The longest step forward: 32767 samples (16 s at TM 500).
+  EXPECT_EQ(UnwrapSampleNumber(65536 + 100, 100 + 32767).value(), 65536 + 100 + 32767);
+  EXPECT_EQ(UnwrapSampleNumber(-3, 65535).value(), -1);
   std::int64_t samples = 0;
   for (std::int64_t k = 1; k <= 100000; ++k) {
-    samples = UnwrapSampleNumber(samples, static_cast<std::uint16_t>((2 * k) % 65536));
+    const auto next = UnwrapSampleNumber(samples, static_cast<std::uint16_t>((2 * k) % 65536));
+    ASSERT_TRUE(next.ok()) << next.problem();
+    samples = next.value();
     ASSERT_EQ(samples, 2 * k);
   }
+}
+
+// A UDP record that comes late, out of order or twice does not move robot time: its step
+// from the previous record is <= 0 (mod 65536, in [-32768, 32767]), a problem, and the
+// caller keeps its count.
+TEST(LinkMapping, StaleOrDuplicateSampleNumbersAreProblems) {
+  const auto behind = UnwrapSampleNumber(1002, 1000);
+  ASSERT_FALSE(behind.ok()) << behind.value();
+  EXPECT_EQ(behind.problem(),
+            "record with sample number 1000 is 2 samples behind the previous record's 1002 (a "
+            "stale or reordered record)");
+  const auto repeated = UnwrapSampleNumber(1002, 1002);
+  ASSERT_FALSE(repeated.ok()) << repeated.value();
+  EXPECT_EQ(repeated.problem(),
+            "record with sample number 1002 repeats the previous record's (a duplicate)");
+  // Behind across the wrap: 65535 just before the counter's 2 (3 * 65536 + 2 samples).
+  const auto across = UnwrapSampleNumber(3 * 65536 + 2, 65535);
+  ASSERT_FALSE(across.ok()) << across.value();
+  EXPECT_NE(across.problem().find("3 samples behind the previous record's 2"), std::string::npos)
+      << across.problem();
+  // 32768 samples either way reads as behind.
+  EXPECT_FALSE(UnwrapSampleNumber(100, 100 + 32768).ok());
+
+  // A stream with a reordered and a duplicated record: dropping them keeps robot time on the
+  // records in order.
+  std::int64_t samples = 65530;
+  std::vector<std::int64_t> kept;
+  for (const int n : {65532, 0, 65534, 2, 2, 4}) {
+    const auto next = UnwrapSampleNumber(samples, static_cast<std::uint16_t>(n));
+    if (!next.ok()) continue;
+    samples = next.value();
+    kept.push_back(samples);
+  }
+  EXPECT_EQ(kept, (std::vector<std::int64_t>{65532, 65536, 65538, 65540}));
 }
 
 TEST(LinkMapping, ContourIncrementsByHand) {
@@ -237,6 +277,15 @@ TEST(LinkMapping, BadSetpointsAreProblemsAndLeaveTheFeed) {
   EXPECT_NE(far.problem().find("motor right_shank"), std::string::npos) << far.problem();
   EXPECT_EQ(feed.commanded_counts, before.commanded_counts);
 
+  // The message shows the setpoint in at most 6 significant digits, however large it is.
+  command.motor_setpoint_rad = {1e300, 0, 0, 0};
+  const auto huge = NextContourSegment(command, config, &feed);
+  ASSERT_FALSE(huge.ok());
+  EXPECT_EQ(huge.problem(),
+            "motor right_thigh: setpoint 1e+300 rad is beyond the controller's position range "
+            "(+-2147483647 counts)");
+  EXPECT_EQ(feed.commanded_counts, before.commanded_counts);
+
   // 40 000 counts in one segment is beyond CD's ±32767.
   command.motor_setpoint_rad = {0, 0, 0, 20.0 * 2 * kPi};
   const auto jump = NextContourSegment(command, config, &feed);
@@ -254,11 +303,50 @@ TEST(LinkMapping, CommandLines) {
             "CD axis C: 40000 is outside the allowed range [-32767, 32767]");
   const auto setup = ServoSetupCommands(ShippedGalilConfig());
   ASSERT_TRUE(setup.ok()) << setup.problem();
+  // ER turns a motor off only with OE 1; the potentiometers' inputs read ±10 V (AQ n,2), the
+  // range AnalogInputVolts decodes.
   EXPECT_EQ(setup.value(),
             (std::vector<std::string>{"TM 500", "KP 61.75,61.75,61.75,61.75",
-                                      "KD 843.5,843.5,843.5,843.5", "KI 0,0,0,0",
-                                      "TL 9.998,9.998,9.998,9.998", "ER 16384,16384,16384,16384"}));
+                                      "KD 843.5,843.5,843.5,843.5", "KI 0,0,0,0", "TL 6,6,6,6",
+                                      "TK 9.99,9.99,9.99,9.99", "ER 16384,16384,16384,16384",
+                                      "OE 1,1,1,1", "AQ 1,2", "AQ 2,2", "AQ 3,2", "AQ 4,2"}));
   for (const std::string& line : setup.value()) EXPECT_LE(line.size(), 80u);  // galil.md §1.2
+  // AQ follows the wiring: the rewired potentiometers are on inputs 4, 3, 2, 1.
+  const auto rewired = ServoSetupCommands(RewiredConfig());
+  ASSERT_TRUE(rewired.ok()) << rewired.problem();
+  EXPECT_EQ(std::vector<std::string>(rewired.value().end() - 4, rewired.value().end()),
+            (std::vector<std::string>{"AQ 4,2", "AQ 3,2", "AQ 2,2", "AQ 1,2"}));
+}
+
+// configs/galil.yaml's servo settings are the plant's position loop and amplifier limits
+// (configs/plant/kurmet.yaml) in the Galil's units, for the amplifier gain the file assumes:
+// 2 A/V, the AZBDC20A8's 20 A peak at a 10 V command. The filter's output is 9.998 V for
+// 32767 units (galil.md §2.3), its error in motor counts; KD multiplies one sample's error
+// difference, so the plant's derivative gain is divided by the Galil's sample time.
+TEST(LinkMapping, ServoSettingsAreThePlantsLoop) {
+  const plant::PlantParameters params = plant::LoadPlantParameters(plant::DefaultPlantConfigPath());
+  const GalilConfig config = ShippedGalilConfig();
+  const double amplifier_a_per_v = params.amplifier.peak_current_a / 10.0;
+  ASSERT_EQ(amplifier_a_per_v, 2.0);
+  const double volts_per_unit = 9.998 / 32767.0;
+  const double rad_per_count = 2 * kPi / config.motor_counts_per_rev;
+  // Filter units per A/rad of the plant's gain.
+  const double units_per_a_rad = rad_per_count / amplifier_a_per_v / volts_per_unit;
+  const double kp = params.position_loop.proportional_gain_a_rad * units_per_a_rad;
+  const double kd =
+      params.position_loop.derivative_gain_a_s_rad / SampleTimeSeconds(config) * units_per_a_rad;
+  // Within half of the Galil's 1/8 step: the nearest gain the controller keeps.
+  constexpr double kGainStep = 0.125;
+  EXPECT_NEAR(config.servo.kp, kp, kGainStep / 2) << "KP for the plant's loop: " << kp;
+  EXPECT_NEAR(config.servo.kd, kd, kGainStep / 2) << "KD for the plant's loop: " << kd;
+  EXPECT_EQ(std::fmod(config.servo.kp, kGainStep), 0.0);
+  EXPECT_EQ(std::fmod(config.servo.kd, kGainStep), 0.0);
+  EXPECT_EQ(config.servo.ki, 0.0);  // the plant's loop has no integral term
+  // TL is the continuous current, TK the peak within TK's range (0-9.99 V).
+  EXPECT_DOUBLE_EQ(config.servo.torque_limit_v * amplifier_a_per_v,
+                   params.amplifier.continuous_current_a);
+  EXPECT_LE(config.servo.peak_torque_limit_v * amplifier_a_per_v, params.amplifier.peak_current_a);
+  EXPECT_EQ(config.servo.peak_torque_limit_v, kPeakTorqueLimitArg.range.max);
 }
 
 }  // namespace

@@ -126,12 +126,37 @@ TEST(GalilNumber, ArgumentsWithinTheControllersRanges) {
             "CD: 32768 is outside the allowed range [-32767, 32767]");
   EXPECT_EQ(FormatArgument(9, kContourTimeArg).problem(),
             "DT: 9 is outside the allowed range [1, 8]");
+  EXPECT_EQ(FormatArgument(3, kContourTimeArg).value(), "3");
+  EXPECT_EQ(FormatArgument(16384, kErrorLimitArg).value(), "16384");
+  EXPECT_EQ(FormatArgument(9.99, kPeakTorqueLimitArg).value(), "9.99");
+  EXPECT_EQ(FormatArgument(9.998, kPeakTorqueLimitArg).problem(),
+            "TK: 9.998 is outside the allowed range [0, 9.99]");
   for (double v :
        {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 1e300}) {
     const auto r = FormatArgument(v, kContourIncrementArg);
     ASSERT_FALSE(r.ok()) << v;
     EXPECT_EQ(r.problem().rfind("CD: ", 0), 0u) << r.problem();
   }
+}
+
+// An argument the controller takes as an integer refuses a fraction rather than rounding it
+// (DT 1.4 is not DT 1), however small the fraction.
+TEST(GalilNumber, IntegerArgumentsRefuseFractions) {
+  EXPECT_EQ(FormatArgument(1.4, kContourTimeArg).problem(),
+            "DT: 1.4 is not an integer, allowed range [1, 8]");
+  EXPECT_EQ(FormatArgument(7.5, kContourTimeArg).problem(),
+            "DT: 7.5 is not an integer, allowed range [1, 8]");
+  EXPECT_EQ(FormatArgument(1.000000000001, kContourTimeArg).problem(),
+            "DT: 1.000000000001 is not an integer, allowed range [1, 8]");
+  EXPECT_EQ(FormatArgument(100.5, kErrorLimitArg).problem(),
+            "ER: 100.5 is not an integer, allowed range [1, 2147483647]");
+  EXPECT_EQ(FormatArgument(0.5, kOffOnErrorArg).problem(),
+            "OE: 0.5 is not an integer, allowed range [0, 3]");
+  EXPECT_EQ(
+      FormatAxisCommand(kContourIncrementArg, std::vector<double>{10, 2.5, -30, 40}).problem(),
+      "CD axis B: 2.5 is not an integer, allowed range [-32767, 32767]");
+  // Arguments with decimals keep taking fractions.
+  EXPECT_EQ(FormatArgument(1.4, kTorqueLimitArg).value(), "1.4");
 }
 
 TEST(GalilNumber, AxisCommands) {

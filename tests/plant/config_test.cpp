@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <numbers>
@@ -16,6 +17,7 @@
 #include "plant/plant_config.hpp"
 #include "plant/plant_model.hpp"
 #include "plant/plant_parameters.hpp"
+#include "plant/yaml_fields.hpp"
 
 namespace kurmet::plant {
 namespace {
@@ -55,10 +57,11 @@ Range RangeOf(const std::string& key) {
   return f.found.value_or(Range{0, 0});
 }
 
+/// A range bound as messages show it: up to 10 significant digits.
 std::string MessageNum(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
+  char text[32];
+  std::snprintf(text, sizeof text, "%.10g", v);
+  return text;
 }
 
 /// Parses and returns the problems (empty if it loaded).
@@ -302,6 +305,17 @@ TEST(PlantConfig, OutOfRangeValue) {
   const std::string m = OnlyProblem(NominalText(), {"usea.spring_stiffness_nm_rad=-5"});
   ExpectNamesKeyAndRange(m, "usea.spring_stiffness_nm_rad");
   EXPECT_NE(m.find("-5"), std::string::npos) << m;
+}
+
+// A range shows its bounds as they are, up to 10 significant digits: the stream's default 6
+// would show [0, 1023.88] for [0, 1023.875] (a bound the range itself rejects).
+TEST(PlantConfig, RangeTextShowsTheBounds) {
+  EXPECT_EQ(RangeText({0.0, 1023.875}), "[0, 1023.875]");
+  EXPECT_EQ(RangeText({1.0, 2147483647.0}), "[1, 2147483647]");
+  EXPECT_EQ(RangeText({0.0, 1e6}), "[0, 1000000]");
+  EXPECT_EQ(RangeText({0.001, 2.0}), "[0.001, 2]");
+  EXPECT_EQ(RangeText({-1.2, 1.2}), "[-1.2, 1.2]");
+  EXPECT_EQ(RangeText({1e-6, 1.5707963267948966}), "[1e-06, 1.570796327]");
 }
 
 TEST(PlantConfig, OutOfRangeVectorComponent) {

@@ -68,6 +68,17 @@ TEST_F(SensorsTest, PotentiometersThroughTheAdcWithinOneLsb) {
   }
 }
 
+// The 12-bit ADC over ±10 V by hand: code = round((v + 10) / 20 * 4095), saturated.
+TEST_F(SensorsTest, AdcCodesByHand) {
+  ASSERT_EQ(s.adc_bits, 12);
+  EXPECT_EQ(ToAdc(s, -10.0), 0);
+  EXPECT_EQ(ToAdc(s, 0.0), 2048);  // 2047.5 rounds up
+  EXPECT_EQ(ToAdc(s, 2.0), 2457);
+  EXPECT_EQ(ToAdc(s, 10.0), 4095);
+  EXPECT_EQ(ToAdc(s, 12.0), 4095);
+  EXPECT_EQ(ToAdc(s, -50.0), 0);
+}
+
 TEST_F(SensorsTest, TorsoHeightIsAppendixC) {
   // Eq. C.1 with s = 0.5 m, L = 2.08 m (NOTES.md), l = 0.18 m: h = s + (L + l/2) sin(theta_B2 -
   // pi/2).
