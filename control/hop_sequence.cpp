@@ -70,6 +70,9 @@ std::vector<SpecField> HopSpec::Fields() {
       {"adaptation_json", &adaptation_json},
       {"start_height_m", &start_height_m, "start-height",
        "Torso height of the held start, a motionless TOF (m)"},
+      {"hopping_yaml", &hopping_yaml, "hopping",
+       "Hopping configuration YAML file (a `kurmetctl tune hop` result; default: the server's "
+       "configs/control/hopping.yaml)"},
   };
 }
 
@@ -77,9 +80,13 @@ std::vector<std::string> HopSpec::Prepare(const SequenceEnvironment& environment
   auto p = std::make_shared<Prepared>();
   p->model = environment.model;
   try {
-    p->parameters = LoadHoppingParameters(DefaultHoppingConfigPath(environment.config_dir));
+    p->parameters = hopping_yaml.empty()
+                        ? LoadHoppingParameters(DefaultHoppingConfigPath(environment.config_dir))
+                        : ParseHoppingParameters(hopping_yaml, "hopping_yaml");
   } catch (const std::exception& e) {
-    p->problems.push_back(std::string("hopping configuration: ") + e.what());
+    p->problems.push_back(
+        std::string(hopping_yaml.empty() ? "hopping configuration: " : "hopping_yaml: ") +
+        e.what());
   }
   p->rulebase = PrepareRulebase(rulebase_json, environment, p->problems);
   if (p->rulebase) {

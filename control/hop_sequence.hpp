@@ -35,6 +35,7 @@ struct HopSpec final : SequenceSpec {
   bool adapt = false;                // on-line adaptation (Sec. 3.6)
   std::string adaptation_json;       // the adaptation to start from; empty: none
   double start_height_m = 0.58;      // the held start (a motionless TOF)
+  std::string hopping_yaml;          // the hopping configuration; empty: the configs directory's
 
   std::vector<SpecField> Fields() override;
   /// Loads the hopping configuration and parses the rulebase and the adaptation.

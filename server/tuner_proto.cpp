@@ -110,6 +110,10 @@ tuner::JobSpec JobSpecFromProto(const v1::JobSpec& p) {
     case v1::JobSpec::kTrain:
       spec.kind = "train";
       spec.optimiser.algorithm.clear();
+      if (p.max_evaluations() != 0) {
+        throw tuner::InvalidJob("max_evaluations",
+                                "a training job takes none: its rules times its passes");
+      }
       spec.params_yaml = p.train().params_yaml();
       spec.plant_set.assign(p.train().plant_set().begin(), p.train().plant_set().end());
       break;

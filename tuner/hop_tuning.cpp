@@ -113,9 +113,13 @@ HopLevel Measure(double comm, const control::SteadyHoppingResult& run, const Hop
     velocities.push_back(h->velocity_m_s);
     level.peak_current_a = std::max(level.peak_current_a, h->peak_current_a);
     if (!level.why_unstable.empty()) continue;
-    if (h->joint_limit_contact) level.why_unstable = "joint-limit contact";
-    if (h->shank_unsafe_at_liftoff) level.why_unstable = "the shank unsafe at lift-off";
-    if (h->current_folded_back) level.why_unstable = "an amplifier folded back";
+    if (h->joint_limit_contact) {
+      level.why_unstable = "joint-limit contact";
+    } else if (h->shank_unsafe_at_liftoff) {
+      level.why_unstable = "the shank unsafe at lift-off";
+    } else if (h->current_folded_back) {
+      level.why_unstable = "an amplifier folded back";
+    }
   }
   const double n = static_cast<double>(heights.size());
   for (std::size_t i = 0; i < heights.size(); ++i) {
@@ -220,7 +224,7 @@ std::vector<double> HopTuningProblem::start() const {
 }
 
 std::vector<std::string> HopTuningProblem::constraint_names() const {
-  return {"reference_outside_stable_range_m", "stable_levels_short"};
+  return {"reference_outside_stable_range", "stable_levels_short"};
 }
 
 std::vector<std::string> HopTuningProblem::metric_names() const {

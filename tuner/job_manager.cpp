@@ -278,7 +278,13 @@ void JobManager::Run(Entry& entry) {
           "the server's configuration for this job (its plant, hopping or jump files, or "
           "their overrides) changed since it started: it cannot resume; submit it again");
     }
-    Publish(entry, [&](JobSnapshot& s) { s.job.fingerprint = job.fingerprint; });
+    // A training's evaluations are its rules, counted again: the file may have changed
+    // while it was queued (a resume on other inputs fails above).
+    if (jp.evaluations_total > 0) spec.optimiser.max_evaluations = jp.evaluations_total;
+    Publish(entry, [&](JobSnapshot& s) {
+      s.job.fingerprint = job.fingerprint;
+      s.spec.optimiser.max_evaluations = spec.optimiser.max_evaluations;
+    });
     Commit(Get(number)->job);
     OptimiseHooks hooks;
     hooks.cancelled = [&] { return entry.cancel_requested || stop_jobs_; };

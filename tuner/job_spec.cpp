@@ -63,6 +63,16 @@ void CheckJobSpec(const JobSpec& spec) {
     if (!o.extra_objectives.empty()) {
       throw InvalidJob("extra_objectives", "a training job has no objectives to add");
     }
+    // Its budget is its rules: a limit would stop it with a partial rulebase.
+    const char* budget = o.max_seconds != 0                ? "max_seconds"
+                         : o.evaluation_timeout_s != 0     ? "evaluation_timeout_s"
+                         : !std::isnan(o.target_objective) ? "target_objective"
+                         : o.max_stall_evaluations != 0    ? "max_stall_evaluations"
+                         : o.population != 0               ? "population"
+                                                           : nullptr;
+    if (budget) {
+      throw InvalidJob(budget, "a training job takes none: it trains every rule once per pass");
+    }
     if (spec.backend != "threads") {
       throw InvalidJob("backend", "a training job runs on threads of the server");
     }

@@ -11,6 +11,9 @@
 namespace kurmet::tuner {
 namespace {
 
+// The objective of a rule no test hop measured (NaN errors): it ranks last.
+constexpr double kUnmeasuredObjective = 1e9;
+
 constexpr const char* kSensitivityNames[] = {"sensitivity.dh_dcomm", "sensitivity.dh_ddiff",
                                              "sensitivity.dv_dcomm", "sensitivity.dv_ddiff"};
 
@@ -40,10 +43,9 @@ EvaluationRecord TrainedRuleRecord(int index, int pass, int rule,
   Evaluation& e = r.evaluation;
   e.ok = true;
   const control::fuzzy::RuleTraining& t = trained.training;
-  // A rule with no test hop measured (NaN errors) ranks last.
   const double worst = std::max(std::abs(t.height_error_m) / training.height_tolerance_m,
                                 std::abs(t.velocity_error_m_s) / training.velocity_tolerance_m_s);
-  e.objective = std::isfinite(worst) ? worst : 1e9;
+  e.objective = std::isfinite(worst) ? worst : kUnmeasuredObjective;
   e.metrics = {{"thrust_comm_motor_rad", trained.outputs.thrust_comm_motor_rad},
                {"thrust_diff_motor_rad", trained.outputs.thrust_diff_motor_rad},
                {"iterations", static_cast<double>(t.iterations)},
@@ -56,15 +58,24 @@ EvaluationRecord TrainedRuleRecord(int index, int pass, int rule,
 
 std::optional<control::TrainedRule> TrainedRuleOf(const EvaluationRecord& record) {
   const Evaluation& e = record.evaluation;
-  if (!e.ok || record.x.size() != 2 || e.metrics.size() != 10) return std::nullopt;
+  if (!e.ok || record.x.size() != 2) return std::nullopt;
+  const auto metric = [&](const char* name, double* out) {
+    const double* found = FindMetric(e, name);
+    if (found) *out = *found;
+    return found != nullptr;
+  };
   control::TrainedRule t;
-  t.outputs.thrust_comm_motor_rad = e.metrics[0].second;
-  t.outputs.thrust_diff_motor_rad = e.metrics[1].second;
-  t.training.iterations = static_cast<int>(e.metrics[2].second);
-  t.training.converged = e.metrics[3].second != 0;
-  t.training.height_error_m = e.metrics[4].second;
-  t.training.velocity_error_m_s = e.metrics[5].second;
-  for (int k = 0; k < 4; ++k) t.sensitivity[k] = e.metrics[6 + k].second;
+  double iterations = 0, converged = 0;
+  bool complete = metric("thrust_comm_motor_rad", &t.outputs.thrust_comm_motor_rad) &&
+                  metric("thrust_diff_motor_rad", &t.outputs.thrust_diff_motor_rad) &&
+                  metric("iterations", &iterations) && metric("converged", &converged) &&
+                  metric("height_error_m", &t.training.height_error_m) &&
+                  metric("velocity_error_m_s", &t.training.velocity_error_m_s);
+  for (int k = 0; k < 4 && complete; ++k)
+    complete = metric(kSensitivityNames[k], &t.sensitivity[k]);
+  if (!complete) return std::nullopt;
+  t.training.iterations = static_cast<int>(iterations);
+  t.training.converged = converged != 0;
   return t;
 }
 
@@ -83,10 +94,13 @@ OptimiseResult RunTrainingJob(const std::shared_ptr<const plant::PlantModel>& mo
   }
   OptimiseResult result;
   int index = static_cast<int>(hooks.recorded.size());
-  if (!hooks.recorded.empty()) result.best = hooks.recorded.back();
-  // The training calls these one at a time; the clock starts again at each rule's start
-  // (the threads overlap, so a rule's duration is measured from the previous rule's end
-  // on the same thread: close enough for the job's evaluation time and ETA).
+  // The record as the job's progress first (a resumed job shows what it has).
+  for (const EvaluationRecord& r : hooks.recorded) {
+    if (hooks.progress) hooks.progress(r, r);
+    result.best = r;
+  }
+  // The training calls these one at a time; a rule's clock starts when the training asks
+  // the record for it, just before it trains it on that thread.
   std::mutex mutex;
   std::map<std::thread::id, std::chrono::steady_clock::time_point> started;
   control::TrainingOptions options;

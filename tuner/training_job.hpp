@@ -24,10 +24,13 @@ namespace kurmet::tuner {
 /// Evaluate fails (a rule is trained from the rules before it, by RunTrainingJob).
 class RuleRecordProblem final : public Problem {
  public:
+  static constexpr int kMaxRules = 9 * 9 * 9 * 9;  // nine centres an input at most
   explicit RuleRecordProblem(int passes) : passes_(passes) {}
   std::vector<std::string> parameter_names() const override { return {"pass", "rule"}; }
   std::vector<double> lower() const override { return {1, 0}; }
-  std::vector<double> upper() const override { return {static_cast<double>(passes_), 1e9}; }
+  std::vector<double> upper() const override {
+    return {static_cast<double>(passes_), static_cast<double>(kMaxRules)};
+  }
   std::vector<double> start() const override { return {1, 0}; }
   std::vector<std::string> constraint_names() const override { return {}; }
   /// thrust_comm_motor_rad, thrust_diff_motor_rad, iterations, converged (1 or 0),

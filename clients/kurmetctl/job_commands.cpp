@@ -390,6 +390,11 @@ int WriteTunedFile(const Job& job, const std::string& path, const std::string& c
               << ": the calibration has no fitted plant: nothing written to " << path << "\n";
     return kExitError;
   }
+  if (job.metadata.kind() == "train") {
+    std::cerr << "kurmetctl " << command << ": the training did not complete: nothing written to "
+              << path << "\n";
+    return kExitError;
+  }
   if (!calibration &&
       (!job.has_result || !job.result.constraints_ok() || job.result.params_yaml().empty())) {
     std::cerr << "kurmetctl " << command

@@ -16,7 +16,7 @@
 
 namespace kurmet::ctl {
 
-/// `tune jump` and `tune calibrate`: the job's budget and settings, then each kind's inputs.
+/// `tune jump|hop|calibrate|train`: the job's budget and settings, then each kind's inputs.
 struct TuneOptions {
   std::string algorithm;  // the kind's default: cobyla (jump, hop), ipopt (calibrate)
   int max_evaluations = 300;
@@ -51,7 +51,7 @@ struct TuneOptions {
   int stride = 0;
 };
 
-/// kind: "jump", "hop" or "calibrate".
+/// kind: "jump", "hop", "calibrate" or "train" (which takes only --workers and --params).
 void AddTuneOptions(CLI::App& command, TuneOptions& options, const std::string& kind);
 int RunTune(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
             const TuneOptions& options, const std::string& kind);

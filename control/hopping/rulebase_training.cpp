@@ -5,6 +5,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <exception>
 #include <limits>
 #include <mutex>
 #include <thread>
@@ -154,7 +155,8 @@ struct RuleJob {
 /// (depends_on[rule], -1 for none) is trained; make_job gives its seed from the rulebase as
 /// it stands then. Ready rules run on the threads, so the result does not depend on their
 /// number.
-/// Returns false when options.cancelled stopped it.
+/// Returns false when options.cancelled stopped it before every rule was trained; an
+/// exception of a worker (a hook's) comes out once every worker has stopped.
 bool RunTrainingPass(const std::shared_ptr<const plant::PlantModel>& model,
                      const plant::IntegratorSettings& integrator,
                      const HoppingParameters& parameters, const std::vector<int>& depends_on,
@@ -177,15 +179,16 @@ bool RunTrainingPass(const std::shared_ptr<const plant::PlantModel>& model,
   std::condition_variable ready_changed;
   int done = 0;
   bool stopped = false;
-  auto worker = [&] {
-    std::unique_lock lock(mutex);
+  std::exception_ptr error;  // the first a worker met (a hook's: the job's store failed)
+  auto work = [&](std::unique_lock<std::mutex>& lock) {
     while (true) {
       ready_changed.wait(lock, [&] { return !ready.empty() || done == total || stopped; });
-      if (!stopped && options.cancelled && options.cancelled()) {
+      if (done == total || stopped) return;
+      if (options.cancelled && options.cancelled()) {
         stopped = true;
         ready_changed.notify_all();
+        return;
       }
-      if (ready.empty() || stopped) return;
       const int rule = ready.front();
       ready.pop_front();
       RuleJob job = make_job(rule, *rulebase, *sensitivity);
@@ -220,10 +223,24 @@ bool RunTrainingPass(const std::shared_ptr<const plant::PlantModel>& model,
       ready_changed.notify_all();
     }
   };
+  auto worker = [&] {
+    std::unique_lock lock(mutex);
+    try {
+      work(lock);
+    } catch (...) {
+      // Never out of the thread (that would end the process): the others stop after their
+      // rule and the training rethrows it.
+      if (!lock.owns_lock()) lock.lock();
+      if (!error) error = std::current_exception();
+      stopped = true;
+      ready_changed.notify_all();
+    }
+  };
   std::vector<std::thread> pool;
   for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
   for (std::thread& th : pool) th.join();
-  return !stopped;
+  if (error) std::rethrow_exception(error);
+  return done == total;
 }
 
 }  // namespace

@@ -61,7 +61,8 @@ struct TrainingOptions {
   /// not trained again. Called from the training's threads, one call at a time.
   std::function<std::optional<TrainedRule>(int pass, int rule)> recorded;
   /// After every rule trained (not those taken from the record), one call at a time, before
-  /// any rule seeded from it starts: where a job records it.
+  /// any rule seeded from it starts: where a job records it. An exception from it (or from
+  /// recorded) stops the training after the rules under way and comes out of TrainRulebase.
   std::function<void(int pass, int rule, const TrainedRule&)> on_trained;
   /// Asked before each rule starts: true stops the training after the rules under way.
   std::function<bool()> cancelled;

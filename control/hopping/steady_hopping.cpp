@@ -7,9 +7,7 @@ namespace kurmet::control {
 SteadyHoppingController::SteadyHoppingController(const HoppingParameters& parameters,
                                                  const plant::PlantModel& model,
                                                  const SteadyHoppingSettings& settings)
-    : parameters_(parameters),
-      machine_(parameters.state_machine, parameters.safety, model),
-      settings_(settings) {}
+    : machine_(parameters.state_machine, parameters.safety, model), settings_(settings) {}
 
 plant::StartPose SteadyHoppingController::start_pose() const {
   const ThighShank pose =

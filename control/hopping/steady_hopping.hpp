@@ -42,9 +42,8 @@ class SteadyHoppingController final : public Controller {
  private:
   HopThrust ThrustOf(double diff_motor_rad) const;
 
-  const HoppingParameters& parameters_;
   HoppingStateMachine machine_;
-  const SteadyHoppingSettings settings_;
+  SteadyHoppingSettings settings_;
   double diff_motor_rad_ = 0;
   std::vector<HopOutcome> hops_;
 };

@@ -91,6 +91,15 @@ foreach(check fit errors)
   set_tests_properties(clients.calibrate.${check} PROPERTIES LABELS fast TIMEOUT 300)
 endforeach()
 
+# kurmetctl tune hop, then tune train on the tuned file (check_tune_hop_train.py).
+foreach(check chain errors)
+  add_test(NAME clients.tune_hop_train.${check}
+           COMMAND ${KURMET_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_tune_hop_train.py
+                   --bin $<TARGET_FILE_DIR:kurmetctl> ${check}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(clients.tune_hop_train.${check} PROPERTIES LABELS fast TIMEOUT 300)
+endforeach()
+
 # kurmetctl rulebase: files only, no server (check_kurmetctl_rulebase.py).
 foreach(check eval show fll curves errors)
   add_test(NAME clients.kurmetctl.rulebase_${check}

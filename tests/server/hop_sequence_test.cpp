@@ -4,6 +4,9 @@
 #include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
+#include "control/fuzzy/atomic_file.hpp"
+#include "control/hopping/hopping_parameters.hpp"
+
 #include <cmath>
 
 #include "control/fuzzy/rulebase_file.hpp"
@@ -83,6 +86,13 @@ TEST_F(HopSequence, InvalidSpecsNameTheFieldAndItsRange) {
   cases.push_back(
       {HopRequest({{1, 0.58, 0.0}}, "{\"format\": "), {"spec.hop.rulebase_json", "JSON"}});
   cases.push_back({HopRequest({}, rulebase), {"spec.hop.segments"}});
+  // A hopping configuration that is not one (the shipped one with T_thr out of range).
+  v1::RunSequenceRequest bad_hopping = HopRequest({{1, 0.58, 0.0}}, rulebase);
+  std::string hopping = control::fuzzy::ReadWholeFile(control::DefaultHoppingConfigPath());
+  hopping.replace(hopping.find("thrust_time_s: 0.150"), 20, "thrust_time_s: 7");
+  bad_hopping.mutable_spec()->mutable_hop()->set_hopping_yaml(hopping);
+  cases.push_back({bad_hopping,
+                   {"spec.hop.hopping_yaml", "state_machine.thrust_time_s", "[0.001, 2]"}});
   for (const Case& c : cases) ExpectRefused(c.request, c.expected);
 }
 

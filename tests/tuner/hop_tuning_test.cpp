@@ -97,9 +97,9 @@ TEST(HopTuning, ASmallerTouchdownDeflectionLosesMoreAtTouchdown) {
 }
 
 TEST(HopTuning, ThrustsNoLegTakesLeaveNoStableLevel) {
-  // The shipped machine touches a joint limit from 60 motor rad of common thrust on (docs/
-  // CONTROL.md §4, the sweep): at 150 and 200 no level is stable, both constraints fail, and
-  // the objective is the penalty's (the largest level).
+  // The shipped machine touches a joint limit below 30 and from 60 motor rad of common thrust
+  // on (docs/CONTROL.md §4, the sweep): at 150 and 200 no level is stable, both constraints
+  // fail, and the objective is the penalty's (the largest level).
   HopTuningSettings s = NominalHop();
   s.thrust_levels_motor_rad = {150, 200};
   const HopTuningProblem problem(s);

@@ -6,7 +6,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
+#include <set>
+#include <stdexcept>
 
 #include "control/fuzzy/atomic_file.hpp"
 #include "control/fuzzy/rulebase_file.hpp"
@@ -97,6 +100,13 @@ TEST(TrainingJob, BadTrainSpecsNameTheirField) {
   s = TrainSpec();
   s.optimiser.workers = -1;
   EXPECT_EQ(field_of(s), "workers");
+  // Its budget is its rules: a NaN would not even store.
+  s = TrainSpec();
+  s.optimiser.max_seconds = std::nan("");
+  EXPECT_EQ(field_of(s), "max_seconds");
+  s = TrainSpec();
+  s.optimiser.target_objective = 1.0;
+  EXPECT_EQ(field_of(s), "target_objective");
   s = TrainSpec();
   s.params_yaml = "fuzzy:\n  centres:\n    h_o: [0.6, 0.5]\n";
   JobStore store({});
@@ -131,24 +141,76 @@ TEST(TrainingJob, AStoppedAndResumedJobTrainsOnlyTheRulesNotRecorded) {
     JobManager jobs(store, {});
     number = jobs.Submit(TrainSpec(), "").job.number;
     auto s = jobs.Get(number);
-    while (s->evaluations_done < 6) {
+    while (s->evaluations_done < 20) {  // into the second pass (the first has 16)
       s = jobs.WaitForChange(number, s->version, std::chrono::steady_clock::now() + 1s);
     }
     jobs.Shutdown();
     recorded_at_stop = store.EvaluationCount(number);
     ASSERT_EQ(store.Get(number)->state, JobState::kRunning);
   }
-  ASSERT_GE(recorded_at_stop, 6);
+  ASSERT_GE(recorded_at_stop, 20);
   ASSERT_LT(recorded_at_stop, 32);
   JobStore store(path);
   JobManager jobs(store, {});
   const JobSnapshot resumed = WaitDone(jobs, number);
   ASSERT_EQ(resumed.job.state, JobState::kSucceeded) << resumed.job.error;
   EXPECT_EQ(resumed.evaluations_replayed, recorded_at_stop);
-  EXPECT_EQ(store.EvaluationCount(number), 32);  // no rule trained twice
+  std::set<std::pair<double, double>> rules;  // (pass, rule): each once
+  for (const EvaluationRecord& r : store.Evaluations(number)) rules.insert({r.x[0], r.x[1]});
+  EXPECT_EQ(rules.size(), 32u);
+  EXPECT_EQ(store.EvaluationCount(number), 32);
   const auto r = nlohmann::json::parse(resumed.job.result_json);
   EXPECT_EQ(r.at("rulebase_json").get<std::string>(), whole);
   std::filesystem::remove_all(dir);
+}
+
+TEST(TrainingJob, ACancelledJobEndsCancelledWithItsRulesRecorded) {
+  JobStore store({});
+  JobManager jobs(store, {});
+  const long number = jobs.Submit(TrainSpec(), "").job.number;
+  auto s = jobs.Get(number);
+  while (s->evaluations_done < 4) {
+    s = jobs.WaitForChange(number, s->version, std::chrono::steady_clock::now() + 1s);
+  }
+  jobs.Cancel(number);
+  const JobSnapshot done = WaitDone(jobs, number);
+  EXPECT_EQ(done.job.state, JobState::kCancelled) << done.job.error;
+  const int recorded = store.EvaluationCount(number);
+  EXPECT_GE(recorded, 4);
+  EXPECT_LT(recorded, 32);
+}
+
+TEST(TrainingJob, AFailingRecordStopsTheTrainingWithItsErrorNotTheProcess) {
+  // The job's store throws from on_trained (a full disk): the training rethrows it once its
+  // threads have stopped, so the job fails instead of the server terminating.
+  const control::HoppingParameters p = control::ParseHoppingParameters(SmallHoppingYaml(), "");
+  const auto model = std::make_shared<const plant::PlantModel>(
+      plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
+  control::TrainingOptions options = control::TrainingOptions::OnThreads(2);
+  int trained = 0;
+  options.on_trained = [&](int, int, const control::TrainedRule&) {
+    if (++trained == 3) throw std::runtime_error("disk full");
+  };
+  EXPECT_THROW(
+      control::TrainRulebase(model, plant::NamedIntegrator("default"), p, options, nullptr),
+      std::runtime_error);
+  EXPECT_LT(trained, 8);  // stopped soon after, not trained to the end
+}
+
+TEST(TrainingJob, ACancelAsTheLastRuleEndsKeepsTheWholeRulebase) {
+  // Cancelled once every rule of the last pass is trained: the training is complete.
+  control::HoppingParameters p = control::ParseHoppingParameters(SmallHoppingYaml(), "");
+  p.training.hopping_start_pass = false;
+  const auto model = std::make_shared<const plant::PlantModel>(
+      plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
+  control::TrainingOptions options = control::TrainingOptions::OnThreads(1);
+  int trained = 0;
+  options.on_trained = [&](int, int, const control::TrainedRule&) { ++trained; };
+  options.cancelled = [&] { return trained == 16; };
+  control::TrainingSummary summary;
+  control::TrainRulebase(model, plant::NamedIntegrator("default"), p, options, &summary);
+  EXPECT_EQ(trained, 16);
+  EXPECT_FALSE(summary.cancelled);
 }
 
 }  // namespace
