@@ -53,6 +53,8 @@ v1::TuningResult ResultToProto(const std::string& result_json) {
     r.add_unconverged_rules(rule.get<std::string>());
   }
   r.set_test_hops(j.value("test_hops", 0));
+  r.set_adaptation_json(j.value("adaptation_json", ""));
+  r.set_adapted_rules(j.value("adapted_rules", 0));
   if (j.contains("fitted")) {
     // In the problem's order (best_params'), not the JSON object's.
     for (const auto& param : j.at("best_params")) {
@@ -117,6 +119,22 @@ tuner::JobSpec JobSpecFromProto(const v1::JobSpec& p) {
       spec.params_yaml = p.train().params_yaml();
       spec.plant_set.assign(p.train().plant_set().begin(), p.train().plant_set().end());
       break;
+    case v1::JobSpec::kAdapt: {
+      const v1::AdaptationSpec& a = p.adapt();
+      spec.kind = "adapt";
+      spec.optimiser.algorithm.clear();
+      if (p.max_evaluations() != 0) {
+        throw tuner::InvalidJob("max_evaluations", "an adaptation job takes none: its runs");
+      }
+      spec.adapt.profile_yaml = a.profile_yaml();
+      spec.adapt.rulebase_json = a.rulebase_json();
+      spec.adapt.adaptation_json = a.adaptation_json();
+      if (a.runs() != 0) spec.adapt.runs = a.runs();
+      if (a.has_start_height_m()) spec.adapt.start_height_m = a.start_height_m();
+      spec.params_yaml = a.hopping_yaml();
+      spec.plant_set.assign(a.plant_set().begin(), a.plant_set().end());
+      break;
+    }
     case v1::JobSpec::kCalibrate: {
       const v1::CalibrationSpec& c = p.calibrate();
       spec.kind = "calibrate";
@@ -131,7 +149,8 @@ tuner::JobSpec JobSpecFromProto(const v1::JobSpec& p) {
       break;
     }
     case v1::JobSpec::KIND_NOT_SET:
-      throw tuner::InvalidJob("kind", "no kind is set; set one of: jump, hop, calibrate, train");
+      throw tuner::InvalidJob("kind",
+                              "no kind is set; set one of: jump, hop, calibrate, train, adapt");
   }
   tuner::OptimiserSettings& o = spec.optimiser;
   if (!p.algorithm().empty()) o.algorithm = p.algorithm();
@@ -165,6 +184,19 @@ v1::JobSpec JobSpecToProto(const tuner::JobSpec& spec) {
   } else if (spec.kind == "train") {
     p.mutable_train()->set_params_yaml(spec.params_yaml);
     for (const std::string& s : spec.plant_set) p.mutable_train()->add_plant_set(s);
+  } else if (spec.kind == "adapt") {
+    v1::AdaptationSpec* a = p.mutable_adapt();
+    // The texts are the job's inputs, kept with it; the metadata carries their sizes.
+    const auto size = [](const std::string& text) {
+      return text.empty() ? std::string() : "(" + std::to_string(text.size()) + " bytes)";
+    };
+    a->set_profile_yaml(spec.adapt.profile_yaml);
+    a->set_rulebase_json(size(spec.adapt.rulebase_json));
+    a->set_adaptation_json(size(spec.adapt.adaptation_json));
+    a->set_runs(spec.adapt.runs);
+    a->set_start_height_m(spec.adapt.start_height_m);
+    a->set_hopping_yaml(size(spec.params_yaml));
+    for (const std::string& s : spec.plant_set) a->add_plant_set(s);
   } else if (spec.kind == "calibrate") {
     v1::CalibrationSpec* c = p.mutable_calibrate();
     // The log is the job's input, kept with it; the metadata carries its size, not its text
@@ -196,14 +228,19 @@ std::string RequestFieldOf(const tuner::InvalidJob& error, const v1::JobSpec& re
   const std::string kind = requested.kind_case() == v1::JobSpec::kCalibrate ? "calibrate"
                            : requested.kind_case() == v1::JobSpec::kHop     ? "hop"
                            : requested.kind_case() == v1::JobSpec::kTrain   ? "train"
+                           : requested.kind_case() == v1::JobSpec::kAdapt   ? "adapt"
                                                                             : "jump";
   const std::string& f = error.field();
   if (f == "kind") return "spec.jump";
   if (f == "backend") return "spec.backend";
+  // An adaptation's hopping configuration is the spec's params_yaml.
+  if (kind == "adapt" && f == "params_yaml") return "spec.adapt.hopping_yaml";
   static const char* const kKindFields[] = {
-      "params_yaml", "plant_set", "launches",           "log_csv",
-      "fit",         "stride",    "torso_height_m",     "thigh_deg",
-      "shank_deg",   "objective", "reference_height_m", "thrust_levels_motor_rad"};
+      "params_yaml",   "plant_set",     "launches",           "log_csv",
+      "fit",           "stride",        "torso_height_m",     "thigh_deg",
+      "shank_deg",     "objective",     "reference_height_m", "thrust_levels_motor_rad",
+      "profile_yaml",  "rulebase_json", "adaptation_json",    "runs",
+      "start_height_m"};
   for (const char* k : kKindFields) {
     if (f == k) return "spec." + kind + "." + f;
   }

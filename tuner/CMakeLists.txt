@@ -26,6 +26,7 @@ add_library(kurmet_tuner
   hop_tuning.cpp
   jump_tuning.cpp
   training_job.cpp
+  adaptation_job.cpp
   mpi_evaluator.cpp
   nlopt_search.cpp
   optimiser.cpp

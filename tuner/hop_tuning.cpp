@@ -286,10 +286,14 @@ Evaluation HopTuningProblem::Evaluate(const std::vector<double>& x, std::uint64_
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const HopLevel* nearest = sweep.nearest < 0 ? nullptr : &levels[sweep.nearest];
     const double thrust = sweep.thrust_at_reference_motor_rad;
+    // In units of the steady height bound (a centimetre), so that a penalty weighs it as a
+    // missing level; without a stable level, as far as the reference is from the ground.
+    const double bound = settings_.steady_height_bound_m;
     const double outside = sweep.stable_levels == 0
-                               ? 1.0
+                               ? settings_.reference_height_m / bound
                                : std::max(sweep.low_m - settings_.reference_height_m,
-                                          settings_.reference_height_m - sweep.high_m);
+                                          settings_.reference_height_m - sweep.high_m) /
+                                     bound;
     e.ok = true;
     e.constraints = {outside, 2.0 - sweep.stable_levels};
     // Infeasible points still need an objective that ranks them: the penalty's own order.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <utility>
 
 #include "control/fuzzy/atomic_file.hpp"
@@ -12,6 +13,7 @@
 #include "plant/config_location.hpp"
 #include "plant/plant_config.hpp"
 #include "plant/plant_yaml_edit.hpp"
+#include "tuner/adaptation_job.hpp"
 #include "tuner/calibration.hpp"
 #include "tuner/hop_tuning.hpp"
 #include "tuner/jump_tuning.hpp"
@@ -78,6 +80,23 @@ JobPlant LoadJobPlant(const JobSpec& spec, const JobEnvironment& env, Digest& di
   return jp;
 }
 
+// The job's own simulated robot: the kind, then the plant (LoadJobPlant) and the integrator,
+// in the digest.
+struct JobRobot {
+  std::shared_ptr<const plant::PlantModel> model;
+  plant::IntegratorSettings integrator;
+};
+
+JobRobot LoadJobRobot(const JobSpec& spec, const JobEnvironment& env, Digest& digest) {
+  digest.Add(spec.kind);
+  JobRobot r;
+  r.model = std::make_shared<const plant::PlantModel>(
+      plant::BuildPlantModel(LoadJobPlant(spec, env, digest).parameters));
+  r.integrator = plant::NamedIntegrator(env.integrator);
+  digest.Add(env.integrator);
+  return r;
+}
+
 // The hopping configuration a hop or train job starts from: the spec's params_yaml, else
 // the server's (whose failure is not the request's), its text added to the digest.
 struct JobHopping {
@@ -108,11 +127,9 @@ JobHopping LoadJobHopping(const JobSpec& spec, const JobEnvironment& env, Digest
 JobProblem MakeJumpProblem(const JobSpec& spec, const JobEnvironment& env) {
   JumpTuningSettings settings;
   Digest digest;
-  digest.Add(spec.kind);
-  settings.model = std::make_shared<const plant::PlantModel>(
-      plant::BuildPlantModel(LoadJobPlant(spec, env, digest).parameters));
-  settings.integrator = plant::NamedIntegrator(env.integrator);
-  digest.Add(env.integrator);
+  const JobRobot robot = LoadJobRobot(spec, env, digest);
+  settings.model = robot.model;
+  settings.integrator = robot.integrator;
   const auto hopping_path = control::DefaultHoppingConfigPath(env.config_dir);
   settings.hopping = control::LoadHoppingParameters(hopping_path);
   digest.Add(control::fuzzy::ReadWholeFile(hopping_path));
@@ -183,11 +200,9 @@ JobProblem MakeJumpProblem(const JobSpec& spec, const JobEnvironment& env) {
 JobProblem MakeHopProblem(const JobSpec& spec, const JobEnvironment& env) {
   HopTuningSettings settings;
   Digest digest;
-  digest.Add(spec.kind);
-  settings.model = std::make_shared<const plant::PlantModel>(
-      plant::BuildPlantModel(LoadJobPlant(spec, env, digest).parameters));
-  settings.integrator = plant::NamedIntegrator(env.integrator);
-  digest.Add(env.integrator);
+  const JobRobot robot = LoadJobRobot(spec, env, digest);
+  settings.model = robot.model;
+  settings.integrator = robot.integrator;
   const JobHopping hopping = LoadJobHopping(spec, env, digest);
   settings.baseline = hopping.parameters;
   const std::string hopping_text = hopping.text;
@@ -249,11 +264,9 @@ JobProblem MakeHopProblem(const JobSpec& spec, const JobEnvironment& env) {
 
 JobProblem MakeTrainProblem(const JobSpec& spec, const JobEnvironment& env) {
   Digest digest;
-  digest.Add(spec.kind);
-  const auto model = std::make_shared<const plant::PlantModel>(
-      plant::BuildPlantModel(LoadJobPlant(spec, env, digest).parameters));
-  const plant::IntegratorSettings integrator = plant::NamedIntegrator(env.integrator);
-  digest.Add(env.integrator);
+  const JobRobot robot = LoadJobRobot(spec, env, digest);
+  const auto model = robot.model;
+  const plant::IntegratorSettings integrator = robot.integrator;
   const JobHopping hopping = LoadJobHopping(spec, env, digest);
   const control::HoppingParameters parameters = hopping.parameters;
   const int passes = parameters.training.hopping_start_pass ? 2 : 1;
@@ -280,6 +293,75 @@ JobProblem MakeTrainProblem(const JobSpec& spec, const JobEnvironment& env) {
     }
     out["unconverged_rules"] = unconverged;
     out["rulebase_json"] = control::fuzzy::RulebaseToJson(*outcome->rulebase);
+  };
+  return jp;
+}
+
+JobProblem MakeAdaptProblem(const JobSpec& spec, const JobEnvironment& env) {
+  const JobSpec::Adapt& a = spec.adapt;
+  Digest digest;
+  const JobRobot robot = LoadJobRobot(spec, env, digest);
+  AdaptationJobSettings settings;
+  settings.model = robot.model;
+  settings.integrator = robot.integrator;
+  settings.parameters = LoadJobHopping(spec, env, digest).parameters;
+  try {
+    std::string rulebase_text = a.rulebase_json;
+    if (rulebase_text.empty()) {
+      rulebase_text = control::fuzzy::ReadWholeFile(
+          plant::FindConfigFile(control::kShippedRulebaseFile, env.config_dir));
+    }
+    digest.Add(rulebase_text);
+    settings.rulebase = std::make_shared<const control::fuzzy::Rulebase>(
+        control::fuzzy::ParseRulebaseJson(rulebase_text, "rulebase_json"));
+  } catch (const std::exception& e) {
+    if (a.rulebase_json.empty()) {
+      throw std::runtime_error(std::string("the server's rulebase does not load: ") + e.what());
+    }
+    throw InvalidJob("rulebase_json", e.what());
+  }
+  const control::fuzzy::MembershipCentres& centres = settings.rulebase->centres();
+  try {
+    settings.start = std::make_shared<const control::fuzzy::Adaptation>(
+        a.adaptation_json.empty()
+            ? control::fuzzy::Adaptation(centres)
+            : control::fuzzy::ParseAdaptationJson(a.adaptation_json, "adaptation_json"));
+  } catch (const std::exception& e) {
+    throw InvalidJob("adaptation_json", e.what());
+  }
+  if (!(settings.start->centres() == centres)) {
+    throw InvalidJob("adaptation_json", "its membership centres differ from the rulebase's");
+  }
+  digest.Add(a.adaptation_json);
+  const control::ProfileRange range = control::RulebaseRange(*settings.rulebase);
+  try {
+    settings.profile = control::ParseHopProfile(a.profile_yaml, "profile_yaml", range);
+  } catch (const std::exception& e) {
+    throw InvalidJob("profile_yaml", e.what());
+  }
+  digest.Add(a.profile_yaml);
+  if (!(a.start_height_m >= range.min_height_m && a.start_height_m <= range.max_height_m)) {
+    std::ostringstream m;
+    m << a.start_height_m << " is outside the allowed range [" << range.min_height_m << ", "
+      << range.max_height_m << "] m (the rulebase's h_o span)";
+    throw InvalidJob("start_height_m", m.str());
+  }
+  settings.start_height_m = a.start_height_m;
+  settings.runs = a.runs;
+  digest.Add(plant::YamlNumber(a.start_height_m));
+  digest.Add(std::to_string(a.runs));
+  JobProblem jp;
+  jp.fingerprint = digest.Hex();
+  jp.problem = std::make_shared<const AdaptationRunProblem>(a.runs);
+  jp.evaluations_total = a.runs;
+  const auto adapted = std::make_shared<control::fuzzy::Adaptation>(centres);
+  jp.run = [settings, adapted](const OptimiseHooks& hooks) {
+    return RunAdaptationJob(settings, hooks, adapted.get());
+  };
+  jp.add_to_result = [adapted](const OptimiseResult& r, nlohmann::json& out) {
+    if (r.stop_reason != "completed") return;
+    out["adaptation_json"] = control::fuzzy::AdaptationToJson(*adapted);
+    out["adapted_rules"] = adapted->adapted_rules();
   };
   return jp;
 }
@@ -391,6 +473,7 @@ JobProblem MakeJobProblem(const JobSpec& spec, const JobEnvironment& environment
   JobProblem jp = spec.kind == "calibrate" ? MakeCalibrationProblem(spec, environment)
                   : spec.kind == "hop"     ? MakeHopProblem(spec, environment)
                   : spec.kind == "train"   ? MakeTrainProblem(spec, environment)
+                  : spec.kind == "adapt"   ? MakeAdaptProblem(spec, environment)
                                            : MakeJumpProblem(spec, environment);
   // An objective the problem does not report would fail every evaluation: refused now.
   const std::vector<std::string> metrics = jp.problem->metric_names();

@@ -19,6 +19,7 @@ constexpr std::size_t kMaxLogCsv = 3 << 20;  // within gRPC's 4 MB message
 constexpr std::size_t kMaxFit = 64;
 constexpr std::size_t kMaxFitKey = 128;
 constexpr std::size_t kMaxThrustLevels = 50;
+constexpr int kMaxAdaptationRuns = 100;
 // Where a hop's height may be asked: a torso above a squat's bottom, below a high jump's TOF.
 constexpr plant::Range kReferenceHeightRange_m{0.45, 0.80};
 constexpr plant::Range kThrustLevelRange_motor_rad{0.0, 200.0};  // the jump's comm bounds
@@ -43,7 +44,7 @@ std::string Allowed(const std::vector<std::string>& names) {
 }  // namespace
 
 const std::vector<std::string>& JobKinds() {
-  static const std::vector<std::string> kinds = {"jump", "hop", "calibrate", "train"};
+  static const std::vector<std::string> kinds = {"jump", "hop", "calibrate", "train", "adapt"};
   return kinds;
 }
 
@@ -53,17 +54,19 @@ void CheckJobSpec(const JobSpec& spec) {
                      "'" + spec.kind.substr(0, 40) + "' is not one of " + Allowed(JobKinds()));
   }
   const OptimiserSettings& o = spec.optimiser;
-  if (spec.kind == "train") {
-    // Table 3.4's update (or the hopping file's training.accelerated) trains every rule.
+  if (spec.kind == "train" || spec.kind == "adapt") {
+    const std::string job = spec.kind == "train" ? "a training job" : "an adaptation job";
+    // Table 3.4's update (or the hopping file's training.accelerated) trains every rule;
+    // Eq. 3.7-3.8 adapt them.
     if (!o.algorithm.empty()) {
-      throw InvalidJob("algorithm",
-                       "a training job takes none (its hopping file's training "
-                       "settings say how each rule is trained)");
+      throw InvalidJob("algorithm", job +
+                                        " takes none (its hopping file's training and "
+                                        "adaptation settings say how rules change)");
     }
     if (!o.extra_objectives.empty()) {
-      throw InvalidJob("extra_objectives", "a training job has no objectives to add");
+      throw InvalidJob("extra_objectives", job + " has no objectives to add");
     }
-    // Its budget is its rules: a limit would stop it with a partial rulebase.
+    // Its budget is its rules or its runs: a limit would stop it half done.
     const char* budget = o.max_seconds != 0                ? "max_seconds"
                          : o.evaluation_timeout_s != 0     ? "evaluation_timeout_s"
                          : !std::isnan(o.target_objective) ? "target_objective"
@@ -71,10 +74,12 @@ void CheckJobSpec(const JobSpec& spec) {
                          : o.population != 0               ? "population"
                                                            : nullptr;
     if (budget) {
-      throw InvalidJob(budget, "a training job takes none: it trains every rule once per pass");
+      throw InvalidJob(budget, job +
+                                   " takes none: it trains every rule once per pass, or "
+                                   "hops each of its runs");
     }
     if (spec.backend != "threads") {
-      throw InvalidJob("backend", "a training job runs on threads of the server");
+      throw InvalidJob("backend", job + " runs on threads of the server");
     }
     OptimiserSettings threads;  // its workers are the training's threads
     threads.workers = o.workers;
@@ -147,6 +152,25 @@ void CheckJobSpec(const JobSpec& spec) {
     }
     return;
   }
+  if (spec.kind == "adapt") {
+    const JobSpec::Adapt& a = spec.adapt;
+    if (a.profile_yaml.empty()) throw InvalidJob("profile_yaml", "is empty; a profile is needed");
+    for (const auto& [field, text] :
+         {std::pair{"profile_yaml", &a.profile_yaml}, std::pair{"rulebase_json", &a.rulebase_json},
+          std::pair{"adaptation_json", &a.adaptation_json}}) {
+      if (text->size() > kMaxParamsYaml) {
+        throw InvalidJob(field, std::to_string(text->size()) + " bytes; at most " +
+                                    std::to_string(kMaxParamsYaml));
+      }
+    }
+    if (a.runs < 1 || a.runs > kMaxAdaptationRuns) {
+      throw InvalidJob("runs", std::to_string(a.runs) + " is not within [1, " +
+                                   std::to_string(kMaxAdaptationRuns) + "]");
+    }
+    // The start height is checked against the rulebase's h_o span when the job's problem is
+    // built (the hop sequence's own check).
+    return;
+  }
   const JobSpec::Calibration& c = spec.calibration;
   if (spec.kind != "calibrate") return;
   if (c.log_csv.empty()) throw InvalidJob("log_csv", "is empty; a calibration needs a logged drop");
@@ -194,6 +218,14 @@ nlohmann::json JobSpecToJson(const JobSpec& spec) {
                 {"reference_height_m", spec.hop.reference_height_m},
                 {"thrust_levels_motor_rad", spec.hop.thrust_levels_motor_rad}};
   }
+  if (spec.kind == "adapt") {
+    const JobSpec::Adapt& a = spec.adapt;
+    j["adapt"] = {{"profile_yaml", a.profile_yaml},
+                  {"rulebase_json", a.rulebase_json},
+                  {"adaptation_json", a.adaptation_json},
+                  {"runs", a.runs},
+                  {"start_height_m", a.start_height_m}};
+  }
   if (spec.kind == "calibrate") {
     const JobSpec::Calibration& c = spec.calibration;
     j["calibration"] = {{"log_csv", c.log_csv},
@@ -237,6 +269,14 @@ JobSpec JobSpecFromJson(const nlohmann::json& j) {
       spec.hop.objective = h.at("objective").get<std::string>();
       spec.hop.reference_height_m = h.at("reference_height_m").get<double>();
       spec.hop.thrust_levels_motor_rad = h.at("thrust_levels_motor_rad").get<std::vector<double>>();
+    }
+    if (spec.kind == "adapt") {
+      const nlohmann::json& a = j.at("adapt");
+      spec.adapt.profile_yaml = a.at("profile_yaml").get<std::string>();
+      spec.adapt.rulebase_json = a.at("rulebase_json").get<std::string>();
+      spec.adapt.adaptation_json = a.at("adaptation_json").get<std::string>();
+      spec.adapt.runs = a.at("runs").get<int>();
+      spec.adapt.start_height_m = a.at("start_height_m").get<double>();
     }
     if (spec.kind == "calibrate") {
       const nlohmann::json& c = j.at("calibration");

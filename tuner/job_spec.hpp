@@ -45,6 +45,16 @@ struct JobSpec {
     double reference_height_m = 0.58;
     std::vector<double> thrust_levels_motor_rad;  // ascending; empty: the problem's default
   } hop;
+  // adapt (tuner/adaptation_job.hpp): the profile hopped, the rulebase and the adaptation to
+  // start from (texts; empty rulebase: the shipped one; empty adaptation: none), the runs.
+  // params_yaml is the hopping configuration (empty: the server's).
+  struct Adapt {
+    std::string profile_yaml;
+    std::string rulebase_json;
+    std::string adaptation_json;
+    int runs = 2;
+    double start_height_m = 0.58;
+  } adapt;
 };
 
 /// A job spec that cannot run: field names the spec field ("max_evaluations",
@@ -56,9 +66,10 @@ class InvalidJob : public InvalidSetting {
   explicit InvalidJob(const InvalidSetting& setting) : InvalidSetting(setting) {}
 };
 
-/// The kinds a job may be: "jump", "hop", "calibrate", "train". A train job takes no
-/// algorithm (empty) nor budget: it trains every rule once per pass on optimiser.workers
-/// threads, and its max_evaluations is its rules times its passes.
+/// The kinds a job may be: "jump", "hop", "calibrate", "train", "adapt". A train or adapt
+/// job takes no algorithm (empty) nor budget: it trains every rule once per pass on
+/// optimiser.workers threads (its max_evaluations its rules times its passes), or hops its
+/// runs one after the other (its max_evaluations its runs).
 const std::vector<std::string>& JobKinds();
 
 /// The spec's kind, inputs and optimiser settings (CheckSettings), checked before anything

@@ -118,7 +118,10 @@ struct Job {
       rj["best_params"] = Values(r.best_params());
       rj["constraints"] = Values(r.constraints());
       rj["metrics"] = Values(r.metrics());
-      if (metadata.kind() == "train") {
+      if (metadata.kind() == "adapt") {
+        rj["adaptation_json"] = r.adaptation_json();
+        rj["adapted_rules"] = r.adapted_rules();
+      } else if (metadata.kind() == "train") {
         rj["rules"] = r.rules();
         rj["rules_converged"] = r.rules_converged();
         rj["unconverged_rules"] =
@@ -232,6 +235,8 @@ struct Job {
     const double thrust = ValueOf(metadata.best_metrics(), "thrust_at_reference_motor_rad");
     if (metadata.kind() == "train") {
       s << " (rules trained)";
+    } else if (metadata.kind() == "adapt") {
+      s << " (adapted runs)";
     } else if (metadata.has_best() && metadata.kind() == "hop") {
       s << "  best " << std::fixed << std::setprecision(3) << "thrust " << thrust
         << " motor rad, stable span " << span << " m"
@@ -254,6 +259,17 @@ struct Job {
         << std::fixed << std::setprecision(4);
     if (r.fitted_size() > 0) {
       PrintFitted(out);
+      return;
+    }
+    if (metadata.kind() == "adapt") {
+      out << "the last run (" << r.adapted_rules() << " rules adapted so far):\n";
+      for (const auto& v : r.metrics()) {
+        if (v.name().rfind("offset.", 0) == 0) continue;  // the adaptation itself
+        out << std::left << std::setw(kNameWidth) << v.name() << std::right << std::setw(10)
+            << v.value() << "\n";
+      }
+      out << "(each run's: `kurmetctl jobs evaluations " << operation.name() << "`)\n";
+      out.unsetf(std::ios::floatfield);
       return;
     }
     if (metadata.kind() == "train") {
@@ -374,9 +390,11 @@ grpc::Status Watch(v1::TunerService::Stub& stub, const std::string& name, bool j
 // training's rulebase.
 int WriteTunedFile(const Job& job, const std::string& path, const std::string& command) {
   if (path.empty()) return kExitOk;
-  if (job.has_result && !job.result.rulebase_json().empty()) {
+  const std::string& artifact = !job.result.rulebase_json().empty() ? job.result.rulebase_json()
+                                                                    : job.result.adaptation_json();
+  if (job.has_result && !artifact.empty()) {
     try {
-      control::fuzzy::WriteFileAtomically(path, job.result.rulebase_json());
+      control::fuzzy::WriteFileAtomically(path, artifact);
     } catch (const std::exception& e) {
       std::cerr << "kurmetctl " << command << ": " << e.what() << "\n";
       return kExitError;
@@ -390,9 +408,9 @@ int WriteTunedFile(const Job& job, const std::string& path, const std::string& c
               << ": the calibration has no fitted plant: nothing written to " << path << "\n";
     return kExitError;
   }
-  if (job.metadata.kind() == "train") {
-    std::cerr << "kurmetctl " << command << ": the training did not complete: nothing written to "
-              << path << "\n";
+  if (job.metadata.kind() == "train" || job.metadata.kind() == "adapt") {
+    std::cerr << "kurmetctl " << command << ": the " << job.metadata.kind()
+              << " job did not complete: nothing written to " << path << "\n";
     return kExitError;
   }
   if (!calibration &&
@@ -518,6 +536,27 @@ void AddTuneOptions(CLI::App& command, TuneOptions& o, const std::string& kind) 
                     "The hopping configuration to train for (a `tune hop` result; default: the "
                     "server's configs/control/hopping.yaml)")
         ->type_name("FILE");
+  } else if (kind == "adapt") {
+    command.add_option("--profile", o.profile_path, "The hop profile (YAML, as `hop --profile`)")
+        ->type_name("FILE")
+        ->required();
+    command
+        .add_option("--rulebase", o.rulebase_path,
+                    "The trained rulebase (default: the server's configs/rulebase/nominal.json)")
+        ->type_name("FILE");
+    command
+        .add_option("--adaptation", o.adaptation_path,
+                    "The adaptation to start from (default: none)")
+        ->type_name("FILE");
+    command.add_option("--runs", o.runs, "Adapted runs of the profile, one after the other")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 100));
+    command.add_option("--start-height", o.start_height_m,
+                       "Torso height of each run's held start (m; default 0.58)");
+    command
+        .add_option("--hopping", o.params_path,
+                    "Hopping configuration (default: the server's configs/control/hopping.yaml)")
+        ->type_name("FILE");
   } else {
     AddSearchOptions(command, o, kind);
   }
@@ -584,9 +623,11 @@ void AddTuneOptions(CLI::App& command, TuneOptions& o, const std::string& kind) 
                   : kind == "hop"   ? "With --wait: write the best safe hopping configuration here "
                                       "(YAML; train a rulebase for it before hopping on it)"
                   : kind == "train" ? "With --wait: write the trained rulebase here (JSON)"
+                  : kind == "adapt" ? "With --wait: write the adaptation the last run left here "
+                                      "(JSON; `hop --adaptation` reads it)"
                                     : "With --wait: write the fitted plant here (YAML)")
       ->type_name("FILE");
-  if (kind == "train") return;
+  if (kind == "train" || kind == "adapt") return;
   command
       .add_option("--pareto-csv", o.pareto_csv_path,
                   "With --wait, nsga2: write the Pareto front here (CSV: index, the "
@@ -620,6 +661,20 @@ int RunTune(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& 
         train.set_params_yaml(control::fuzzy::ReadWholeFile(o.params_path));
       }
       for (const std::string& s : o.job_plant_set) train.add_plant_set(s);
+    } else if (kind == "adapt") {
+      v1::AdaptationSpec& adapt = *spec.mutable_adapt();
+      adapt.set_profile_yaml(control::fuzzy::ReadWholeFile(o.profile_path));
+      if (!o.rulebase_path.empty()) {
+        adapt.set_rulebase_json(control::fuzzy::ReadWholeFile(o.rulebase_path));
+      }
+      if (!o.adaptation_path.empty()) {
+        adapt.set_adaptation_json(control::fuzzy::ReadWholeFile(o.adaptation_path));
+      }
+      if (!o.params_path.empty())
+        adapt.set_hopping_yaml(control::fuzzy::ReadWholeFile(o.params_path));
+      adapt.set_runs(o.runs);
+      if (o.start_height_m) adapt.set_start_height_m(*o.start_height_m);
+      for (const std::string& s : o.job_plant_set) adapt.add_plant_set(s);
     } else {
       v1::CalibrationSpec& c = *spec.mutable_calibrate();
       c.set_log_csv(control::fuzzy::ReadWholeFile(o.log_path));
@@ -637,12 +692,15 @@ int RunTune(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& 
       for (const std::string& s : o.job_plant_set) c.add_plant_set(s);
     }
   } catch (const std::exception& e) {
-    std::cerr << "kurmetctl " << command << ": " << (kind == "calibrate" ? "--log: " : "--params: ")
+    std::cerr << "kurmetctl " << command << ": "
+              << (kind == "calibrate" ? "--log: "
+                  : kind == "adapt"   ? ""
+                                      : "--params: ")
               << e.what() << "\n";
     return kExitUsage;
   }
   spec.set_workers(o.workers);
-  if (kind != "train") {
+  if (kind != "train" && kind != "adapt") {
     spec.set_algorithm(o.algorithm);
     spec.set_max_evaluations(o.max_evaluations);
     spec.set_max_seconds(o.max_seconds);

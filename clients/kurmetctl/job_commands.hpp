@@ -16,7 +16,7 @@
 
 namespace kurmet::ctl {
 
-/// `tune jump|hop|calibrate|train`: the job's budget and settings, then each kind's inputs.
+/// `tune jump|hop|calibrate|train|adapt`: the job's budget and settings, then each kind's inputs.
 struct TuneOptions {
   std::string algorithm;  // the kind's default: cobyla (jump, hop), ipopt (calibrate)
   int max_evaluations = 300;
@@ -40,6 +40,11 @@ struct TuneOptions {
   // hop: what to tune for (efficiency, range), the reference height and the thrust levels
   // swept (unset, empty: the server's defaults).
   std::string hop_for = "efficiency";
+  // adapt: the profile (required), the rulebase and the adaptation to start from (empty:
+  // the server's shipped rulebase, no adaptation), the runs, the held start.
+  std::string profile_path, rulebase_path, adaptation_path;
+  int runs = 2;
+  std::optional<double> start_height_m;
   std::optional<double> reference_height_m;
   std::vector<double> thrust_levels_motor_rad;
   std::vector<std::string> launches;  // jump: drop, ground, hopping; empty: drop
@@ -51,7 +56,7 @@ struct TuneOptions {
   int stride = 0;
 };
 
-/// kind: "jump", "hop", "calibrate" or "train" (which takes only --workers and --params).
+/// kind: "jump", "hop", "calibrate", "train" or "adapt" (those two take no search options).
 void AddTuneOptions(CLI::App& command, TuneOptions& options, const std::string& kind);
 int RunTune(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
             const TuneOptions& options, const std::string& kind);

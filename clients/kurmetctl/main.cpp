@@ -130,6 +130,12 @@ int main(int argc, char** argv) {
       "Train a fuzzy rulebase (Sec. 3.5, Table 3.4) as a job of the server, for its hopping "
       "configuration or --params; the result is a rulebase file");
   ctl::AddTuneOptions(*tune_train_cmd, tune_train, "train");
+  ctl::TuneOptions tune_adapt;
+  CLI::App* tune_adapt_cmd = tune_cmd->add_subcommand(
+      "adapt",
+      "Hop a profile --runs times with on-line adaptation (Sec. 3.6) as a job of the server, "
+      "each run from the adaptation the one before left; the result is an adaptation file");
+  ctl::AddTuneOptions(*tune_adapt_cmd, tune_adapt, "adapt");
   ctl::TuneOptions tune_calibrate;
   tune_calibrate.algorithm = "ipopt";
   tune_calibrate.max_stall_evaluations = 60;  // the drop's servos make the fit's last steps noisy
@@ -227,6 +233,7 @@ int main(int argc, char** argv) {
   if (tune_jump_cmd->parsed()) code = ctl::RunTune(channel, global, tune_jump, "jump");
   if (tune_hop_cmd->parsed()) code = ctl::RunTune(channel, global, tune_hop, "hop");
   if (tune_train_cmd->parsed()) code = ctl::RunTune(channel, global, tune_train, "train");
+  if (tune_adapt_cmd->parsed()) code = ctl::RunTune(channel, global, tune_adapt, "adapt");
   if (tune_calibrate_cmd->parsed())
     code = ctl::RunTune(channel, global, tune_calibrate, "calibrate");
   if (jobs_cmd->parsed()) code = ctl::RunJobs(channel, global, jobs);

@@ -7,7 +7,8 @@ add_executable(kurmet_tuner_tests optimiser_test.cpp optimiser_resume_test.cpp
                population_search_test.cpp pareto_search_test.cpp jump_tuning_test.cpp
                job_store_test.cpp job_manager_test.cpp mpi_evaluator_test.cpp
                ipopt_search_test.cpp calibration_test.cpp calibration_job_test.cpp evaluation_timeout_test.cpp
-               job_pareto_test.cpp hop_tuning_test.cpp training_job_test.cpp)
+               job_pareto_test.cpp hop_tuning_test.cpp training_job_test.cpp
+               tuned_hopping_test.cpp adaptation_job_test.cpp)
 target_compile_definitions(kurmet_tuner_tests PRIVATE
                            KURMET_WORKER_PATH="$<TARGET_FILE:kurmet-worker>")
 add_dependencies(kurmet_tuner_tests kurmet-worker)

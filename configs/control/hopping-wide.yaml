@@ -1,0 +1,58 @@
+# The hopping state machine tuned by a kurmet tuner job for range (pso_gen, 480 evaluations, seed 1):
+# stable from 0.5064 to 0.6981 m. Train a rulebase for it before hopping on it.
+# Fuzzy-controlled hopping (thesis Chapter 3): the hopping state machine of Tables 3.1-3.2,
+# the safety limits, the fuzzy reference's rate limit, on-line adaptation and training.
+# Every key is required; kurmet names a missing, unknown or out-of-range key with its range.
+# Choices the thesis left open are marked "choice" and explained in docs/CONTROL.md.
+state_machine:
+  deflection_from_vertical: false       # Sec. 3.2.1: deflection from the virtual leg (Fig. 3.4)
+  touchdown_deflection_rad:             # Table 3.2 theta_defl
+    thigh: 0.11441175314374631
+    shank: 0.11441175314374631
+  pre_touchdown_time_s: 0.11195444228132054 # Table 3.2 T_pr_td
+  hold_time_s:                          # Table 3.2 T_hd
+    thigh: 0.12150161088487242
+    shank: 0.12150161088487242
+  thrust_time_s: 0.15291182946882143    # Table 3.2 T_thr
+  pre_liftoff_fraction: 0.8228282724635769 # Table 3.2 p = 85 %
+  pre_liftoff_angle_rad: 0.1365133175736208 # Table 3.2 theta_pr_lo
+  pre_liftoff_shank_factor: 2.0         # choice: Table 3.1's 2 theta_pr_lo (the text says 1)
+  pre_liftoff_time_s: 0.03727821047262105 # Table 3.2 T_pr_lo
+  pre_tof_time_s: 0.314095786744974     # choice: Table 3.2's T_pr_tof is 0.200 (docs/CONTROL.md §4)
+  zero_usea_deflection_rad: 0.03        # choice: PRE_LO -> PRE_TOF threshold
+  virtual_leg:                          # Table 3.2 theta_vl, read as in docs/CONTROL.md
+    angle_scale_rad: 0.12
+    velocity_scale_m_s: 0.8
+    height_ref_m: 0.58
+    height_scale_m: 0.08
+    max_angle_rad: 0.3                  # choice: clamp
+safety:
+  fall_torso_height_m: 0.20             # choice: a torso below this is a fall
+  joint_limit_margin_rad: 0.01          # choice: this close to a Table A.6 limit is contact
+  joint_limit_fault_rad: 0.20           # choice: this far into a hard stop ends the sequence
+  max_hop_time_s: 2.0                   # choice: a longer hop (TOF to TOF) is a fault
+reference:                              # Sec. 4.3 rate limit of the fuzzy reference, per hop
+  max_height_step_m: 0.02               # choice: the thesis' "15 cm" is beyond dh_d's +-2 cm
+  max_velocity_step_m_s: 0.15           # Sec. 4.3
+adaptation:                             # Eq. 3.7-3.8
+  height_gain_rad_m: 300.0             # choice: K1 (docs/CONTROL.md)
+  velocity_gain_rad_m_s: 30.0           # choice: K2 (docs/CONTROL.md)
+training:                               # Table 3.4
+  height_tolerance_m: 0.001             # delta_h
+  velocity_tolerance_m_s: 0.01          # delta_v
+  height_weight_rad_m: 30.0             # w_h
+  velocity_weight_rad_m_s: 0.8          # w_v
+  max_iterations: 400                   # choice
+  accelerated: false                    # choice: Table 3.4 (true: Newton steps on finite differences)
+  hopping_start_pass: true              # choice: a second pass from the TOF after a warm-up hop
+  hopping_start_max_iterations: 400     # choice: test hops a rule may take in that pass
+  finite_difference_motor_rad: 8.0      # choice: output step of the finite differences
+  max_step_motor_rad: 20.0              # choice: largest change of an output per accelerated step
+  first_rule_comm_motor_rad: 61.8       # Sec. 3.4, the seed of rule 2422
+  first_rule_diff_motor_rad: 7.4
+fuzzy:
+  centres:                              # Table 3.3
+    h_o: [0.54, 0.58, 0.62]
+    v_o: [-0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6]
+    dh_d: [-0.02, 0.0, 0.02]
+    dv_d: [-0.2, 0.0, 0.2]

@@ -1,0 +1,84 @@
+// The tuned hopping state machines shipped with their rulebases (configs/control/
+// hopping-efficient.yaml with configs/rulebase/efficient.json, hopping-wide.yaml with
+// wide.json; docs/CONTROL.md §4): the wide one hops steadily over the whole of Table 3.3's
+// h_o span, which Table 3.2's values do not, the efficient one holds 0.58 m with less thrust
+// than Table 3.2's, and each, hopping Table 4.1 with its own rulebase and adaptation from
+// none, keeps Sec. 4.4's bounds.
+#include <gtest/gtest.h>
+
+#include "control/fuzzy/rulebase_file.hpp"
+#include "control/hopping/fuzzy_hop.hpp"
+#include "control/runner.hpp"
+#include "plant/config_location.hpp"
+#include "plant/plant_config.hpp"
+#include "plant/simulated_robot.hpp"
+#include "tuner/hop_tuning.hpp"
+
+namespace kurmet::tuner {
+namespace {
+
+std::shared_ptr<const plant::PlantModel> TunedModel() {
+  return std::make_shared<const plant::PlantModel>(
+      plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
+}
+
+Evaluation Swept(const std::string& hopping_file) {
+  HopTuningSettings s;
+  s.model = TunedModel();
+  s.integrator = plant::NamedIntegrator("default");
+  s.baseline = control::LoadHoppingParameters(plant::FindConfigFile(hopping_file));
+  const HopTuningProblem problem(s);
+  return problem.Evaluate(problem.start(), 1);
+}
+
+TEST(TunedHopping, TheWideMachineHopsSteadilyOverTable33sHeights) {
+  const Evaluation shipped = Swept("control/hopping.yaml");
+  const Evaluation wide = Swept("control/hopping-wide.yaml");
+  ASSERT_TRUE(shipped.ok && wide.ok) << shipped.failure << wide.failure;
+  EXPECT_LE(Violation(wide), 0.0);
+  // Table 3.3's h_o centres span 0.54-0.62 m: the rulebase's range.
+  EXPECT_LE(MetricValue(wide, "stable_height_low_m"), 0.54);
+  EXPECT_GE(MetricValue(wide, "stable_height_high_m"), 0.62);
+  EXPECT_GT(MetricValue(shipped, "stable_height_low_m"), 0.54);
+  EXPECT_LT(MetricValue(shipped, "stable_height_high_m"), 0.62);
+}
+
+TEST(TunedHopping, TheEfficientMachineHolds058MWithLessThrust) {
+  const Evaluation shipped = Swept("control/hopping.yaml");
+  const Evaluation efficient = Swept("control/hopping-efficient.yaml");
+  ASSERT_TRUE(shipped.ok && efficient.ok) << shipped.failure << efficient.failure;
+  EXPECT_LE(Violation(efficient), 0.0);
+  EXPECT_LT(MetricValue(efficient, "thrust_at_reference_motor_rad"),
+            0.8 * MetricValue(shipped, "thrust_at_reference_motor_rad"));
+}
+
+TEST(TunedHopping, EachMachineWithItsRulebaseKeepsSec44sBoundsOnTable41) {
+  const auto model = TunedModel();
+  for (const auto& [hopping, rulebase_file] :
+       {std::pair{"control/hopping-efficient.yaml", "rulebase/efficient.json"},
+        std::pair{"control/hopping-wide.yaml", "rulebase/wide.json"}}) {
+    SCOPED_TRACE(hopping);
+    const control::HoppingParameters params =
+        control::LoadHoppingParameters(plant::FindConfigFile(hopping));
+    const control::fuzzy::Rulebase rulebase =
+        control::fuzzy::ReadRulebaseFile(plant::FindConfigFile(rulebase_file));
+    control::FuzzyHopSettings settings;
+    settings.profile =
+        control::LoadHopProfile(plant::FindConfigFile("profiles/table-4-1.yaml"), {});
+    settings.adapt = true;
+    control::FuzzyHopController hop(params, *model, rulebase,
+                                    control::fuzzy::Adaptation(rulebase.centres()), settings);
+    plant::SimulatedRobot robot(model, plant::NamedIntegrator("default"));
+    const control::RunResult run = control::RunController(robot, *model, hop);
+    ASSERT_EQ(run.end, control::RunResult::End::kCompleted) << run.message;
+    const control::HopRunSummary s = control::SummarizeHops(hop.hops());
+    ASSERT_EQ(s.hops, 30);
+    // Sec. 4.4: steady hops within 1 cm and 2.5 cm/s, transitions within 5 cm/s.
+    EXPECT_LE(s.steady_max_height_error_m, 0.01);
+    EXPECT_LE(s.steady_max_velocity_error_m_s, 0.025);
+    EXPECT_LE(s.transition_max_velocity_error_m_s, 0.05);
+  }
+}
+
+}  // namespace
+}  // namespace kurmet::tuner
