@@ -207,6 +207,7 @@ grpc::Status TunerServiceImpl::ListEvaluations(grpc::ServerContext* context,
     const tuner::JobProblem problem = tuner::MakeJobProblem(job->spec, jobs_.environment());
     for (const auto& n : problem.problem->parameter_names()) response->add_parameter_names(n);
     for (const auto& n : problem.problem->constraint_names()) response->add_constraint_names(n);
+    for (const auto& n : problem.problem->metric_names()) response->add_metric_names(n);
   } catch (const std::exception&) {
     // The names are for display; a job whose inputs no longer load still has its table.
   }

@@ -7,12 +7,13 @@
 #include "control/hopping/fuzzy_hop.hpp"
 #include "control/runner.hpp"
 #include "plant/simulated_robot.hpp"
-#include "tuner/evaluation_deadline.hpp"
 
 namespace kurmet::tuner {
 namespace {
 
 constexpr const char* kOffsetPrefix = "offset.";
+// The objective of a run without a steady hop (one that fell early): it ranks last.
+constexpr double kNoSteadyHopObjective = 1e9;
 
 EvaluationRecord RunRecord(int run, bool completed, const control::HopRunSummary& s,
                            const control::fuzzy::Adaptation& adaptation,
@@ -22,7 +23,7 @@ EvaluationRecord RunRecord(int run, bool completed, const control::HopRunSummary
   r.x = {static_cast<double>(run)};
   Evaluation& e = r.evaluation;
   e.ok = true;
-  e.objective = s.steady_max_velocity_error_m_s;
+  e.objective = s.steady_hops > 0 ? s.steady_max_velocity_error_m_s : kNoSteadyHopObjective;
   e.metrics = {{"completed", completed ? 1.0 : 0.0},
                {"hops", static_cast<double>(s.hops)},
                {"steady_hops", static_cast<double>(s.steady_hops)},

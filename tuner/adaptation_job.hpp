@@ -33,7 +33,8 @@ struct AdaptationJobSettings {
   int runs = 2;
 };
 
-/// The problem an adaptation job's evaluations belong to: it names their columns. Its
+/// The problem an adaptation job's evaluations belong to: it names their columns; the
+/// objective is the run's steady max velocity error (1e9 without a steady hop). Its
 /// Evaluate fails (a run starts from the adaptation the run before left, by the job).
 class AdaptationRunProblem final : public Problem {
  public:

@@ -85,8 +85,9 @@ class HopTuningProblem final : public Problem {
   std::vector<double> upper() const override;
   std::vector<double> start() const override;
   /// reference_outside_stable_range (how far the reference height lies outside the stable
-  /// span, in units of steady_height_bound_m; negative inside), stable_levels_short (2 minus
-  /// the stable levels in the run).
+  /// span, in units of steady_height_bound_m; negative inside; without a stable level the
+  /// reference height in those units), stable_levels_short (2 minus the stable levels in
+  /// the run).
   std::vector<std::string> constraint_names() const override;
   /// thrust_at_reference_motor_rad (NaN outside the span), stable_height_span_m,
   /// stable_height_low_m, stable_height_high_m, stable_levels, and of the stable level

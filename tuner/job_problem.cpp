@@ -358,8 +358,8 @@ JobProblem MakeAdaptProblem(const JobSpec& spec, const JobEnvironment& env) {
   jp.run = [settings, adapted](const OptimiseHooks& hooks) {
     return RunAdaptationJob(settings, hooks, adapted.get());
   };
-  jp.add_to_result = [adapted](const OptimiseResult& r, nlohmann::json& out) {
-    if (r.stop_reason != "completed") return;
+  jp.add_to_result = [adapted](const OptimiseResult&, nlohmann::json& out) {
+    // Also of a cancelled job: the adaptation its last recorded run left.
     out["adaptation_json"] = control::fuzzy::AdaptationToJson(*adapted);
     out["adapted_rules"] = adapted->adapted_rules();
   };

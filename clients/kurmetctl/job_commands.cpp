@@ -14,6 +14,7 @@
 
 #include "clients/common/sequence_output.hpp"
 #include "clients/kurmetctl/client_errors.hpp"
+#include "control/fuzzy/adaptation.hpp"
 #include "control/fuzzy/atomic_file.hpp"
 #include "kurmet/v1/tuner_service.grpc.pb.h"
 #include "tuner/optimiser.hpp"
@@ -394,7 +395,13 @@ int WriteTunedFile(const Job& job, const std::string& path, const std::string& c
                                                                     : job.result.adaptation_json();
   if (job.has_result && !artifact.empty()) {
     try {
-      control::fuzzy::WriteFileAtomically(path, artifact);
+      if (artifact == job.result.adaptation_json()) {
+        // As `hop --adaptation` writes it: the previous file kept as FILE.bak.
+        control::fuzzy::WriteAdaptationFile(
+            path, control::fuzzy::ParseAdaptationJson(artifact, "adaptation_json"));
+      } else {
+        control::fuzzy::WriteFileAtomically(path, artifact);
+      }
     } catch (const std::exception& e) {
       std::cerr << "kurmetctl " << command << ": " << e.what() << "\n";
       return kExitError;
@@ -813,6 +820,7 @@ int RunJobs(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& 
         std::cout << std::setprecision(17) << "index,seed,ok,objective";
         for (const auto& n : response.parameter_names()) std::cout << "," << n;
         for (const auto& n : response.constraint_names()) std::cout << ",constraint." << n;
+        for (const auto& n : response.metric_names()) std::cout << "," << n;
         std::cout << ",duration_s,failure\n";
         header = false;
       }
@@ -823,6 +831,15 @@ int RunJobs(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& 
         for (int k = 0; k < response.constraint_names_size(); ++k) {
           std::cout << ",";
           if (k < row.constraints_size()) std::cout << row.constraints(k);
+        }
+        for (const auto& metric : response.metric_names()) {
+          std::cout << ",";
+          for (const auto& m : row.metrics()) {
+            if (m.name() == metric) {
+              std::cout << m.value();
+              break;
+            }
+          }
         }
         std::string failure = row.failure();
         for (char& c : failure) {

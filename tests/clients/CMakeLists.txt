@@ -91,8 +91,13 @@ foreach(check fit errors)
   set_tests_properties(clients.calibrate.${check} PROPERTIES LABELS fast TIMEOUT 300)
 endforeach()
 
-# kurmetctl tune hop, then tune train on the tuned file (check_tune_hop_train.py).
-foreach(check chain errors)
+# kurmetctl tune hop, then tune train on the tuned file (check_tune_hop_train.py); the chain
+# is slow under the sanitizers, where the tuner's and server's tests run the same code.
+set(tune_checks errors)
+if(NOT KURMET_SANITIZE)
+  list(APPEND tune_checks chain)
+endif()
+foreach(check ${tune_checks})
   add_test(NAME clients.tune_hop_train.${check}
            COMMAND ${KURMET_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_tune_hop_train.py
                    --bin $<TARGET_FILE_DIR:kurmetctl> ${check}

@@ -91,8 +91,8 @@ TEST_F(HopSequence, InvalidSpecsNameTheFieldAndItsRange) {
   std::string hopping = control::fuzzy::ReadWholeFile(control::DefaultHoppingConfigPath());
   hopping.replace(hopping.find("thrust_time_s: 0.150"), 20, "thrust_time_s: 7");
   bad_hopping.mutable_spec()->mutable_hop()->set_hopping_yaml(hopping);
-  cases.push_back({bad_hopping,
-                   {"spec.hop.hopping_yaml", "state_machine.thrust_time_s", "[0.001, 2]"}});
+  cases.push_back(
+      {bad_hopping, {"spec.hop.hopping_yaml", "state_machine.thrust_time_s", "[0.001, 2]"}});
   for (const Case& c : cases) ExpectRefused(c.request, c.expected);
 }
 

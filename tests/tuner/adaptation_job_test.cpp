@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "control/fuzzy/adaptation.hpp"
@@ -69,10 +70,13 @@ TEST(AdaptationJob, ItsRunsAreTheHopKindsSuccessiveAdaptedRuns) {
   ASSERT_EQ(records.size(), 2u);
   EXPECT_EQ(MetricValue(records[1].evaluation, "steady_max_velocity_error_m_s"),
             second.steady_max_velocity_error_m_s);
-  // Sec. 4.4 on the second adapted run (the one Table 4.2 reports): 1 cm, 2.5 cm/s, 5 cm/s.
-  EXPECT_LE(second.steady_max_height_error_m, 0.01);
-  EXPECT_LE(second.steady_max_velocity_error_m_s, 0.025);
-  EXPECT_LE(second.transition_max_velocity_error_m_s, 0.05);
+  // Sec. 4.4 on the job's second adapted run (the one Table 4.2 reports): 1 cm, 2.5 cm/s,
+  // 5 cm/s.
+  const Evaluation& run2 = records[1].evaluation;
+  EXPECT_EQ(MetricValue(run2, "completed"), 1.0);
+  EXPECT_LE(MetricValue(run2, "steady_max_height_error_m"), 0.01);
+  EXPECT_LE(MetricValue(run2, "steady_max_velocity_error_m_s"), 0.025);
+  EXPECT_LE(MetricValue(run2, "transition_max_velocity_error_m_s"), 0.05);
 }
 
 TEST(AdaptationJob, AStoppedAndResumedJobRunsOnlyTheRunsNotRecorded) {
@@ -130,6 +134,12 @@ TEST(AdaptationJob, BadAdaptSpecsNameTheirFieldAndTheAllowedRange) {
   EXPECT_EQ(refused(s).rfind("profile_yaml: ", 0), 0u) << refused(s);
   s = AdaptSpec(0);
   EXPECT_EQ(refused(s), "runs: runs: 0 is not within [1, 100]");
+  s = AdaptSpec(101);
+  EXPECT_EQ(refused(s), "runs: runs: 101 is not within [1, 100]");
+  s = AdaptSpec(2);
+  s.adapt.start_height_m = std::nan("");
+  EXPECT_NE(refused(s).find("start_height_m: start_height_m: nan is outside"), std::string::npos)
+      << refused(s);
   s = AdaptSpec(2);
   s.adapt.start_height_m = 0.7;
   EXPECT_NE(refused(s).find("start_height_m: start_height_m: 0.7 is outside the allowed range "

@@ -3,8 +3,11 @@
 // wide.json; docs/CONTROL.md §4): the wide one hops steadily over the whole of Table 3.3's
 // h_o span, which Table 3.2's values do not, the efficient one holds 0.58 m with less thrust
 // than Table 3.2's, and each, hopping Table 4.1 with its own rulebase and adaptation from
-// none, keeps Sec. 4.4's bounds.
+// none, keeps Sec. 4.4's bounds, and the wide one keeps them on Table 4.3 after two adapted
+// runs (which Table 3.2's values do not: docs/CONTROL.md §4).
 #include <gtest/gtest.h>
+
+#include "tests/release_only.hpp"
 
 #include "control/fuzzy/rulebase_file.hpp"
 #include "control/hopping/fuzzy_hop.hpp"
@@ -32,6 +35,7 @@ Evaluation Swept(const std::string& hopping_file) {
 }
 
 TEST(TunedHopping, TheWideMachineHopsSteadilyOverTable33sHeights) {
+  KURMET_RELEASE_ONLY("HopTuning's sweep of the shipped machine and FuzzyHopping");
   const Evaluation shipped = Swept("control/hopping.yaml");
   const Evaluation wide = Swept("control/hopping-wide.yaml");
   ASSERT_TRUE(shipped.ok && wide.ok) << shipped.failure << wide.failure;
@@ -44,6 +48,7 @@ TEST(TunedHopping, TheWideMachineHopsSteadilyOverTable33sHeights) {
 }
 
 TEST(TunedHopping, TheEfficientMachineHolds058MWithLessThrust) {
+  KURMET_RELEASE_ONLY("HopTuning's sweep of the shipped machine and FuzzyHopping");
   const Evaluation shipped = Swept("control/hopping.yaml");
   const Evaluation efficient = Swept("control/hopping-efficient.yaml");
   ASSERT_TRUE(shipped.ok && efficient.ok) << shipped.failure << efficient.failure;
@@ -53,6 +58,7 @@ TEST(TunedHopping, TheEfficientMachineHolds058MWithLessThrust) {
 }
 
 TEST(TunedHopping, EachMachineWithItsRulebaseKeepsSec44sBoundsOnTable41) {
+  KURMET_RELEASE_ONLY("HopTuning's sweep of the shipped machine and FuzzyHopping");
   const auto model = TunedModel();
   for (const auto& [hopping, rulebase_file] :
        {std::pair{"control/hopping-efficient.yaml", "rulebase/efficient.json"},
@@ -78,6 +84,34 @@ TEST(TunedHopping, EachMachineWithItsRulebaseKeepsSec44sBoundsOnTable41) {
     EXPECT_LE(s.steady_max_velocity_error_m_s, 0.025);
     EXPECT_LE(s.transition_max_velocity_error_m_s, 0.05);
   }
+}
+
+TEST(TunedHopping, TheWideMachineKeepsSec44sBoundsOnTable43AfterTwoAdaptedRuns) {
+  KURMET_RELEASE_ONLY("FuzzyHopping");
+  // Table 4.3's profile (55 hops over five heights and velocities) twice with adaptation, the
+  // second from the first's: Sec. 4.4's bounds on the second, as the thesis measured it.
+  const auto model = TunedModel();
+  const control::HoppingParameters params =
+      control::LoadHoppingParameters(plant::FindConfigFile("control/hopping-wide.yaml"));
+  const control::fuzzy::Rulebase rulebase =
+      control::fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/wide.json"));
+  control::FuzzyHopSettings settings;
+  settings.profile = control::LoadHopProfile(plant::FindConfigFile("profiles/table-4-3.yaml"), {});
+  settings.adapt = true;
+  control::fuzzy::Adaptation adaptation(rulebase.centres());
+  control::HopRunSummary s;
+  for (int run = 1; run <= 2; ++run) {
+    control::FuzzyHopController hop(params, *model, rulebase, adaptation, settings);
+    plant::SimulatedRobot robot(model, plant::NamedIntegrator("default"));
+    const control::RunResult ran = control::RunController(robot, *model, hop);
+    ASSERT_EQ(ran.end, control::RunResult::End::kCompleted) << "run " << run << ": " << ran.message;
+    adaptation = hop.adaptation();
+    s = control::SummarizeHops(hop.hops());
+  }
+  ASSERT_EQ(s.hops, 55);
+  EXPECT_LE(s.steady_max_height_error_m, 0.01);
+  EXPECT_LE(s.steady_max_velocity_error_m_s, 0.025);
+  EXPECT_LE(s.transition_max_velocity_error_m_s, 0.05);
 }
 
 }  // namespace
