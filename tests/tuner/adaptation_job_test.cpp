@@ -16,6 +16,7 @@
 #include "plant/config_location.hpp"
 #include "plant/plant_config.hpp"
 #include "plant/simulated_robot.hpp"
+#include "tests/release_only.hpp"
 #include "tests/tuner/wait_done.hpp"
 #include "tuner/job_manager.hpp"
 
@@ -80,6 +81,7 @@ TEST(AdaptationJob, ItsRunsAreTheHopKindsSuccessiveAdaptedRuns) {
 }
 
 TEST(AdaptationJob, AStoppedAndResumedJobRunsOnlyTheRunsNotRecorded) {
+  KURMET_RELEASE_ONLY("JobManager's and TrainingJob's resume tests");
   std::string whole;
   {
     JobStore store({});

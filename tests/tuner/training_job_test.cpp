@@ -26,8 +26,8 @@ namespace {
 using namespace std::chrono_literals;
 using testing::WaitDone;
 
-// The shipped hopping file on a 2 x 2 x 2 x 2 grid around 0.58 m, at most 12 test hops a
-// rule in either pass: 16 rules, 32 evaluations, a few seconds.
+// The shipped hopping file on a 2 x 2 x 2 x 2 grid around 0.58 m, at most 4 test hops a rule
+// in either pass: 16 rules, 32 evaluations, about a second (half a minute under ASan).
 const std::string& SmallHoppingYaml() {
   static const std::string text = plant::EditYamlValues(
       control::fuzzy::ReadWholeFile(control::DefaultHoppingConfigPath()), "hopping",
@@ -35,8 +35,8 @@ const std::string& SmallHoppingYaml() {
        {"fuzzy.centres.v_o", "[-0.1, 0.1]"},
        {"fuzzy.centres.dh_d", "[-0.01, 0.01]"},
        {"fuzzy.centres.dv_d", "[-0.1, 0.1]"},
-       {"training.max_iterations", "12"},
-       {"training.hopping_start_max_iterations", "12"}});
+       {"training.max_iterations", "4"},
+       {"training.hopping_start_max_iterations", "4"}});
   return text;
 }
 
@@ -70,7 +70,7 @@ TEST(TrainingJob, TheJobsRulebaseIsTheTrainingsEachRuleARecordedEvaluation) {
   control::TrainingSummary summary;
   const control::fuzzy::Rulebase direct =
       control::TrainRulebase(model, plant::NamedIntegrator("default"), p,
-                             control::TrainingOptions::OnThreads(1), &summary);
+                             control::TrainingOptions::OnThreads(2), &summary);
   int unconverged = 0;
   for (int flat = 0; flat < 16; ++flat) {
     EXPECT_EQ(job.rule(flat).outputs, direct.rule(flat).outputs) << flat;
@@ -141,14 +141,14 @@ TEST(TrainingJob, AStoppedAndResumedJobTrainsOnlyTheRulesNotRecorded) {
     JobManager jobs(store, {});
     number = jobs.Submit(TrainSpec(), "").job.number;
     auto s = jobs.Get(number);
-    while (s->evaluations_done < 20) {  // into the second pass (the first has 16)
+    while (s->evaluations_done < 17) {  // into the second pass (the first has 16)
       s = jobs.WaitForChange(number, s->version, std::chrono::steady_clock::now() + 1s);
     }
     jobs.Shutdown();
     recorded_at_stop = store.EvaluationCount(number);
     ASSERT_EQ(store.Get(number)->state, JobState::kRunning);
   }
-  ASSERT_GE(recorded_at_stop, 20);
+  ASSERT_GE(recorded_at_stop, 17);
   ASSERT_LT(recorded_at_stop, 32);
   JobStore store(path);
   JobManager jobs(store, {});
