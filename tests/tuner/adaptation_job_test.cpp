@@ -3,7 +3,6 @@
 // measured it; stopped after a run and resumed, the job runs only the runs not recorded and
 // ends with the same adaptation; bad adapt specs name their field and the allowed range.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -90,24 +89,11 @@ TEST(AdaptationJob, AStoppedAndResumedJobRunsOnlyTheRunsNotRecorded) {
     ASSERT_EQ(done.job.state, JobState::kSucceeded) << done.job.error;
     whole = nlohmann::json::parse(done.job.result_json).at("adaptation_json").get<std::string>();
   }
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("kurmet-adaptation-job-" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const auto dir = testing::FreshDirectory("kurmet-adaptation-job");
   const auto path = dir / "tuner.sqlite";
-  long number = 0;
-  int recorded_at_stop = 0;
-  {
-    JobStore store(path);
-    JobManager jobs(store, {});
-    number = jobs.Submit(AdaptSpec(3), "").job.number;
-    auto s = jobs.Get(number);
-    while (s->evaluations_done < 1) {
-      s = jobs.WaitForChange(number, s->version, std::chrono::steady_clock::now() + 1s);
-    }
-    jobs.Shutdown();
-    recorded_at_stop = store.EvaluationCount(number);
-  }
+  const testing::StoppedJob stopped = testing::SubmitAndStopAfter(path, AdaptSpec(3), 1);
+  const long number = stopped.number;
+  const int recorded_at_stop = stopped.recorded;
   if (recorded_at_stop == 3) GTEST_SKIP() << "the job ended before the stop reached it";
   JobStore store(path);
   JobManager jobs(store, {});

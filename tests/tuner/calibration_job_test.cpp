@@ -4,7 +4,6 @@
 // each evaluation (and its residuals) recorded once.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
 #include "tests/release_only.hpp"
 
 #include <cstring>
@@ -79,25 +78,13 @@ TEST(CalibrationJob, AStoppedAndResumedJobEndsAsTheWholeJobWithItsResidualsRepla
     whole = WaitDone(jobs, jobs.Submit(CalibrationSpec(kBudget), "").job.number);
     ASSERT_EQ(whole.job.state, JobState::kSucceeded) << whole.job.error;
   }
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("kurmet-calibration-job-" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const auto dir = testing::FreshDirectory("kurmet-calibration-job");
   const auto path = dir / "tuner.sqlite";
-  long number = 0;
-  int recorded_at_stop = 0;
-  {
-    JobStore store(path);
-    JobManager jobs(store, {});
-    number = jobs.Submit(CalibrationSpec(kBudget), "").job.number;
-    auto s = jobs.Get(number);
-    while (s->evaluations_done < 10) {
-      s = jobs.WaitForChange(number, s->version, std::chrono::steady_clock::now() + 1s);
-    }
-    jobs.Shutdown();
-    recorded_at_stop = store.EvaluationCount(number);
-    ASSERT_EQ(store.Get(number)->state, JobState::kRunning);
-  }
+  const testing::StoppedJob stopped =
+      testing::SubmitAndStopAfter(path, CalibrationSpec(kBudget), 10);
+  ASSERT_TRUE(stopped.running);
+  const long number = stopped.number;
+  const int recorded_at_stop = stopped.recorded;
   ASSERT_LT(recorded_at_stop, kBudget);
   JobStore store(path);
   {

@@ -4,7 +4,6 @@
 // field; stopped in the middle and resumed on the same store, it trains only the rules not
 // recorded and ends with the same rulebase, to the bit.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -129,25 +128,13 @@ TEST(TrainingJob, AStoppedAndResumedJobTrainsOnlyTheRulesNotRecorded) {
     ASSERT_EQ(done.job.state, JobState::kSucceeded) << done.job.error;
     whole = nlohmann::json::parse(done.job.result_json).at("rulebase_json").get<std::string>();
   }
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("kurmet-training-job-" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const auto dir = testing::FreshDirectory("kurmet-training-job");
   const auto path = dir / "tuner.sqlite";
-  long number = 0;
-  int recorded_at_stop = 0;
-  {
-    JobStore store(path);
-    JobManager jobs(store, {});
-    number = jobs.Submit(TrainSpec(), "").job.number;
-    auto s = jobs.Get(number);
-    while (s->evaluations_done < 17) {  // into the second pass (the first has 16)
-      s = jobs.WaitForChange(number, s->version, std::chrono::steady_clock::now() + 1s);
-    }
-    jobs.Shutdown();
-    recorded_at_stop = store.EvaluationCount(number);
-    ASSERT_EQ(store.Get(number)->state, JobState::kRunning);
-  }
+  // Just into the second pass (the first has 16 rules).
+  const testing::StoppedJob stopped = testing::SubmitAndStopAfter(path, TrainSpec(), 17);
+  ASSERT_TRUE(stopped.running);
+  const long number = stopped.number;
+  const int recorded_at_stop = stopped.recorded;
   ASSERT_GE(recorded_at_stop, 17);
   ASSERT_LT(recorded_at_stop, 32);
   JobStore store(path);

@@ -1,7 +1,12 @@
-// Waiting for a job of the tuner's manager to end (or 300 s), for the job tests.
+// Waiting for a job of the tuner's manager to end (or 300 s), and stopping one part way, for
+// the job tests.
 #pragma once
 
+#include <unistd.h>
+
 #include <chrono>
+#include <filesystem>
+#include <string>
 
 #include "tuner/job_manager.hpp"
 
@@ -15,6 +20,39 @@ inline JobSnapshot WaitDone(const JobManager& jobs, long number) {
     s = jobs.WaitForChange(number, s->version, std::chrono::steady_clock::now() + 1s);
   }
   return *s;
+}
+
+/// An empty directory of this process under the temporary directory (emptied if it exists).
+inline std::filesystem::path FreshDirectory(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / (name + "-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+struct StoppedJob {
+  long number = 0;
+  int recorded = 0;      // evaluations in the store when the manager had shut down
+  bool running = false;  // the store still has the job running (it resumes at the next start)
+};
+
+/// Submits spec to a manager over the store at path, shuts the manager down once the job has
+/// done at least `evaluations` evaluations (as a server stops), and says what the store kept.
+inline StoppedJob SubmitAndStopAfter(const std::filesystem::path& path, const JobSpec& spec,
+                                     int evaluations) {
+  using namespace std::chrono_literals;
+  JobStore store(path);
+  JobManager jobs(store, {});
+  StoppedJob stopped;
+  stopped.number = jobs.Submit(spec, "").job.number;
+  auto s = jobs.Get(stopped.number);
+  while (s->evaluations_done < evaluations && !IsFinal(s->job.state)) {
+    s = jobs.WaitForChange(stopped.number, s->version, std::chrono::steady_clock::now() + 1s);
+  }
+  jobs.Shutdown();
+  stopped.recorded = store.EvaluationCount(stopped.number);
+  stopped.running = store.Get(stopped.number)->state == JobState::kRunning;
+  return stopped;
 }
 
 }  // namespace kurmet::tuner::testing
