@@ -203,9 +203,8 @@ JobProblem MakeHopProblem(const JobSpec& spec, const JobEnvironment& env) {
   const JobRobot robot = LoadJobRobot(spec, env, digest);
   settings.model = robot.model;
   settings.integrator = robot.integrator;
-  const JobHopping hopping = LoadJobHopping(spec, env, digest);
+  JobHopping hopping = LoadJobHopping(spec, env, digest);
   settings.baseline = hopping.parameters;
-  const std::string hopping_text = hopping.text;
   const JobSpec::Hop& h = spec.hop;
   settings.objective = h.objective == "range" ? HopObjective::kRange : HopObjective::kEfficiency;
   settings.reference_height_m = h.reference_height_m;
@@ -218,7 +217,8 @@ JobProblem MakeHopProblem(const JobSpec& spec, const JobEnvironment& env) {
   const auto problem = std::make_shared<const HopTuningProblem>(settings);
   JobProblem jp;
   jp.fingerprint = digest.Hex();
-  jp.add_to_result = [problem, spec, hopping_text](const OptimiseResult& r, nlohmann::json& out) {
+  jp.add_to_result = [problem, spec, hopping_text = std::move(hopping.text)](
+                         const OptimiseResult& r, nlohmann::json& out) {
     // The baseline's state machine evaluated the same way, for the comparison.
     const Evaluation baseline = problem->Evaluate(problem->start(), 0);
     for (const char* m : {"thrust_at_reference_motor_rad", "stable_height_span_m"}) {
@@ -265,10 +265,7 @@ JobProblem MakeHopProblem(const JobSpec& spec, const JobEnvironment& env) {
 JobProblem MakeTrainProblem(const JobSpec& spec, const JobEnvironment& env) {
   Digest digest;
   const JobRobot robot = LoadJobRobot(spec, env, digest);
-  const auto model = robot.model;
-  const plant::IntegratorSettings integrator = robot.integrator;
-  const JobHopping hopping = LoadJobHopping(spec, env, digest);
-  const control::HoppingParameters parameters = hopping.parameters;
+  const control::HoppingParameters parameters = LoadJobHopping(spec, env, digest).parameters;
   const int passes = parameters.training.hopping_start_pass ? 2 : 1;
   int rules = 1;
   for (const auto& c : parameters.centres) rules *= static_cast<int>(c.size());
@@ -279,7 +276,7 @@ JobProblem MakeTrainProblem(const JobSpec& spec, const JobEnvironment& env) {
   const auto outcome = std::make_shared<TrainingJobOutcome>();
   const int threads = spec.optimiser.workers;
   jp.run = [=](const OptimiseHooks& hooks) {
-    return RunTrainingJob(model, integrator, parameters, threads, hooks, outcome.get());
+    return RunTrainingJob(robot.model, robot.integrator, parameters, threads, hooks, outcome.get());
   };
   jp.add_to_result = [outcome](const OptimiseResult&, nlohmann::json& out) {
     const control::TrainingSummary& s = outcome->summary;

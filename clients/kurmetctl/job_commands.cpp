@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -388,47 +389,39 @@ grpc::Status Watch(v1::TunerService::Stub& stub, const std::string& name, bool j
 }
 
 // The job's file: a jump or hop job's best safe parameters, a calibration's fitted plant, a
-// training's rulebase.
+// training's rulebase, an adaptation job's adaptation (its previous file kept as FILE.bak, as
+// `hop --adaptation` keeps it).
 int WriteTunedFile(const Job& job, const std::string& path, const std::string& command) {
   if (path.empty()) return kExitOk;
-  const std::string& artifact = !job.result.rulebase_json().empty() ? job.result.rulebase_json()
-                                                                    : job.result.adaptation_json();
-  if (job.has_result && !artifact.empty()) {
-    try {
-      if (artifact == job.result.adaptation_json()) {
-        // As `hop --adaptation` writes it: the previous file kept as FILE.bak.
+  const v1::TuningResult& r = job.result;
+  const std::string& kind = job.metadata.kind();
+  const auto refuse = [&](const std::string& why) {
+    std::cerr << "kurmetctl " << command << ": " << why << ": nothing written to " << path << "\n";
+    return kExitError;
+  };
+  std::function<void()> write;
+  if (kind == "train" || kind == "adapt") {
+    const std::string& text = kind == "train" ? r.rulebase_json() : r.adaptation_json();
+    if (!job.has_result || text.empty()) return refuse("the " + kind + " job did not complete");
+    if (kind == "train") {
+      write = [&] { control::fuzzy::WriteFileAtomically(path, text); };
+    } else {
+      write = [&] {
         control::fuzzy::WriteAdaptationFile(
-            path, control::fuzzy::ParseAdaptationJson(artifact, "adaptation_json"));
-      } else {
-        control::fuzzy::WriteFileAtomically(path, artifact);
-      }
-    } catch (const std::exception& e) {
-      std::cerr << "kurmetctl " << command << ": " << e.what() << "\n";
-      return kExitError;
+            path, control::fuzzy::ParseAdaptationJson(text, "adaptation_json"));
+      };
     }
-    std::cerr << "wrote " << path << "\n";
-    return kExitOk;
-  }
-  const bool calibration = job.has_result && !job.result.plant_yaml().empty();
-  if (job.has_result && job.result.fitted_size() > 0 && !calibration) {
-    std::cerr << "kurmetctl " << command
-              << ": the calibration has no fitted plant: nothing written to " << path << "\n";
-    return kExitError;
-  }
-  if (job.metadata.kind() == "train" || job.metadata.kind() == "adapt") {
-    std::cerr << "kurmetctl " << command << ": the " << job.metadata.kind()
-              << " job did not complete: nothing written to " << path << "\n";
-    return kExitError;
-  }
-  if (!calibration &&
-      (!job.has_result || !job.result.constraints_ok() || job.result.params_yaml().empty())) {
-    std::cerr << "kurmetctl " << command
-              << ": no evaluation satisfied every constraint: nothing written to " << path << "\n";
-    return kExitError;
+  } else {
+    // A calibration's fitted plant stands whatever its constraints; a tuning's file only
+    // when its best satisfies every one.
+    const std::string& text = kind == "calibrate" ? r.plant_yaml() : r.params_yaml();
+    if (!job.has_result || text.empty() || (kind != "calibrate" && !r.constraints_ok())) {
+      return refuse("no evaluation satisfied every constraint");
+    }
+    write = [&] { control::fuzzy::WriteFileAtomically(path, text); };
   }
   try {
-    control::fuzzy::WriteFileAtomically(
-        path, calibration ? job.result.plant_yaml() : job.result.params_yaml());
+    write();
   } catch (const std::exception& e) {
     std::cerr << "kurmetctl " << command << ": " << e.what() << "\n";
     return kExitError;
