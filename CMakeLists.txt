@@ -58,6 +58,17 @@ if(KURMET_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer targets (fuzz/, scripts/fuzz-smoke): every library instrumented for coverage and
+# checked by ASan and UBSan; only the fuzz targets link libFuzzer's main.
+option(KURMET_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+if(KURMET_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "KURMET_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 REQUIRED)
@@ -82,11 +93,14 @@ add_subdirectory(control)
 add_subdirectory(tuner)
 add_subdirectory(server)
 add_subdirectory(clients)
+if(KURMET_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # cmake --install build --prefix DIR: the programs, the configs (configs/CMakeLists.txt) and
 # the Python lab example with its generated stubs beside it. The programs link Debian's
 # shared libraries only and carry no RUNPATH once installed.
-install(TARGETS kurmetd kurmetctl kurmet-sim kurmet-worker RUNTIME DESTINATION ${KURMET_INSTALL_BIN_DIR})
+install(TARGETS kurmetd kurmetctl kurmet-sim kurmet-worker galil-emu RUNTIME DESTINATION ${KURMET_INSTALL_BIN_DIR})
 install(PROGRAMS clients/python/kurmet_drop_to_csv.py DESTINATION ${KURMET_INSTALL_PYTHON_DIR})
 install(DIRECTORY ${CMAKE_BINARY_DIR}/python/ DESTINATION ${KURMET_INSTALL_PYTHON_DIR}
         FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)

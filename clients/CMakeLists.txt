@@ -16,6 +16,7 @@ target_link_libraries(kurmet-sim PRIVATE kurmet_clients_common kurmet_warnings
 # kurmetctl: the gRPC client of kurmetd; links the server library too, for --local.
 add_library(kurmet_ctl kurmetctl/client_errors.cpp kurmetctl/commands.cpp kurmetctl/job_commands.cpp
             kurmetctl/rulebase_commands.cpp kurmetctl/rulebase_curves.cpp
+            kurmetctl/server_channel.cpp
             kurmetctl/telemetry_csv.cpp)
 target_include_directories(kurmet_ctl PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kurmet_ctl PUBLIC kurmet_clients_common kurmet_server kurmet_proto

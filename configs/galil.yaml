@@ -78,3 +78,20 @@ servo:
 
 contour:
   dt: 1                                 # segments of 2^1 samples = 976.5625 µs at TM 500 (§2.5)
+
+link:                                   # the host side (galil/galil_link.hpp); all choices
+  buffered_segments: 3                  # contour segments kept queued: the host's slack for a late
+                                        # tick, and the setpoints' latency in ticks (2.9 ms)
+  watchdog_samples: 8                   # kwdog: samples the queue may run empty while streaming
+                                        # before the controller's watchdog turns the motors off:
+                                        # 3 x 2 + 8 samples = 6.8 ms after the host's last
+                                        # segment, within the 10 ms safety bound
+  connect_timeout_s: 2.0                # TCP connect
+  setup_timeout_s: 1.0                  # each reply at connect and while preparing
+  loop_timeout_s: 0.02                  # each reply and data record in the control loop: beyond,
+                                        # the link is lost (20 ticks; EPICS: 3 missed records)
+  prepare_motor_speed_rad_s: 2.0        # motor side: how fast the legs are servoed to the start
+                                        # pose while the torso is held
+  joint_limit_margin_rad: 0.1           # the interlock: a potentiometer reading this far beyond its
+                                        # joint's hard stops (Table A.6) stops the run; a hop
+                                        # presses the stops by millimetres

@@ -32,6 +32,14 @@ constexpr Range kAnalogInputRange{1, kNumAxes};
 constexpr Range kDigitalInputRange{1, 8};
 constexpr Range kVoltsPerRadRange{1e-3, 100.0};
 constexpr Range kOffsetRange_v{-10.0, 10.0};  // the ±10 V input range (AQ 2)
+// The link's host-side choices: a queue within the 511-segment buffer (galil.md §2.5) and
+// short enough to keep the setpoints' latency small; timeouts long enough for a loaded host.
+constexpr Range kBufferedSegmentsRange{1, 64};
+constexpr Range kWatchdogSamplesRange{1, 1000};
+constexpr Range kTimeoutRange_s{0.01, 60.0};
+constexpr Range kLoopTimeoutRange_s{0.002, 1.0};
+constexpr Range kPrepareSpeedRange_rad_s{0.1, 50.0};
+constexpr Range kJointMarginRange_rad{0.0, 1.0};
 // TM: at least 125 for 3-4 axes, in steps of 1/32768 s = 31.25 units (galil.md §2.3).
 constexpr double kSampleTimeStepTm = 31.25;
 
@@ -79,6 +87,18 @@ void VisitGalilConfig(GalilConfig& c, Visitor& v) {
   v.Integer("servo.error_limit_counts", c.servo.error_limit_counts, kErrorLimitArg.range, "ER");
   v.Scalar("servo.sample_time_tm", c.sample_time_tm, kSampleTimeArg.range, "TM");
   v.Integer("contour.dt", c.contour_dt, kContourTimeArg.range, "DT");
+  v.Integer("link.buffered_segments", c.link.buffered_segments, kBufferedSegmentsRange,
+            "segments queued ahead");
+  v.Integer("link.watchdog_samples", c.link.watchdog_samples, kWatchdogSamplesRange,
+            "kwdog: samples starved before the motors go off");
+  v.Scalar("link.connect_timeout_s", c.link.connect_timeout_s, kTimeoutRange_s, "TCP connect");
+  v.Scalar("link.setup_timeout_s", c.link.setup_timeout_s, kTimeoutRange_s, "replies at set-up");
+  v.Scalar("link.loop_timeout_s", c.link.loop_timeout_s, kLoopTimeoutRange_s,
+           "replies and records in the control loop");
+  v.Scalar("link.prepare_motor_speed_rad_s", c.link.prepare_motor_speed_rad_s,
+           kPrepareSpeedRange_rad_s, "motor side, to the start pose");
+  v.Scalar("link.joint_limit_margin_rad", c.link.joint_limit_margin_rad, kJointMarginRange_rad,
+           "beyond the hard stops");
 }
 
 /// Collects the known keys (for the overrides) without reading anything.
@@ -296,6 +316,35 @@ GalilConfig LoadGalilConfig(const std::filesystem::path& path,
 
 std::filesystem::path DefaultGalilConfigPath(const std::filesystem::path& config_dir_flag) {
   return plant::FindConfigFile(kGalilConfigFile, config_dir_flag);
+}
+
+Result<bool> ApplyGalilUrl(const std::string& url, galil::GalilConfig* config) {
+  using R = Result<bool>;
+  static constexpr std::string_view kScheme = "galil://";
+  const std::string allowed = "allowed: galil://HOST or galil://HOST:PORT (PORT 1-65535)";
+  if (url.rfind(kScheme, 0) != 0) return R::Problem("--robot " + url + ": " + allowed);
+  std::string rest = url.substr(kScheme.size());
+  std::string host = rest;
+  int port = config->tcp_port;
+  if (const std::size_t colon = rest.rfind(':');
+      colon != std::string::npos && rest.find(']') == std::string::npos) {
+    host = rest.substr(0, colon);
+    const std::string digits = rest.substr(colon + 1);
+    if (digits.empty() || digits.size() > 5 ||
+        digits.find_first_not_of("0123456789") != std::string::npos) {
+      return R::Problem("--robot " + url + ": bad port; " + allowed);
+    }
+    port = std::stoi(digits);
+    if (port < 1 || port > 65535) return R::Problem("--robot " + url + ": bad port; " + allowed);
+  }
+  if (host.empty() || host.size() > 253 ||
+      host.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-_") !=
+          std::string::npos) {
+    return R::Problem("--robot " + url + ": bad host; " + allowed);
+  }
+  config->host = host;
+  config->tcp_port = port;
+  return true;
 }
 
 }  // namespace kurmet::galil

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "galil/data_record.hpp"
+#include "galil/result.hpp"
 #include "plant/robot_interface.hpp"
 
 namespace kurmet::galil {
@@ -54,6 +55,29 @@ struct ServoConfig {
   int error_limit_counts = 0;
 };
 
+/// The host side of the link (galil/galil_link.hpp): choices, not the controller's settings.
+struct LinkSettings {
+  /// Contour segments kept queued ahead of the one executing: the host's slack for a late
+  /// tick, and the setpoints' latency in ticks.
+  int buffered_segments = 0;
+  /// Samples the buffer may be empty while streaming before the watchdog turns the motors
+  /// off (kwdog): with 3 segments queued, the motors stop at most 3 x 2 + 8 samples (6.8 ms
+  /// at TM 500) after the host's last segment, within issue 12's 10 ms.
+  int watchdog_samples = 0;
+  double connect_timeout_s = 0;  // TCP connect
+  double setup_timeout_s = 0;    // each reply at connect and in Prepare
+  /// Each reply in the control loop, and the longest wait for a data record: beyond either
+  /// the link is lost (galil.md §1.7: EPICS declares a link dead after 3 missed records;
+  /// 20 ms is 20 ticks).
+  double loop_timeout_s = 0;
+  /// The fastest the legs are servoed from where they are to the start pose in Prepare,
+  /// motor side (the simulated robot starts in the pose; the real legs must be moved there).
+  double prepare_motor_speed_rad_s = 0;
+  /// How far beyond its hard stops a potentiometer may read before the interlock stops the
+  /// run (galil/link_interlocks.hpp).
+  double joint_limit_margin_rad = 0;
+};
+
 struct GalilConfig {
   std::string host;  // host name or IP address of the controller
   int tcp_port = 0;  // command channel
@@ -74,6 +98,7 @@ struct GalilConfig {
   double sample_time_tm = 0;
   /// DT: each contour segment lasts 2^contour_dt samples.
   int contour_dt = 0;
+  LinkSettings link;
 };
 
 /// The servo sample in seconds: TM / 1024 ms.
@@ -92,6 +117,10 @@ GalilConfig ParseGalilConfig(const std::string& yaml_text, const std::string& so
                              const std::vector<std::string>& overrides = {});
 GalilConfig LoadGalilConfig(const std::filesystem::path& path,
                             const std::vector<std::string>& overrides = {});
+
+/// "galil://HOST[:PORT]" (kurmetd's --robot) into config's host and TCP port (the UDP port
+/// stays the configuration's); a bad URL is a problem naming the allowed form.
+Result<bool> ApplyGalilUrl(const std::string& url, GalilConfig* config);
 
 /// The shipped configuration, relative to the configs directory.
 inline constexpr char kGalilConfigFile[] = "galil.yaml";

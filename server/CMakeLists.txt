@@ -2,7 +2,10 @@
 # the tests): the robot owner and its control thread, the services, the operation store,
 # the tuner's jobs.
 add_library(kurmet_server
+  bounded_text.cpp
+  call_auth.cpp
   call_end.cpp
+  galil_robot_backend.cpp
   operations.cpp
   operations_service.cpp
   request_log.cpp
@@ -13,15 +16,17 @@ add_library(kurmet_server
   sequence_stream.cpp
   server_runtime.cpp
   sim_robot_backend.cpp
+  small_file.cpp
   status_details.cpp
   telemetry_hub.cpp
   telemetry_proto.cpp
+  tls_credentials.cpp
   tuner_proto.cpp
   tuner_service.cpp
 )
 target_include_directories(kurmet_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kurmet_server
-  PUBLIC kurmet_tuner kurmet_control kurmet_plant kurmet_proto gRPC::grpc++ spdlog::spdlog
+  PUBLIC kurmet_tuner kurmet_control kurmet_galil kurmet_plant kurmet_proto gRPC::grpc++ spdlog::spdlog
   PRIVATE kurmet_warnings gRPC::grpc++_reflection)
 
 add_executable(kurmetd main.cpp)

@@ -1,6 +1,6 @@
 #include "server/operations_service.hpp"
 
-#include <google/protobuf/util/time_util.h>
+#include <google/protobuf/duration.pb.h>
 
 #include "server/request_log.hpp"
 #include "server/status_details.hpp"
@@ -14,6 +14,20 @@ constexpr int kMaxPageSize = 1000;
 // WaitOperation without a timeout or a deadline waits at most this long (then returns the
 // operation as it is; AIP-151 callers loop).
 constexpr std::chrono::seconds kDefaultWait{60};
+// A longer timeout waits this long (as WaitJob): a Duration may say 10000 years, which the
+// clock's nanoseconds cannot add.
+constexpr std::chrono::hours kMaxWait{24};
+
+// The request's timeout in [0, kMaxWait].
+std::chrono::milliseconds BoundedTimeout(const google::protobuf::Duration& timeout) {
+  if (timeout.seconds() < 0 || (timeout.seconds() == 0 && timeout.nanos() <= 0)) {
+    return std::chrono::milliseconds(0);
+  }
+  if (timeout.seconds() >= std::chrono::duration_cast<std::chrono::seconds>(kMaxWait).count()) {
+    return kMaxWait;
+  }
+  return std::chrono::milliseconds(timeout.seconds() * 1000 + timeout.nanos() / 1'000'000);
+}
 
 grpc::Status NotFound(const std::string& name) {
   return NotFoundStatus("operation", name);
@@ -25,6 +39,7 @@ grpc::Status OperationsServiceImpl::ListOperations(
     grpc::ServerContext* context, const google::longrunning::ListOperationsRequest* request,
     google::longrunning::ListOperationsResponse* response) {
   RequestLog log("ListOperations", context);
+  if (auto refused = auth_.Refusal(*context, Access::kReadOnly)) return log.Done(*refused);
   if (!request->filter().empty()) {
     return log.Done(ToGrpcStatus(InvalidField("filter", reason::kFieldOutOfRange,
                                               "filters are not supported; leave it empty")));
@@ -58,6 +73,7 @@ grpc::Status OperationsServiceImpl::GetOperation(
     grpc::ServerContext* context, const google::longrunning::GetOperationRequest* request,
     google::longrunning::Operation* response) {
   RequestLog log("GetOperation", context);
+  if (auto refused = auth_.Refusal(*context, Access::kReadOnly)) return log.Done(*refused);
   if (const auto number = tuner::JobManager::NumberOf(request->name())) {
     const auto job = jobs_.Get(*number);
     if (!job) return log.Done(NotFound(request->name()));
@@ -74,22 +90,24 @@ grpc::Status OperationsServiceImpl::DeleteOperation(
     grpc::ServerContext* context, const google::longrunning::DeleteOperationRequest* request,
     google::protobuf::Empty* /*response*/) {
   RequestLog log("DeleteOperation", context);
+  if (auto refused = auth_.Refusal(*context, Access::kMotion)) return log.Done(*refused);
   if (const auto number = tuner::JobManager::NumberOf(request->name())) {
     if (!jobs_.Get(*number)) return log.Done(NotFound(request->name()));
-    return log.Done(ToGrpcStatus(
-        ServiceError{grpc::StatusCode::FAILED_PRECONDITION,
-                     reason::kOperationRunning,
-                     request->name() + " is a tuner job: jobs are kept with their evaluations",
-                     {{"operation", request->name()}}}));
+    const std::string shown = ShortName(request->name());
+    return log.Done(
+        ToGrpcStatus(ServiceError{grpc::StatusCode::FAILED_PRECONDITION,
+                                  reason::kOperationRunning,
+                                  shown + " is a tuner job: jobs are kept with their evaluations",
+                                  {{"operation", shown}}}));
   }
   auto operation = operations_.Get(request->name());
   if (!operation) return log.Done(NotFound(request->name()));
   if (!operation->done()) {
-    return log.Done(
-        ToGrpcStatus(ServiceError{grpc::StatusCode::FAILED_PRECONDITION,
-                                  reason::kOperationRunning,
-                                  request->name() + " is still running; cancel it first",
-                                  {{"operation", request->name()}}}));
+    const std::string shown = ShortName(request->name());
+    return log.Done(ToGrpcStatus(ServiceError{grpc::StatusCode::FAILED_PRECONDITION,
+                                              reason::kOperationRunning,
+                                              shown + " is still running; cancel it first",
+                                              {{"operation", shown}}}));
   }
   operations_.Delete(request->name());
   return log.Done(grpc::Status::OK, request->name());
@@ -99,6 +117,7 @@ grpc::Status OperationsServiceImpl::CancelOperation(
     grpc::ServerContext* context, const google::longrunning::CancelOperationRequest* request,
     google::protobuf::Empty* /*response*/) {
   RequestLog log("CancelOperation", context);
+  if (auto refused = auth_.Refusal(*context, Access::kMotion)) return log.Done(*refused);
   if (const auto number = tuner::JobManager::NumberOf(request->name())) {
     const auto job = jobs_.Cancel(*number);
     if (!job) return log.Done(NotFound(request->name()));
@@ -116,13 +135,11 @@ grpc::Status OperationsServiceImpl::WaitOperation(
     grpc::ServerContext* context, const google::longrunning::WaitOperationRequest* request,
     google::longrunning::Operation* response) {
   RequestLog log("WaitOperation", context);
+  if (auto refused = auth_.Refusal(*context, Access::kReadOnly)) return log.Done(*refused);
   auto now = std::chrono::system_clock::now();
   auto deadline = std::min(context->deadline(), now + kDefaultWait);
   if (request->has_timeout()) {
-    const auto timeout_ms =
-        google::protobuf::util::TimeUtil::DurationToMilliseconds(request->timeout());
-    deadline = std::min(context->deadline(),
-                        now + std::chrono::milliseconds(std::max<std::int64_t>(0, timeout_ms)));
+    deadline = std::min(context->deadline(), now + BoundedTimeout(request->timeout()));
   }
   if (const auto number = tuner::JobManager::NumberOf(request->name())) {
     const auto job = WaitForJob(jobs_, *number, deadline, *context);

@@ -6,6 +6,7 @@
 
 #include <google/longrunning/operations.grpc.pb.h>
 
+#include "server/call_auth.hpp"
 #include "server/operations.hpp"
 #include "server/robot_owner.hpp"
 #include "tuner/job_manager.hpp"
@@ -14,8 +15,10 @@ namespace kurmet::server {
 
 class OperationsServiceImpl final : public google::longrunning::Operations::Service {
  public:
-  OperationsServiceImpl(OperationStore& operations, RobotOwner& owner, tuner::JobManager& jobs)
-      : operations_(operations), owner_(owner), jobs_(jobs) {}
+  /// auth: who may call what (server/call_auth.hpp).
+  OperationsServiceImpl(OperationStore& operations, RobotOwner& owner, tuner::JobManager& jobs,
+                        const CallAuth& auth)
+      : operations_(operations), owner_(owner), jobs_(jobs), auth_(auth) {}
 
   grpc::Status ListOperations(grpc::ServerContext* context,
                               const google::longrunning::ListOperationsRequest* request,
@@ -37,6 +40,7 @@ class OperationsServiceImpl final : public google::longrunning::Operations::Serv
   OperationStore& operations_;
   RobotOwner& owner_;
   tuner::JobManager& jobs_;
+  const CallAuth& auth_;
 };
 
 }  // namespace kurmet::server

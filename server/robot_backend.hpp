@@ -3,7 +3,7 @@
 // for checking specs) and, for a simulated robot, its ground truth for telemetry. One
 // implementation per --robot: "sim" today (SimRobotBackend); the Galil link slots in as a
 // second one. Used only by the control thread (never thread-safe), except model(), which is
-// immutable.
+// immutable, and connected(), which any thread may call.
 #pragma once
 
 #include <memory>
@@ -33,6 +33,11 @@ class RobotBackend {
   virtual const plant::PlantModel& model() const = 0;
   /// The full state now (has_ground_truth() only).
   virtual plant::PlantSample GroundTruth() = 0;
+  /// Turns the motors off at once (an emergency stop). The default is for a robot without
+  /// amplifiers to disable (the simulated one): nothing, its sequence ends holding.
+  virtual void MotorsOff() {}
+  /// Whether MotorsOff() turns motors off (false: it does nothing).
+  virtual bool can_turn_motors_off() const { return false; }
 };
 
 }  // namespace kurmet::server

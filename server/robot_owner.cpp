@@ -3,7 +3,11 @@
 #include <google/protobuf/util/time_util.h>
 #include <spdlog/spdlog.h>
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <cmath>
+#include <cstring>
 
 #include "control/runner.hpp"
 #include "server/sequence_proto.hpp"
@@ -23,6 +27,7 @@ RobotOwner::RobotOwner(std::unique_ptr<RobotBackend> backend, TelemetryHub& hub,
       backend_name_(backend_->name()),
       control_period_s_(backend_->robot().control_period_s()),
       has_ground_truth_(backend_->has_ground_truth()),
+      can_turn_motors_off_(backend_->can_turn_motors_off()),
       integrator_(backend_->integrator()),
       model_(backend_->model()),
       thread_([this] { ControlLoop(); }) {}
@@ -77,6 +82,32 @@ std::optional<std::string> RobotOwner::Stop(StopReason reason, const std::string
   return current->operation;
 }
 
+std::optional<std::string> RobotOwner::EmergencyStop() {
+  std::optional<std::string> stopped;
+  {
+    std::lock_guard lock(mutex_);
+    motors_off_requested_ = true;
+    if (const auto& current = running_ ? running_ : pending_) {
+      // An emergency stop overrides any reason given before it.
+      stop_reason_.store(StopReason::kEmergencyStop);
+      stopped = current->operation;
+    }
+  }
+  wake_.notify_all();
+  return stopped;
+}
+
+bool RobotOwner::TurnMotorsOffIfRequested() {
+  {
+    std::lock_guard lock(mutex_);
+    if (!motors_off_requested_) return false;
+    motors_off_requested_ = false;
+  }
+  spdlog::warn("emergency stop: motors off ({})", backend_name_);
+  backend_->MotorsOff();
+  return true;
+}
+
 bool RobotOwner::WaitIdle(std::chrono::system_clock::time_point deadline) {
   std::unique_lock lock(mutex_);
   return idle_.wait_until(lock, deadline, [&] { return !pending_ && !running_; });
@@ -89,9 +120,9 @@ v1::RobotStatus RobotOwner::Status() const {
   status.set_integrator(integrator_);
   status.set_realtime(options_.realtime);
   std::lock_guard lock(mutex_);
-  // The backend object belongs to the control thread; connected() of the simulated robot
-  // is a constant, and the Galil link will publish its own atomic flag.
-  status.set_connected(true);
+  // The backend object belongs to the control thread; connected() is the one call any
+  // thread may make (a constant for the simulated robot, an atomic flag for the Galil link).
+  status.set_connected(backend_->connected());
   status.set_motion_state(state_);
   if (const auto& current = running_ ? running_ : pending_) {
     v1::Sequence* sequence = status.mutable_current_sequence();
@@ -119,11 +150,28 @@ void RobotOwner::Shutdown() {
 }
 
 void RobotOwner::ControlLoop() {
+  if (options_.realtime_priority > 0) {
+    sched_param param{};
+    param.sched_priority = options_.realtime_priority;
+    if (const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); rc != 0) {
+      spdlog::warn(
+          "control thread: SCHED_FIFO priority {} refused ({}); its ticks may come "
+          "late when the host is loaded",
+          options_.realtime_priority, std::strerror(rc));
+    } else {
+      spdlog::info("control thread: SCHED_FIFO priority {}", options_.realtime_priority);
+    }
+  }
   for (;;) {
     std::shared_ptr<SequenceJob> job;
     {
       std::unique_lock lock(mutex_);
-      wake_.wait(lock, [&] { return pending_ || shutdown_; });
+      wake_.wait(lock, [&] { return pending_ || shutdown_ || motors_off_requested_; });
+      if (motors_off_requested_ && !pending_) {
+        lock.unlock();
+        TurnMotorsOffIfRequested();
+        continue;
+      }
       if (!pending_) return;  // shutdown with nothing queued
       running_ = std::move(pending_);
       pending_.reset();
@@ -151,6 +199,11 @@ ServiceError RobotOwner::StopError(StopReason reason, const std::string& operati
     case StopReason::kShutdown:
       return {grpc::StatusCode::CANCELLED, reason::kServerShuttingDown,
               "the server is shutting down; the sequence ended with the motors holding", metadata};
+    case StopReason::kEmergencyStop:
+      return {grpc::StatusCode::CANCELLED, reason::kEmergencyStop,
+              "emergency stop: the sequence ended with the motors turned off (a simulated robot "
+              "holds them)",
+              metadata};
     case StopReason::kStopRequest:
     case StopReason::kNone:
       break;
@@ -203,7 +256,13 @@ void RobotOwner::RunSequence(const std::shared_ptr<SequenceJob>& job) {
     hub_.Publish(tick_, shared);
     if (own) job->stream->PushSample(shared);
   };
-  hooks.stop_requested = [&] { return stop_reason_.load() != StopReason::kNone; };
+  bool motors_off = false;  // an emergency stop acted during this sequence
+  hooks.stop_requested = [&] {
+    // The emergency stop acts here, on the control thread that owns the robot; the runner
+    // then ends the sequence (a hold the link refuses once its motors are off).
+    motors_off = TurnMotorsOffIfRequested() || motors_off;
+    return stop_reason_.load() != StopReason::kNone;
+  };
   hooks.after_tick = [&](double t_s) {
     ++sequence_tick;
     ++tick_;
@@ -232,6 +291,11 @@ void RobotOwner::RunSequence(const std::shared_ptr<SequenceJob>& job) {
 
   SequenceOutcome outcome;
   const double t_s = sequence_t_s_.load();
+  if (motors_off || stop_reason_.load() == StopReason::kEmergencyStop) {
+    // Whatever the runner made of the motors going off, this sequence ended by the stop.
+    TurnMotorsOffIfRequested();
+    run.end = control::RunResult::End::kStopped;
+  }
   switch (run.end) {
     case control::RunResult::End::kCompleted: {
       v1::SequenceResult result = ResultToProto(*job->kind, run, *controller, integrator_);
@@ -245,19 +309,29 @@ void RobotOwner::RunSequence(const std::shared_ptr<SequenceJob>& job) {
     case control::RunResult::End::kControllerFault:
     case control::RunResult::End::kRobotFault: {
       const bool robot = run.end == control::RunResult::End::kRobotFault;
+      const bool disconnected = robot && !backend_->connected();
       if (!robot && controller) {
         // What the controller reached before its fault (the hops before a fall) still counts.
         v1::SequenceResult result = ResultToProto(*job->kind, run, *controller, integrator_);
         result.set_samples_dropped(job->stream->samples_dropped());
         outcome.partial_response.emplace().PackFrom(result);
       }
-      outcome.error = ServiceError{grpc::StatusCode::INTERNAL,
-                                   robot ? reason::kRobotFault : reason::kControllerFault,
-                                   std::string(robot ? "the robot faulted: "
-                                                     : "the controller "
-                                                       "faulted: ") +
-                                       run.message + "; motors holding",
-                                   {{"operation", name}, {"fault", run.message}}};
+      if (disconnected) {
+        outcome.error =
+            ServiceError{grpc::StatusCode::UNAVAILABLE,
+                         reason::kRobotDisconnected,
+                         "the link to the robot was lost: " + run.message +
+                             "; the controller's watchdog stops the motors, and the next "
+                             "sequence reconnects",
+                         {{"operation", name}, {"fault", run.message}}};
+      } else {
+        outcome.error =
+            ServiceError{grpc::StatusCode::INTERNAL,
+                         robot ? reason::kRobotFault : reason::kControllerFault,
+                         std::string(robot ? "the robot faulted: " : "the controller faulted: ") +
+                             run.message + "; motors holding",
+                         {{"operation", name}, {"fault", run.message}}};
+      }
       v1::Fault record;
       record.set_message(run.message);
       record.set_operation(name);

@@ -39,11 +39,15 @@ enum class StopReason {
   kClientCancelled,   // the client cancelled the call that started it
   kDeadlineExceeded,  // that call's deadline passed
   kShutdown,          // SIGINT / SIGTERM
+  kEmergencyStop,     // Stop with emergency: the motors turned off
 };
 
 struct RobotOwnerOptions {
   bool realtime = false;  // pace the ticks to the wall clock
   double hold_s = 0.1;    // how long the motors are commanded to hold after a stop
+  /// The control thread's SCHED_FIFO priority (1-99; 0: the default scheduling). A robot
+  /// paced by its own clock (the Galil) must be fed on time whatever else the host runs.
+  int realtime_priority = 0;
 };
 
 class RobotOwner {
@@ -65,6 +69,10 @@ class RobotOwner {
   /// Asks the running sequence to end (only if its operation is `operation`, when given).
   /// Returns the operation being stopped, or nullopt if nothing (matching) runs.
   std::optional<std::string> Stop(StopReason reason, const std::string& operation = {});
+  /// An emergency stop: the running sequence ends (kEmergencyStop) and the control thread
+  /// turns the motors off at its next tick, or at once when nothing runs. Returns the
+  /// operation stopped, if any.
+  std::optional<std::string> EmergencyStop();
   /// Waits until no sequence runs (or the deadline). True if idle.
   bool WaitIdle(std::chrono::system_clock::time_point deadline);
 
@@ -76,6 +84,7 @@ class RobotOwner {
   const std::string& backend_name() const { return backend_name_; }
   double control_period_s() const { return control_period_s_; }
   bool has_ground_truth() const { return has_ground_truth_; }
+  bool can_turn_motors_off() const { return can_turn_motors_off_; }
   const std::string& integrator() const { return integrator_; }
   /// The host's model of the robot, for checking specs (immutable).
   const plant::PlantModel& model() const { return model_; }
@@ -85,6 +94,8 @@ class RobotOwner {
   void RunSequence(const std::shared_ptr<SequenceJob>& job);
   ServiceError StopError(StopReason reason, const std::string& operation) const;
   void SetState(v1::MotionState state);
+  /// On the control thread: turns the motors off if an emergency stop asked. True if so.
+  bool TurnMotorsOffIfRequested();
 
   std::unique_ptr<RobotBackend> backend_;
   TelemetryHub& hub_;
@@ -93,6 +104,7 @@ class RobotOwner {
   const std::string backend_name_;
   const double control_period_s_;
   const bool has_ground_truth_;
+  const bool can_turn_motors_off_;
   const std::string integrator_;
   const plant::PlantModel& model_;
 
@@ -107,6 +119,7 @@ class RobotOwner {
   google::protobuf::Timestamp start_time_;
   std::optional<v1::Fault> last_fault_;
   bool shutdown_ = false;
+  bool motors_off_requested_ = false;  // EmergencyStop(), until the control thread acts
 
   std::atomic<StopReason> stop_reason_{StopReason::kNone};
   std::atomic<double> sequence_t_s_{0.0};

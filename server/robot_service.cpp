@@ -23,6 +23,8 @@ constexpr std::uint32_t kMaxTelemetryDecimation = 60000;
 constexpr std::chrono::milliseconds kPollInterval{20};
 // Longest a Stop waits for the robot to report idle when the call has no deadline.
 constexpr std::chrono::seconds kStopWaitLimit{30};
+// The slowest telemetry stream: one sample a minute.
+constexpr double kMinTelemetryRateHz = 1.0 / 60.0;
 
 // UNSPECIFIED resolved to the backend's richest source; an unknown value or one the
 // backend cannot give is an error naming the field.
@@ -90,6 +92,7 @@ grpc::Status RobotServiceImpl::GetStatus(grpc::ServerContext* context,
                                          const v1::GetStatusRequest* /*request*/,
                                          v1::RobotStatus* response) {
   RequestLog log("GetStatus", context);
+  if (auto refused = auth_.Refusal(*context, Access::kReadOnly)) return log.Done(*refused);
   *response = owner_.Status();
   return log.Done(grpc::Status::OK);
 }
@@ -98,6 +101,7 @@ grpc::Status RobotServiceImpl::RunSequence(grpc::ServerContext* context,
                                            const v1::RunSequenceRequest* request,
                                            grpc::ServerWriter<v1::SequenceUpdate>* writer) {
   RequestLog log("RunSequence", context);
+  if (auto refused = auth_.Refusal(*context, Access::kMotion)) return log.Done(*refused);
   const StreamGuard guard(*this);
   std::string note;
   const grpc::Status status = StreamSequence(context, *request, writer, &note);
@@ -198,6 +202,7 @@ grpc::Status RobotServiceImpl::StreamTelemetry(grpc::ServerContext* context,
                                                const v1::StreamTelemetryRequest* request,
                                                grpc::ServerWriter<v1::TelemetrySample>* writer) {
   RequestLog log("StreamTelemetry", context);
+  if (auto refused = auth_.Refusal(*context, Access::kReadOnly)) return log.Done(*refused);
   const StreamGuard guard(*this);
   std::string note;
   const grpc::Status status = RunTelemetry(context, *request, writer, &note);
@@ -209,9 +214,12 @@ grpc::Status RobotServiceImpl::RunTelemetry(grpc::ServerContext* context,
                                             grpc::ServerWriter<v1::TelemetrySample>* writer,
                                             std::string* note) {
   const double max_rate_hz = 1.0 / owner_.control_period_s();
-  if (!(request.rate_hz() > 0.0 && request.rate_hz() <= max_rate_hz)) {
+  // At least a sample a minute: a smaller rate would round to more ticks between samples
+  // than the decimation holds (1e-300 Hz streamed every tick).
+  if (!(request.rate_hz() >= kMinTelemetryRateHz && request.rate_hz() <= max_rate_hz)) {
     std::ostringstream m;
-    m << request.rate_hz() << " is outside the allowed range (0, " << max_rate_hz << "] Hz";
+    m << request.rate_hz() << " is outside the allowed range [" << kMinTelemetryRateHz << ", "
+      << max_rate_hz << "] Hz";
     return ToGrpcStatus(InvalidField("rate_hz", reason::kFieldOutOfRange, m.str()));
   }
   v1::TelemetrySource source;
@@ -241,11 +249,12 @@ grpc::Status RobotServiceImpl::RunTelemetry(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
-grpc::Status RobotServiceImpl::Stop(grpc::ServerContext* context,
-                                    const v1::StopRequest* /*request*/,
+grpc::Status RobotServiceImpl::Stop(grpc::ServerContext* context, const v1::StopRequest* request,
                                     v1::StopResponse* response) {
   RequestLog log("Stop", context);
-  const std::optional<std::string> stopped = owner_.Stop(StopReason::kStopRequest);
+  if (auto refused = auth_.Refusal(*context, Access::kMotion)) return log.Done(*refused);
+  const std::optional<std::string> stopped =
+      request->emergency() ? owner_.EmergencyStop() : owner_.Stop(StopReason::kStopRequest);
   const auto deadline =
       std::min(context->deadline(), std::chrono::system_clock::now() + kStopWaitLimit);
   if (!owner_.WaitIdle(deadline)) {
@@ -256,6 +265,7 @@ grpc::Status RobotServiceImpl::Stop(grpc::ServerContext* context,
         {{"operation", stopped.value_or("")}}}));
   }
   response->set_was_running(stopped.has_value());
+  response->set_motors_off(request->emergency() && owner_.can_turn_motors_off());
   if (stopped) response->set_operation(*stopped);
   return log.Done(grpc::Status::OK, stopped ? "stopped " + *stopped : "nothing was running");
 }

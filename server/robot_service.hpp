@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "kurmet/v1/robot_service.grpc.pb.h"
+#include "server/call_auth.hpp"
 #include "server/operations.hpp"
 #include "server/robot_owner.hpp"
 #include "server/telemetry_hub.hpp"
@@ -17,11 +18,16 @@ namespace kurmet::server {
 
 class RobotServiceImpl final : public v1::RobotService::Service {
  public:
-  /// config_dir: where specs find their files (the hopping configuration, the shipped
-  /// rulebase); empty: the usual lookup (plant/config_location.hpp).
+  /// auth: who may call what (server/call_auth.hpp); config_dir: where specs find their
+  /// files (the hopping configuration, the shipped rulebase); empty: the usual lookup
+  /// (plant/config_location.hpp).
   RobotServiceImpl(RobotOwner& owner, TelemetryHub& hub, OperationStore& operations,
-                   std::filesystem::path config_dir = {})
-      : owner_(owner), hub_(hub), operations_(operations), config_dir_(std::move(config_dir)) {}
+                   const CallAuth& auth, std::filesystem::path config_dir = {})
+      : owner_(owner),
+        hub_(hub),
+        operations_(operations),
+        auth_(auth),
+        config_dir_(std::move(config_dir)) {}
 
   grpc::Status GetStatus(grpc::ServerContext* context, const v1::GetStatusRequest* request,
                          v1::RobotStatus* response) override;
@@ -50,6 +56,7 @@ class RobotServiceImpl final : public v1::RobotService::Service {
   RobotOwner& owner_;
   TelemetryHub& hub_;
   OperationStore& operations_;
+  const CallAuth& auth_;
   const std::filesystem::path config_dir_;
   std::mutex streams_mutex_;
   std::condition_variable streams_ended_;

@@ -9,10 +9,13 @@
 #include <thread>
 
 #include "plant/plant_config.hpp"
+#include "server/call_auth.hpp"
+#include "server/galil_robot_backend.hpp"
 #include "server/operations_service.hpp"
 #include "server/robot_service.hpp"
 #include "server/sequence_proto.hpp"
 #include "server/sim_robot_backend.hpp"
+#include "server/tls_credentials.hpp"
 #include "server/tuner_service.hpp"
 
 namespace kurmet::server {
@@ -26,14 +29,46 @@ constexpr std::chrono::seconds kShutdownGrace{2};
 // After the last stream handler returned, before the transports close (see Shutdown).
 constexpr std::chrono::milliseconds kStatusLinger{200};
 
+// The token check of --auth-token-file (server/call_auth.hpp); none without one.
+CallAuth CallAuthFor(const ServerOptions& options) {
+  if (options.auth_token_file.empty()) {
+    if (options.auth_read_only) throw StartupError("--auth-read-only needs --auth-token-file");
+    return CallAuth();
+  }
+  if (ReadableByOthers(options.auth_token_file)) {
+    spdlog::warn("token file {} can be read by others than its owner (chmod 600 it)",
+                 options.auth_token_file.string());
+  }
+  try {
+    return CallAuth(ReadTokenFile(options.auth_token_file), options.auth_read_only);
+  } catch (const std::exception& e) {
+    throw StartupError(e.what());
+  }
+}
+
+// TLS with --tls-cert and --tls-key, plaintext without.
+std::shared_ptr<grpc::ServerCredentials> ListeningCredentialsFor(const ServerOptions& options) {
+  if (options.tls_cert.empty() != options.tls_key.empty()) {
+    throw StartupError("--tls-cert and --tls-key go together");
+  }
+  if (options.tls_cert.empty()) return grpc::InsecureServerCredentials();
+  try {
+    return TlsServerCredentials(options.tls_cert, options.tls_key);
+  } catch (const std::exception& e) {
+    throw StartupError(e.what());
+  }
+}
+
 }  // namespace
 
 struct ServerRuntime::Services {
   Services(RobotOwner& owner, TelemetryHub& hub, OperationStore& operations,
-           tuner::JobManager& jobs, const std::filesystem::path& config_dir)
-      : robot(owner, hub, operations, config_dir),
-        tuner(jobs),
-        operations_service(operations, owner, jobs) {}
+           tuner::JobManager& jobs, const std::filesystem::path& config_dir, CallAuth call_auth)
+      : auth(std::move(call_auth)),
+        robot(owner, hub, operations, auth, config_dir),
+        tuner(jobs, auth),
+        operations_service(operations, owner, jobs, auth) {}
+  const CallAuth auth;  // before the services, which keep a reference
   RobotServiceImpl robot;
   TunerServiceImpl tuner;
   OperationsServiceImpl operations_service;
@@ -49,26 +84,52 @@ std::filesystem::path DefaultDataDir() {
   return std::filesystem::path("kurmet-state");
 }
 
+namespace {
+
+/// The SCHED_FIFO priority when the option asks for the default: a robot fed by the host
+/// every tick gets one above every ordinary thread, below the kernel's own (99).
+constexpr int kGalilControlPriority = 50;
+
+int RealtimePriority(const ServerOptions& options) {
+  if (options.realtime_priority >= 0) return options.realtime_priority;
+  return options.robot.rfind("galil://", 0) == 0 ? kGalilControlPriority : 0;
+}
+
+}  // namespace
+
 std::unique_ptr<RobotBackend> MakeBackend(const ServerOptions& options) {
-  if (options.robot == "sim") {
-    std::shared_ptr<const plant::PlantModel> model;
-    plant::IntegratorSettings integrator;
-    try {
-      const std::string path = options.plant_path.empty()
-                                   ? plant::DefaultPlantConfigPath(options.config_dir)
-                                   : options.plant_path;
-      model =
+  const bool galil = options.robot.rfind("galil://", 0) == 0;
+  if (options.robot != "sim" && !galil) {
+    throw StartupError("--robot " + options.robot +
+                       ": unknown robot; allowed: sim, galil://HOST[:PORT]");
+  }
+  try {
+    const std::string path = options.plant_path.empty()
+                                 ? plant::DefaultPlantConfigPath(options.config_dir)
+                                 : options.plant_path;
+    if (!galil) {
+      auto model =
           std::make_shared<const plant::PlantModel>(plant::LoadPlantModel(path, options.plant_set));
-      integrator = plant::NamedIntegrator(options.integrator);
-    } catch (const std::exception& e) {
-      throw StartupError(e.what());
+      return std::make_unique<SimRobotBackend>(std::move(model),
+                                               plant::NamedIntegrator(options.integrator));
     }
-    return std::make_unique<SimRobotBackend>(std::move(model), std::move(integrator));
+    galil::GalilConfig config = galil::LoadGalilConfig(
+        options.galil_path.empty() ? galil::DefaultGalilConfigPath(options.config_dir)
+                                   : std::filesystem::path(options.galil_path),
+        options.galil_set);
+    if (auto url = galil::ApplyGalilUrl(options.robot, &config); !url.ok()) {
+      throw StartupError(url.problem());
+    }
+    // The host's model ticks at the link's segment; the plant's own overrides come last.
+    std::vector<std::string> overrides = galil::HostModelOverrides(config);
+    overrides.insert(overrides.end(), options.plant_set.begin(), options.plant_set.end());
+    auto model = std::make_shared<const plant::PlantModel>(plant::LoadPlantModel(path, overrides));
+    return std::make_unique<GalilRobotBackend>(std::move(config), std::move(model));
+  } catch (const StartupError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw StartupError(e.what());
   }
-  if (options.robot == "galil") {
-    throw StartupError("--robot galil: the Galil DMC-4040 link is not built yet; use --robot sim");
-  }
-  throw StartupError("--robot " + options.robot + ": unknown robot; allowed: sim");
 }
 
 ServerRuntime::ServerRuntime(const ServerOptions& options, std::unique_ptr<RobotBackend> backend) {
@@ -78,6 +139,9 @@ ServerRuntime::ServerRuntime(const ServerOptions& options, std::unique_ptr<Robot
     for (const auto& p : problems) message += "\n  " + p;
     throw StartupError(message);
   }
+  // Before anything starts: a bad token or certificate file is a startup error.
+  CallAuth call_auth = CallAuthFor(options);
+  const auto credentials = ListeningCredentialsFor(options);
   if (!backend) backend = MakeBackend(options);
   try {
     operations_ = std::make_unique<OperationStore>(options.data_dir);
@@ -107,16 +171,18 @@ ServerRuntime::ServerRuntime(const ServerOptions& options, std::unique_ptr<Robot
   }
   jobs_ = std::make_unique<tuner::JobManager>(*job_store_, job_options);
   hub_ = std::make_unique<TelemetryHub>();
-  owner_ = std::make_unique<RobotOwner>(std::move(backend), *hub_, *operations_,
-                                        RobotOwnerOptions{options.realtime, options.hold_s});
-  services_ = std::make_unique<Services>(*owner_, *hub_, *operations_, *jobs_, options.config_dir);
+  owner_ = std::make_unique<RobotOwner>(
+      std::move(backend), *hub_, *operations_,
+      RobotOwnerOptions{options.realtime, options.hold_s, RealtimePriority(options)});
+  services_ = std::make_unique<Services>(*owner_, *hub_, *operations_, *jobs_, options.config_dir,
+                                         std::move(call_auth));
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   if (!options.listen_address.empty()) {
-    // Plaintext: kurmetd binds loopback unless told otherwise (README, "Security").
-    builder.AddListeningPort(options.listen_address, grpc::InsecureServerCredentials(), &port_);
+    // kurmetd binds loopback unless told otherwise (README, "Security").
+    builder.AddListeningPort(options.listen_address, credentials, &port_);
   }
   builder.RegisterService(&services_->robot);
   builder.RegisterService(&services_->tuner);
@@ -126,7 +192,10 @@ ServerRuntime::ServerRuntime(const ServerOptions& options, std::unique_ptr<Robot
     owner_->Shutdown();
     jobs_->Shutdown();
     throw StartupError("cannot listen on " + options.listen_address +
-                       " (address in use or not valid?)");
+                       (options.tls_cert.empty()
+                            ? " (address in use or not valid?)"
+                            : " (address in use or not valid, or the TLS key does not match "
+                              "the certificate?)"));
   }
   for (const char* name : kHealthNames) {
     server_->GetHealthCheckService()->SetServingStatus(name, true);

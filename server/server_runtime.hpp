@@ -22,7 +22,9 @@ namespace kurmet::server {
 
 struct ServerOptions {
   std::string listen_address = "127.0.0.1:50051";  // empty: in-process channel only
-  std::string robot = "sim";
+  std::string robot = "sim";                       // or galil://HOST[:PORT]
+  std::string galil_path;  // empty: galil.yaml in the configs directory (--robot galil://)
+  std::vector<std::string> galil_set;
   std::filesystem::path config_dir;  // empty: $KURMET_CONFIG_DIR, else beside the program
   std::string plant_path;            // empty: plant/kurmet.yaml in the configs directory
   std::vector<std::string> plant_set;
@@ -33,7 +35,15 @@ struct ServerOptions {
   std::vector<std::string> mpi_launcher = {"mpirun"};  // for jobs with backend "mpi"
   std::string worker_path;  // kurmet-worker; empty: beside the running program
   bool realtime = false;
+  /// The control thread's SCHED_FIFO priority: -1 picks 50 for --robot galil:// (the
+  /// controller's contour must be fed every tick) and none for sim; 0: none.
+  int realtime_priority = -1;
   double hold_s = 0.1;
+  // Security (server/call_auth.hpp, server/tls_credentials.hpp); empty: plaintext, open.
+  std::filesystem::path tls_cert;         // with tls_key: serve TLS, this certificate chain
+  std::filesystem::path tls_key;          // its private key (PEM)
+  std::filesystem::path auth_token_file;  // motion and job calls need this Bearer token
+  bool auth_read_only = false;            // the read-only calls need it too
 };
 
 /// Bad options (unknown robot, invalid plant, address in use): the message says which.
@@ -45,7 +55,8 @@ class StartupError : public std::runtime_error {
 /// The default --data-dir: $XDG_STATE_HOME/kurmet, else ~/.local/state/kurmet.
 std::filesystem::path DefaultDataDir();
 
-/// The backend named by options.robot ("sim"; "galil" is not built yet).
+/// The backend named by options.robot: "sim", or "galil://HOST[:PORT]" (the Galil link;
+/// it connects at the first sequence, so a controller not up yet is no startup error).
 std::unique_ptr<RobotBackend> MakeBackend(const ServerOptions& options);
 
 class ServerRuntime {

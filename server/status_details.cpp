@@ -7,17 +7,20 @@ namespace kurmet::server {
 google::rpc::Status ToRpcStatus(const ServiceError& error) {
   google::rpc::Status status;
   status.set_code(static_cast<int>(error.code));
-  status.set_message(error.message);
+  status.set_message(BoundedText(error.message, kMessageLimit));
   google::rpc::ErrorInfo info;
   info.set_reason(error.reason);
   info.set_domain(kErrorDomain);
-  for (const auto& [key, value] : error.metadata) (*info.mutable_metadata())[key] = value;
+  for (const auto& [key, value] : error.metadata) {
+    (*info.mutable_metadata())[key] = BoundedText(value, kMetadataLimit);
+  }
   status.add_details()->PackFrom(info);
   return status;
 }
 
 grpc::Status ToGrpcStatus(const ServiceError& error) {
-  return grpc::Status(error.code, error.message, ToRpcStatus(error).SerializeAsString());
+  const google::rpc::Status status = ToRpcStatus(error);
+  return grpc::Status(error.code, status.message(), status.SerializeAsString());
 }
 
 ServiceError FromRpcStatus(const google::rpc::Status& status) {
@@ -39,17 +42,27 @@ std::optional<ServiceError> InvalidArgumentFromProblems(const std::vector<std::s
   if (problems.empty()) return std::nullopt;
   ServiceError error{grpc::StatusCode::INVALID_ARGUMENT, reason::kFieldOutOfRange, "", {}};
   std::string fields;
-  for (const std::string& problem : problems) {
+  std::size_t shown = 0;
+  for (const std::string& whole : problems) {
+    // A request with a million bad list elements makes a million problems: the message
+    // names those that fit and counts the others.
+    if (error.message.size() >= kMessageLimit || fields.size() >= kMetadataLimit) break;
+    ++shown;
+    const std::string problem = BoundedText(whole, kProblemShown);
     if (!error.message.empty()) error.message += "; ";
     error.message += problem;
     // Every problem starts with the name of its field ("torso_height_m: ...").
-    const std::string field = problem.substr(0, problem.find(':'));
+    const std::string field = ShortName(problem.substr(0, problem.find(':')));
     if (!fields.empty()) fields += ",";
     fields += field;
     if (!error.metadata.count("field")) {
       error.metadata["field"] = field;
       error.metadata["problem"] = problem;
     }
+  }
+  if (shown < problems.size()) {
+    error.message += "; and " + std::to_string(problems.size() - shown) + " more problems";
+    fields += ",...";
   }
   error.metadata["fields"] = fields;
   return error;
@@ -64,11 +77,11 @@ ServiceError InvalidField(const std::string& field, const std::string& reason_co
 }
 
 std::string Shortened(const std::string& text, std::size_t max_chars) {
-  return text.size() <= max_chars ? text : text.substr(0, max_chars) + "...";
+  return BoundedText(text, max_chars);
 }
 
 grpc::Status NotFoundStatus(const std::string& what, const std::string& name) {
-  const std::string shown = Shortened(name, kNameShown);
+  const std::string shown = ShortName(name);
   return ToGrpcStatus(ServiceError{grpc::StatusCode::NOT_FOUND,
                                    reason::kOperationNotFound,
                                    "no " + what + " named '" + shown + "'",

@@ -48,6 +48,7 @@ grpc::Status TunerServiceImpl::SubmitJob(grpc::ServerContext* context,
                                          const v1::SubmitJobRequest* request,
                                          google::longrunning::Operation* response) {
   RequestLog log("SubmitJob", context);
+  if (auto refused = auth_.Refusal(*context, Access::kMotion)) return log.Done(*refused);
   if (request->request_id().size() > kMaxRequestIdLength) {
     return log.Done(ToGrpcStatus(InvalidField("request_id", reason::kFieldOutOfRange,
                                               std::to_string(request->request_id().size()) +
@@ -79,6 +80,7 @@ grpc::Status TunerServiceImpl::GetJob(grpc::ServerContext* context,
                                       const v1::GetJobRequest* request,
                                       google::longrunning::Operation* response) {
   RequestLog log("GetJob", context);
+  if (auto refused = auth_.Refusal(*context, Access::kReadOnly)) return log.Done(*refused);
   const auto number = tuner::JobManager::NumberOf(request->name());
   const auto job = number ? jobs_.Get(*number) : std::nullopt;
   if (!job) return log.Done(NotFoundStatus("job", request->name()));
@@ -90,6 +92,7 @@ grpc::Status TunerServiceImpl::ListJobs(grpc::ServerContext* context,
                                         const v1::ListJobsRequest* request,
                                         v1::ListJobsResponse* response) {
   RequestLog log("ListJobs", context);
+  if (auto refused = auth_.Refusal(*context, Access::kReadOnly)) return log.Done(*refused);
   if (!v1::JobState_IsValid(request->state())) {
     return log.Done(
         ToGrpcStatus(InvalidField("state", reason::kUnknownEnumValue,
@@ -108,6 +111,7 @@ grpc::Status TunerServiceImpl::CancelJob(grpc::ServerContext* context,
                                          const v1::CancelJobRequest* request,
                                          google::longrunning::Operation* response) {
   RequestLog log("CancelJob", context);
+  if (auto refused = auth_.Refusal(*context, Access::kMotion)) return log.Done(*refused);
   const auto number = tuner::JobManager::NumberOf(request->name());
   const auto job = number ? jobs_.Cancel(*number) : std::nullopt;
   if (!job) return log.Done(NotFoundStatus("job", request->name()));
@@ -119,6 +123,7 @@ grpc::Status TunerServiceImpl::WaitJob(grpc::ServerContext* context,
                                        const v1::WaitJobRequest* request,
                                        google::longrunning::Operation* response) {
   RequestLog log("WaitJob", context);
+  if (auto refused = auth_.Refusal(*context, Access::kReadOnly)) return log.Done(*refused);
   if (!(request->timeout_s() >= 0) || !std::isfinite(request->timeout_s())) {
     return log.Done(ToGrpcStatus(InvalidField("timeout_s", reason::kFieldOutOfRange,
                                               "must be a finite number >= 0 (0: 60 s)")));
@@ -142,6 +147,7 @@ grpc::Status TunerServiceImpl::WatchJob(
     grpc::ServerContext* context, const v1::WatchJobRequest* request,
     grpc::ServerWriter<google::longrunning::Operation>* writer) {
   RequestLog log("WatchJob", context);
+  if (auto refused = auth_.Refusal(*context, Access::kReadOnly)) return log.Done(*refused);
   if (!(request->min_interval_s() >= 0 && request->min_interval_s() <= kMaxWatchIntervalS)) {
     return log.Done(ToGrpcStatus(InvalidField(
         "min_interval_s", reason::kFieldOutOfRange,
@@ -180,6 +186,7 @@ grpc::Status TunerServiceImpl::ListEvaluations(grpc::ServerContext* context,
                                                const v1::ListEvaluationsRequest* request,
                                                v1::ListEvaluationsResponse* response) {
   RequestLog log("ListEvaluations", context);
+  if (auto refused = auth_.Refusal(*context, Access::kReadOnly)) return log.Done(*refused);
   const auto number = tuner::JobManager::NumberOf(request->name());
   const auto job = number ? jobs_.Get(*number) : std::nullopt;
   if (!job) return log.Done(NotFoundStatus("job", request->name()));

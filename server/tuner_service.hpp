@@ -3,13 +3,15 @@
 #pragma once
 
 #include "kurmet/v1/tuner_service.grpc.pb.h"
+#include "server/call_auth.hpp"
 #include "tuner/job_manager.hpp"
 
 namespace kurmet::server {
 
 class TunerServiceImpl final : public v1::TunerService::Service {
  public:
-  explicit TunerServiceImpl(tuner::JobManager& jobs) : jobs_(jobs) {}
+  /// auth: who may call what (server/call_auth.hpp).
+  TunerServiceImpl(tuner::JobManager& jobs, const CallAuth& auth) : jobs_(jobs), auth_(auth) {}
 
   grpc::Status SubmitJob(grpc::ServerContext* context, const v1::SubmitJobRequest* request,
                          google::longrunning::Operation* response) override;
@@ -29,6 +31,7 @@ class TunerServiceImpl final : public v1::TunerService::Service {
 
  private:
   tuner::JobManager& jobs_;
+  const CallAuth& auth_;
 };
 
 /// UNAVAILABLE / SERVER_SHUTTING_DOWN for a call about a job that was not done when the

@@ -312,22 +312,28 @@ int RunTelemetry(const std::shared_ptr<grpc::Channel>& channel, const GlobalOpti
   return kExitOk;
 }
 
-int RunStop(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g) {
+int RunStop(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g, bool estop) {
   auto stub = v1::RobotService::NewStub(channel);
   grpc::ClientContext context;
   SetDeadline(context, g.timeout_s);
   v1::StopResponse response;
-  const grpc::Status rpc = stub->Stop(&context, v1::StopRequest{}, &response);
+  v1::StopRequest request;
+  request.set_emergency(estop);
+  const grpc::Status rpc = stub->Stop(&context, request, &response);
   if (!rpc.ok()) return ReportError("stop", g, rpc);
   if (g.json) {
     std::cout << nlohmann::json{{"was_running", response.was_running()},
-                                {"operation", response.operation()}}
+                                {"operation", response.operation()},
+                                {"motors_off", response.motors_off()}}
                      .dump(2)
               << "\n";
-  } else if (response.was_running()) {
-    std::cout << "stopped " << response.operation() << "; motors holding, robot idle\n";
   } else {
-    std::cout << "nothing was running; robot idle\n";
+    const std::string motors = response.motors_off() ? "motors off" : "motors holding";
+    if (response.was_running()) {
+      std::cout << "stopped " << response.operation() << "; " << motors << ", robot idle\n";
+    } else {
+      std::cout << "nothing was running; " << (estop ? motors + ", " : "") << "robot idle\n";
+    }
   }
   return kExitOk;
 }

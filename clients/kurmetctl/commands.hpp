@@ -65,7 +65,7 @@ struct TelemetryCommandOptions {
 int RunTelemetry(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,
                  const TelemetryCommandOptions& o);
 
-int RunStop(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g);
+int RunStop(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g, bool estop);
 
 /// `operations` (list) or `operations NAME` (one record), optionally waiting for it.
 int RunOperations(const std::shared_ptr<grpc::Channel>& channel, const GlobalOptions& g,

@@ -6,8 +6,6 @@
 //
 // Exit codes: 0 success, 1 an error from the server (its code, reason and message are
 // printed) or a failure to write, 2 bad usage or a bad input file.
-#include <grpcpp/create_channel.h>
-#include <grpcpp/security/credentials.h>
 #include <pthread.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -25,6 +23,7 @@
 #include "clients/kurmetctl/commands.hpp"
 #include "clients/kurmetctl/job_commands.hpp"
 #include "clients/kurmetctl/rulebase_commands.hpp"
+#include "clients/kurmetctl/server_channel.hpp"
 #include "plant/config_location.hpp"
 #include "server/server_runtime.hpp"
 
@@ -49,6 +48,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough();  // global options may come after the command too
   app.add_option("--server", global.server, "kurmetd address, HOST:PORT")->capture_default_str();
+  ctl::ChannelSecurity security;
+  app.add_option("--token-file", security.token_file,
+                 "Send the token in this file (kurmetd --auth-token-file) with every call")
+      ->type_name("FILE");
+  app.add_option("--tls-ca", security.tls_ca,
+                 "Connect with TLS, the server's certificate checked against this CA (PEM)")
+      ->type_name("FILE");
+  app.add_flag("--tls", security.tls,
+               "Connect with TLS, the server's certificate checked against the system's CAs");
   app.add_flag("--local", global.local,
                "No server process: run the services in-process on the simulated robot");
   app.add_flag("--json", global.json, "Machine-readable output on stdout");
@@ -162,8 +170,12 @@ int main(int argc, char** argv) {
   telemetry_cmd->add_option("--max-samples", telemetry.max_samples,
                             "Stop after this many samples (default: no limit)");
 
+  bool stop_estop = false;
   CLI::App* stop_cmd = app.add_subcommand(
       "stop", "End the running sequence: motors hold, then the robot reports idle");
+  stop_cmd->add_flag("--estop", stop_estop,
+                     "Emergency stop: turn the motors off at once, whether or not a sequence "
+                     "runs (a simulated robot holds them instead)");
 
   std::string operation_name;
   bool operation_wait = false;
@@ -217,7 +229,12 @@ int main(int argc, char** argv) {
     }
     channel = runtime->InProcessChannel();
   } else {
-    channel = grpc::CreateChannel(global.server, grpc::InsecureChannelCredentials());
+    try {
+      channel = ctl::ConnectToServer(global.server, security);
+    } catch (const std::exception& e) {
+      std::cerr << "kurmetctl: " << e.what() << "\n";
+      return kExitUsage;
+    }
   }
 
   int code = kExitOk;
@@ -229,7 +246,7 @@ int main(int argc, char** argv) {
     }
   }
   if (telemetry_cmd->parsed()) code = ctl::RunTelemetry(channel, global, telemetry);
-  if (stop_cmd->parsed()) code = ctl::RunStop(channel, global);
+  if (stop_cmd->parsed()) code = ctl::RunStop(channel, global, stop_estop);
   if (tune_jump_cmd->parsed()) code = ctl::RunTune(channel, global, tune_jump, "jump");
   if (tune_hop_cmd->parsed()) code = ctl::RunTune(channel, global, tune_hop, "hop");
   if (tune_train_cmd->parsed()) code = ctl::RunTune(channel, global, tune_train, "train");

@@ -4,6 +4,9 @@
     /usr/bin/python3 clients/python/kurmet_drop_to_csv.py --server 127.0.0.1:50051 \
         --height 0.6 --duration 3 --out drop_events.csv
 
+Against a kurmetd started with --tls-cert/--tls-key and --auth-token-file, add --tls-ca
+(the CA that signed its certificate, or the certificate itself) and --token-file.
+
 It uses Debian's python3-grpcio and python3-protobuf, which belong to Debian's own
 interpreter (/usr/bin/python3; another python3 may come first on PATH), and the stubs that
 the build generates from proto/ with protoc and grpc_python_plugin into build/python
@@ -35,6 +38,9 @@ def parse_args():
     p.add_argument("--duration", type=float, help="robot time to run (s)")
     p.add_argument("--out", required=True, help="CSV file for the events")
     p.add_argument("--timeout", type=float, default=120.0, help="deadline of the call (s)")
+    p.add_argument("--token-file", help="send the token in this file (kurmetd --auth-token-file)")
+    p.add_argument("--tls-ca", help="connect with TLS, the server's certificate checked "
+                                    "against this CA (PEM)")
     p.add_argument("--stubs", default=os.environ.get("KURMET_PYTHON_STUBS", DEFAULT_STUBS),
                    help="directory of the generated Python stubs (build/python, or beside an "
                         "installed script)")
@@ -54,6 +60,20 @@ def error_info(rpc_error):
     return None
 
 
+def connect(grpc, args):
+    """The channel and the call metadata: TLS with --tls-ca, the Bearer token with --token-file
+    (its content trimmed, as kurmetd reads it)."""
+    metadata = ()
+    if args.token_file:
+        with open(args.token_file) as f:
+            metadata = (("authorization", "Bearer " + f.read().strip()),)
+    if args.tls_ca:
+        with open(args.tls_ca, "rb") as f:
+            credentials = grpc.ssl_channel_credentials(root_certificates=f.read())
+        return grpc.secure_channel(args.server, credentials), metadata
+    return grpc.insecure_channel(args.server), metadata
+
+
 def main():
     args = parse_args()
     sys.path.insert(0, os.path.abspath(args.stubs))
@@ -71,12 +91,17 @@ def main():
 
     kinds = {pb.HOP_EVENT_KIND_TOUCHDOWN: "touchdown", pb.HOP_EVENT_KIND_LIFTOFF: "liftoff",
              pb.HOP_EVENT_KIND_TOF: "tof"}
-    with grpc.insecure_channel(args.server) as channel:
+    try:
+        channel, metadata = connect(grpc, args)
+    except OSError as e:
+        print(f"kurmet_drop_to_csv: {e}", file=sys.stderr)
+        return 2
+    with channel:
         robot = pb_grpc.RobotServiceStub(channel)
         result = None
         operation = ""
         try:
-            for update in robot.RunSequence(request, timeout=args.timeout):
+            for update in robot.RunSequence(request, timeout=args.timeout, metadata=metadata):
                 which = update.WhichOneof("update")
                 if which == "operation":
                     operation = update.operation.name

@@ -82,6 +82,11 @@ Json ParseDocument(std::string_view text, const std::string& source) {
       what = what.substr(p + 7);
     }
     throw std::runtime_error(source + ": not valid JSON at " + where + ": " + what);
+  } catch (const Json::exception& e) {
+    // Valid syntax the reader cannot hold, such as a number beyond a double (1e400).
+    std::string what = e.what();
+    if (const std::size_t p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+    throw std::runtime_error(source + ": not valid JSON: " + what);
   }
 }
 

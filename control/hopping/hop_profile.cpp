@@ -44,6 +44,15 @@ std::vector<std::string> CheckHopProfile(const HopProfile& profile, const Profil
   return problems;
 }
 
+namespace {
+
+/// A mapping's key as written; a key that is itself a list or a mapping is no name.
+std::string KeyName(const YAML::Node& key) {
+  return key.IsScalar() ? key.Scalar() : std::string("(a key that is not a name)");
+}
+
+}  // namespace
+
 HopProfile ParseHopProfile(const std::string& yaml_text, const std::string& source_name,
                            const ProfileRange& range) {
   const YAML::Node root = plant::ParseConfigYaml(yaml_text, source_name, "hop profile");
@@ -53,7 +62,7 @@ HopProfile ParseHopProfile(const std::string& yaml_text, const std::string& sour
     problems.push_back("segments: expected a list of {hops, height_m, velocity_m_s}");
   } else {
     for (const auto& kv : root) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = KeyName(kv.first);
       if (key != "segments") problems.push_back(key + ": unknown key");
     }
     const YAML::Node segments = root["segments"];
@@ -67,7 +76,7 @@ HopProfile ParseHopProfile(const std::string& yaml_text, const std::string& sour
         continue;
       }
       for (const auto& kv : s) {
-        const std::string key = kv.first.as<std::string>();
+        const std::string key = KeyName(kv.first);
         if (key != "hops" && key != "height_m" && key != "velocity_m_s") {
           problems.push_back(at + key + ": unknown key (hops, height_m, velocity_m_s)");
         }

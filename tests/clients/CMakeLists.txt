@@ -50,7 +50,8 @@ kurmet_sim_test(bench_json long bench-json)
 
 # kurmetctl and the Python lab example against a real kurmetd (check_kurmetctl.py).
 set(ctl_check ${CMAKE_CURRENT_SOURCE_DIR}/check_kurmetctl.py)
-foreach(check local-vs-server drop-csv exit-codes status-stop stop-mid-drop telemetry python-example)
+foreach(check local-vs-server drop-csv exit-codes status-stop stop-mid-drop telemetry python-example
+              security)
   string(REPLACE "-" "_" name ${check})
   add_test(NAME clients.kurmetctl.${name}
            COMMAND ${KURMET_SYSTEM_PYTHON3} ${ctl_check} --bin $<TARGET_FILE_DIR:kurmetctl>
@@ -113,3 +114,14 @@ foreach(check eval show fll curves errors)
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(clients.kurmetctl.rulebase_${check} PROPERTIES LABELS fast TIMEOUT 120)
 endforeach()
+
+# The Table 4.1 profile through kurmetd --robot galil:// on galil-emu against the simulated
+# robot, hop by hop (paced to real time: about 20 s).
+if(TARGET galil-emu)
+  add_test(NAME clients.galil.hop_agreement
+           COMMAND ${KURMET_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_galil.py
+                   $<TARGET_FILE:kurmetctl> $<TARGET_FILE:kurmetd> $<TARGET_FILE:galil-emu>
+                   ${PROJECT_SOURCE_DIR}/configs hop-agreement
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(clients.galil.hop_agreement PROPERTIES LABELS long TIMEOUT 600)
+endif()

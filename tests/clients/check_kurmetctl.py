@@ -16,6 +16,10 @@ Checks:
   telemetry         kurmetctl telemetry --csv records a drop and ends cleanly on SIGINT
   python-example    clients/python/kurmet_drop_to_csv.py writes the drop's events as CSV,
                     the same events as kurmet-sim, and reports server errors with exit 1
+  security          against kurmetd with TLS (a certificate made by openssl here) and a
+                    token: kurmetctl --tls-ca --token-file drops and stops, without the token
+                    a drop is UNAUTHENTICATED (exit 1), without --tls-ca nothing connects,
+                    a missing token file is bad usage (exit 2); the Python example the same
 
 Only the standard library is needed here; the example itself needs Debian's python3-grpcio.
 """
@@ -145,7 +149,10 @@ def check_status_stop(args):
             require(status["backend"] == "sim" and status["motion_state"] == "idle", status)
             require(status["current_sequence"] is None and status["last_fault"] is None, status)
             stop = json.loads(ctl(args, *target, "stop").stdout)
-            require(stop == {"was_running": False, "operation": ""}, stop)
+            require(stop == {"was_running": False, "operation": "", "motors_off": False}, stop)
+            # An emergency stop on the simulated robot: nothing to turn off, it holds.
+            estop = json.loads(ctl(args, *target, "stop", "--estop").stdout)
+            require(estop == {"was_running": False, "operation": "", "motors_off": False}, estop)
             health = json.loads(ctl(args, *target, "health").stdout)
             require(health["status"] == "SERVING", health)
         ctl(args, "--server", kurmetd.address, "drop", "--duration", "0.05")
@@ -230,6 +237,49 @@ def check_python_example(args):
         require(float(row["torso_height_m"]) == want["torso_height_m"], f"{row} vs {want}")
 
 
+def check_security(args):
+    tmp = tempfile.mkdtemp(prefix="kurmet-ctl-security-")
+    cert, key = os.path.join(tmp, "server.crt"), os.path.join(tmp, "server.key")
+    run(["openssl", "req", "-x509", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1",
+         "-nodes", "-days", "1", "-subj", "/CN=localhost", "-addext",
+         "subjectAltName=DNS:localhost,IP:127.0.0.1", "-keyout", key, "-out", cert])
+    token, wrong = os.path.join(tmp, "token"), os.path.join(tmp, "wrong")
+    for path, text in ((token, "ctl-test-token-5b1e\n"), (wrong, "not-it\n")):
+        with open(path, "w") as f:
+            f.write(text)
+        os.chmod(path, 0o600)
+    with Kurmetd(args.bin, "--tls-cert", cert, "--tls-key", key, "--auth-token-file",
+                 token) as kurmetd:
+        tls = ["--server", kurmetd.address, "--tls-ca", cert]
+        drop = json.loads(ctl(args, *tls, "--token-file", token, "--json", "drop", "--duration",
+                              "0.1").stdout)
+        require(drop["kind"] == "drop" and drop["duration_s"] == 0.1, drop)
+        stop = json.loads(ctl(args, *tls, "--token-file", token, "--json", "stop").stdout)
+        require(stop["was_running"] is False, stop)
+        status = json.loads(ctl(args, *tls, "--json", "status").stdout)  # read-only: open
+        require(status["motion_state"] == "idle", status)
+        for command, reason in ((["drop"], "TOKEN_MISSING"),
+                                (["--token-file", wrong, "stop"], "TOKEN_INVALID")):
+            refused = ctl(args, *tls, *command, expect_code=1)
+            require(f"UNAUTHENTICATED ({reason})" in refused.stderr, refused.stderr)
+        plain = ctl(args, "--server", kurmetd.address, "--token-file", token, "--timeout", "5",
+                    "status", expect_code=1)
+        require("UNAVAILABLE" in plain.stderr, plain.stderr)
+        missing = ctl(args, *tls, "--token-file", os.path.join(tmp, "none"), "status",
+                      expect_code=2)
+        require(os.path.join(tmp, "none") in missing.stderr, missing.stderr)
+
+        out = os.path.join(tmp, "events.csv")
+        python = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+        example = [python, args.python_example, "--stubs", args.stubs, "--server",
+                   kurmetd.address, "--tls-ca", cert, "--duration", "0.3"]
+        run([*example, "--token-file", token, "--out", out])
+        with open(out) as f:
+            require(len(list(csv.DictReader(f))) >= 1, "no events written")
+        refused = run([*example, "--out", out + ".x"], expect_code=1)
+        require("UNAUTHENTICATED (TOKEN_MISSING)" in refused.stderr, refused.stderr)
+
+
 CHECKS = {
     "local-vs-server": check_local_vs_server,
     "drop-csv": check_drop_csv,
@@ -238,6 +288,7 @@ CHECKS = {
     "stop-mid-drop": check_stop_mid_drop,
     "telemetry": check_telemetry,
     "python-example": check_python_example,
+    "security": check_security,
 }
 
 

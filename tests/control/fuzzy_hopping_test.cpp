@@ -55,6 +55,20 @@ TEST(FuzzyHopping, Table41HopsWithoutAFallAndFollowsTheVelocityStep) {
   }
 }
 
+// Found by fuzzing (fuzz/corpus/fuzz_hop_profile/map-key.yaml): a key that is a mapping was
+// a yaml-cpp exception, not the documented ConfigError.
+TEST(HopProfile, AKeyThatIsNotANameIsAConfigError) {
+  try {
+    ParseHopProfile("segments:\n- {}:\n", "p.yaml", ProfileRange{});
+    FAIL() << "accepted a bad profile";
+  } catch (const plant::ConfigError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("p.yaml: segments[0].(a key that is not a name): unknown key"),
+        std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(HopProfile, ErrorsNameTheSegmentTheFieldAndTheRange) {
   const ProfileRange range;
   try {

@@ -92,6 +92,14 @@ std::string ParseError(const std::string& text) {
   return ErrorOf([&] { (void)ParseRulebaseJson(text, "rb.json"); });
 }
 
+// Found by fuzzing (fuzz/corpus/fuzz_rulebase/number-overflow.json): a number beyond a double
+// was nlohmann's out_of_range, not the documented error naming the file.
+TEST(FuzzyRulebaseFile, ANumberBeyondADoubleIsAnErrorNamingTheFile) {
+  const std::string e = ParseError(R"({"format": "kurmet.rulebase", "version": 1e400})");
+  EXPECT_TRUE(Has(e, "rb.json: not valid JSON: ")) << e;
+  EXPECT_TRUE(Has(e, "1e400")) << e;
+}
+
 TEST(FuzzyRulebaseFile, MissingRuleIsNamed) {
   const std::string text = HandWritten();
   const std::size_t start = text.find(R"({"index": "2121")");

@@ -161,7 +161,7 @@ def config_with_gravity(source, destination_dir, gravity):
 
 def check_layout(args):
     with Install(args) as inst:
-        programs = ["kurmetd", "kurmetctl", "kurmet-sim", "kurmet-worker"]
+        programs = ["kurmetd", "kurmetctl", "kurmet-sim", "kurmet-worker", "galil-emu"]
         require(sorted(os.listdir(inst.bin)) == sorted(programs), os.listdir(inst.bin))
         source_configs = os.path.join(args.source_dir, "configs")
         for dirpath, _, files in os.walk(source_configs):

@@ -21,7 +21,8 @@ target_link_libraries(kurmet_service_contract_tests PRIVATE kurmet_server_test_s
                       kurmet_warnings GTest::gtest)
 
 add_executable(kurmet_server_loopback_tests loopback_target.cpp loopback_test.cpp
-               kurmetd_process.cpp $<TARGET_OBJECTS:kurmet_service_contract_tests>)
+               kurmetd_process.cpp ${PROJECT_SOURCE_DIR}/tests/listening_process.cpp
+               $<TARGET_OBJECTS:kurmet_service_contract_tests>)
 target_compile_definitions(kurmet_server_loopback_tests PRIVATE
                            KURMET_KURMETD_PATH="$<TARGET_FILE:kurmetd>")
 add_dependencies(kurmet_server_loopback_tests kurmetd)
@@ -31,6 +32,22 @@ gtest_discover_tests(kurmet_server_loopback_tests
   TEST_PREFIX "server.loopback."
   PROPERTIES LABELS fast TIMEOUT 300
   DISCOVERY_TIMEOUT 60)
+
+# kurmetd --robot galil:// against galil-emu: two processes per test.
+if(TARGET galil-emu)
+  add_executable(kurmet_server_galil_tests galil_backend_test.cpp kurmetd_process.cpp
+                 ${PROJECT_SOURCE_DIR}/tests/listening_process.cpp)
+  target_compile_definitions(kurmet_server_galil_tests PRIVATE
+                             KURMET_KURMETD_PATH="$<TARGET_FILE:kurmetd>"
+                             KURMET_GALIL_EMU_PATH="$<TARGET_FILE:galil-emu>")
+  add_dependencies(kurmet_server_galil_tests kurmetd galil-emu)
+  target_link_libraries(kurmet_server_galil_tests PRIVATE kurmet_server_test_support kurmet_galil
+                        kurmet_warnings GTest::gtest_main)
+  gtest_discover_tests(kurmet_server_galil_tests
+    TEST_PREFIX "server.galil."
+    PROPERTIES LABELS fast TIMEOUT 120
+    DISCOVERY_TIMEOUT 60)
+endif()
 
 add_executable(kurmet_server_tests in_process_target.cpp in_process_test.cpp server_units_test.cpp
                hop_sequence_test.cpp jump_sequence_test.cpp tuner_service_test.cpp
@@ -44,5 +61,21 @@ target_compile_definitions(kurmet_server_tests PRIVATE
 add_dependencies(kurmet_server_tests kurmet-worker)
 gtest_discover_tests(kurmet_server_tests
   TEST_PREFIX "server.in_process."
+  PROPERTIES LABELS fast TIMEOUT 300
+  DISCOVERY_TIMEOUT 60)
+
+# kurmet_server_security_tests: TLS, the token and a hostile client against a real kurmetd
+# over loopback (security_test.cpp, hostile_client_test.cpp; certificates made by the
+# openssl program), and the units behind them (bounded_text_test.cpp).
+add_executable(kurmet_server_security_tests security_test.cpp hostile_client_test.cpp
+               bounded_text_test.cpp security_support.cpp kurmetd_process.cpp
+               ${PROJECT_SOURCE_DIR}/tests/listening_process.cpp)
+target_compile_definitions(kurmet_server_security_tests PRIVATE
+                           KURMET_KURMETD_PATH="$<TARGET_FILE:kurmetd>")
+add_dependencies(kurmet_server_security_tests kurmetd)
+target_link_libraries(kurmet_server_security_tests PRIVATE kurmet_server_test_support
+                      kurmet_server kurmet_warnings GTest::gtest_main)
+gtest_discover_tests(kurmet_server_security_tests
+  TEST_PREFIX "server.security."
   PROPERTIES LABELS fast TIMEOUT 300
   DISCOVERY_TIMEOUT 60)

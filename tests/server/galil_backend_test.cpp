@@ -1,0 +1,127 @@
+// kurmetd --robot galil:// against galil-emu, two real processes over loopback sockets: a
+// drop runs through the one service path on the Galil link with sensor telemetry only,
+// an emergency stop turns the emulator's motors off, and kurmetd killed with kill -9 in the
+// middle of a sequence leaves the emulator's motors stopped by its watchdog within 10 ms.
+#include <grpcpp/create_channel.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <csignal>
+#include <memory>
+#include <thread>
+
+#include "galil/command_channel.hpp"
+#include "galil/number_format.hpp"
+#include "tests/listening_process.hpp"
+#include "tests/server/client_support.hpp"
+#include "tests/server/kurmetd_process.hpp"
+#include "tests/server/server_target.hpp"
+
+namespace kurmet::testing {
+namespace {
+
+/// The servo sample of configs/galil.yaml (TM 500): TM / 1024 ms.
+constexpr double kSampleS = 500.0 / 1024.0e3;
+
+struct GalilRig {
+  std::unique_ptr<ListeningProcess> emulator;
+  std::unique_ptr<KurmetdProcess> kurmetd;
+  std::unique_ptr<v1::RobotService::Stub> robot;
+};
+
+GalilRig StartRig(const std::string& stem) {
+  GalilRig rig;
+  rig.emulator = std::make_unique<ListeningProcess>(
+      KURMET_GALIL_EMU_PATH, std::vector<std::string>{"--listen", "127.0.0.1:0"});
+  const std::string port = std::to_string(rig.emulator->port());
+  rig.kurmetd = std::make_unique<KurmetdProcess>(std::vector<std::string>{
+      "--robot", "galil://127.0.0.1:" + port, "--galil-set", "connection.udp_port=" + port,
+      "--data-dir", MakeTemporaryDirectory(stem).string()});
+  rig.robot = v1::RobotService::NewStub(
+      grpc::CreateChannel(rig.kurmetd->address(), grpc::InsecureChannelCredentials()));
+  return rig;
+}
+
+/// A query's number on another handle of the emulator, as a second lab tool would ask.
+double Number(galil::CommandChannel& channel, const std::string& line) {
+  const galil::Result<std::string> text = channel.Query(line, 2.0);
+  if (!text.ok()) {
+    ADD_FAILURE() << line << ": " << text.problem();
+    return NAN;
+  }
+  const galil::Result<double> value = galil::ParseGalilNumber(text.value());
+  return value.ok() ? value.value() : NAN;
+}
+
+bool AllMotorsOff(galil::CommandChannel& channel) {
+  for (const char axis : {'A', 'B', 'C', 'D'}) {
+    if (Number(channel, std::string("MG _MO") + axis) != 1.0) return false;
+  }
+  return true;
+}
+
+TEST(GalilBackend, ADropRunsThroughTheServicePathOnTheGalilLink) {
+  GalilRig rig = StartRig("galil-drop");
+  const v1::RobotStatus idle = GetStatus(*rig.robot);
+  EXPECT_EQ(idle.backend(), "galil");
+  EXPECT_NEAR(idle.control_period_s(), 2 * kSampleS, 1e-12);
+
+  v1::RunSequenceRequest request = DropRequest(1.0);
+  request.set_telemetry_decimation(10);
+  const SequenceCall call = CallSequence(*rig.robot, request);
+  ASSERT_TRUE(call.status.ok()) << call.status.error_message() << "\n" << rig.kurmetd->log();
+  ASSERT_TRUE(call.has_result);
+  // The robot was held at 0.60 m and let go: its torso settles on its legs, as the
+  // simulated drop's does (Sec. 2.5.2), within what the boom encoders resolve.
+  ASSERT_FALSE(call.samples.empty());
+  EXPECT_EQ(call.samples.front().source(), v1::TELEMETRY_SOURCE_SENSORS);
+  EXPECT_NEAR(call.samples.front().torso_height_m(), 0.60, 1e-3);
+  EXPECT_LT(call.samples.back().torso_height_m(), 0.59);
+  EXPECT_TRUE(GetStatus(*rig.robot).connected());
+}
+
+TEST(GalilBackend, AnEmergencyStopTurnsTheMotorsOffMidSequence) {
+  GalilRig rig = StartRig("galil-estop");
+  SequenceCall call;
+  std::thread runner([&] { call = CallSequence(*rig.robot, DropRequest(5.0)); });
+  ASSERT_TRUE(WaitUntilRunning(*rig.robot, 0.2));
+  grpc::ClientContext context;
+  SetDeadline(context, kCallDeadline);
+  v1::StopRequest stop;
+  stop.set_emergency(true);
+  v1::StopResponse response;
+  ASSERT_TRUE(rig.robot->Stop(&context, stop, &response).ok());
+  runner.join();
+  EXPECT_TRUE(response.was_running());
+  EXPECT_TRUE(response.motors_off());
+  EXPECT_EQ(call.status.error_code(), grpc::StatusCode::CANCELLED) << call.status.error_message();
+  EXPECT_EQ(ErrorInfoOf(call.status).reason, "EMERGENCY_STOP");
+  galil::CommandChannel watcher;
+  ASSERT_TRUE(watcher.Connect("127.0.0.1", rig.emulator->port(), 2.0).ok());
+  EXPECT_TRUE(AllMotorsOff(watcher));
+}
+
+TEST(GalilBackend, Kill9MidSequenceStopsTheEmulatorsMotorsWithin10Ms) {
+  GalilRig rig = StartRig("galil-kill9");
+  SequenceCall call;
+  std::thread runner([&] { call = CallSequence(*rig.robot, DropRequest(5.0)); });
+  ASSERT_TRUE(WaitUntilRunning(*rig.robot, 0.3));
+  galil::CommandChannel watcher;
+  ASSERT_TRUE(watcher.Connect("127.0.0.1", rig.emulator->port(), 2.0).ok());
+  ASSERT_FALSE(AllMotorsOff(watcher));
+  // kurmetd streams segments until it dies, so its last one goes out after this sample.
+  const double before_kill = Number(watcher, "MG TIME");
+  rig.kurmetd->SignalAndWait(SIGKILL, std::chrono::seconds(5));
+  runner.join();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_TRUE(AllMotorsOff(watcher));
+  EXPECT_EQ(Number(watcher, "MG kwdtrip"), 1.0);
+  const double stopped_after_s = (Number(watcher, "MG kwdtime") - before_kill) * kSampleS;
+  std::cout << "the emulator's motors were off " << stopped_after_s * 1e3
+            << " ms after the last sample read before the kill\n";
+  EXPECT_GT(stopped_after_s, 0.0);
+  EXPECT_LE(stopped_after_s, 10e-3);
+}
+
+}  // namespace
+}  // namespace kurmet::testing
