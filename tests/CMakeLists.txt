@@ -8,3 +8,8 @@ add_subdirectory(tuner)
 add_subdirectory(server)
 add_subdirectory(clients)
 add_subdirectory(install)
+# The fuzz targets' bounded runs: under the sanitizers only, where a broken contract shows
+# (scripts/fuzz-smoke runs libFuzzer on them).
+if(KURMET_SANITIZE)
+  add_subdirectory(fuzz)
+endif()

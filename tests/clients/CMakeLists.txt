@@ -123,5 +123,6 @@ if(TARGET galil-emu)
                    $<TARGET_FILE:kurmetctl> $<TARGET_FILE:kurmetd> $<TARGET_FILE:galil-emu>
                    ${PROJECT_SOURCE_DIR}/configs hop-agreement
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(clients.galil.hop_agreement PROPERTIES LABELS long TIMEOUT 600)
+  set_tests_properties(clients.galil.hop_agreement PROPERTIES LABELS long TIMEOUT 600
+                       RESOURCE_LOCK galil_realtime)
 endif()

@@ -27,8 +27,11 @@ if(TARGET galil-emu)
   target_link_libraries(kurmet_galil_link_tests PRIVATE kurmet_galil kurmet_control kurmet_plant
                         kurmet_warnings GTest::gtest_main)
   target_include_directories(kurmet_galil_link_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  # galil_realtime: the tests whose processes run SCHED_FIFO (galil-emu, the link's thread,
+  # kurmetd with a Galil) take turns, so that they contend with ordinary load only, never
+  # with each other's real-time threads on the 2 cores.
   gtest_discover_tests(kurmet_galil_link_tests TEST_PREFIX "galil.link." PROPERTIES LABELS fast
-                       TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+                       TIMEOUT 120 RESOURCE_LOCK galil_realtime DISCOVERY_TIMEOUT 60)
 endif()
 
 # galil-emu (galil/emu/): its controller core against the brief's conformance cases and hand
@@ -48,7 +51,7 @@ if(TARGET galil-emu)
   target_link_libraries(kurmet_galil_emu_tests PRIVATE kurmet_galil_emu kurmet_galil kurmet_plant
                         kurmet_warnings GTest::gtest_main)
   gtest_discover_tests(kurmet_galil_emu_tests TEST_PREFIX "galil." PROPERTIES LABELS fast
-                       TIMEOUT 60 DISCOVERY_TIMEOUT 60)
+                       TIMEOUT 60 RESOURCE_LOCK galil_realtime DISCOVERY_TIMEOUT 60)
 endif()
 
 # The independent Python client against galil-emu (galil.conformance).

@@ -178,8 +178,12 @@ TEST_F(GalilLinkTest, TheEmulatorKilledMidRunIsALinkFaultAndNoMoreMotion) {
   const GalilConfig config = ConfigFor(*emulator);
   GalilLink link(config, HostModel(config));
   plant::MotorCommand holding;
-  ASSERT_TRUE(link.Prepare(plant::StartPose{}, &holding).ok);
-  for (int k = 0; k < 20; ++k) ASSERT_TRUE(link.Write(holding).ok);
+  const plant::RobotStatus prepared = link.Prepare(plant::StartPose{}, &holding);
+  ASSERT_TRUE(prepared.ok) << prepared.message;
+  for (int k = 0; k < 20; ++k) {
+    const plant::RobotStatus s = link.Write(holding);
+    ASSERT_TRUE(s.ok) << s.message;
+  }
   emulator->SignalAndWait(SIGKILL, std::chrono::seconds(5));
   const plant::RobotStatus s = link.Write(holding);
   EXPECT_FALSE(s.ok);
@@ -195,8 +199,12 @@ TEST_F(GalilLinkTest, TheWatchdogTurnsTheMotorsOffWhenTheHostFallsSilent) {
   const GalilConfig config = ConfigFor(*emulator);
   GalilLink link(config, HostModel(config));
   plant::MotorCommand holding;
-  ASSERT_TRUE(link.Prepare(plant::StartPose{}, &holding).ok);
-  for (int k = 0; k < 50; ++k) ASSERT_TRUE(link.Write(holding).ok);
+  const plant::RobotStatus prepared = link.Prepare(plant::StartPose{}, &holding);
+  ASSERT_TRUE(prepared.ok) << prepared.message;
+  for (int k = 0; k < 50; ++k) {
+    const plant::RobotStatus s = link.Write(holding);
+    ASSERT_TRUE(s.ok) << s.message;
+  }
   // The host stops streaming (a hung control thread); another tool watches the controller.
   CommandChannel watcher;
   ASSERT_TRUE(watcher.Connect("127.0.0.1", emulator->port(), 1.0).ok());

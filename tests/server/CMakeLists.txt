@@ -45,7 +45,7 @@ if(TARGET galil-emu)
                         kurmet_warnings GTest::gtest_main)
   gtest_discover_tests(kurmet_server_galil_tests
     TEST_PREFIX "server.galil."
-    PROPERTIES LABELS fast TIMEOUT 120
+    PROPERTIES LABELS fast TIMEOUT 120 RESOURCE_LOCK galil_realtime
     DISCOVERY_TIMEOUT 60)
 endif()
 
