@@ -61,26 +61,36 @@ RobotStatus GalilLink::Fault(std::string why) {
   fault_ = std::move(why);
   connected_ = false;
   contour_running_ = false;
-  if (channel_.open()) {
-    // Best effort: the watchdog stops the motors anyway once the stream ends.
-    (void)channel_.Command("AB", config_.link.loop_timeout_s);
-    (void)channel_.Command("MO", config_.link.loop_timeout_s);
-  }
-  channel_.Close();
-  records_.Close();
+  // Best effort, motors off first: AB without an argument would also end the watchdog
+  // program, which stays armed (kwarm) in case MO does not get through.
+  if (channel_.open()) (void)channel_.Command("MO", config_.link.setup_timeout_s);
+  if (channel_.open()) (void)channel_.Command("AB 1", config_.link.setup_timeout_s);
+  CloseSockets();
   return RobotStatus{false, fault_};
 }
 
-void GalilLink::MotorsOff() {
-  if (channel_.open()) {
-    (void)channel_.Command("AB", config_.link.setup_timeout_s);
-    (void)channel_.Command("MO", config_.link.setup_timeout_s);
-    (void)channel_.Command("DR 0", config_.link.setup_timeout_s);
-  }
+bool GalilLink::MotorsOff() {
+  bool off = false;
+  if (channel_.open()) off = channel_.Command("MO", config_.link.setup_timeout_s).ok();
+  if (channel_.open()) (void)channel_.Command("AB 1", config_.link.setup_timeout_s);
+  if (channel_.open()) (void)channel_.Command("DR 0", config_.link.setup_timeout_s);
   connected_ = false;
   contour_running_ = false;
+  CloseSockets();
+  return off;
+}
+
+void GalilLink::CloseSockets() {
+  // The UDP handle is freed by the controller only when told (a TCP handle goes with its
+  // connection): from the UDP socket itself, and again over TCP at the next connect in case
+  // this datagram is lost.
+  if (records_.open()) records_.SendBestEffort("IHS=>-1\r");
   channel_.Close();
   records_.Close();
+}
+
+void GalilLink::RequestAbort() {
+  abort_requested_.store(true);
 }
 
 RobotStatus GalilLink::Connect() {
@@ -115,9 +125,16 @@ RobotStatus GalilLink::Connect() {
     return fail(tc.problem());
   }
   if (auto r = channel_.Command("DR 0", timeout); !r.ok()) return fail(r.problem());
+  if (udp_handle_ >= 0) {
+    // The handle of this link's previous session, if the controller still holds it.
+    (void)channel_.Command(std::string("IH") + static_cast<char>('A' + udp_handle_) + "=>-1",
+                           timeout);
+    if (!channel_.open()) return fail("galil: the connection closed while freeing a handle");
+  }
   if (auto r = records_.Open(config_.host, config_.udp_port); !r.ok()) return fail(r.problem());
   const Result<int> handle = records_.AskHandle(timeout);
   if (!handle.ok()) return fail(handle.problem());
+  udp_handle_ = handle.value();
 
   const Result<std::vector<std::string>> setup = ServoSetupCommands(config_);
   if (!setup.ok()) return fail("galil: " + setup.problem());
@@ -125,14 +142,16 @@ RobotStatus GalilLink::Connect() {
     if (auto r = channel_.Command(line, timeout); !r.ok()) return fail(r.problem());
   }
   // A watchdog left running by an earlier session must stop before a download (TC 17).
-  if (auto r = channel_.Command("HX", timeout); !r.ok()) return fail(r.problem());
+  if (auto r = channel_.Command(std::string("HX ") + kWatchdogThread, timeout); !r.ok()) {
+    return fail(r.problem());
+  }
   if (auto r = channel_.SendUncounted(WatchdogDownload(), timeout); !r.ok()) {
     return fail(r.problem());
   }
   for (const std::string& line :
        {Assignment(kWatchdogArmedVariable, 0),
         Assignment(kWatchdogSamplesVariable, config_.link.watchdog_samples),
-        std::string("XQ ") + kWatchdogLabel + ",1",
+        std::string("XQ ") + kWatchdogLabel + "," + kWatchdogThread,
         "DR " + std::to_string(1 << config_.contour_dt) + "," + std::to_string(handle.value())}) {
     if (auto r = channel_.Command(line, timeout); !r.ok()) return fail(r.problem());
   }
@@ -142,6 +161,7 @@ RobotStatus GalilLink::Connect() {
 }
 
 RobotStatus GalilLink::TakeRecord(double timeout_s) {
+  if (abort_requested_.exchange(false)) return Fault("galil: emergency stop");
   const SteadyClock::time_point deadline = DeadlineAfter(timeout_s);
   for (;;) {
     Result<DataRecord> r = records_.Receive(deadline);
@@ -215,30 +235,41 @@ RobotStatus GalilLink::StartContour(const plant::MotorCommand& start) {
     if (!segment.ok()) return Fault("galil: " + segment.problem());
     const Result<std::string> line = FormatContourSegment(segment.value());
     if (!line.ok()) return Fault("galil: " + line.problem());
-    if (auto r = channel_.Command(line.value(), timeout); !r.ok()) return Fault(r.problem());
+    // "=dt": segments sent while paused (DT -1) carry their time (galil.md §2.5).
+    const std::string timed = line.value() + "=" + std::to_string(config_.contour_dt);
+    if (auto r = channel_.Command(timed, timeout); !r.ok()) return Fault(r.problem());
   }
   for (const std::string& line :
        {"DT " + std::to_string(config_.contour_dt), Assignment(kWatchdogArmedVariable, 1)}) {
     if (auto r = channel_.Command(line, timeout); !r.ok()) return Fault(r.problem());
   }
   contour_running_ = true;
+  // Records sent before the contour ran show its queue empty: the pace starts from fresh ones.
+  records_.DropQueued();
   return Ok();
 }
 
 RobotStatus GalilLink::EndContour() {
   const double timeout = config_.link.setup_timeout_s;
-  for (const std::string& line :
-       {Assignment(kWatchdogArmedVariable, 0), std::string("CD 0,0,0,0=0")}) {
-    if (auto r = channel_.Command(line, timeout); !r.ok()) return Fault(r.problem());
+  if (auto r = channel_.Command(Assignment(kWatchdogArmedVariable, 0), timeout); !r.ok()) {
+    return Fault(r.problem());
   }
   contour_running_ = false;
+  const auto contouring = [&] {
+    return std::any_of(config_.motor_axis.begin(), config_.motor_axis.end(),
+                       [&](int axis) { return (record_.axes[axis].status & kStatusContour) != 0; });
+  };
+  // A fresh record says whether the contour still runs (the watchdog or an error may have
+  // ended it): a terminator to an ended contour would be rejected.
+  records_.DropQueued();
+  has_record_ = false;
+  if (RobotStatus s = TakeRecord(timeout); !s.ok) return s;
+  if (!contouring()) return Ok();
+  if (auto r = channel_.Command("CD 0,0,0,0=0", timeout); !r.ok()) return Fault(r.problem());
   const SteadyClock::time_point deadline = DeadlineAfter(timeout);
   for (;;) {
     if (RobotStatus s = TakeRecord(timeout); !s.ok) return s;
-    const bool contouring =
-        std::any_of(config_.motor_axis.begin(), config_.motor_axis.end(),
-                    [&](int axis) { return (record_.axes[axis].status & kStatusContour) != 0; });
-    if (!contouring) return Ok();
+    if (!contouring()) return Ok();
     if (SteadyClock::now() > deadline) {
       return Fault("galil: the contour did not end within " + FormatGalilNumber(timeout, 3) + " s");
     }
@@ -256,6 +287,7 @@ RobotStatus GalilLink::Prepare(const plant::StartPose& pose, plant::MotorCommand
     if (RobotStatus s = Connect(); !s.ok) return s;
   }
   fault_.clear();
+  abort_requested_.store(false);
   if (contour_running_) {
     if (RobotStatus s = EndContour(); !s.ok) return s;
   }
@@ -316,6 +348,11 @@ RobotStatus GalilLink::Prepare(const plant::StartPose& pose, plant::MotorCommand
   start_samples_ = samples_;
   *holding = target;
   return Ok();
+}
+
+RobotStatus GalilLink::EndSequence() {
+  if (!contour_running_ || !channel_.open()) return Ok();
+  return EndContour();
 }
 
 plant::SensorReadings GalilLink::Read() {

@@ -17,8 +17,10 @@
 // the motors off within buffered_segments segments and watchdog_samples samples (configs/galil.yaml
 // link.*). At Prepare the commanded positions are set to the measured ones (SH) before the contour
 // starts. Any link fault (a lost connection, a reply or record not in time, a '?', the controller's
-// error code, a motor turned off by the controller) ends the run: the link tries AB and MO, closes,
-// and reports the fault; it never moves again by itself (the next Prepare reconnects).
+// error code, a motor turned off by the controller, an emergency stop) ends the run: the link
+// tries MO and AB 1, closes, and reports the fault; it never moves again by itself (the next
+// Prepare reconnects). After a sequence (EndSequence) the contour ends and the motors hold
+// with the servo on.
 //
 // On the real robot the torso is held by hand until the sequence starts. The link says
 // where through three variables (kthigh, kshank: the pose's link angles; khand: the torso
@@ -59,9 +61,15 @@ class GalilLink final : public plant::RobotInterface {
 
   /// Connects and sends the settings (Prepare does this when not connected).
   plant::RobotStatus Connect();
-  /// Ends the contour and turns every motor off (AB, MO), then closes: an emergency stop, or
-  /// the end of the server. Best effort; safe to call at any time from the owning thread.
-  void MotorsOff();
+  /// Turns every motor off (MO) and aborts motion (AB 1), then closes: an emergency stop, or
+  /// the end of the server. Best effort, from the owning thread; true if MO was accepted.
+  bool MotorsOff();
+  /// From any thread: the link faults at its next exchange with the controller (an
+  /// emergency stop while Prepare servoes the legs or a tick waits), turning the motors off.
+  void RequestAbort();
+  /// After a sequence: ends the contour (the watchdog disarmed first, then its terminator),
+  /// so that the motors hold the last setpoints with the servo on until the next one.
+  plant::RobotStatus EndSequence();
 
   /// Whether the link is up: readable from any thread.
   bool connected() const { return connected_.load(); }
@@ -71,6 +79,8 @@ class GalilLink final : public plant::RobotInterface {
 
  private:
   plant::RobotStatus Fault(std::string why);
+  /// Frees the UDP handle (IHS=>-1) and closes both sockets.
+  void CloseSockets();
   plant::RobotStatus StartContour(const plant::MotorCommand& start);
   plant::RobotStatus EndContour();
   /// Sends one segment and waits until the queue is back to buffered_segments.
@@ -86,6 +96,8 @@ class GalilLink final : public plant::RobotInterface {
   CommandChannel channel_;
   RecordSocket records_;
   std::atomic<bool> connected_{false};
+  std::atomic<bool> abort_requested_{false};
+  int udp_handle_ = -1;  // the controller's handle of the record socket, once given
 
   DataRecord record_;
   std::int64_t samples_ = 0;        // the last record's sample counter, unwrapped

@@ -83,6 +83,10 @@ Result<int> RecordSocket::AskHandle(double timeout_s) {
   }
 }
 
+void RecordSocket::SendBestEffort(std::string_view datagram) {
+  if (open()) (void)::send(fd_, datagram.data(), datagram.size(), MSG_DONTWAIT);
+}
+
 void RecordSocket::DropQueued() {
   if (!open()) return;
   char buffer[kDatagramBytes];

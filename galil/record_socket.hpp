@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <string>
+#include <string_view>
 
 #include "galil/data_record.hpp"
 #include "galil/result.hpp"
@@ -32,6 +33,9 @@ class RecordSocket {
   /// The next record datagram, decoded, waiting until deadline. A datagram that is not a
   /// record (DecodeDataRecord's problem) is a problem, as is none by the deadline.
   Result<DataRecord> Receive(std::chrono::steady_clock::time_point deadline);
+  /// Sends one datagram without waiting for a reply (errors ignored: a handle's release on
+  /// the way out).
+  void SendBestEffort(std::string_view datagram);
   /// Drops the datagrams already queued (records older than the next one sent).
   void DropQueued();
 

@@ -15,8 +15,9 @@
 
 namespace kurmet::galil {
 
-/// The label XQ starts.
+/// The label XQ starts, and the program thread it runs on (HX halts it before a download).
 inline constexpr char kWatchdogLabel[] = "#KWATCH";
+inline constexpr char kWatchdogThread[] = "1";
 /// The variables the program reads and writes (the host sets kwdog and kwarm).
 inline constexpr char kWatchdogSamplesVariable[] = "kwdog";
 inline constexpr char kWatchdogArmedVariable[] = "kwarm";

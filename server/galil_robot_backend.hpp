@@ -24,8 +24,9 @@ class GalilRobotBackend final : public RobotBackend {
   galil::GalilLink& robot() override { return link_; }
   const plant::PlantModel& model() const override { return *model_; }
   plant::PlantSample GroundTruth() override;
-  void MotorsOff() override { link_.MotorsOff(); }
-  bool can_turn_motors_off() const override { return true; }
+  bool MotorsOff() override { return link_.MotorsOff(); }
+  void RequestAbort() override { link_.RequestAbort(); }
+  void EndSequence() override { (void)link_.EndSequence(); }
 
  private:
   std::shared_ptr<const plant::PlantModel> model_;

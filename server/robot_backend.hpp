@@ -33,11 +33,18 @@ class RobotBackend {
   virtual const plant::PlantModel& model() const = 0;
   /// The full state now (has_ground_truth() only).
   virtual plant::PlantSample GroundTruth() = 0;
-  /// Turns the motors off at once (an emergency stop). The default is for a robot without
-  /// amplifiers to disable (the simulated one): nothing, its sequence ends holding.
-  virtual void MotorsOff() {}
-  /// Whether MotorsOff() turns motors off (false: it does nothing).
-  virtual bool can_turn_motors_off() const { return false; }
+  /// Turns the motors off at once (an emergency stop); true if they are now off. The default
+  /// is for a robot without amplifiers to disable (the simulated one): nothing, its sequence
+  /// ends holding.
+  virtual bool MotorsOff() { return false; }
+  /// From any thread: the robot abandons what it is doing at its next exchange (an
+  /// emergency stop while Prepare servoes the legs). The simulated robot's Prepare is
+  /// instant: nothing.
+  virtual void RequestAbort() {}
+  /// On the control thread after every sequence that did not fault: the robot settles to
+  /// hold (the Galil ends its contour, the motors hold with the servo on). Nothing for the
+  /// simulated robot, which does not advance while idle.
+  virtual void EndSequence() {}
 };
 
 }  // namespace kurmet::server

@@ -27,7 +27,6 @@ RobotOwner::RobotOwner(std::unique_ptr<RobotBackend> backend, TelemetryHub& hub,
       backend_name_(backend_->name()),
       control_period_s_(backend_->robot().control_period_s()),
       has_ground_truth_(backend_->has_ground_truth()),
-      can_turn_motors_off_(backend_->can_turn_motors_off()),
       integrator_(backend_->integrator()),
       model_(backend_->model()),
       thread_([this] { ControlLoop(); }) {}
@@ -82,29 +81,50 @@ std::optional<std::string> RobotOwner::Stop(StopReason reason, const std::string
   return current->operation;
 }
 
-std::optional<std::string> RobotOwner::EmergencyStop() {
-  std::optional<std::string> stopped;
+RobotOwner::EmergencyStopRequest RobotOwner::EmergencyStop() {
+  EmergencyStopRequest request;
   {
     std::lock_guard lock(mutex_);
     motors_off_requested_ = true;
+    request.request = ++motors_off_requests_;
     if (const auto& current = running_ ? running_ : pending_) {
       // An emergency stop overrides any reason given before it.
       stop_reason_.store(StopReason::kEmergencyStop);
-      stopped = current->operation;
+      request.stopped = current->operation;
     }
   }
+  // A Galil being prepared (its legs servoed to the pose) gives up at its next exchange.
+  backend_->RequestAbort();
   wake_.notify_all();
-  return stopped;
+  return request;
+}
+
+std::optional<bool> RobotOwner::WaitMotorsOff(std::uint64_t request,
+                                              std::chrono::system_clock::time_point deadline) {
+  std::unique_lock lock(mutex_);
+  if (!idle_.wait_until(lock, deadline, [&] { return motors_off_served_ >= request; })) {
+    return std::nullopt;
+  }
+  return motors_off_;
 }
 
 bool RobotOwner::TurnMotorsOffIfRequested() {
+  std::uint64_t serving = 0;
   {
     std::lock_guard lock(mutex_);
     if (!motors_off_requested_) return false;
     motors_off_requested_ = false;
+    serving = motors_off_requests_;
   }
-  spdlog::warn("emergency stop: motors off ({})", backend_name_);
-  backend_->MotorsOff();
+  const bool off = backend_->MotorsOff();
+  spdlog::warn("emergency stop: {} ({})", off ? "motors off" : "no motors to turn off",
+               backend_name_);
+  {
+    std::lock_guard lock(mutex_);
+    motors_off_served_ = serving;
+    motors_off_ = off;
+  }
+  idle_.notify_all();
   return true;
 }
 
@@ -173,6 +193,8 @@ void RobotOwner::ControlLoop() {
         continue;
       }
       if (!pending_) return;  // shutdown with nothing queued
+      // An emergency stop asked before this sequence began: it ends without moving.
+      if (motors_off_requested_) stop_reason_.store(StopReason::kEmergencyStop);
       running_ = std::move(pending_);
       pending_.reset();
       job = running_;
@@ -280,8 +302,14 @@ void RobotOwner::RunSequence(const std::shared_ptr<SequenceJob>& job) {
   control::RunResult run;
   try {
     controller = job->spec->MakeController();
-    run = control::RunController(backend_->robot(), model_, *controller, hooks, settings);
-    push_steps();  // the last step may complete at the tick that ends the run
+    if (stop_reason_.load() == StopReason::kEmergencyStop) {
+      motors_off = TurnMotorsOffIfRequested() || motors_off;
+      run.end = control::RunResult::End::kStopped;
+    } else {
+      run = control::RunController(backend_->robot(), model_, *controller, hooks, settings);
+      push_steps();  // the last step may complete at the tick that ends the run
+      if (run.end != control::RunResult::End::kRobotFault) backend_->EndSequence();
+    }
   } catch (const std::exception& e) {
     // Nothing may take the control thread down; the robot is told to hold.
     run.end = control::RunResult::End::kRobotFault;

@@ -16,6 +16,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -69,10 +70,20 @@ class RobotOwner {
   /// Asks the running sequence to end (only if its operation is `operation`, when given).
   /// Returns the operation being stopped, or nullopt if nothing (matching) runs.
   std::optional<std::string> Stop(StopReason reason, const std::string& operation = {});
-  /// An emergency stop: the running sequence ends (kEmergencyStop) and the control thread
-  /// turns the motors off at its next tick, or at once when nothing runs. Returns the
-  /// operation stopped, if any.
-  std::optional<std::string> EmergencyStop();
+  /// An emergency stop: the running or queued sequence ends (kEmergencyStop) and the control
+  /// thread turns the motors off at its next tick, at once when nothing runs, or before a
+  /// queued sequence would start (which then ends EMERGENCY_STOP without moving); a Galil
+  /// being prepared abandons it. Returns the operation stopped, if any, and the request's
+  /// number for WaitMotorsOff.
+  struct EmergencyStopRequest {
+    std::optional<std::string> stopped;
+    std::uint64_t request = 0;
+  };
+  EmergencyStopRequest EmergencyStop();
+  /// Waits until the control thread has acted on the request: whether the motors are off
+  /// (false for a robot without amplifiers to disable), nullopt at the deadline.
+  std::optional<bool> WaitMotorsOff(std::uint64_t request,
+                                    std::chrono::system_clock::time_point deadline);
   /// Waits until no sequence runs (or the deadline). True if idle.
   bool WaitIdle(std::chrono::system_clock::time_point deadline);
 
@@ -84,7 +95,6 @@ class RobotOwner {
   const std::string& backend_name() const { return backend_name_; }
   double control_period_s() const { return control_period_s_; }
   bool has_ground_truth() const { return has_ground_truth_; }
-  bool can_turn_motors_off() const { return can_turn_motors_off_; }
   const std::string& integrator() const { return integrator_; }
   /// The host's model of the robot, for checking specs (immutable).
   const plant::PlantModel& model() const { return model_; }
@@ -104,7 +114,6 @@ class RobotOwner {
   const std::string backend_name_;
   const double control_period_s_;
   const bool has_ground_truth_;
-  const bool can_turn_motors_off_;
   const std::string integrator_;
   const plant::PlantModel& model_;
 
@@ -119,7 +128,10 @@ class RobotOwner {
   google::protobuf::Timestamp start_time_;
   std::optional<v1::Fault> last_fault_;
   bool shutdown_ = false;
-  bool motors_off_requested_ = false;  // EmergencyStop(), until the control thread acts
+  bool motors_off_requested_ = false;      // EmergencyStop(), until the control thread acts
+  std::uint64_t motors_off_requests_ = 0;  // emergency stops asked
+  std::uint64_t motors_off_served_ = 0;    // of them, acted on by the control thread
+  bool motors_off_ = false;                // what the last one achieved
 
   std::atomic<StopReason> stop_reason_{StopReason::kNone};
   std::atomic<double> sequence_t_s_{0.0};

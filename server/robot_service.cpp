@@ -253,11 +253,16 @@ grpc::Status RobotServiceImpl::Stop(grpc::ServerContext* context, const v1::Stop
                                     v1::StopResponse* response) {
   RequestLog log("Stop", context);
   if (auto refused = auth_.Refusal(*context, Access::kMotion)) return log.Done(*refused);
+  RobotOwner::EmergencyStopRequest emergency;
+  if (request->emergency()) emergency = owner_.EmergencyStop();
   const std::optional<std::string> stopped =
-      request->emergency() ? owner_.EmergencyStop() : owner_.Stop(StopReason::kStopRequest);
+      request->emergency() ? emergency.stopped : owner_.Stop(StopReason::kStopRequest);
   const auto deadline =
       std::min(context->deadline(), std::chrono::system_clock::now() + kStopWaitLimit);
-  if (!owner_.WaitIdle(deadline)) {
+  // An emergency stop returns once the control thread has acted on it, with what it did.
+  std::optional<bool> motors_off = false;
+  if (request->emergency()) motors_off = owner_.WaitMotorsOff(emergency.request, deadline);
+  if (!motors_off || !owner_.WaitIdle(deadline)) {
     return log.Done(ToGrpcStatus(ServiceError{
         grpc::StatusCode::DEADLINE_EXCEEDED,
         reason::kDeadlineExceeded,
@@ -265,7 +270,7 @@ grpc::Status RobotServiceImpl::Stop(grpc::ServerContext* context, const v1::Stop
         {{"operation", stopped.value_or("")}}}));
   }
   response->set_was_running(stopped.has_value());
-  response->set_motors_off(request->emergency() && owner_.can_turn_motors_off());
+  response->set_motors_off(*motors_off);
   if (stopped) response->set_operation(*stopped);
   return log.Done(grpc::Status::OK, stopped ? "stopped " + *stopped : "nothing was running");
 }

@@ -123,5 +123,32 @@ TEST(GalilBackend, Kill9MidSequenceStopsTheEmulatorsMotorsWithin10Ms) {
   EXPECT_LE(stopped_after_s, 10e-3);
 }
 
+// kill -9 closes kurmetd's socket, which the emulator's watchdog also acts on at once. A
+// frozen kurmetd (SIGSTOP: a hung host) keeps it open; the watchdog must then act on the
+// queue running dry, as it would on a real controller.
+TEST(GalilBackend, AFrozenKurmetdStopsTheEmulatorsMotorsWithin10Ms) {
+  GalilRig rig = StartRig("galil-sigstop");
+  SequenceCall call;
+  std::thread runner([&] { call = CallSequence(*rig.robot, DropRequest(5.0)); });
+  ASSERT_TRUE(WaitUntilRunning(*rig.robot, 0.3));
+  galil::CommandChannel watcher;
+  ASSERT_TRUE(watcher.Connect("127.0.0.1", rig.emulator->port(), 2.0).ok());
+  const double before_stop = Number(watcher, "MG TIME");
+  kill(rig.kurmetd->pid(), SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_TRUE(AllMotorsOff(watcher));
+  EXPECT_EQ(Number(watcher, "MG kwdtrip"), 1.0);
+  const double stopped_after_s = (Number(watcher, "MG kwdtime") - before_stop) * kSampleS;
+  std::cout << "the emulator's motors were off " << stopped_after_s * 1e3
+            << " ms after the last sample read before kurmetd froze\n";
+  EXPECT_GT(stopped_after_s, 0.0);
+  EXPECT_LE(stopped_after_s, 10e-3);
+  kill(rig.kurmetd->pid(), SIGCONT);
+  runner.join();
+  // Thawed, kurmetd finds its link lost: the sequence ends UNAVAILABLE, nothing moves.
+  EXPECT_EQ(call.status.error_code(), grpc::StatusCode::UNAVAILABLE) << call.status.error_message();
+  EXPECT_EQ(ErrorInfoOf(call.status).reason, "ROBOT_DISCONNECTED");
+}
+
 }  // namespace
 }  // namespace kurmet::testing
