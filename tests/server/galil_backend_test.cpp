@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <csignal>
+#include <functional>
 #include <memory>
 #include <thread>
 
@@ -101,26 +102,40 @@ TEST(GalilBackend, AnEmergencyStopTurnsTheMotorsOffMidSequence) {
   EXPECT_TRUE(AllMotorsOff(watcher));
 }
 
-TEST(GalilBackend, Kill9MidSequenceStopsTheEmulatorsMotorsWithin10Ms) {
-  GalilRig rig = StartRig("galil-kill9");
+/// A 5 s drop through kurmetd on the emulator, interrupted by `interrupt` once it runs:
+/// the emulator's motors must be off, by its watchdog, within 10 ms (emulated time) of the
+/// last sample another handle read before the interruption (kurmetd streams segments until
+/// then, so its last one goes out after that sample). `resume` runs before the drop's call
+/// is awaited; the call is returned.
+SequenceCall InterruptADrop(GalilRig& rig, const std::function<void()>& interrupt,
+                            const std::function<void()>& resume, const char* what) {
   SequenceCall call;
   std::thread runner([&] { call = CallSequence(*rig.robot, DropRequest(5.0)); });
-  ASSERT_TRUE(WaitUntilRunning(*rig.robot, 0.3));
   galil::CommandChannel watcher;
-  ASSERT_TRUE(watcher.Connect("127.0.0.1", rig.emulator->port(), 2.0).ok());
-  ASSERT_FALSE(AllMotorsOff(watcher));
-  // kurmetd streams segments until it dies, so its last one goes out after this sample.
-  const double before_kill = Number(watcher, "MG TIME");
-  rig.kurmetd->SignalAndWait(SIGKILL, std::chrono::seconds(5));
-  runner.join();
+  const bool running = WaitUntilRunning(*rig.robot, 0.3);
+  EXPECT_TRUE(running);
+  EXPECT_TRUE(watcher.Connect("127.0.0.1", rig.emulator->port(), 2.0).ok());
+  EXPECT_FALSE(AllMotorsOff(watcher));
+  const double before = Number(watcher, "MG TIME");
+  interrupt();
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_TRUE(AllMotorsOff(watcher));
   EXPECT_EQ(Number(watcher, "MG kwdtrip"), 1.0);
-  const double stopped_after_s = (Number(watcher, "MG kwdtime") - before_kill) * kSampleS;
+  const double stopped_after_s = (Number(watcher, "MG kwdtime") - before) * kSampleS;
   std::cout << "the emulator's motors were off " << stopped_after_s * 1e3
-            << " ms after the last sample read before the kill\n";
+            << " ms after the last sample read before " << what << "\n";
   EXPECT_GT(stopped_after_s, 0.0);
   EXPECT_LE(stopped_after_s, 10e-3);
+  resume();
+  runner.join();
+  return call;
+}
+
+TEST(GalilBackend, Kill9MidSequenceStopsTheEmulatorsMotorsWithin10Ms) {
+  GalilRig rig = StartRig("galil-kill9");
+  InterruptADrop(
+      rig, [&] { rig.kurmetd->SignalAndWait(SIGKILL, std::chrono::seconds(5)); }, [] {},
+      "the kill");
 }
 
 // kill -9 closes kurmetd's socket, which the emulator's watchdog also acts on at once. A
@@ -128,23 +143,9 @@ TEST(GalilBackend, Kill9MidSequenceStopsTheEmulatorsMotorsWithin10Ms) {
 // queue running dry, as it would on a real controller.
 TEST(GalilBackend, AFrozenKurmetdStopsTheEmulatorsMotorsWithin10Ms) {
   GalilRig rig = StartRig("galil-sigstop");
-  SequenceCall call;
-  std::thread runner([&] { call = CallSequence(*rig.robot, DropRequest(5.0)); });
-  ASSERT_TRUE(WaitUntilRunning(*rig.robot, 0.3));
-  galil::CommandChannel watcher;
-  ASSERT_TRUE(watcher.Connect("127.0.0.1", rig.emulator->port(), 2.0).ok());
-  const double before_stop = Number(watcher, "MG TIME");
-  kill(rig.kurmetd->pid(), SIGSTOP);
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_TRUE(AllMotorsOff(watcher));
-  EXPECT_EQ(Number(watcher, "MG kwdtrip"), 1.0);
-  const double stopped_after_s = (Number(watcher, "MG kwdtime") - before_stop) * kSampleS;
-  std::cout << "the emulator's motors were off " << stopped_after_s * 1e3
-            << " ms after the last sample read before kurmetd froze\n";
-  EXPECT_GT(stopped_after_s, 0.0);
-  EXPECT_LE(stopped_after_s, 10e-3);
-  kill(rig.kurmetd->pid(), SIGCONT);
-  runner.join();
+  const SequenceCall call = InterruptADrop(
+      rig, [&] { kill(rig.kurmetd->pid(), SIGSTOP); }, [&] { kill(rig.kurmetd->pid(), SIGCONT); },
+      "kurmetd froze");
   // Thawed, kurmetd finds its link lost: the sequence ends UNAVAILABLE, nothing moves.
   EXPECT_EQ(call.status.error_code(), grpc::StatusCode::UNAVAILABLE) << call.status.error_message();
   EXPECT_EQ(ErrorInfoOf(call.status).reason, "ROBOT_DISCONNECTED");
