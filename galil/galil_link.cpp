@@ -209,14 +209,25 @@ plant::MotorCommand GalilLink::MeasuredMotors() const {
   return measured;
 }
 
-RobotStatus GalilLink::Feed(const plant::MotorCommand& setpoints) {
+bool GalilLink::AnyMotorAxis(std::uint16_t status_bit) const {
+  return std::any_of(config_.motor_axis.begin(), config_.motor_axis.end(),
+                     [&](int axis) { return (record_.axes[axis].status & status_bit) != 0; });
+}
+
+RobotStatus GalilLink::SendSegment(const plant::MotorCommand& setpoints, std::string_view suffix,
+                                   double timeout_s) {
   const Result<AxisCounts> segment = NextContourSegment(setpoints, config_, &feed_);
   if (!segment.ok()) return Fault("galil: " + segment.problem());
   const Result<std::string> line = FormatContourSegment(segment.value());
   if (!line.ok()) return Fault("galil: " + line.problem());
-  if (auto r = channel_.Command(line.value(), config_.link.loop_timeout_s); !r.ok()) {
+  if (auto r = channel_.Command(line.value() + std::string(suffix), timeout_s); !r.ok()) {
     return Fault(r.problem());
   }
+  return Ok();
+}
+
+RobotStatus GalilLink::Feed(const plant::MotorCommand& setpoints) {
+  if (RobotStatus s = SendSegment(setpoints, "", config_.link.loop_timeout_s); !s.ok) return s;
   do {
     if (RobotStatus s = TakeRecord(config_.link.loop_timeout_s); !s.ok) return s;
   } while (QueuedSegments() > config_.link.buffered_segments);
@@ -230,14 +241,10 @@ RobotStatus GalilLink::StartContour(const plant::MotorCommand& start) {
     if (auto r = channel_.Command(line, timeout); !r.ok()) return Fault(r.problem());
   }
   // Pre-load the queue with the start, then run it (galil.md §2.5's typical sequence).
+  // "=dt": segments sent while paused (DT -1) carry their time (galil.md §2.5).
+  const std::string timed = "=" + std::to_string(config_.contour_dt);
   for (int s = 0; s < config_.link.buffered_segments; ++s) {
-    const Result<AxisCounts> segment = NextContourSegment(start, config_, &feed_);
-    if (!segment.ok()) return Fault("galil: " + segment.problem());
-    const Result<std::string> line = FormatContourSegment(segment.value());
-    if (!line.ok()) return Fault("galil: " + line.problem());
-    // "=dt": segments sent while paused (DT -1) carry their time (galil.md §2.5).
-    const std::string timed = line.value() + "=" + std::to_string(config_.contour_dt);
-    if (auto r = channel_.Command(timed, timeout); !r.ok()) return Fault(r.problem());
+    if (RobotStatus st = SendSegment(start, timed, timeout); !st.ok) return st;
   }
   for (const std::string& line :
        {"DT " + std::to_string(config_.contour_dt), Assignment(kWatchdogArmedVariable, 1)}) {
@@ -255,21 +262,17 @@ RobotStatus GalilLink::EndContour() {
     return Fault(r.problem());
   }
   contour_running_ = false;
-  const auto contouring = [&] {
-    return std::any_of(config_.motor_axis.begin(), config_.motor_axis.end(),
-                       [&](int axis) { return (record_.axes[axis].status & kStatusContour) != 0; });
-  };
   // A fresh record says whether the contour still runs (the watchdog or an error may have
   // ended it): a terminator to an ended contour would be rejected.
   records_.DropQueued();
   has_record_ = false;
   if (RobotStatus s = TakeRecord(timeout); !s.ok) return s;
-  if (!contouring()) return Ok();
+  if (!AnyMotorAxis(kStatusContour)) return Ok();
   if (auto r = channel_.Command("CD 0,0,0,0=0", timeout); !r.ok()) return Fault(r.problem());
   const SteadyClock::time_point deadline = DeadlineAfter(timeout);
   for (;;) {
     if (RobotStatus s = TakeRecord(timeout); !s.ok) return s;
-    if (!contouring()) return Ok();
+    if (!AnyMotorAxis(kStatusContour)) return Ok();
     if (SteadyClock::now() > deadline) {
       return Fault("galil: the contour did not end within " + FormatGalilNumber(timeout, 3) + " s");
     }
@@ -314,10 +317,7 @@ RobotStatus GalilLink::Prepare(const plant::StartPose& pose, plant::MotorCommand
   const SteadyClock::time_point servo_deadline = DeadlineAfter(timeout);
   for (;;) {
     if (RobotStatus s = TakeRecord(timeout); !s.ok) return s;
-    const bool all_on =
-        std::none_of(config_.motor_axis.begin(), config_.motor_axis.end(),
-                     [&](int axis) { return (record_.axes[axis].status & kStatusMotorOff) != 0; });
-    if (all_on) break;
+    if (!AnyMotorAxis(kStatusMotorOff)) break;
     if (SteadyClock::now() > servo_deadline) return Fault("galil: SH did not turn the motors on");
   }
   const plant::MotorCommand start = MeasuredMotors();

@@ -28,9 +28,11 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "galil/command_channel.hpp"
@@ -83,6 +85,11 @@ class GalilLink final : public plant::RobotInterface {
   void CloseSockets();
   plant::RobotStatus StartContour(const plant::MotorCommand& start);
   plant::RobotStatus EndContour();
+  /// Sends the setpoints as the next segment (its CD line followed by suffix).
+  plant::RobotStatus SendSegment(const plant::MotorCommand& setpoints, std::string_view suffix,
+                                 double timeout_s);
+  /// Whether the last record has the status bit set on any motor's axis.
+  bool AnyMotorAxis(std::uint16_t status_bit) const;
   /// Sends one segment and waits until the queue is back to buffered_segments.
   plant::RobotStatus Feed(const plant::MotorCommand& setpoints);
   /// The next record newer than the last one, checked for faults.

@@ -44,6 +44,7 @@ if(TARGET galil-emu)
     emu_server_test.cpp
     emu_servo_test.cpp
     emu_watchdog_test.cpp
+    ${PROJECT_SOURCE_DIR}/tests/listening_process.cpp
   )
   target_compile_definitions(kurmet_galil_emu_tests PRIVATE
                              KURMET_GALIL_EMU_PATH="$<TARGET_FILE:galil-emu>")

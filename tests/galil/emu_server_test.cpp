@@ -3,10 +3,8 @@
 // the sample number advancing by n, the ninth connection refused, IHT=>-3, fragmented
 // replies read back through the protocol layer's ReplyParser, and bad options.
 #include <arpa/inet.h>
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
-#include <poll.h>
 #include <signal.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
@@ -20,6 +18,7 @@
 
 #include "galil/data_record.hpp"
 #include "galil/reply_parser.hpp"
+#include "tests/listening_process.hpp"
 
 namespace {
 
@@ -28,57 +27,11 @@ namespace galil = kurmet::galil;
 
 constexpr char kEmulator[] = KURMET_GALIL_EMU_PATH;
 
-/// galil-emu started with args; its port from the listening line.
-class EmulatorProcess {
- public:
-  explicit EmulatorProcess(const std::vector<std::string>& args) {
-    int out[2];
-    EXPECT_EQ(pipe(out), 0);
-    pid_ = fork();
-    if (pid_ == 0) {
-      dup2(out[1], 1);
-      const int null = open("/dev/null", O_WRONLY);
-      dup2(null, 2);
-      std::vector<char*> argv{const_cast<char*>(kEmulator)};
-      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      execv(kEmulator, argv.data());
-      _exit(127);
-    }
-    close(out[1]);
-    std::string line;
-    pollfd p{out[0], POLLIN, 0};
-    while (line.find('\n') == std::string::npos && poll(&p, 1, 20000) > 0) {
-      char c[256];
-      const ssize_t n = read(out[0], c, sizeof c);
-      if (n <= 0) break;
-      line.append(c, static_cast<std::size_t>(n));
-    }
-    close(out[0]);
-    const std::string prefix = "galil-emu listening on 127.0.0.1:";
-    EXPECT_EQ(line.rfind(prefix, 0), 0u) << line;
-    if (line.rfind(prefix, 0) == 0) port_ = std::stoi(line.substr(prefix.size()));
-  }
-  ~EmulatorProcess() {
-    if (pid_ > 0) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  int port() const { return port_; }
-  /// SIGTERM, then the exit status.
-  int Stop() {
-    kill(pid_, SIGTERM);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-
- private:
-  pid_t pid_ = -1;
-  int port_ = 0;
-};
+/// galil-emu started with args (tests/listening_process.hpp: its port from the listening
+/// line, SIGKILLed at the end if it still runs).
+kurmet::testing::ListeningProcess StartEmulator(const std::vector<std::string>& args) {
+  return kurmet::testing::ListeningProcess(kEmulator, args);
+}
 
 sockaddr_in Loopback(int port) {
   sockaddr_in a{};
@@ -133,7 +86,7 @@ bool Closed(int fd) {
 }
 
 TEST(EmuServer, CommandsRecordsAndHandles) {
-  EmulatorProcess emu({"--listen", "127.0.0.1:0"});
+  auto emu = StartEmulator({"--listen", "127.0.0.1:0"});
   ASSERT_GT(emu.port(), 0);
   const int a = Connect(emu.port());
   EXPECT_EQ(Ask(a, "\x12\x16", 21), "DMC4040 Rev 1.2emu\r\n:");
@@ -194,11 +147,11 @@ TEST(EmuServer, CommandsRecordsAndHandles) {
   EXPECT_EQ(Ask(a, "WH", 6), "IHA\r\n:");
   close(udp);
   close(a);
-  EXPECT_EQ(emu.Stop(), 0);
+  EXPECT_EQ(emu.SignalAndWait(SIGTERM, std::chrono::seconds(30)), 0);
 }
 
 TEST(EmuServer, FragmentedRepliesParseWhole) {
-  EmulatorProcess emu({"--listen", "127.0.0.1:0", "--fragment-replies", "--speed", "0.5"});
+  auto emu = StartEmulator({"--listen", "127.0.0.1:0", "--fragment-replies", "--speed", "0.5"});
   ASSERT_GT(emu.port(), 0);
   const int fd = Connect(emu.port());
   galil::ReplyParser parser;
