@@ -79,6 +79,15 @@ TEST(GalilBackend, ADropRunsThroughTheServicePathOnTheGalilLink) {
   EXPECT_NEAR(call.samples.front().torso_height_m(), 0.60, 1e-3);
   EXPECT_LT(call.samples.back().torso_height_m(), 0.59);
   EXPECT_TRUE(GetStatus(*rig.robot).connected());
+  // After the sequence the contour ended and the motors hold with the servo on: the
+  // watchdog, disarmed, never turned them off while the link sat idle.
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  galil::CommandChannel watcher;
+  ASSERT_TRUE(watcher.Connect("127.0.0.1", rig.emulator->port(), 2.0).ok());
+  EXPECT_EQ(Number(watcher, "MG kwdtrip"), 0.0);
+  for (const char axis : {'A', 'B', 'C', 'D'}) {
+    EXPECT_EQ(Number(watcher, std::string("MG _MO") + axis), 0.0) << axis;
+  }
 }
 
 TEST(GalilBackend, AnEmergencyStopTurnsTheMotorsOffMidSequence) {
