@@ -1,13 +1,26 @@
 # Tests live in tests/<module>/ beside the behaviour they pin. Fast by default; long checks
 # carry the CTest label "long" (run them with ctest -L long; CI runs both).
 include(GoogleTest)
+# The tests that drive processes at the controller's real 1 kHz pace against deadlines of a
+# few milliseconds (the Galil link against galil-emu, kurmetd on the Galil backend) are built
+# in the optimised tree only: under the sanitizers those processes run several times slower
+# and the deadlines fail, not the code. The sanitizers still see the link's framing and
+# parsing (tests/galil's unit tests, tests/fuzz) and the emulator (tests/galil's emu tests).
+if(KURMET_SANITIZE)
+  set(KURMET_REAL_TIME_TESTS OFF)
+else()
+  set(KURMET_REAL_TIME_TESTS ON)
+endif()
 add_subdirectory(plant)
 add_subdirectory(galil)
 add_subdirectory(control)
 add_subdirectory(tuner)
 add_subdirectory(server)
 add_subdirectory(clients)
-add_subdirectory(install)
+# The install checks test the installed layout, which the sanitizers add nothing to.
+if(NOT KURMET_SANITIZE)
+  add_subdirectory(install)
+endif()
 # The fuzz targets' bounded runs: under the sanitizers only, where a broken contract shows
 # (scripts/fuzz-smoke runs libFuzzer on them).
 if(KURMET_SANITIZE)

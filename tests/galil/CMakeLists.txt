@@ -17,8 +17,9 @@ target_link_libraries(kurmet_galil_tests PRIVATE kurmet_galil kurmet_plant kurme
 gtest_discover_tests(kurmet_galil_tests TEST_PREFIX "galil." PROPERTIES LABELS fast
                      DISCOVERY_TIMEOUT 60)
 
-# The link against galil-emu over loopback sockets (a real emulator process per test).
-if(TARGET galil-emu)
+# The link against galil-emu over loopback sockets (a real emulator process per test), at
+# real time (KURMET_REAL_TIME_TESTS).
+if(TARGET galil-emu AND KURMET_REAL_TIME_TESTS)
   add_executable(kurmet_galil_link_tests galil_link_test.cpp
                  ${PROJECT_SOURCE_DIR}/tests/listening_process.cpp)
   target_compile_definitions(kurmet_galil_link_tests PRIVATE

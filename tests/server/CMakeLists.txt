@@ -33,8 +33,9 @@ gtest_discover_tests(kurmet_server_loopback_tests
   PROPERTIES LABELS fast TIMEOUT 300
   DISCOVERY_TIMEOUT 60)
 
-# kurmetd --robot galil:// against galil-emu: two processes per test.
-if(TARGET galil-emu)
+# kurmetd --robot galil:// against galil-emu: two processes per test, at real time
+# (KURMET_REAL_TIME_TESTS).
+if(TARGET galil-emu AND KURMET_REAL_TIME_TESTS)
   add_executable(kurmet_server_galil_tests galil_backend_test.cpp kurmetd_process.cpp
                  ${PROJECT_SOURCE_DIR}/tests/listening_process.cpp)
   target_compile_definitions(kurmet_server_galil_tests PRIVATE
