@@ -95,3 +95,7 @@ link:                                   # the host side (galil/galil_link.hpp); 
   joint_limit_margin_rad: 0.1           # the interlock: a potentiometer reading this far beyond its
                                         # joint's hard stops (Table A.6) stops the run; a hop
                                         # presses the stops by millimetres
+  motor_overspeed_factor: 1.2           # the interlock: a motor faster than this times its no-load
+                                        # speed (48 V / k_b = 1739 rad/s) stops the run; the
+                                        # springs drive the motors to 1.03 times it in the
+                                        # shipped machine's thrusts (Table 4.3, simulated)

@@ -40,6 +40,7 @@ constexpr Range kTimeoutRange_s{0.01, 60.0};
 constexpr Range kLoopTimeoutRange_s{0.002, 1.0};
 constexpr Range kPrepareSpeedRange_rad_s{0.1, 50.0};
 constexpr Range kJointMarginRange_rad{0.0, 1.0};
+constexpr Range kOverspeedFactorRange{1.0, 3.0};
 // TM: at least 125 for 3-4 axes, in steps of 1/32768 s = 31.25 units (galil.md §2.3).
 constexpr double kSampleTimeStepTm = 31.25;
 
@@ -99,6 +100,8 @@ void VisitGalilConfig(GalilConfig& c, Visitor& v) {
            kPrepareSpeedRange_rad_s, "motor side, to the start pose");
   v.Scalar("link.joint_limit_margin_rad", c.link.joint_limit_margin_rad, kJointMarginRange_rad,
            "beyond the hard stops");
+  v.Scalar("link.motor_overspeed_factor", c.link.motor_overspeed_factor, kOverspeedFactorRange,
+           "times the no-load speed");
 }
 
 /// Collects the known keys (for the overrides) without reading anything.

@@ -76,6 +76,9 @@ struct LinkSettings {
   /// How far beyond its hard stops a potentiometer may read before the interlock stops the
   /// run (galil/link_interlocks.hpp).
   double joint_limit_margin_rad = 0;
+  /// How many times its no-load speed (supply volts / k_b) a motor may turn before the
+  /// interlock stops the run: the springs drive a motor past its no-load speed in a thrust.
+  double motor_overspeed_factor = 0;
 };
 
 struct GalilConfig {

@@ -63,15 +63,16 @@ RobotStatus GalilLink::Fault(std::string why) {
   contour_running_ = false;
   // Best effort, motors off first: AB without an argument would also end the watchdog
   // program, which stays armed (kwarm) in case MO does not get through.
-  if (channel_.open()) (void)channel_.Command("MO", config_.link.setup_timeout_s);
+  motors_turned_off_ = channel_.open() && channel_.Command("MO", config_.link.setup_timeout_s).ok();
   if (channel_.open()) (void)channel_.Command("AB 1", config_.link.setup_timeout_s);
   CloseSockets();
   return RobotStatus{false, fault_};
 }
 
 bool GalilLink::MotorsOff() {
-  bool off = false;
-  if (channel_.open()) off = channel_.Command("MO", config_.link.setup_timeout_s).ok();
+  if (!channel_.open()) return motors_turned_off_;
+  const bool off = channel_.Command("MO", config_.link.setup_timeout_s).ok();
+  motors_turned_off_ = off;
   if (channel_.open()) (void)channel_.Command("AB 1", config_.link.setup_timeout_s);
   if (channel_.open()) (void)channel_.Command("DR 0", config_.link.setup_timeout_s);
   connected_ = false;
@@ -96,6 +97,7 @@ void GalilLink::RequestAbort() {
 RobotStatus GalilLink::Connect() {
   connected_ = false;
   contour_running_ = false;
+  motors_turned_off_ = false;
   has_record_ = false;
   const double timeout = config_.link.setup_timeout_s;
   auto fail = [&](const std::string& why) { return Fault(why); };

@@ -64,7 +64,9 @@ class GalilLink final : public plant::RobotInterface {
   /// Connects and sends the settings (Prepare does this when not connected).
   plant::RobotStatus Connect();
   /// Turns every motor off (MO) and aborts motion (AB 1), then closes: an emergency stop, or
-  /// the end of the server. Best effort, from the owning thread; true if MO was accepted.
+  /// the end of the server. Best effort, from the owning thread; true if MO was accepted,
+  /// now or, with the link already closed, by the fault that closed it (an emergency stop
+  /// that RequestAbort let the link act on first).
   bool MotorsOff();
   /// From any thread: the link faults at its next exchange with the controller (an
   /// emergency stop while Prepare servoes the legs or a tick waits), turning the motors off.
@@ -111,7 +113,8 @@ class GalilLink final : public plant::RobotInterface {
   std::int64_t start_samples_ = 0;  // robot time 0: the end of Prepare
   bool has_record_ = false;
   bool contour_running_ = false;
-  bool released_ = true;  // the hand has let go (khand=0 sent)
+  bool motors_turned_off_ = false;  // the last MO was accepted, and no Connect since
+  bool released_ = true;            // the hand has let go (khand=0 sent)
   ContourFeed feed_;
   std::optional<plant::MotorCommand> hold_;  // the setpoints held since the first HoldMotors()
   std::string fault_;                        // the fault that ended the run, until Prepare

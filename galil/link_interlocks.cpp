@@ -3,15 +3,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "galil/amplifier_gain.hpp"
 #include "galil/link_mapping.hpp"
 #include "galil/number_format.hpp"
 
 namespace kurmet::galil {
 namespace {
-
-/// The Galil's full-scale command (±10 V, galil.md §2.3) that the amplifier's peak current
-/// answers to.
-constexpr double kFullScaleCommand_v = 10.0;
 
 constexpr const char* kJointNames[4] = {"right hip", "right knee", "left hip", "left knee"};
 
@@ -31,9 +28,10 @@ InterlockLimits MakeInterlockLimits(const plant::PlantParameters& host, const Ga
     limits.joint_min_rad[2 * leg + 1] = j.knee_min_rad - margin;
     limits.joint_max_rad[2 * leg + 1] = j.knee_max_rad + margin;
   }
-  limits.max_motor_speed_rad_s = host.supply.voltage_v / host.motor.back_emf_constant_v_s_rad;
+  limits.max_motor_speed_rad_s = config.link.motor_overspeed_factor * host.supply.voltage_v /
+                                 host.motor.back_emf_constant_v_s_rad;
   limits.max_current_a = host.amplifier.peak_current_a;
-  limits.amplifier_a_per_v = host.amplifier.peak_current_a / kFullScaleCommand_v;
+  limits.amplifier_a_per_v = AmplifierGainAPerV(host.amplifier);
   return limits;
 }
 
@@ -55,7 +53,8 @@ std::string CheckInterlocks(const DataRecord& record, const GalilConfig& config,
     const double speed = std::abs(VelocityCountsPerSecond(axis.velocity_raw)) * rad_per_count;
     if (speed > limits.max_motor_speed_rad_s) {
       return std::string("interlock: motor ") + kMotorNames[m] + " turns at " + Number(speed) +
-             " rad/s, beyond its no-load speed " + Number(limits.max_motor_speed_rad_s) + " rad/s";
+             " rad/s, beyond " + Number(limits.max_motor_speed_rad_s) +
+             " rad/s (link.motor_overspeed_factor times its no-load speed)";
     }
     const double current = std::abs(TorqueVolts(axis.torque_raw)) * limits.amplifier_a_per_v;
     if (current > limits.max_current_a) {

@@ -17,8 +17,9 @@ struct InterlockLimits {
   /// Per joint (right hip, right knee, left hip, left knee): the hard stops widened by
   /// link.joint_limit_margin_rad.
   std::array<double, 4> joint_min_rad{}, joint_max_rad{};
-  /// Motor side: the no-load speed at the supply voltage, V / k_b (a motor cannot turn
-  /// faster on its own power; faster is an encoder fault or a runaway).
+  /// Motor side: link.motor_overspeed_factor times the no-load speed at the supply voltage,
+  /// V / k_b. A motor cannot turn faster on its own power, and the springs drive it only a
+  /// few per cent past that in a thrust; much faster is an encoder fault or a runaway.
   double max_motor_speed_rad_s = 0;
   /// The amplifier's peak current (Table A.8): the Galil's TK keeps the command below it.
   double max_current_a = 0;

@@ -12,13 +12,13 @@
 #include <stdexcept>
 #include <thread>
 
+#include "tests/temporary_directory.hpp"
+
 namespace kurmet::testing {
 
 ListeningProcess::ListeningProcess(const std::string& program, const std::vector<std::string>& args,
                                    std::chrono::seconds start_timeout) {
-  std::string directory = (std::filesystem::temp_directory_path() / "kurmet-process-XXXXXX");
-  if (mkdtemp(directory.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-  log_path_ = std::filesystem::path(directory) / "stderr.log";
+  log_path_ = MakeTemporaryDirectory("process") / "stderr.log";
   int out[2];
   if (pipe(out) != 0) throw std::runtime_error("pipe failed");
   std::vector<std::string> argv_strings{program};

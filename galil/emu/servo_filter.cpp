@@ -33,10 +33,6 @@ double FilterVolts(const ServoGains& g, AxisServoState& s, std::int64_t error_co
   return v;
 }
 
-double AmplifierGainAPerV(const plant::AmplifierParameters& amplifier) {
-  return amplifier.peak_current_a / kAmplifierFullScaleCommand_v;
-}
-
 double AmplifierCurrent(const plant::AmplifierParameters& amplifier, plant::ServoState& state,
                         double command_v, double sample_s) {
   const double limit = plant::AmplifierCurrentLimit(amplifier, state);

@@ -15,6 +15,7 @@
 
 #include <cstdint>
 
+#include "galil/amplifier_gain.hpp"
 #include "plant/plant_parameters.hpp"
 #include "plant/servo.hpp"
 
@@ -26,11 +27,6 @@ inline constexpr double kFilterFullScaleUnits = 32767.0;
 inline constexpr double kVoltsPerFilterUnit = kFilterFullScale_v / kFilterFullScaleUnits;
 /// Choice (galil.md §2.3 gives no duration): how long the output may stay at TK.
 inline constexpr double kPeakTorqueDuration_s = 1.0;
-/// The amplifier command at which the AZBDC20A8 gives its peak current (±10 V input, as
-/// configs/galil.yaml's servo comment assumes): its gain is peak_current_a / 10 V, 2 A/V
-/// for the plant's 20 A.
-inline constexpr double kAmplifierFullScaleCommand_v = 10.0;
-
 /// One axis' settings, in the controller's units. Defaults: the DMC-40x0's at power-up
 /// (galil.md §2.3 table).
 struct ServoGains {
@@ -54,10 +50,8 @@ struct AxisServoState {
 double FilterVolts(const ServoGains& gains, AxisServoState& state, std::int64_t error_counts,
                    double sample_s);
 
-/// The amplifier's gain: its peak current at kAmplifierFullScaleCommand_v.
-double AmplifierGainAPerV(const plant::AmplifierParameters& amplifier);
-
-/// The motor current for a command in volts: volts times the amplifier's gain, limited to
+/// The motor current for a command in volts: volts times the amplifier's gain
+/// (galil/amplifier_gain.hpp), limited to
 /// its peak or continuous current by its heat, which advances over sample_s.
 double AmplifierCurrent(const plant::AmplifierParameters& amplifier, plant::ServoState& state,
                         double command_v, double sample_s);

@@ -70,10 +70,11 @@ foreach(check json adaptation plot)
 endforeach()
 
 set(jump_check ${CMAKE_CURRENT_SOURCE_DIR}/check_jump.py)
-# pareto is slow under the sanitizers, where the server's nsga2 job test runs the same code.
-set(jump_checks json params plot tune)
+# pareto and tune are slow under the sanitizers, where the tuner's jump and nsga2 job tests
+# run the same code.
+set(jump_checks json params plot)
 if(NOT KURMET_SANITIZE)
-  list(APPEND jump_checks pareto)
+  list(APPEND jump_checks pareto tune)
 endif()
 foreach(check ${jump_checks})
   add_test(NAME clients.jump.${check}
@@ -83,8 +84,13 @@ foreach(check ${jump_checks})
   set_tests_properties(clients.jump.${check} PROPERTIES LABELS fast TIMEOUT 300)
 endforeach()
 
-# kurmetctl tune calibrate against kurmet-sim's drop logs (check_calibrate.py).
-foreach(check fit errors)
+# kurmetctl tune calibrate against kurmet-sim's drop logs (check_calibrate.py); fit is slow
+# under the sanitizers, where the tuner's calibration job test runs the same code.
+set(calibrate_checks errors)
+if(NOT KURMET_SANITIZE)
+  list(APPEND calibrate_checks fit)
+endif()
+foreach(check ${calibrate_checks})
   add_test(NAME clients.calibrate.${check}
            COMMAND ${KURMET_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_calibrate.py
                    --bin $<TARGET_FILE_DIR:kurmetctl> ${check}

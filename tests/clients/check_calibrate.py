@@ -17,9 +17,8 @@ import csv
 import json
 import os
 import sys
-import tempfile
 
-from check_support import require, run_check, run_command
+from check_support import require, run_check, run_command, temporary_directory
 
 
 def log_drop(args, path, *plant_set):
@@ -89,7 +88,7 @@ def main():
     p.add_argument("--bin", required=True)
     p.add_argument("check", choices=sorted(CHECKS))
     args = p.parse_args()
-    args.dir = tempfile.mkdtemp(prefix="kurmet-calibrate-test-")
+    args.dir = temporary_directory("kurmet-calibrate-test-")
     return run_check(CHECKS, args)
 
 

@@ -17,9 +17,8 @@ import itertools
 import json
 import os
 import sys
-import tempfile
 
-from check_support import require, run_check, run_command
+from check_support import require, run_check, run_command, temporary_directory
 
 RECORD_FIELDS = {
     "index", "desired_height_m", "desired_velocity_m_s", "reference_height_m",
@@ -108,7 +107,7 @@ def main():
     p.add_argument("--bin", required=True)
     p.add_argument("check", choices=sorted(CHECKS))
     args = p.parse_args()
-    args.dir = tempfile.mkdtemp(prefix="kurmet-hop-test-")
+    args.dir = temporary_directory("kurmet-hop-test-")
     args.profile, args.rulebase = write_inputs(args.dir)
     return run_check(CHECKS, args)
 

@@ -27,9 +27,8 @@ import argparse
 import json
 import os
 import sys
-import tempfile
 
-from check_support import require, run_check, run_command
+from check_support import require, run_check, run_command, temporary_directory
 
 RESULT_FIELDS = {
     "primary_height_m", "recovery_tof_height_m", "launch_height_m", "launch_velocity_m_s",
@@ -186,7 +185,7 @@ def main():
     p.add_argument("--configs", required=True)
     p.add_argument("check", choices=sorted(CHECKS))
     args = p.parse_args()
-    args.dir = tempfile.mkdtemp(prefix="kurmet-jump-test-")
+    args.dir = temporary_directory("kurmet-jump-test-")
     return run_check(CHECKS, args)
 
 

@@ -31,17 +31,16 @@ import os
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 
-from check_support import CheckFailed, require, run_check
+from check_support import CheckFailed, require, run_check, temporary_directory
 
 
 class Kurmetd:
     """kurmetd on 127.0.0.1 port 0; stopped with SIGTERM, which must exit 0."""
 
     def __init__(self, bin_dir, *args):
-        self.data_dir = tempfile.mkdtemp(prefix="kurmet-ctl-test-")
+        self.data_dir = temporary_directory("kurmet-ctl-test-")
         self.log = open(os.path.join(self.data_dir, "kurmetd.log"), "w+")
         self.proc = subprocess.Popen(
             [os.path.join(bin_dir, "kurmetd"), "--listen", "127.0.0.1:0", "--data-dir",
@@ -110,7 +109,7 @@ def check_local_vs_server(args):
 
 
 def check_drop_csv(args):
-    tmp = tempfile.mkdtemp(prefix="kurmet-ctl-csv-")
+    tmp = temporary_directory("kurmet-ctl-csv-")
     ours, theirs = os.path.join(tmp, "ctl.csv"), os.path.join(tmp, "sim.csv")
     with Kurmetd(args.bin) as kurmetd:
         ctl(args, "--server", kurmetd.address, "drop", "--duration", "0.3", "--csv", ours)
@@ -190,7 +189,7 @@ def check_stop_mid_drop(args):
 
 
 def check_telemetry(args):
-    path = os.path.join(tempfile.mkdtemp(prefix="kurmet-ctl-tel-"), "telemetry.csv")
+    path = os.path.join(temporary_directory("kurmet-ctl-tel-"), "telemetry.csv")
     with Kurmetd(args.bin, "--realtime") as kurmetd:
         telemetry = subprocess.Popen(
             [os.path.join(args.bin, "kurmetctl"), "--server", kurmetd.address, "telemetry",
@@ -218,7 +217,7 @@ def check_telemetry(args):
 
 
 def check_python_example(args):
-    out = os.path.join(tempfile.mkdtemp(prefix="kurmet-py-"), "events.csv")
+    out = os.path.join(temporary_directory("kurmet-py-"), "events.csv")
     python = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
     example = [python, args.python_example, "--stubs", args.stubs]
     with Kurmetd(args.bin) as kurmetd:
@@ -238,7 +237,7 @@ def check_python_example(args):
 
 
 def check_security(args):
-    tmp = tempfile.mkdtemp(prefix="kurmet-ctl-security-")
+    tmp = temporary_directory("kurmet-ctl-security-")
     cert, key = os.path.join(tmp, "server.crt"), os.path.join(tmp, "server.key")
     run(["openssl", "req", "-x509", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1",
          "-nodes", "-days", "1", "-subj", "/CN=localhost", "-addext",

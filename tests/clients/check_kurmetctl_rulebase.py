@@ -23,9 +23,8 @@ import os
 import struct
 import subprocess
 import sys
-import tempfile
 
-from check_support import CheckFailed, require, run_check
+from check_support import CheckFailed, require, run_check, temporary_directory
 
 H = [0.54, 0.58, 0.62]
 V = [-0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6]
@@ -96,7 +95,7 @@ def rows(text):
 
 
 def check_eval(args):
-    tmp = tempfile.mkdtemp(prefix="kurmet-rb-eval-")
+    tmp = temporary_directory("kurmet-rb-eval-")
     lin = linear_rulebase(os.path.join(tmp, "linear.json"))
     states = [
         [0.58, 0.0, 0.0, 0.0],       # a rule centre
@@ -132,7 +131,7 @@ def check_eval(args):
 
 
 def check_show(args):
-    tmp = tempfile.mkdtemp(prefix="kurmet-rb-show-")
+    tmp = temporary_directory("kurmet-rb-show-")
     training = {
         "2422": {"iterations": 120, "converged": True, "height_error_m": 0.0004,
                  "velocity_error_m_s": -0.003},
@@ -167,7 +166,7 @@ def check_show(args):
 
 
 def check_fll(args):
-    tmp = tempfile.mkdtemp(prefix="kurmet-rb-fll-")
+    tmp = temporary_directory("kurmet-rb-fll-")
     training = {"3733": {"iterations": 7, "converged": True, "height_error_m": -0.0002,
                          "velocity_error_m_s": 0.004}}
     path = write_rulebase(os.path.join(tmp, "rb.json"),
@@ -203,7 +202,7 @@ def png_size(path):
 
 
 def check_curves(args):
-    tmp = tempfile.mkdtemp(prefix="kurmet-rb-curves-")
+    tmp = temporary_directory("kurmet-rb-curves-")
     path = linear_rulebase(os.path.join(tmp, "rb.json"))
     png, data = os.path.join(tmp, "curves.png"), os.path.join(tmp, "curves.dat")
     out = run(args, "rulebase", "curves", path, "--plot", png, "--data", data).stdout
@@ -227,7 +226,7 @@ def check_curves(args):
 
 
 def check_errors(args):
-    tmp = tempfile.mkdtemp(prefix="kurmet-rb-errors-")
+    tmp = temporary_directory("kurmet-rb-errors-")
     good = linear_rulebase(os.path.join(tmp, "good.json"))
     none = os.path.join(tmp, "none.json")
     for command in (["show", none], ["eval", none, "--at", "0.58,0,0,0"],

@@ -1,8 +1,12 @@
 """Shared by the command-line checks of tests/clients: a failed check, running a command
-that must exit with a given code, and running one named check (standard library only)."""
+that must exit with a given code, a temporary directory, and running one named check
+(standard library only)."""
 
+import atexit
+import shutil
 import subprocess
 import sys
+import tempfile
 
 
 class CheckFailed(Exception):
@@ -22,6 +26,14 @@ def run_command(cmd, expect_code=0, timeout=120):
             f"{' '.join(cmd)} exited {p.returncode}, expected {expect_code}:\n"
             f"{p.stdout}\n{p.stderr}")
     return p
+
+
+def temporary_directory(prefix):
+    """A new directory under the system's temporary directory, removed with everything in it
+    when the check's process exits, so that runs leave nothing behind in /tmp."""
+    path = tempfile.mkdtemp(prefix=prefix)
+    atexit.register(shutil.rmtree, path, ignore_errors=True)
+    return path
 
 
 def run_check(checks, args):

@@ -5,7 +5,7 @@ add_executable(kurmet_control_tests cubic_spline_test.cpp hop_events_test.cpp ho
                fuzzy_hopping_test.cpp hopping_state_machine_test.cpp motor_current_monitor_test.cpp
                runner_test.cpp
                scripted_hop_test.cpp high_jump_test.cpp)
-target_link_libraries(kurmet_control_tests PRIVATE kurmet_control kurmet_plant kurmet_warnings
+target_link_libraries(kurmet_control_tests PRIVATE kurmet_test_temporary_directory kurmet_control kurmet_plant kurmet_warnings
                       GTest::gtest_main)
 gtest_discover_tests(kurmet_control_tests
   TEST_PREFIX "control."
@@ -15,7 +15,7 @@ gtest_discover_tests(kurmet_control_tests
 # The fuzzy controller (control/fuzzy): membership, inference, files, FLL, adaptation.
 add_executable(kurmet_fuzzy_tests fuzzy_adaptation_test.cpp fuzzy_fll_test.cpp
                fuzzy_membership_test.cpp fuzzy_rulebase_file_test.cpp fuzzy_rulebase_test.cpp)
-target_link_libraries(kurmet_fuzzy_tests PRIVATE kurmet_control kurmet_warnings GTest::gtest_main)
+target_link_libraries(kurmet_fuzzy_tests PRIVATE kurmet_test_temporary_directory kurmet_control kurmet_warnings GTest::gtest_main)
 gtest_discover_tests(kurmet_fuzzy_tests
   TEST_PREFIX "control."
   PROPERTIES LABELS fast TIMEOUT 120
@@ -26,7 +26,7 @@ gtest_discover_tests(kurmet_fuzzy_tests
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
 add_executable(kurmet_fuzzylite_check fuzzylite_check_test.cpp)
-target_link_libraries(kurmet_fuzzylite_check PRIVATE kurmet_control kurmet_warnings
+target_link_libraries(kurmet_fuzzylite_check PRIVATE kurmet_test_temporary_directory kurmet_control kurmet_warnings
                       PkgConfig::FUZZYLITE GTest::gtest_main)
 gtest_discover_tests(kurmet_fuzzylite_check
   TEST_PREFIX "control."
@@ -36,7 +36,7 @@ gtest_discover_tests(kurmet_fuzzylite_check
 # The long check (label "long"): the full rulebase training against the shipped one.
 if(KURMET_BUILD_LONG_TESTS)
   add_executable(kurmet_control_long_tests long_training_test.cpp)
-  target_link_libraries(kurmet_control_long_tests PRIVATE kurmet_control kurmet_plant
+  target_link_libraries(kurmet_control_long_tests PRIVATE kurmet_test_temporary_directory kurmet_control kurmet_plant
                         kurmet_warnings GTest::gtest_main)
   gtest_discover_tests(kurmet_control_long_tests
     TEST_PREFIX "control."

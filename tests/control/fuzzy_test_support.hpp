@@ -3,9 +3,7 @@
 #pragma once
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -13,6 +11,7 @@
 #include <string>
 
 #include "control/fuzzy/rulebase.hpp"
+#include "tests/temporary_directory.hpp"
 
 namespace kurmet::control::fuzzy::testing {
 
@@ -21,15 +20,7 @@ inline bool Has(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
-inline std::filesystem::path MakeTemporaryDirectory(const std::string& stem) {
-  static std::atomic<int> counter{0};
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("kurmet-fuzzy-test-" + stem + "-" + std::to_string(getpid()) + "-" +
-                     std::to_string(counter++));
-  std::filesystem::remove_all(path);
-  std::filesystem::create_directories(path);
-  return path;
-}
+using kurmet::testing::MakeTemporaryDirectory;
 
 /// Outputs uniform in [40, 80] and [-10, 10] rad with the digits of full doubles; a third of
 /// the rules with a training record (some errors not measured), optional metadata.

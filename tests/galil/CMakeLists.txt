@@ -25,7 +25,7 @@ if(TARGET galil-emu AND KURMET_REAL_TIME_TESTS)
   target_compile_definitions(kurmet_galil_link_tests PRIVATE
                              KURMET_GALIL_EMU_PATH="$<TARGET_FILE:galil-emu>")
   add_dependencies(kurmet_galil_link_tests galil-emu)
-  target_link_libraries(kurmet_galil_link_tests PRIVATE kurmet_galil kurmet_control kurmet_plant
+  target_link_libraries(kurmet_galil_link_tests PRIVATE kurmet_test_temporary_directory kurmet_galil kurmet_control kurmet_plant
                         kurmet_warnings GTest::gtest_main)
   target_include_directories(kurmet_galil_link_tests PRIVATE ${PROJECT_SOURCE_DIR})
   # galil_realtime: the tests whose processes run SCHED_FIFO (galil-emu, the link's thread,
@@ -50,7 +50,7 @@ if(TARGET galil-emu)
   target_compile_definitions(kurmet_galil_emu_tests PRIVATE
                              KURMET_GALIL_EMU_PATH="$<TARGET_FILE:galil-emu>")
   add_dependencies(kurmet_galil_emu_tests galil-emu)
-  target_link_libraries(kurmet_galil_emu_tests PRIVATE kurmet_galil_emu kurmet_galil kurmet_plant
+  target_link_libraries(kurmet_galil_emu_tests PRIVATE kurmet_test_temporary_directory kurmet_galil_emu kurmet_galil kurmet_plant
                         kurmet_warnings GTest::gtest_main)
   gtest_discover_tests(kurmet_galil_emu_tests TEST_PREFIX "galil." PROPERTIES LABELS fast
                        TIMEOUT 60 RESOURCE_LOCK galil_realtime DISCOVERY_TIMEOUT 60)

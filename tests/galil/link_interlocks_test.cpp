@@ -34,8 +34,8 @@ TEST(LinkInterlocks, LimitsComeFromTheThesisTables) {
   EXPECT_NEAR(rig.limits.joint_max_rad[0], 1.232 + 0.1, 1e-12);
   EXPECT_NEAR(rig.limits.joint_min_rad[1], 0.0 - 0.1, 1e-12);
   EXPECT_NEAR(rig.limits.joint_max_rad[3], 2.175 + 0.1, 1e-12);
-  // 48 V / 0.0276 V s/rad (Tables A.9, A.4).
-  EXPECT_NEAR(rig.limits.max_motor_speed_rad_s, 1739.13, 0.01);
+  // link.motor_overspeed_factor (1.2) x 48 V / 0.0276 V s/rad (Tables A.9, A.4).
+  EXPECT_NEAR(rig.limits.max_motor_speed_rad_s, 1.2 * 1739.13, 0.01);
   // 20 A at 10 V: 2 A/V (Table A.8; galil.yaml's servo gains assume it).
   EXPECT_DOUBLE_EQ(rig.limits.max_current_a, 20.0);
   EXPECT_DOUBLE_EQ(rig.limits.amplifier_a_per_v, 2.0);
@@ -60,9 +60,9 @@ TEST(LinkInterlocks, EachBrokenLimitIsNamed) {
 
   DataRecord fast = RecordWithJoints(rig.config, 0.5);
   fast.axes[rig.config.motor_axis[3]].velocity_raw =
-      static_cast<std::int32_t>(1800.0 / (2 * M_PI / 2000.0) * 64.0);
+      static_cast<std::int32_t>(2100.0 / (2 * M_PI / 2000.0) * 64.0);
   const std::string speed = CheckInterlocks(fast, rig.config, rig.limits);
-  EXPECT_NE(speed.find("motor left_shank turns at 1800"), std::string::npos) << speed;
+  EXPECT_NE(speed.find("motor left_shank turns at 2100"), std::string::npos) << speed;
 
   // TK (9.99 V) keeps a 2 A/V amplifier's command within its 20 A peak; with a 12 A limit
   // (a continuous-only amplifier) the same command is beyond it.

@@ -9,10 +9,10 @@
 #   as kurmetctl --local), plus the units (telemetry hub, sequence stream, operation store,
 #   error details) and fault injection through a test backend.
 # Every test here is fast: drops are short, or paced to the wall clock and stopped early.
-add_library(kurmet_server_test_support STATIC client_support.cpp temporary_directory.cpp)
+add_library(kurmet_server_test_support STATIC client_support.cpp)
 target_include_directories(kurmet_server_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kurmet_server_test_support PUBLIC kurmet_proto kurmet_control kurmet_plant
-                      PRIVATE kurmet_warnings)
+                      kurmet_test_temporary_directory PRIVATE kurmet_warnings)
 
 # The contract is compiled once and linked into both binaries (an object library keeps its
 # test registrations, which a static library would let the linker drop).

@@ -1,9 +1,12 @@
 // kurmetd --robot galil:// against galil-emu, two real processes over loopback sockets: a
 // drop runs through the one service path on the Galil link with sensor telemetry only,
-// an emergency stop turns the emulator's motors off, and kurmetd killed with kill -9 in the
+// an emergency stop turns the emulator's motors off and they stay off until the next
+// sequence reconnects, and kurmetd killed with kill -9 in the
 // middle of a sequence leaves the emulator's motors stopped by its watchdog within 10 ms.
 #include <grpcpp/create_channel.h>
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <cmath>
 #include <csignal>
@@ -109,7 +112,43 @@ TEST(GalilBackend, AnEmergencyStopTurnsTheMotorsOffMidSequence) {
   galil::CommandChannel watcher;
   ASSERT_TRUE(watcher.Connect("127.0.0.1", rig.emulator->port(), 2.0).ok());
   EXPECT_TRUE(AllMotorsOff(watcher));
+  // Nothing moves by itself: the link is closed and the motors stay off until a client asks
+  // for another sequence, which reconnects and runs; twice, so a reconnect leaves nothing
+  // behind that breaks the next one.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_TRUE(AllMotorsOff(watcher));
+  EXPECT_FALSE(GetStatus(*rig.robot).connected());
+  for (int again = 0; again < 2; ++again) {
+    const SequenceCall next = CallSequence(*rig.robot, DropRequest(0.5));
+    EXPECT_TRUE(next.status.ok()) << again << ": " << next.status.error_message() << "\n"
+                                  << rig.kurmetd->log();
+    EXPECT_TRUE(GetStatus(*rig.robot).connected()) << again;
+    EXPECT_EQ(Number(watcher, "MG _MOA"), 0.0) << again << ": the motors hold after the drop";
+  }
 }
+
+/// The calling thread at a real-time priority while it lives (above galil-emu's 60 and
+/// kurmetd's 50), so that reading the emulator's clock and interrupting kurmetd follow each
+/// other within microseconds even beside busy loops: the measured time then starts at about
+/// kurmetd's last segment rather than at the test's own scheduling delay. Without the
+/// privilege the thread stays as it is and the measurement can only be longer.
+class RealTimeThread {
+ public:
+  RealTimeThread() {
+    sched_param p{};
+    p.sched_priority = 70;
+    raised_ = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
+  }
+  ~RealTimeThread() {
+    sched_param p{};
+    if (raised_) pthread_setschedparam(pthread_self(), SCHED_OTHER, &p);
+  }
+  RealTimeThread(const RealTimeThread&) = delete;
+  RealTimeThread& operator=(const RealTimeThread&) = delete;
+
+ private:
+  bool raised_ = false;
+};
 
 /// A 5 s drop through kurmetd on the emulator, interrupted by `interrupt` once it runs:
 /// the emulator's motors must be off, by its watchdog, within 10 ms (emulated time) of the
@@ -125,8 +164,12 @@ SequenceCall InterruptADrop(GalilRig& rig, const std::function<void()>& interrup
   EXPECT_TRUE(running);
   EXPECT_TRUE(watcher.Connect("127.0.0.1", rig.emulator->port(), 2.0).ok());
   EXPECT_FALSE(AllMotorsOff(watcher));
-  const double before = Number(watcher, "MG TIME");
-  interrupt();
+  double before = 0;
+  {
+    const RealTimeThread quick;
+    before = Number(watcher, "MG TIME");
+    interrupt();
+  }
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_TRUE(AllMotorsOff(watcher));
   EXPECT_EQ(Number(watcher, "MG kwdtrip"), 1.0);

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/temporary_directory.hpp"
+
 namespace kurmet::testing {
 
 struct TargetOptions {
@@ -29,8 +31,5 @@ class ServerTarget {
 
 /// Defined once per test binary: a kurmetd process, or a ServerRuntime.
 std::unique_ptr<ServerTarget> StartTarget(const TargetOptions& options);
-
-/// A fresh, empty directory under the system temporary directory.
-std::filesystem::path MakeTemporaryDirectory(const std::string& stem);
 
 }  // namespace kurmet::testing

@@ -3,6 +3,8 @@
 // bad calibration specs are INVALID_ARGUMENT naming the request field and what is allowed.
 #include <gtest/gtest.h>
 
+#include "tests/release_only.hpp"
+
 #include <cmath>
 
 #include "plant/plant_config.hpp"
@@ -50,6 +52,8 @@ class TunerCalibrationTest : public InProcessServerTest {
 };
 
 TEST_F(TunerCalibrationTest, AJobReportsTheFittedValuesAndTheFittedPlantFile) {
+  KURMET_RELEASE_ONLY(
+      "tuner.CalibrationJob.FitsTheLogAndWritesAPlantFileThatLoadsWithTheFittedValues");
   google::longrunning::Operation op;
   ASSERT_TRUE(SubmitJob(*tuner_, Request(), op).ok());
   op = WaitJobDone(*tuner_, op.name());

@@ -6,6 +6,8 @@
 #include <google/longrunning/operations.grpc.pb.h>
 #include <gtest/gtest.h>
 
+#include "tests/release_only.hpp"
+
 #include "tests/server/in_process_server.hpp"
 #include "tests/server/job_support.hpp"
 
@@ -202,6 +204,7 @@ TEST_F(TunerServiceTest, AFullQueueIsResourceExhaustedAndARetriedRequestIdIsTheS
 }
 
 TEST_F(TunerServiceTest, AJobOnMpiWorkersEndsAsTheSameJobOnThreads) {
+  KURMET_RELEASE_ONLY("tuner.MpiEvaluator.ASearchOnMpiWorkersEqualsTheThreadPoolsBitForBit");
   server::ServerOptions options = InProcessServerTest::Options();
   options.mpi_launcher = {"mpirun", "--allow-run-as-root", "--oversubscribe"};
   options.worker_path = KURMET_WORKER_PATH;

@@ -12,7 +12,7 @@ add_executable(kurmet_tuner_tests optimiser_test.cpp optimiser_resume_test.cpp
 target_compile_definitions(kurmet_tuner_tests PRIVATE
                            KURMET_WORKER_PATH="$<TARGET_FILE:kurmet-worker>")
 add_dependencies(kurmet_tuner_tests kurmet-worker)
-target_link_libraries(kurmet_tuner_tests PRIVATE kurmet_tuner kurmet_control kurmet_plant
+target_link_libraries(kurmet_tuner_tests PRIVATE kurmet_test_temporary_directory kurmet_tuner kurmet_control kurmet_plant
                       kurmet_warnings SQLite::SQLite3 GTest::gtest_main)
 gtest_discover_tests(kurmet_tuner_tests
   TEST_PREFIX "tuner."

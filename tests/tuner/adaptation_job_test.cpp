@@ -89,7 +89,7 @@ TEST(AdaptationJob, AStoppedAndResumedJobRunsOnlyTheRunsNotRecorded) {
     ASSERT_EQ(done.job.state, JobState::kSucceeded) << done.job.error;
     whole = nlohmann::json::parse(done.job.result_json).at("adaptation_json").get<std::string>();
   }
-  const auto dir = testing::FreshDirectory("kurmet-adaptation-job");
+  const auto dir = testing::MakeTemporaryDirectory("adaptation-job");
   const auto path = dir / "tuner.sqlite";
   const testing::StoppedJob stopped = testing::SubmitAndStopAfter(path, AdaptSpec(3), 1);
   const long number = stopped.number;

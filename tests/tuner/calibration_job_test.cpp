@@ -78,7 +78,7 @@ TEST(CalibrationJob, AStoppedAndResumedJobEndsAsTheWholeJobWithItsResidualsRepla
     whole = WaitDone(jobs, jobs.Submit(CalibrationSpec(kBudget), "").job.number);
     ASSERT_EQ(whole.job.state, JobState::kSucceeded) << whole.job.error;
   }
-  const auto dir = testing::FreshDirectory("kurmet-calibration-job");
+  const auto dir = testing::MakeTemporaryDirectory("calibration-job");
   const auto path = dir / "tuner.sqlite";
   const testing::StoppedJob stopped =
       testing::SubmitAndStopAfter(path, CalibrationSpec(kBudget), 10);

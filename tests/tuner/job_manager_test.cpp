@@ -29,11 +29,7 @@ JobSpec Spec(int evaluations, const std::string& algorithm = "cobyla") {
 using testing::WaitDone;
 
 std::filesystem::path TempStore(const std::string& stem) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("kurmet-job-manager-" + stem + "-" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir / "tuner.sqlite";
+  return kurmet::testing::MakeTemporaryDirectory("job-manager-" + stem) / "tuner.sqlite";
 }
 
 TEST(JobManager, AJobRunsToItsBudgetAndItsResultNamesTheBaseline) {

@@ -12,15 +12,13 @@
 #include <cstring>
 #include <fstream>
 
+#include "tests/temporary_directory.hpp"
+
 namespace kurmet::tuner {
 namespace {
 
 std::filesystem::path TempPath(const std::string& stem) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("kurmet-job-store-" + stem + "-" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir / "tuner.sqlite";
+  return kurmet::testing::MakeTemporaryDirectory("job-store-" + stem) / "tuner.sqlite";
 }
 
 EvaluationRecord Record(int index) {

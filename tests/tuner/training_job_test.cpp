@@ -49,6 +49,7 @@ JobSpec TrainSpec() {
 }
 
 TEST(TrainingJob, TheJobsRulebaseIsTheTrainingsEachRuleARecordedEvaluation) {
+  KURMET_RELEASE_ONLY("TrainingJob.ACancelAsTheLastRuleEndsKeepsTheWholeRulebase");
   JobStore store({});
   JobManager jobs(store, {});
   const JobSnapshot submitted = jobs.Submit(TrainSpec(), "");
@@ -128,7 +129,7 @@ TEST(TrainingJob, AStoppedAndResumedJobTrainsOnlyTheRulesNotRecorded) {
     ASSERT_EQ(done.job.state, JobState::kSucceeded) << done.job.error;
     whole = nlohmann::json::parse(done.job.result_json).at("rulebase_json").get<std::string>();
   }
-  const auto dir = testing::FreshDirectory("kurmet-training-job");
+  const auto dir = testing::MakeTemporaryDirectory("training-job");
   const auto path = dir / "tuner.sqlite";
   // Just into the second pass (the first has 16 rules).
   const testing::StoppedJob stopped = testing::SubmitAndStopAfter(path, TrainSpec(), 17);

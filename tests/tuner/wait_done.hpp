@@ -2,12 +2,11 @@
 // the job tests.
 #pragma once
 
-#include <unistd.h>
-
 #include <chrono>
 #include <filesystem>
 #include <string>
 
+#include "tests/temporary_directory.hpp"
 #include "tuner/job_manager.hpp"
 
 namespace kurmet::tuner::testing {
@@ -22,13 +21,7 @@ inline JobSnapshot WaitDone(const JobManager& jobs, long number) {
   return *s;
 }
 
-/// An empty directory of this process under the temporary directory (emptied if it exists).
-inline std::filesystem::path FreshDirectory(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / (name + "-" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+using kurmet::testing::MakeTemporaryDirectory;
 
 struct StoppedJob {
   long number = 0;
