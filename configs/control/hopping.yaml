@@ -1,22 +1,26 @@
 # Fuzzy-controlled hopping (thesis Chapter 3): the hopping state machine of Tables 3.1-3.2,
 # the safety limits, the fuzzy reference's rate limit, on-line adaptation and training.
+# Choice: the state machine's eight values of Table 3.2 ("tuned") are a tuner job's for the
+# widest stable range (kurmetctl tune hop --for range: pso_gen, 480 evaluations, seed 1,
+# rounded to 3 digits; docs/CONTROL.md §4); control/hopping-table-3-2.yaml has Table 3.2's.
+# rulebase/nominal.json is trained for this file (kurmetctl rulebase train).
 # Every key is required; kurmet names a missing, unknown or out-of-range key with its range.
 # Choices the thesis left open are marked "choice" and explained in docs/CONTROL.md.
 state_machine:
   deflection_from_vertical: false       # Sec. 3.2.1: deflection from the virtual leg (Fig. 3.4)
-  touchdown_deflection_rad:             # Table 3.2 theta_defl
-    thigh: 0.26
-    shank: 0.26
-  pre_touchdown_time_s: 0.080           # Table 3.2 T_pr_td
-  hold_time_s:                          # Table 3.2 T_hd
-    thigh: 0.060
-    shank: 0.060
-  thrust_time_s: 0.150                  # Table 3.2 T_thr
-  pre_liftoff_fraction: 0.85            # Table 3.2 p = 85 %
-  pre_liftoff_angle_rad: 0.09           # Table 3.2 theta_pr_lo
+  touchdown_deflection_rad:             # tuned; Table 3.2 theta_defl 0.26
+    thigh: 0.267
+    shank: 0.267
+  pre_touchdown_time_s: 0.118           # tuned; Table 3.2 T_pr_td 0.080
+  hold_time_s:                          # tuned; Table 3.2 T_hd 0.060
+    thigh: 0.014
+    shank: 0.014
+  thrust_time_s: 0.100                  # tuned; Table 3.2 T_thr 0.150
+  pre_liftoff_fraction: 0.716           # tuned; Table 3.2 p = 85 %
+  pre_liftoff_angle_rad: 0.182          # tuned; Table 3.2 theta_pr_lo 0.09
   pre_liftoff_shank_factor: 2.0         # choice: Table 3.1's 2 theta_pr_lo (the text says 1)
-  pre_liftoff_time_s: 0.050             # Table 3.2 T_pr_lo
-  pre_tof_time_s: 0.500                 # choice: Table 3.2's T_pr_tof is 0.200 (docs/CONTROL.md §4)
+  pre_liftoff_time_s: 0.030             # tuned; Table 3.2 T_pr_lo 0.050
+  pre_tof_time_s: 0.105                 # tuned; Table 3.2 T_pr_tof 0.200
   zero_usea_deflection_rad: 0.03        # choice: PRE_LO -> PRE_TOF threshold
   virtual_leg:                          # Table 3.2 theta_vl, read as in docs/CONTROL.md
     angle_scale_rad: 0.12

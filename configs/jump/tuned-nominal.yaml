@@ -6,6 +6,11 @@
 # --seed 1 from configs/jump/table-5-1.yaml, then the default cobyla with --max-evals 600
 # twice. The crouch and the launch height are table-5-1.yaml's.
 launch_height_m: 0.55000000000000004
+all_jumps:                              # what Table 5.1 leaves as Table 3.2's (T_pr_tof: 0.5 s, docs/CONTROL.md §4)
+  pre_touchdown_time_s: 0.080           # Table 3.2 T_pr_td
+  pre_liftoff_fraction: 0.85            # Table 3.2 p
+  pre_liftoff_angle_rad: 0.09           # Table 3.2 theta_pr_lo
+  pre_tof_time_s: 0.500                 # the choice of docs/CONTROL.md §4 (Table 3.2: 0.200)
 crouch:
   touchdown_deflection_rad: {thigh: 0.34999999999999998, shank: 0.40000000000000002}
   hold_time_s: {thigh: 0.059999999999999998, shank: 0.059999999999999998}

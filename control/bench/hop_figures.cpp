@@ -4,16 +4,23 @@
 // heights and velocities held for 30 hops, and adaptation on perturbed plants.
 //
 //   kurmet-hop-figures [--section training|table-4-1|table-4-3|range|robustness]... [--threads N]
+//                      [--hopping FILE --rulebase FILE]
+//
+// The shipped hopping configuration and rulebase by default; --hopping and --rulebase hop
+// another pair (configs/control/hopping-table-3-2.yaml with configs/rulebase/table-3-2.json:
+// Table 3.2's machine). The training section trains for --hopping's state machine.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "control/fuzzy/rulebase_file.hpp"
+#include "control/hop_sequence.hpp"
 #include "control/hopping/fuzzy_hop.hpp"
 #include "control/hopping/rulebase_training.hpp"
 #include "control/runner.hpp"
@@ -143,40 +150,59 @@ void Table43(const Setup& setup) {
   std::printf("\n");
 }
 
+/// Steady max |e_h| and |e_v| over the hops after the first 10 (the ramp from 0.58 m, 0 m/s
+/// and the settling), in cm and cm/s; "FALL@n" if it fell at hop n.
+std::string RangeCell(const Run& run) {
+  if (!run.completed) return "FALL@" + std::to_string(run.hops.size() + 1);
+  double eh = 0, ev = 0;
+  for (std::size_t i = 10; i < run.hops.size(); ++i) {
+    eh = std::max(eh, std::abs(run.hops[i].height_error_m));
+    ev = std::max(ev, std::abs(run.hops[i].velocity_error_m_s));
+  }
+  char text[64];
+  std::snprintf(text, sizeof text, "%.1f / %.1f", 100 * eh, 100 * ev);
+  return text;
+}
+
 void Range(const Setup& setup) {
-  std::printf(
-      "## Range: 30 hops at each height and velocity (reference ramped from 0.58 m, 0 m/s), "
-      "adaptation on\n\nCell: steady max |e_h| cm / max |e_v| cm/s over the last 20 hops; "
-      "FALL if it fell.\n\n| h (m) \\ v (m/s) |");
   const std::vector<double> velocities = {-0.6, -0.5, -0.4, -0.2, 0.0, 0.2, 0.4, 0.5, 0.6};
   const std::vector<double> heights = {0.50, 0.52, 0.54, 0.58, 0.62, 0.64, 0.66};
-  for (double v : velocities) std::printf(" %.1f |", v);
-  std::printf("\n|---|");
-  for (std::size_t i = 0; i < velocities.size(); ++i) std::printf("---|");
-  std::printf("\n");
   const auto model = Model();
+  // Each cell hops 30 hops twice with adaptation on, the second run from the first's
+  // adaptation (as Table 4.3 is judged after at most two adapted runs).
+  std::vector<std::vector<std::string>> cells[2];
   for (double h : heights) {
-    std::printf("| %.2f |", h);
+    cells[0].emplace_back();
+    cells[1].emplace_back();
     for (double v : velocities) {
       HopProfile profile;
       profile.segments = {{30, h, v}};
-      const Run run = HopProfileOnce(model, setup, profile,
-                                     control::fuzzy::Adaptation(setup.rulebase.centres()), true);
-      if (!run.completed) {
-        std::printf(" FALL@%zu |", run.hops.size() + 1);
-        continue;
-      }
-      double eh = 0, ev = 0;
-      for (std::size_t i = 10; i < run.hops.size(); ++i) {
-        eh = std::max(eh, std::abs(run.hops[i].height_error_m));
-        ev = std::max(ev, std::abs(run.hops[i].velocity_error_m_s));
-      }
-      std::printf(" %.1f / %.1f |", 100 * eh, 100 * ev);
-      std::fflush(stdout);
+      const Run first = HopProfileOnce(model, setup, profile,
+                                       control::fuzzy::Adaptation(setup.rulebase.centres()), true);
+      cells[0].back().push_back(RangeCell(first));
+      cells[1].back().push_back(
+          first.completed ? RangeCell(HopProfileOnce(model, setup, profile, first.adaptation, true))
+                          : "-");
+    }
+  }
+  for (int run = 0; run < 2; ++run) {
+    std::printf(
+        "## Range, %s: 30 hops at each height and velocity (reference ramped from 0.58 m, "
+        "0 m/s), adaptation on%s\n\nCell: steady max |e_h| cm / max |e_v| cm/s over the last "
+        "20 hops; FALL if it fell.\n\n| h (m) \\ v (m/s) |",
+        run == 0 ? "first run" : "second adapted run",
+        run == 0 ? " from none" : " from the first run's");
+    for (double v : velocities) std::printf(" %.1f |", v);
+    std::printf("\n|---|");
+    for (std::size_t i = 0; i < velocities.size(); ++i) std::printf("---|");
+    std::printf("\n");
+    for (std::size_t i = 0; i < heights.size(); ++i) {
+      std::printf("| %.2f |", heights[i]);
+      for (const std::string& cell : cells[run][i]) std::printf(" %s |", cell.c_str());
+      std::printf("\n");
     }
     std::printf("\n");
   }
-  std::printf("\n");
 }
 
 void Robustness(const Setup& setup) {
@@ -238,20 +264,28 @@ void Robustness(const Setup& setup) {
 int main(int argc, char** argv) {
   std::vector<std::string> sections;
   int threads = 2;
+  std::filesystem::path hopping_file = control::DefaultHoppingConfigPath();
+  std::filesystem::path rulebase_file = plant::FindConfigFile(control::kShippedRulebaseFile);
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--section") == 0 && i + 1 < argc) {
       sections.emplace_back(argv[++i]);
     } else if (std::strcmp(argv[i], "--threads") == 0 && i + 1 < argc) {
       threads = std::atoi(argv[++i]);
+    } else if (std::strcmp(argv[i], "--hopping") == 0 && i + 1 < argc) {
+      hopping_file = argv[++i];
+    } else if (std::strcmp(argv[i], "--rulebase") == 0 && i + 1 < argc) {
+      rulebase_file = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: kurmet-hop-figures [--section NAME]... [--threads N]\n");
+      std::fprintf(stderr,
+                   "usage: kurmet-hop-figures [--section NAME]... [--threads N] [--hopping FILE "
+                   "--rulebase FILE]\n");
       return 2;
     }
   }
   if (sections.empty()) sections = {"training", "table-4-1", "table-4-3", "range", "robustness"};
   Setup setup;
-  setup.params = control::LoadHoppingParameters(control::DefaultHoppingConfigPath());
-  setup.rulebase = control::fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
+  setup.params = control::LoadHoppingParameters(hopping_file);
+  setup.rulebase = control::fuzzy::ReadRulebaseFile(rulebase_file);
   for (const std::string& s : sections) {
     const auto start = std::chrono::steady_clock::now();
     if (s == "training")

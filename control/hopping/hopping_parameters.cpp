@@ -18,22 +18,22 @@ void VisitHoppingParameters(HoppingParameters& p, Visitor& v) {
            kTouchdownDeflectionRange_rad, "Table 3.2 theta_defl");
   v.Scalar("state_machine.touchdown_deflection_rad.shank", m.touchdown_deflection_rad.shank,
            kTouchdownDeflectionRange_rad, "Table 3.2 theta_defl");
-  v.Scalar("state_machine.pre_touchdown_time_s", m.pre_touchdown_time_s, Range{0.001, 2.0},
+  v.Scalar("state_machine.pre_touchdown_time_s", m.pre_touchdown_time_s, kPreTouchdownTimeRange_s,
            "Table 3.2 T_pr_td");
   v.Scalar("state_machine.hold_time_s.thigh", m.hold_time_s.thigh, kPhaseTimeRange_s,
            "Table 3.2 T_hd");
   v.Scalar("state_machine.hold_time_s.shank", m.hold_time_s.shank, kPhaseTimeRange_s,
            "Table 3.2 T_hd");
   v.Scalar("state_machine.thrust_time_s", m.thrust_time_s, Range{0.001, 2.0}, "Table 3.2 T_thr");
-  v.Scalar("state_machine.pre_liftoff_fraction", m.pre_liftoff_fraction, Range{0.0, 1.0},
+  v.Scalar("state_machine.pre_liftoff_fraction", m.pre_liftoff_fraction, kPreLiftoffFractionRange,
            "Table 3.2 p");
-  v.Scalar("state_machine.pre_liftoff_angle_rad", m.pre_liftoff_angle_rad, Range{0.0, 1.0},
-           "Table 3.2 theta_pr_lo");
+  v.Scalar("state_machine.pre_liftoff_angle_rad", m.pre_liftoff_angle_rad,
+           kPreLiftoffAngleRange_rad, "Table 3.2 theta_pr_lo");
   v.Scalar("state_machine.pre_liftoff_shank_factor", m.pre_liftoff_shank_factor, Range{0.0, 4.0},
            "Table 3.1 (2) or Sec. 3.2.1 (1)");
   v.Scalar("state_machine.pre_liftoff_time_s", m.pre_liftoff_time_s, Range{0.001, 2.0},
            "Table 3.2 T_pr_lo");
-  v.Scalar("state_machine.pre_tof_time_s", m.pre_tof_time_s, Range{0.001, 5.0},
+  v.Scalar("state_machine.pre_tof_time_s", m.pre_tof_time_s, kPreTofTimeRange_s,
            "Table 3.2 T_pr_tof");
   v.Scalar("state_machine.zero_usea_deflection_rad", m.zero_usea_deflection_rad, Range{0.001, 0.5},
            "choice");

@@ -17,6 +17,10 @@ namespace kurmet::control {
 /// side), for hopping and the high jump alike.
 inline constexpr plant::Range kPhaseTimeRange_s{0.0, 2.0};
 inline constexpr plant::Range kTouchdownDeflectionRange_rad{0.0, 1.2};
+inline constexpr plant::Range kPreTouchdownTimeRange_s{0.001, 2.0};
+inline constexpr plant::Range kPreLiftoffFractionRange{0.0, 1.0};
+inline constexpr plant::Range kPreLiftoffAngleRange_rad{0.0, 1.0};
+inline constexpr plant::Range kPreTofTimeRange_s{0.001, 5.0};
 
 /// A value given separately for the thigh and the shank (Table 5.1 does so; hopping uses one).
 struct ThighShank {
@@ -138,6 +142,11 @@ HoppingParameters LoadHoppingParameters(const std::filesystem::path& path,
 
 /// The shipped hopping configuration, relative to the configs directory.
 inline constexpr char kHoppingConfigFile[] = "control/hopping.yaml";
+/// Table 3.2's state machine as the thesis gives it (T_pr_tof aside) and the rulebase trained
+/// for it: the shipped comparison for the default, whose state machine is tuned for range
+/// (docs/CONTROL.md §4).
+inline constexpr char kTable32HoppingConfigFile[] = "control/hopping-table-3-2.yaml";
+inline constexpr char kTable32RulebaseFile[] = "rulebase/table-3-2.json";
 std::filesystem::path DefaultHoppingConfigPath(const std::filesystem::path& config_dir_flag = {});
 
 }  // namespace kurmet::control

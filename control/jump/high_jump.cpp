@@ -25,13 +25,13 @@ StateMachineParameters RoleParameters(const HoppingParameters& hopping, const Ju
     case JumpRole::kHop:
       return hopping.state_machine;
     case JumpRole::kCrouch:
-      return JumpStateMachine(hopping.state_machine, jump.crouch);
+      return JumpStateMachine(hopping.state_machine, jump.all_jumps, jump.crouch);
     case JumpRole::kPrimary:
-      return JumpStateMachine(hopping.state_machine, jump.primary);
+      return JumpStateMachine(hopping.state_machine, jump.all_jumps, jump.primary);
     case JumpRole::kRecovery:
       break;
   }
-  return JumpStateMachine(hopping.state_machine, jump.recovery);
+  return JumpStateMachine(hopping.state_machine, jump.all_jumps, jump.recovery);
 }
 
 const std::vector<JumpRole>& NonEmpty(const std::vector<JumpRole>& plan) {

@@ -40,6 +40,14 @@ void VisitPhase(const std::string& name, JumpPhaseParameters& p, Visitor& v) {
 template <class Visitor>
 void VisitJumpParameters(JumpParameters& p, Visitor& v) {
   v.Scalar("launch_height_m", p.launch_height_m, kLaunchHeightRange_m, "Table 5.1 h_o");
+  AllJumpsParameters& a = p.all_jumps;
+  v.Scalar("all_jumps.pre_touchdown_time_s", a.pre_touchdown_time_s, kPreTouchdownTimeRange_s,
+           "Table 3.2 T_pr_td");
+  v.Scalar("all_jumps.pre_liftoff_fraction", a.pre_liftoff_fraction, kPreLiftoffFractionRange,
+           "Table 3.2 p");
+  v.Scalar("all_jumps.pre_liftoff_angle_rad", a.pre_liftoff_angle_rad, kPreLiftoffAngleRange_rad,
+           "Table 3.2 theta_pr_lo");
+  v.Scalar("all_jumps.pre_tof_time_s", a.pre_tof_time_s, kPreTofTimeRange_s, "Table 3.2 T_pr_tof");
   VisitPhase("crouch", p.crouch, v);
   VisitPhase("primary", p.primary, v);
   VisitPhase("recovery", p.recovery, v);
@@ -48,9 +56,14 @@ void VisitJumpParameters(JumpParameters& p, Visitor& v) {
 }  // namespace
 
 StateMachineParameters JumpStateMachine(const StateMachineParameters& hopping,
+                                        const AllJumpsParameters& all_jumps,
                                         const JumpPhaseParameters& phase) {
   StateMachineParameters m = hopping;
   m.deflection_from_vertical = true;
+  m.pre_touchdown_time_s = all_jumps.pre_touchdown_time_s;
+  m.pre_liftoff_fraction = all_jumps.pre_liftoff_fraction;
+  m.pre_liftoff_angle_rad = all_jumps.pre_liftoff_angle_rad;
+  m.pre_tof_time_s = all_jumps.pre_tof_time_s;
   m.touchdown_deflection_rad = phase.touchdown_deflection_rad;
   m.hold_time_s = phase.hold_time_s;
   m.thrust_time_s = phase.thrust_time_s;
@@ -84,6 +97,11 @@ std::string JumpParametersToYaml(const JumpParameters& p, const std::string& hea
   std::istringstream lines(header);
   for (std::string line; std::getline(lines, line);) out << "# " << line << "\n";
   out << "launch_height_m: " << p.launch_height_m << "\n";
+  out << "all_jumps:\n"
+      << "  pre_touchdown_time_s: " << p.all_jumps.pre_touchdown_time_s << "\n"
+      << "  pre_liftoff_fraction: " << p.all_jumps.pre_liftoff_fraction << "\n"
+      << "  pre_liftoff_angle_rad: " << p.all_jumps.pre_liftoff_angle_rad << "\n"
+      << "  pre_tof_time_s: " << p.all_jumps.pre_tof_time_s << "\n";
   for (const auto& [name, phase] :
        {std::pair<const char*, const JumpPhaseParameters*>{"crouch", &p.crouch},
         {"primary", &p.primary},

@@ -26,8 +26,19 @@ struct JumpPhaseParameters {
   double thrust_diff_motor_rad = 0;     // theta_thr,diff
 };
 
+/// The hopping state machine's values that Table 5.1 does not change, the same for every
+/// jump: Table 3.2's, kept with the jump rather than taken from the hopping file, whose state
+/// machine is tuned for hopping (configs/control/hopping.yaml).
+struct AllJumpsParameters {
+  double pre_touchdown_time_s = 0.080;  // T_pr_td
+  double pre_liftoff_fraction = 0.85;   // p
+  double pre_liftoff_angle_rad = 0.09;  // theta_pr_lo
+  double pre_tof_time_s = 0.5;          // T_pr_tof
+};
+
 struct JumpParameters {
   double launch_height_m = 0.55;  // h_o of the primary jump (Table 5.1), v_o = 0
+  AllJumpsParameters all_jumps;
   // The ground launch's crouching jump (Sec. 5.3; not in Table 5.1): from standing in its
   // touchdown pose, one hop to about the launch height.
   JumpPhaseParameters crouch;
@@ -35,9 +46,11 @@ struct JumpParameters {
   JumpPhaseParameters recovery;
 };
 
-/// The hopping state machine's values with a jump phase's in place: deflection from the
-/// vertical, the phase's deflections and times; everything else as in hopping.
+/// The hopping state machine's values with a jump's in place: deflection from the vertical,
+/// the phase's deflections and times, the values shared by all jumps; everything else (the
+/// shank factor, the zero deflection, the virtual leg) as in hopping.
 StateMachineParameters JumpStateMachine(const StateMachineParameters& hopping,
+                                        const AllJumpsParameters& all_jumps,
                                         const JumpPhaseParameters& phase);
 
 /// The thigh and shank thrusts of a phase (Eq. 3.1-3.2).

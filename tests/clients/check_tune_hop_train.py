@@ -6,7 +6,7 @@ Usage: check_tune_hop_train.py --bin DIR CHECK
 
 Checks:
   chain   tune hop over three thrust levels writes a hopping file whose header names the job
-          and whose thrust at 0.58 m lies between the levels that bracket it (40-50 motor
+          and whose thrust at 0.58 m lies between the levels that bracket it (50-60 motor
           rad for the shipped machine); that file, on a 16-rule grid, is trained by tune
           train, whose rulebase file `rulebase show` reads with its 16 rules
   errors  an objective that is not efficiency or range is a usage error (exit 2); a
@@ -19,9 +19,8 @@ import json
 import os
 import re
 import sys
-import tempfile
 
-from check_support import require, run_check, run_command
+from check_support import require, run_check, run_command, temporary_directory
 
 SMALL_GRID = {
     "h_o": "[0.56, 0.60]",
@@ -46,12 +45,12 @@ def check_chain(args):
     ctl = os.path.join(args.bin, "kurmetctl")
     tuned = os.path.join(args.dir, "hopping-tuned.yaml")
     job = json.loads(run_command([ctl, "--local", "--json", "tune", "hop", "--thrust-levels",
-                                  "30,40,50", "--algorithm", "cobyla", "--max-evals", "2",
+                                  "50,60,70", "--algorithm", "cobyla", "--max-evals", "2",
                                   "--out", tuned]).stdout)
     require(job["done"] and job["error"] is None, f"the hop job did not succeed: {job}")
     result = job["result"]
     require(job["metadata"]["kind"] == "hop", job["metadata"])
-    require(40 < result["baseline_thrust_at_reference_motor_rad"] < 50, result)
+    require(50 < result["baseline_thrust_at_reference_motor_rad"] < 60, result)
     require(result["constraints_ok"], result)
     text = open(tuned).read()
     require(text.startswith("# The hopping state machine tuned by a kurmet tuner job for "
@@ -91,7 +90,7 @@ def main():
     p.add_argument("--bin", required=True)
     p.add_argument("check", choices=sorted(CHECKS))
     args = p.parse_args()
-    args.dir = tempfile.mkdtemp(prefix="kurmet-tune-hop-train-test-")
+    args.dir = temporary_directory("kurmet-tune-hop-train-test-")
     return run_check(CHECKS, args)
 
 

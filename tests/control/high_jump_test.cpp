@@ -27,6 +27,10 @@ using testing::NominalModel;
 TEST(JumpParameters, TheShippedFileIsTable51) {
   const JumpParameters j = LoadJumpParameters(DefaultJumpParametersPath());
   EXPECT_EQ(j.launch_height_m, 0.55);
+  EXPECT_EQ(j.all_jumps.pre_touchdown_time_s, 0.080);  // Table 3.2
+  EXPECT_EQ(j.all_jumps.pre_liftoff_fraction, 0.85);
+  EXPECT_EQ(j.all_jumps.pre_liftoff_angle_rad, 0.09);
+  EXPECT_EQ(j.all_jumps.pre_tof_time_s, 0.5);  // docs/CONTROL.md §4's choice
   EXPECT_EQ(j.primary.touchdown_deflection_rad.thigh, 0.35);
   EXPECT_EQ(j.primary.touchdown_deflection_rad.shank, 0.40);
   EXPECT_EQ(j.primary.hold_time_s.thigh, 0.085);
@@ -48,6 +52,8 @@ TEST(JumpParameters, TheShippedFileIsTable51) {
 TEST(JumpParameters, ErrorsNameTheFieldAndItsRange) {
   const std::string good =
       "launch_height_m: 0.55\n"
+      "all_jumps: {pre_touchdown_time_s: 0.08, pre_liftoff_fraction: 0.85, "
+      "pre_liftoff_angle_rad: 0.09, pre_tof_time_s: 0.5}\n"
       "crouch: {touchdown_deflection_rad: {thigh: 0.35, shank: 0.4}, hold_time_s: {thigh: "
       "0.06, shank: 0.06}, thrust_time_s: 0.15, pre_liftoff_time_s: 0.07, "
       "thrust_comm_motor_rad: 76, thrust_diff_motor_rad: 7}\n"
@@ -87,6 +93,14 @@ TEST(JumpParameters, ErrorsNameTheFieldAndItsRange) {
   const std::string nan = error_of(bad);
   EXPECT_NE(nan.find("recovery.thrust_comm_motor_rad"), std::string::npos) << nan;
   EXPECT_NE(nan.find("[-200, 200]"), std::string::npos) << nan;
+  // A shared value out of its range.
+  bad = good + recovery;
+  bad.replace(bad.find("pre_liftoff_fraction: 0.85"), 26, "pre_liftoff_fraction: 1.50");
+  const std::string fraction = error_of(bad);
+  EXPECT_NE(
+      fraction.find("all_jumps.pre_liftoff_fraction: 1.5 is outside the allowed range [0, 1]"),
+      std::string::npos)
+      << fraction;
   // An unknown key.
   const std::string unknown = error_of(good + recovery + "primary_height: 0.7\n");
   EXPECT_NE(unknown.find("primary_height"), std::string::npos) << unknown;
@@ -95,10 +109,15 @@ TEST(JumpParameters, ErrorsNameTheFieldAndItsRange) {
 TEST(JumpParameters, TheJumpStateMachineMeasuresDeflectionFromTheVertical) {
   const HoppingParameters hopping = LoadHoppingParameters(DefaultHoppingConfigPath());
   const JumpParameters j = LoadJumpParameters(DefaultJumpParametersPath());
-  const StateMachineParameters m = JumpStateMachine(hopping.state_machine, j.primary);
+  const StateMachineParameters m = JumpStateMachine(hopping.state_machine, j.all_jumps, j.primary);
   EXPECT_TRUE(m.deflection_from_vertical);
   EXPECT_EQ(m.hold_time_s.shank, 0.105);
-  EXPECT_EQ(m.pre_touchdown_time_s, hopping.state_machine.pre_touchdown_time_s);
+  // Table 3.2's values where Table 5.1 gives none, whatever the hopping machine's.
+  EXPECT_EQ(m.pre_touchdown_time_s, 0.080);
+  EXPECT_EQ(m.pre_liftoff_fraction, 0.85);
+  EXPECT_EQ(m.pre_liftoff_angle_rad, 0.09);
+  EXPECT_EQ(m.pre_tof_time_s, 0.5);
+  EXPECT_EQ(m.virtual_leg.height_ref_m, hopping.state_machine.virtual_leg.height_ref_m);
   // Touchdown pose from the vertical whatever the virtual leg: thigh -0.35, shank +0.40.
   const auto model = NominalModel();
   const HoppingStateMachine machine(m, hopping.safety, *model);

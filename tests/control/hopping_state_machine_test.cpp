@@ -1,6 +1,7 @@
 // Every transition of the hopping state machine (Table 3.1), driven by hand-made host
 // observations, with the commanded trajectories checked against Table 3.1's targets computed
-// here from Table 3.2's values (n_m = 126 from Table A.5).
+// here from Table 3.2's values (configs/control/hopping-table-3-2.yaml; n_m = 126 from
+// Table A.5).
 #include "control/hopping/hopping_state_machine.hpp"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include <numbers>
 
 #include "control/hopping/hopping_parameters.hpp"
+#include "plant/config_location.hpp"
 #include "plant/plant_config.hpp"
 #include "plant/plant_dynamics.hpp"
 
@@ -22,7 +24,7 @@ class StateMachineTest : public ::testing::Test {
  protected:
   StateMachineTest()
       : model_(plant::LoadPlantModel(plant::DefaultPlantConfigPath())),
-        params_(LoadHoppingParameters(DefaultHoppingConfigPath())),
+        params_(LoadHoppingParameters(plant::FindConfigFile(kTable32HoppingConfigFile))),
         machine_(params_.state_machine, params_.safety, model_) {}
 
   void StartAt(double height_m, double velocity_m_s, const ThighShank& pose) {

@@ -43,7 +43,7 @@ class HopSequence : public InProcessServerTest {};
 
 TEST_F(HopSequence, StreamsOneRecordPerHopThenTheResult) {
   v1::RunSequenceRequest request =
-      HopRequest({{2, 0.58, 0.0}, {1, 0.57, 0.0}}, UniformRulebaseJson(40, 7));
+      HopRequest({{2, 0.58, 0.0}, {1, 0.57, 0.0}}, UniformRulebaseJson(59, 6));
   request.mutable_spec()->mutable_hop()->set_adapt(true);
   const SequenceCall call = CallSequence(*robot_, request);
   ASSERT_TRUE(call.status.ok()) << call.status.error_message();
@@ -89,7 +89,8 @@ TEST_F(HopSequence, InvalidSpecsNameTheFieldAndItsRange) {
   // A hopping configuration that is not one (the shipped one with T_thr out of range).
   v1::RunSequenceRequest bad_hopping = HopRequest({{1, 0.58, 0.0}}, rulebase);
   std::string hopping = control::fuzzy::ReadWholeFile(control::DefaultHoppingConfigPath());
-  hopping.replace(hopping.find("thrust_time_s: 0.150"), 20, "thrust_time_s: 7");
+  const std::size_t thrust = hopping.find("thrust_time_s: ");
+  hopping.replace(thrust, hopping.find(' ', thrust + 15) - thrust, "thrust_time_s: 7");
   bad_hopping.mutable_spec()->mutable_hop()->set_hopping_yaml(hopping);
   cases.push_back(
       {bad_hopping, {"spec.hop.hopping_yaml", "state_machine.thrust_time_s", "[0.001, 2]"}});

@@ -4,6 +4,8 @@
 // INVALID_ARGUMENT naming the request field and what is allowed.
 #include <gtest/gtest.h>
 
+#include "tests/release_only.hpp"
+
 #include "control/fuzzy/atomic_file.hpp"
 #include "control/hopping/hopping_parameters.hpp"
 #include "plant/plant_yaml_edit.hpp"
@@ -23,7 +25,7 @@ class TunerHopTest : public InProcessServerTest {
   static v1::SubmitJobRequest Request() {
     v1::SubmitJobRequest r;
     v1::HopTuningSpec& h = *r.mutable_spec()->mutable_hop();
-    for (double v : {30.0, 40.0, 50.0}) h.add_thrust_levels_motor_rad(v);
+    for (double v : {50.0, 60.0, 70.0}) h.add_thrust_levels_motor_rad(v);
     r.mutable_spec()->set_max_evaluations(3);
     return r;
   }
@@ -36,6 +38,7 @@ class TunerHopTest : public InProcessServerTest {
 };
 
 TEST_F(TunerHopTest, AJobReportsTheThrustTheSpanAndATunedHoppingFile) {
+  KURMET_RELEASE_ONLY("tuner.HopTuningJob.TheResultsHoppingFileLoadsWithTheBestValuesInPlace");
   google::longrunning::Operation op;
   ASSERT_TRUE(SubmitJob(*tuner_, Request(), op).ok());
   op = WaitJobDone(*tuner_, op.name());
@@ -49,10 +52,10 @@ TEST_F(TunerHopTest, AJobReportsTheThrustTheSpanAndATunedHoppingFile) {
   EXPECT_EQ(r.evaluations(), 3);
   ASSERT_TRUE(r.constraints_ok());
   EXPECT_TRUE(r.baseline_constraints_ok());
-  // The shipped machine holds 0.58 m with a common thrust between the 40 and 50 of the
-  // levels whose hops bracket it (docs/CONTROL.md §4's sweep: 0.578 m and 0.589 m).
-  EXPECT_GT(r.baseline_thrust_at_reference_motor_rad(), 40.0);
-  EXPECT_LT(r.baseline_thrust_at_reference_motor_rad(), 50.0);
+  // The shipped machine holds 0.58 m with a common thrust between the 50 and 60 of the
+  // levels whose hops bracket it (docs/CONTROL.md §4's sweep: 0.547 m and 0.583 m).
+  EXPECT_GT(r.baseline_thrust_at_reference_motor_rad(), 50.0);
+  EXPECT_LT(r.baseline_thrust_at_reference_motor_rad(), 60.0);
   EXPECT_LE(r.thrust_at_reference_motor_rad(), r.baseline_thrust_at_reference_motor_rad());
   EXPECT_GT(r.stable_height_span_m(), 0.0);
   ASSERT_FALSE(r.params_yaml().empty());

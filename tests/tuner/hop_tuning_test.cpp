@@ -1,10 +1,12 @@
-// Hop tuning's problem: its sweep summary against levels worked by hand; the shipped state
+// Hop tuning's problem: its sweep summary against levels worked by hand; Table 3.2's state
 // machine's thrust at 0.58 m against the trained rule for that hop (an independent
 // procedure: Table 3.4's test hops); the thesis' own observation on theta_defl (Sec. 3.2.2);
 // thrusts no leg takes as an infeasible sweep; and a hop job's specs, checks and result file.
 #include "tuner/hop_tuning.hpp"
 
 #include <gtest/gtest.h>
+
+#include "tests/release_only.hpp"
 
 #include <cmath>
 
@@ -18,12 +20,16 @@
 namespace kurmet::tuner {
 namespace {
 
+/// The nominal plant hopping on Table 3.2's state machine (with its rulebase,
+/// control::kTable32RulebaseFile): the machine the thesis tuned by hand, whose stable span
+/// these tests describe.
 HopTuningSettings NominalHop() {
   HopTuningSettings s;
   s.model = std::make_shared<const plant::PlantModel>(
       plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
   s.integrator = plant::NamedIntegrator("default");
-  s.baseline = control::LoadHoppingParameters(control::DefaultHoppingConfigPath());
+  s.baseline =
+      control::LoadHoppingParameters(plant::FindConfigFile(control::kTable32HoppingConfigFile));
   return s;
 }
 
@@ -56,8 +62,9 @@ TEST(HopTuning, TheSweepSummaryIsTheLongestStableRunAndItsInterpolatedThrust) {
   EXPECT_EQ(none.nearest, -1);
 }
 
-TEST(HopTuning, TheShippedMachinesThrustAt058MatchesItsTrainedRule) {
-  // The rulebase was trained for the shipped state machine by Table 3.4's test hops; its
+TEST(HopTuning, Table32sMachinesThrustAt058MatchesItsTrainedRule) {
+  KURMET_RELEASE_ONLY("HopTuningJob.TheResultsHoppingFileLoadsWithTheBestValuesInPlace");
+  // The rulebase was trained for Table 3.2's state machine by Table 3.4's test hops; its
   // rule for (0.58 m, 0 m/s, no change) is the common thrust that repeats a hop of 0.58 m.
   // The sweep finds that thrust by hopping in place instead.
   const HopTuningProblem problem(NominalHop());
@@ -65,7 +72,7 @@ TEST(HopTuning, TheShippedMachinesThrustAt058MatchesItsTrainedRule) {
   ASSERT_TRUE(e.ok) << e.failure;
   EXPECT_LE(Violation(e), 0.0);
   const auto rulebase =
-      control::fuzzy::ReadRulebaseFile(plant::FindConfigFile(control::kShippedRulebaseFile));
+      control::fuzzy::ReadRulebaseFile(plant::FindConfigFile(control::kTable32RulebaseFile));
   const double trained =
       control::fuzzy::Infer(rulebase, {0.58, 0.0, 0.0, 0.0}).outputs.thrust_comm_motor_rad;
   const double swept = MetricValue(e, "thrust_at_reference_motor_rad");
@@ -97,7 +104,7 @@ TEST(HopTuning, ASmallerTouchdownDeflectionLosesMoreAtTouchdown) {
 }
 
 TEST(HopTuning, ThrustsNoLegTakesLeaveNoStableLevel) {
-  // The shipped machine touches a joint limit below 30 and from 60 motor rad of common thrust
+  // Table 3.2's machine touches a joint limit below 30 and from 60 motor rad of common thrust
   // on (docs/CONTROL.md §4, the sweep): at 150 and 200 no level is stable, both constraints
   // fail, and the objective is the penalty's (the largest level).
   HopTuningSettings s = NominalHop();
@@ -141,7 +148,7 @@ JobSpec HopJobSpec() {
   spec.kind = "hop";
   spec.optimiser.algorithm = "cobyla";
   spec.optimiser.max_evaluations = 4;
-  spec.hop.thrust_levels_motor_rad = {30, 40, 50};
+  spec.hop.thrust_levels_motor_rad = {50, 60, 70};  // around the shipped machine's 0.58 m
   return spec;
 }
 
@@ -205,7 +212,7 @@ TEST(HopTuningJob, TheResultsHoppingFileLoadsWithTheBestValuesInPlace) {
   EXPECT_EQ(p.state_machine.pre_liftoff_shank_factor,
             shipped.state_machine.pre_liftoff_shank_factor);
   EXPECT_EQ(p.adaptation.height_gain_rad_m, shipped.adaptation.height_gain_rad_m);
-  EXPECT_NE(yaml.find("# Table 3.2 T_thr"), std::string::npos);
+  EXPECT_NE(yaml.find("# tuned; Table 3.2 T_thr"), std::string::npos);
   // An infeasible best writes no file.
   r.feasible = false;
   EXPECT_EQ(JobResult(jp, r).at("params_yaml").get<std::string>(), "");

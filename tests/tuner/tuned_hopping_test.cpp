@@ -1,10 +1,10 @@
-// The tuned hopping state machines shipped with their rulebases (configs/control/
-// hopping-efficient.yaml with configs/rulebase/efficient.json, hopping-wide.yaml with
-// wide.json; docs/CONTROL.md §4): the wide one hops steadily over the whole of Table 3.3's
-// h_o span, which Table 3.2's values do not, the efficient one holds 0.58 m with less thrust
-// than Table 3.2's, and each, hopping Table 4.1 with its own rulebase and adaptation from
-// none, keeps Sec. 4.4's bounds, and the wide one keeps them on Table 4.3 after two adapted
-// runs (which Table 3.2's values do not: docs/CONTROL.md §4).
+// The tuned hopping state machines shipped with their rulebases (docs/CONTROL.md §4): the
+// default, tuned for range (configs/control/hopping.yaml with configs/rulebase/nominal.json),
+// hops steadily over the whole of Table 3.3's h_o span, which Table 3.2's values
+// (hopping-table-3-2.yaml) do not; the efficient one (hopping-efficient.yaml with
+// efficient.json) holds 0.58 m with less thrust than Table 3.2's; each, hopping Table 4.1
+// with its own rulebase and adaptation from none, keeps Sec. 4.4's bounds, and the default
+// keeps them on Table 4.3 after two adapted runs (which Table 3.2's values do not).
 #include <gtest/gtest.h>
 
 #include "tests/release_only.hpp"
@@ -34,27 +34,27 @@ Evaluation Swept(const std::string& hopping_file) {
   return problem.Evaluate(problem.start(), 1);
 }
 
-TEST(TunedHopping, TheWideMachineHopsSteadilyOverTable33sHeights) {
+TEST(TunedHopping, TheShippedMachineHopsSteadilyOverTable33sHeights) {
   KURMET_RELEASE_ONLY("HopTuning's sweep of the shipped machine and FuzzyHopping");
   const Evaluation shipped = Swept("control/hopping.yaml");
-  const Evaluation wide = Swept("control/hopping-wide.yaml");
-  ASSERT_TRUE(shipped.ok && wide.ok) << shipped.failure << wide.failure;
-  EXPECT_LE(Violation(wide), 0.0);
+  const Evaluation table32 = Swept(control::kTable32HoppingConfigFile);
+  ASSERT_TRUE(shipped.ok && table32.ok) << shipped.failure << table32.failure;
+  EXPECT_LE(Violation(shipped), 0.0);
   // Table 3.3's h_o centres span 0.54-0.62 m: the rulebase's range.
-  EXPECT_LE(MetricValue(wide, "stable_height_low_m"), 0.54);
-  EXPECT_GE(MetricValue(wide, "stable_height_high_m"), 0.62);
-  EXPECT_GT(MetricValue(shipped, "stable_height_low_m"), 0.54);
-  EXPECT_LT(MetricValue(shipped, "stable_height_high_m"), 0.62);
+  EXPECT_LE(MetricValue(shipped, "stable_height_low_m"), 0.54);
+  EXPECT_GE(MetricValue(shipped, "stable_height_high_m"), 0.62);
+  EXPECT_GT(MetricValue(table32, "stable_height_low_m"), 0.54);
+  EXPECT_LT(MetricValue(table32, "stable_height_high_m"), 0.62);
 }
 
 TEST(TunedHopping, TheEfficientMachineHolds058MWithLessThrust) {
   KURMET_RELEASE_ONLY("HopTuning's sweep of the shipped machine and FuzzyHopping");
-  const Evaluation shipped = Swept("control/hopping.yaml");
+  const Evaluation table32 = Swept(control::kTable32HoppingConfigFile);
   const Evaluation efficient = Swept("control/hopping-efficient.yaml");
-  ASSERT_TRUE(shipped.ok && efficient.ok) << shipped.failure << efficient.failure;
+  ASSERT_TRUE(table32.ok && efficient.ok) << table32.failure << efficient.failure;
   EXPECT_LE(Violation(efficient), 0.0);
   EXPECT_LT(MetricValue(efficient, "thrust_at_reference_motor_rad"),
-            0.8 * MetricValue(shipped, "thrust_at_reference_motor_rad"));
+            0.8 * MetricValue(table32, "thrust_at_reference_motor_rad"));
 }
 
 TEST(TunedHopping, EachMachineWithItsRulebaseKeepsSec44sBoundsOnTable41) {
@@ -62,7 +62,7 @@ TEST(TunedHopping, EachMachineWithItsRulebaseKeepsSec44sBoundsOnTable41) {
   const auto model = TunedModel();
   for (const auto& [hopping, rulebase_file] :
        {std::pair{"control/hopping-efficient.yaml", "rulebase/efficient.json"},
-        std::pair{"control/hopping-wide.yaml", "rulebase/wide.json"}}) {
+        std::pair{"control/hopping.yaml", "rulebase/nominal.json"}}) {
     SCOPED_TRACE(hopping);
     const control::HoppingParameters params =
         control::LoadHoppingParameters(plant::FindConfigFile(hopping));
@@ -86,15 +86,15 @@ TEST(TunedHopping, EachMachineWithItsRulebaseKeepsSec44sBoundsOnTable41) {
   }
 }
 
-TEST(TunedHopping, TheWideMachineKeepsSec44sBoundsOnTable43AfterTwoAdaptedRuns) {
+TEST(TunedHopping, TheShippedMachineKeepsSec44sBoundsOnTable43AfterTwoAdaptedRuns) {
   KURMET_RELEASE_ONLY("FuzzyHopping");
   // Table 4.3's profile (55 hops over five heights and velocities) twice with adaptation, the
   // second from the first's: Sec. 4.4's bounds on the second, as the thesis measured it.
   const auto model = TunedModel();
   const control::HoppingParameters params =
-      control::LoadHoppingParameters(plant::FindConfigFile("control/hopping-wide.yaml"));
+      control::LoadHoppingParameters(plant::FindConfigFile("control/hopping.yaml"));
   const control::fuzzy::Rulebase rulebase =
-      control::fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/wide.json"));
+      control::fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
   control::FuzzyHopSettings settings;
   settings.profile = control::LoadHopProfile(plant::FindConfigFile("profiles/table-4-3.yaml"), {});
   settings.adapt = true;

@@ -1,24 +1,25 @@
-# The hopping state machine tuned by a kurmet tuner job for range (pso_gen, 480 evaluations, seed 1):
-# stable from 0.493 to 0.6863 m. Train a rulebase for it before hopping on it.
-# Fuzzy-controlled hopping (thesis Chapter 3): the hopping state machine of Tables 3.1-3.2,
-# the safety limits, the fuzzy reference's rate limit, on-line adaptation and training.
+# Fuzzy-controlled hopping (thesis Chapter 3) with Table 3.2's state machine as the thesis
+# gives it (T_pr_tof aside), for comparison with the shipped control/hopping.yaml, whose state
+# machine is tuned for range (docs/CONTROL.md §4); its rulebase is rulebase/table-3-2.json.
+# Otherwise the same file: the safety limits, the fuzzy reference's rate limit, on-line
+# adaptation and training.
 # Every key is required; kurmet names a missing, unknown or out-of-range key with its range.
 # Choices the thesis left open are marked "choice" and explained in docs/CONTROL.md.
 state_machine:
   deflection_from_vertical: false       # Sec. 3.2.1: deflection from the virtual leg (Fig. 3.4)
   touchdown_deflection_rad:             # Table 3.2 theta_defl
-    thigh: 0.26735152643872734
-    shank: 0.26735152643872734
-  pre_touchdown_time_s: 0.11776668178590123 # Table 3.2 T_pr_td
+    thigh: 0.26
+    shank: 0.26
+  pre_touchdown_time_s: 0.080           # Table 3.2 T_pr_td
   hold_time_s:                          # Table 3.2 T_hd
-    thigh: 0.013903282797184491
-    shank: 0.013903282797184491
-  thrust_time_s: 0.10006056893273588    # Table 3.2 T_thr
-  pre_liftoff_fraction: 0.7160608155562568 # Table 3.2 p = 85 %
-  pre_liftoff_angle_rad: 0.18222463742783318 # Table 3.2 theta_pr_lo
+    thigh: 0.060
+    shank: 0.060
+  thrust_time_s: 0.150                  # Table 3.2 T_thr
+  pre_liftoff_fraction: 0.85            # Table 3.2 p = 85 %
+  pre_liftoff_angle_rad: 0.09           # Table 3.2 theta_pr_lo
   pre_liftoff_shank_factor: 2.0         # choice: Table 3.1's 2 theta_pr_lo (the text says 1)
-  pre_liftoff_time_s: 0.030221658141271278 # Table 3.2 T_pr_lo
-  pre_tof_time_s: 0.1045295340231894    # choice: Table 3.2's T_pr_tof is 0.200 (docs/CONTROL.md §4)
+  pre_liftoff_time_s: 0.050             # Table 3.2 T_pr_lo
+  pre_tof_time_s: 0.500                 # choice: Table 3.2's T_pr_tof is 0.200 (docs/CONTROL.md §4)
   zero_usea_deflection_rad: 0.03        # choice: PRE_LO -> PRE_TOF threshold
   virtual_leg:                          # Table 3.2 theta_vl, read as in docs/CONTROL.md
     angle_scale_rad: 0.12
