@@ -2,10 +2,10 @@
 # carry the CTest label "long" (run them with ctest -L long; CI runs both).
 include(GoogleTest)
 # The tests that drive processes at the controller's real 1 kHz pace against deadlines of a
-# few milliseconds (the Galil link against galil-emu, kurmetd on the Galil backend) are built
-# in the optimised tree only: under the sanitizers those processes run several times slower
-# and the deadlines fail, not the code. The sanitizers still see the link's framing and
-# parsing (tests/galil's unit tests, tests/fuzz) and the emulator (tests/galil's emu tests).
+# few milliseconds (kurmetd on the Galil backend) are built in the optimised tree only: under
+# the sanitizers those processes run several times slower and the deadlines fail, not the
+# code. The sanitizers still see the link itself (tests/galil's link tests, with the emulator
+# slowed), its framing and parsing (tests/galil's unit tests, tests/fuzz) and the emulator.
 if(KURMET_SANITIZE)
   set(KURMET_REAL_TIME_TESTS OFF)
 else()

@@ -1,9 +1,9 @@
 # Fuzzy-controlled hopping (thesis Chapter 3): the hopping state machine of Tables 3.1-3.2,
 # the safety limits, the fuzzy reference's rate limit, on-line adaptation and training.
-# Choice: the state machine's eight values of Table 3.2 ("tuned") are a tuner job's for the
-# widest stable range (kurmetctl tune hop --for range: pso_gen, 480 evaluations, seed 1,
-# rounded to 3 digits; docs/CONTROL.md §4); control/hopping-table-3-2.yaml has Table 3.2's.
-# rulebase/nominal.json is trained for this file (kurmetctl rulebase train).
+# Choice: in the shipped file the state machine's eight values of Table 3.2 (marked "tuned")
+# are a tuner job's for the widest stable range (kurmetctl tune hop --for range: pso_gen,
+# 480 evaluations, seed 1, rounded to 3 digits; docs/CONTROL.md §4), and the shipped
+# rulebase/nominal.json is trained for it; control/hopping-table-3-2.yaml has Table 3.2's.
 # Every key is required; kurmet names a missing, unknown or out-of-range key with its range.
 # Choices the thesis left open are marked "choice" and explained in docs/CONTROL.md.
 state_machine:

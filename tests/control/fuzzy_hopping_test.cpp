@@ -135,7 +135,6 @@ TEST(RulebaseTraining, TheResultIsTheSameForAnyThreadCount) {
 }
 
 TEST(RulebaseTraining, AHoppingStartPassGivesTheSameResultForAnyThreadCount) {
-  KURMET_RELEASE_ONLY("RulebaseTraining.ARuleTrainedAfterAWarmUpHopAimsFromTheWarmUpTof");
   const auto model = NominalModel();
   HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
   params.centres = {{{0.56, 0.60}, {0.0, 0.2}, {-0.01, 0.01}, {-0.05, 0.05}}};

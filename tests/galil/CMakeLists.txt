@@ -17,9 +17,10 @@ target_link_libraries(kurmet_galil_tests PRIVATE kurmet_galil kurmet_plant kurme
 gtest_discover_tests(kurmet_galil_tests TEST_PREFIX "galil." PROPERTIES LABELS fast
                      DISCOVERY_TIMEOUT 60)
 
-# The link against galil-emu over loopback sockets (a real emulator process per test), at
-# real time (KURMET_REAL_TIME_TESTS).
-if(TARGET galil-emu AND KURMET_REAL_TIME_TESTS)
+# The link against galil-emu over loopback sockets (a real emulator process per test). In
+# the sanitizer tree the emulator runs at a quarter of real time (--speed 0.25), so that the
+# slower link keeps its pace: every figure these tests check is in the controller's samples.
+if(TARGET galil-emu)
   add_executable(kurmet_galil_link_tests galil_link_test.cpp
                  ${PROJECT_SOURCE_DIR}/tests/listening_process.cpp)
   target_compile_definitions(kurmet_galil_link_tests PRIVATE
@@ -28,6 +29,11 @@ if(TARGET galil-emu AND KURMET_REAL_TIME_TESTS)
   target_link_libraries(kurmet_galil_link_tests PRIVATE kurmet_test_temporary_directory kurmet_galil kurmet_control kurmet_plant
                         kurmet_warnings GTest::gtest_main)
   target_include_directories(kurmet_galil_link_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  if(KURMET_SANITIZE)
+    target_compile_definitions(kurmet_galil_link_tests PRIVATE KURMET_GALIL_TEST_EMU_SPEED="0.25")
+  else()
+    target_compile_definitions(kurmet_galil_link_tests PRIVATE KURMET_GALIL_TEST_EMU_SPEED="1")
+  endif()
   # galil_realtime: the tests whose processes run SCHED_FIFO (galil-emu, the link's thread,
   # kurmetd with a Galil) take turns, so that they contend with ordinary load only, never
   # with each other's real-time threads on the 2 cores.

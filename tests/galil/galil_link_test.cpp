@@ -30,8 +30,9 @@ namespace {
 
 using testing::ListeningProcess;
 
+/// galil-emu at KURMET_GALIL_TEST_EMU_SPEED: real time, or slower in the sanitizer tree.
 std::unique_ptr<ListeningProcess> StartEmulator(std::vector<std::string> args = {}) {
-  std::vector<std::string> all{"--listen", "127.0.0.1:0"};
+  std::vector<std::string> all{"--listen", "127.0.0.1:0", "--speed", KURMET_GALIL_TEST_EMU_SPEED};
   all.insert(all.end(), args.begin(), args.end());
   return std::make_unique<ListeningProcess>(KURMET_GALIL_EMU_PATH, all);
 }

@@ -38,9 +38,9 @@ set(KURMET_PLANT_FAST_TESTS
 # do not change their numbers, and the plant code they run also runs under the sanitizers in
 # the element tests here and in every drop, hop and jump test of control/, tuner/ and server/.
 if(KURMET_SANITIZE)
-  list(REMOVE_ITEM KURMET_PLANT_FAST_TESTS conservation_test.cpp drop_convergence_test.cpp
-       drop_physics_test.cpp drop_setup_test.cpp dynamics_oracle_test.cpp rigid_body_test.cpp
-       stance_test.cpp)
+  # drop_convergence_test.cpp stays: it is the one fast test of the explicit Euler integrator.
+  list(REMOVE_ITEM KURMET_PLANT_FAST_TESTS conservation_test.cpp drop_physics_test.cpp
+       drop_setup_test.cpp dynamics_oracle_test.cpp rigid_body_test.cpp stance_test.cpp)
 endif()
 add_executable(kurmet_plant_tests ${KURMET_PLANT_FAST_TESTS})
 # The drop checks run the drop through control's one runner (tests come last in the

@@ -6,8 +6,6 @@
 // jump file.
 #include <gtest/gtest.h>
 
-#include "tests/release_only.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -101,7 +99,6 @@ TEST_F(TunerParetoTest, Nsga2WithoutUsableFurtherObjectivesIsRefusedNamingTheFie
 }
 
 TEST_F(TunerParetoTest, AnNsga2JobsFrontIsTheSafeEvaluationsNoneDominates) {
-  KURMET_RELEASE_ONLY("tuner.ParetoSearch");
   google::longrunning::Operation submitted;
   const grpc::Status s = SubmitJob(*tuner_, Nsga2JumpRequest(), submitted);
   ASSERT_TRUE(s.ok()) << s.error_message();

@@ -35,7 +35,7 @@ Evaluation Swept(const std::string& hopping_file) {
 }
 
 TEST(TunedHopping, TheShippedMachineHopsSteadilyOverTable33sHeights) {
-  KURMET_RELEASE_ONLY("HopTuning's sweep of the shipped machine and FuzzyHopping");
+  KURMET_RELEASE_ONLY("tuner.HopTuningJob's sweep and control.FuzzyHopping");
   const Evaluation shipped = Swept("control/hopping.yaml");
   const Evaluation table32 = Swept(control::kTable32HoppingConfigFile);
   ASSERT_TRUE(shipped.ok && table32.ok) << shipped.failure << table32.failure;
@@ -48,7 +48,7 @@ TEST(TunedHopping, TheShippedMachineHopsSteadilyOverTable33sHeights) {
 }
 
 TEST(TunedHopping, TheEfficientMachineHolds058MWithLessThrust) {
-  KURMET_RELEASE_ONLY("HopTuning's sweep of the shipped machine and FuzzyHopping");
+  KURMET_RELEASE_ONLY("tuner.HopTuningJob's sweep and control.FuzzyHopping");
   const Evaluation table32 = Swept(control::kTable32HoppingConfigFile);
   const Evaluation efficient = Swept("control/hopping-efficient.yaml");
   ASSERT_TRUE(table32.ok && efficient.ok) << table32.failure << efficient.failure;
@@ -58,7 +58,7 @@ TEST(TunedHopping, TheEfficientMachineHolds058MWithLessThrust) {
 }
 
 TEST(TunedHopping, EachMachineWithItsRulebaseKeepsSec44sBoundsOnTable41) {
-  KURMET_RELEASE_ONLY("HopTuning's sweep of the shipped machine and FuzzyHopping");
+  KURMET_RELEASE_ONLY("tuner.HopTuningJob's sweep and control.FuzzyHopping");
   const auto model = TunedModel();
   for (const auto& [hopping, rulebase_file] :
        {std::pair{"control/hopping-efficient.yaml", "rulebase/efficient.json"},
