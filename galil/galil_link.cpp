@@ -59,26 +59,25 @@ GalilLink::~GalilLink() {
 
 RobotStatus GalilLink::Fault(std::string why) {
   fault_ = std::move(why);
+  TurnMotorsOffAndClose(/*stop_records=*/false);
+  return RobotStatus{false, fault_};
+}
+
+bool GalilLink::MotorsOff() {
+  if (!channel_.open()) return motors_turned_off_;
+  TurnMotorsOffAndClose(/*stop_records=*/true);
+  return motors_turned_off_;
+}
+
+void GalilLink::TurnMotorsOffAndClose(bool stop_records) {
   connected_ = false;
   contour_running_ = false;
   // Best effort, motors off first: AB without an argument would also end the watchdog
   // program, which stays armed (kwarm) in case MO does not get through.
   motors_turned_off_ = channel_.open() && channel_.Command("MO", config_.link.setup_timeout_s).ok();
   if (channel_.open()) (void)channel_.Command("AB 1", config_.link.setup_timeout_s);
+  if (stop_records && channel_.open()) (void)channel_.Command("DR 0", config_.link.setup_timeout_s);
   CloseSockets();
-  return RobotStatus{false, fault_};
-}
-
-bool GalilLink::MotorsOff() {
-  if (!channel_.open()) return motors_turned_off_;
-  const bool off = channel_.Command("MO", config_.link.setup_timeout_s).ok();
-  motors_turned_off_ = off;
-  if (channel_.open()) (void)channel_.Command("AB 1", config_.link.setup_timeout_s);
-  if (channel_.open()) (void)channel_.Command("DR 0", config_.link.setup_timeout_s);
-  connected_ = false;
-  contour_running_ = false;
-  CloseSockets();
-  return off;
 }
 
 void GalilLink::CloseSockets() {

@@ -83,6 +83,8 @@ class GalilLink final : public plant::RobotInterface {
 
  private:
   plant::RobotStatus Fault(std::string why);
+  /// MO, AB 1 (and DR 0 with stop_records), then CloseSockets; records whether MO got through.
+  void TurnMotorsOffAndClose(bool stop_records);
   /// Frees the UDP handle (IHS=>-1) and closes both sockets.
   void CloseSockets();
   plant::RobotStatus StartContour(const plant::MotorCommand& start);

@@ -51,8 +51,8 @@ double FilterVolts(const ServoGains& gains, AxisServoState& state, std::int64_t 
                    double sample_s);
 
 /// The motor current for a command in volts: volts times the amplifier's gain
-/// (galil/amplifier_gain.hpp), limited to
-/// its peak or continuous current by its heat, which advances over sample_s.
+/// (galil/amplifier_gain.hpp), limited to its peak or continuous current by its heat, which
+/// advances over sample_s.
 double AmplifierCurrent(const plant::AmplifierParameters& amplifier, plant::ServoState& state,
                         double command_v, double sample_s);
 

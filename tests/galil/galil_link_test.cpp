@@ -5,8 +5,6 @@
 #include "galil/galil_link.hpp"
 
 #include <gtest/gtest.h>
-#include <pthread.h>
-#include <sched.h>
 #include <signal.h>
 
 #include <algorithm>
@@ -24,6 +22,7 @@
 #include "plant/sensors.hpp"
 #include "plant/simulated_robot.hpp"
 #include "tests/listening_process.hpp"
+#include "tests/real_time_thread.hpp"
 
 namespace kurmet::galil {
 namespace {
@@ -56,11 +55,7 @@ std::shared_ptr<const plant::PlantModel> HostModel(const GalilConfig& config) {
 /// emulator runs above it). Without the permission the tests still run, less robustly.
 class GalilLinkTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    sched_param param{};
-    param.sched_priority = 50;
-    pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
-  }
+  testing::RealTimeThread realtime_{50};
 };
 
 /// A second handle on the emulator, as another tool would open one: the value of a query.

@@ -5,8 +5,6 @@
 // middle of a sequence leaves the emulator's motors stopped by its watchdog within 10 ms.
 #include <grpcpp/create_channel.h>
 #include <gtest/gtest.h>
-#include <pthread.h>
-#include <sched.h>
 
 #include <cmath>
 #include <csignal>
@@ -17,6 +15,7 @@
 #include "galil/command_channel.hpp"
 #include "galil/number_format.hpp"
 #include "tests/listening_process.hpp"
+#include "tests/real_time_thread.hpp"
 #include "tests/server/client_support.hpp"
 #include "tests/server/kurmetd_process.hpp"
 #include "tests/server/server_target.hpp"
@@ -127,29 +126,6 @@ TEST(GalilBackend, AnEmergencyStopTurnsTheMotorsOffMidSequence) {
   }
 }
 
-/// The calling thread at a real-time priority while it lives (above galil-emu's 60 and
-/// kurmetd's 50), so that reading the emulator's clock and interrupting kurmetd follow each
-/// other within microseconds even beside busy loops: the measured time then starts at about
-/// kurmetd's last segment rather than at the test's own scheduling delay. Without the
-/// privilege the thread stays as it is and the measurement can only be longer.
-class RealTimeThread {
- public:
-  RealTimeThread() {
-    sched_param p{};
-    p.sched_priority = 70;
-    raised_ = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
-  }
-  ~RealTimeThread() {
-    sched_param p{};
-    if (raised_) pthread_setschedparam(pthread_self(), SCHED_OTHER, &p);
-  }
-  RealTimeThread(const RealTimeThread&) = delete;
-  RealTimeThread& operator=(const RealTimeThread&) = delete;
-
- private:
-  bool raised_ = false;
-};
-
 /// A 5 s drop through kurmetd on the emulator, interrupted by `interrupt` once it runs:
 /// the emulator's motors must be off, by its watchdog, within 10 ms (emulated time) of the
 /// last sample another handle read before the interruption (kurmetd streams segments until
@@ -166,7 +142,10 @@ SequenceCall InterruptADrop(GalilRig& rig, const std::function<void()>& interrup
   EXPECT_FALSE(AllMotorsOff(watcher));
   double before = 0;
   {
-    const RealTimeThread quick;
+    // Above galil-emu's 60 and kurmetd's 50: the clock read and the interruption follow each
+    // other within microseconds even beside busy loops, so the measured time starts at about
+    // kurmetd's last segment rather than at this test's own scheduling delay.
+    const RealTimeThread quick(70);
     before = Number(watcher, "MG TIME");
     interrupt();
   }
