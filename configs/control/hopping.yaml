@@ -1,9 +1,10 @@
 # Fuzzy-controlled hopping (thesis Chapter 3): the hopping state machine of Tables 3.1-3.2,
 # the safety limits, the fuzzy reference's rate limit, on-line adaptation and training.
-# Choice: in the shipped file the state machine's eight values of Table 3.2 (marked "tuned")
-# are a tuner job's for the widest stable range (kurmetctl tune hop --for range: pso_gen,
-# 480 evaluations, seed 1, rounded to 3 digits; docs/CONTROL.md §4), and the shipped
-# rulebase/nominal.json is trained for it; control/hopping-table-3-2.yaml has Table 3.2's.
+# Choice: in the shipped file seven of the state machine's eight values of Table 3.2 (marked
+# "tuned") are a tuner job's for the widest stable range (kurmetctl tune hop --for range:
+# pso_gen, 480 evaluations, seed 1, rounded to 3 digits; docs/CONTROL.md §4); T_pr_tof is
+# chosen by hand. The shipped rulebase/nominal.json is trained for this file;
+# control/hopping-table-3-2.yaml has Table 3.2's values.
 # Every key is required; kurmet names a missing, unknown or out-of-range key with its range.
 # Choices the thesis left open are marked "choice" and explained in docs/CONTROL.md.
 state_machine:
@@ -20,8 +21,8 @@ state_machine:
   pre_liftoff_angle_rad: 0.182          # tuned; Table 3.2 theta_pr_lo 0.09
   pre_liftoff_shank_factor: 2.0         # choice: Table 3.1's 2 theta_pr_lo (the text says 1)
   pre_liftoff_time_s: 0.030             # tuned; Table 3.2 T_pr_lo 0.050
-  pre_tof_time_s: 0.105                 # tuned; Table 3.2 T_pr_tof 0.200
-  zero_usea_deflection_rad: 0.03        # choice: PRE_LO -> PRE_TOF threshold
+  pre_tof_time_s: 0.400                 # choice, not the tuner's 0.105 (docs/CONTROL.md §4); Table 3.2 0.200
+  zero_usea_deflection_rad: 0.045       # choice: PRE_LO -> PRE_TOF threshold (docs/CONTROL.md §4)
   virtual_leg:                          # Table 3.2 theta_vl, read as in docs/CONTROL.md
     angle_scale_rad: 0.12
     velocity_scale_m_s: 0.8

@@ -9,6 +9,7 @@ all_jumps:                              # what Table 5.1 leaves as Table 3.2's (
   pre_liftoff_fraction: 0.85            # Table 3.2 p
   pre_liftoff_angle_rad: 0.09           # Table 3.2 theta_pr_lo
   pre_tof_time_s: 0.500                 # the choice of docs/CONTROL.md §4 (Table 3.2: 0.200)
+  zero_usea_deflection_rad: 0.03        # choice: PRE_LO -> PRE_TOF threshold (Table 3.2's machine's)
 crouch:                                 # the ground launch (Sec. 5.3; kurmet's, not Table 5.1)
   touchdown_deflection_rad: {thigh: 0.35, shank: 0.40}  # the standing pose
   hold_time_s: {thigh: 0.060, shank: 0.060}

@@ -11,6 +11,7 @@ all_jumps:                              # what Table 5.1 leaves as Table 3.2's (
   pre_liftoff_fraction: 0.85            # Table 3.2 p
   pre_liftoff_angle_rad: 0.09           # Table 3.2 theta_pr_lo
   pre_tof_time_s: 0.500                 # the choice of docs/CONTROL.md §4 (Table 3.2: 0.200)
+  zero_usea_deflection_rad: 0.03        # choice: PRE_LO -> PRE_TOF threshold (Table 3.2's machine's)
 crouch:
   touchdown_deflection_rad: {thigh: 0.34999999999999998, shank: 0.40000000000000002}
   hold_time_s: {thigh: 0.059999999999999998, shank: 0.059999999999999998}

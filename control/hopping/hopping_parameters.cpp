@@ -35,8 +35,8 @@ void VisitHoppingParameters(HoppingParameters& p, Visitor& v) {
            "Table 3.2 T_pr_lo");
   v.Scalar("state_machine.pre_tof_time_s", m.pre_tof_time_s, kPreTofTimeRange_s,
            "Table 3.2 T_pr_tof");
-  v.Scalar("state_machine.zero_usea_deflection_rad", m.zero_usea_deflection_rad, Range{0.001, 0.5},
-           "choice");
+  v.Scalar("state_machine.zero_usea_deflection_rad", m.zero_usea_deflection_rad,
+           kZeroUseaDeflectionRange_rad, "choice");
   auto& vl = m.virtual_leg;
   v.Scalar("state_machine.virtual_leg.angle_scale_rad", vl.angle_scale_rad, Range{-1.0, 1.0},
            "Table 3.2");

@@ -21,6 +21,7 @@ inline constexpr plant::Range kPreTouchdownTimeRange_s{0.001, 2.0};
 inline constexpr plant::Range kPreLiftoffFractionRange{0.0, 1.0};
 inline constexpr plant::Range kPreLiftoffAngleRange_rad{0.0, 1.0};
 inline constexpr plant::Range kPreTofTimeRange_s{0.001, 5.0};
+inline constexpr plant::Range kZeroUseaDeflectionRange_rad{0.001, 0.5};
 
 /// A value given separately for the thigh and the shank (Table 5.1 does so; hopping uses one).
 struct ThighShank {

@@ -48,6 +48,8 @@ void VisitJumpParameters(JumpParameters& p, Visitor& v) {
   v.Scalar("all_jumps.pre_liftoff_angle_rad", a.pre_liftoff_angle_rad, kPreLiftoffAngleRange_rad,
            "Table 3.2 theta_pr_lo");
   v.Scalar("all_jumps.pre_tof_time_s", a.pre_tof_time_s, kPreTofTimeRange_s, "Table 3.2 T_pr_tof");
+  v.Scalar("all_jumps.zero_usea_deflection_rad", a.zero_usea_deflection_rad,
+           kZeroUseaDeflectionRange_rad, "choice");
   VisitPhase("crouch", p.crouch, v);
   VisitPhase("primary", p.primary, v);
   VisitPhase("recovery", p.recovery, v);
@@ -64,6 +66,7 @@ StateMachineParameters JumpStateMachine(const StateMachineParameters& hopping,
   m.pre_liftoff_fraction = all_jumps.pre_liftoff_fraction;
   m.pre_liftoff_angle_rad = all_jumps.pre_liftoff_angle_rad;
   m.pre_tof_time_s = all_jumps.pre_tof_time_s;
+  m.zero_usea_deflection_rad = all_jumps.zero_usea_deflection_rad;
   m.touchdown_deflection_rad = phase.touchdown_deflection_rad;
   m.hold_time_s = phase.hold_time_s;
   m.thrust_time_s = phase.thrust_time_s;
@@ -101,7 +104,8 @@ std::string JumpParametersToYaml(const JumpParameters& p, const std::string& hea
       << "  pre_touchdown_time_s: " << p.all_jumps.pre_touchdown_time_s << "\n"
       << "  pre_liftoff_fraction: " << p.all_jumps.pre_liftoff_fraction << "\n"
       << "  pre_liftoff_angle_rad: " << p.all_jumps.pre_liftoff_angle_rad << "\n"
-      << "  pre_tof_time_s: " << p.all_jumps.pre_tof_time_s << "\n";
+      << "  pre_tof_time_s: " << p.all_jumps.pre_tof_time_s << "\n"
+      << "  zero_usea_deflection_rad: " << p.all_jumps.zero_usea_deflection_rad << "\n";
   for (const auto& [name, phase] :
        {std::pair<const char*, const JumpPhaseParameters*>{"crouch", &p.crouch},
         {"primary", &p.primary},

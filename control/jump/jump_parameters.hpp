@@ -27,13 +27,15 @@ struct JumpPhaseParameters {
 };
 
 /// The hopping state machine's values that Table 5.1 does not change, the same for every
-/// jump: Table 3.2's, kept with the jump rather than taken from the hopping file, whose state
-/// machine is tuned for hopping (configs/control/hopping.yaml).
+/// jump: Table 3.2's, and the PRE_LO -> PRE_TOF threshold, kept with the jump rather than taken
+/// from the hopping file, whose state machine is tuned for hopping
+/// (configs/control/hopping.yaml).
 struct AllJumpsParameters {
-  double pre_touchdown_time_s = 0.080;  // T_pr_td
-  double pre_liftoff_fraction = 0.85;   // p
-  double pre_liftoff_angle_rad = 0.09;  // theta_pr_lo
-  double pre_tof_time_s = 0.5;          // T_pr_tof
+  double pre_touchdown_time_s = 0.080;     // T_pr_td
+  double pre_liftoff_fraction = 0.85;      // p
+  double pre_liftoff_angle_rad = 0.09;     // theta_pr_lo
+  double pre_tof_time_s = 0.5;             // T_pr_tof
+  double zero_usea_deflection_rad = 0.03;  // every USEA below this after lift-off: PRE_TOF
 };
 
 struct JumpParameters {
@@ -48,7 +50,7 @@ struct JumpParameters {
 
 /// The hopping state machine's values with a jump's in place: deflection from the vertical,
 /// the phase's deflections and times, the values shared by all jumps; everything else (the
-/// shank factor, the zero deflection, the virtual leg) as in hopping.
+/// shank factor, the virtual leg) as in hopping.
 StateMachineParameters JumpStateMachine(const StateMachineParameters& hopping,
                                         const AllJumpsParameters& all_jumps,
                                         const JumpPhaseParameters& phase);

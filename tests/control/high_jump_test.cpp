@@ -31,6 +31,7 @@ TEST(JumpParameters, TheShippedFileIsTable51) {
   EXPECT_EQ(j.all_jumps.pre_liftoff_fraction, 0.85);
   EXPECT_EQ(j.all_jumps.pre_liftoff_angle_rad, 0.09);
   EXPECT_EQ(j.all_jumps.pre_tof_time_s, 0.5);  // docs/CONTROL.md §4's choice
+  EXPECT_EQ(j.all_jumps.zero_usea_deflection_rad, 0.03);
   EXPECT_EQ(j.primary.touchdown_deflection_rad.thigh, 0.35);
   EXPECT_EQ(j.primary.touchdown_deflection_rad.shank, 0.40);
   EXPECT_EQ(j.primary.hold_time_s.thigh, 0.085);
@@ -53,7 +54,7 @@ TEST(JumpParameters, ErrorsNameTheFieldAndItsRange) {
   const std::string good =
       "launch_height_m: 0.55\n"
       "all_jumps: {pre_touchdown_time_s: 0.08, pre_liftoff_fraction: 0.85, "
-      "pre_liftoff_angle_rad: 0.09, pre_tof_time_s: 0.5}\n"
+      "pre_liftoff_angle_rad: 0.09, pre_tof_time_s: 0.5, zero_usea_deflection_rad: 0.03}\n"
       "crouch: {touchdown_deflection_rad: {thigh: 0.35, shank: 0.4}, hold_time_s: {thigh: "
       "0.06, shank: 0.06}, thrust_time_s: 0.15, pre_liftoff_time_s: 0.07, "
       "thrust_comm_motor_rad: 76, thrust_diff_motor_rad: 7}\n"
@@ -117,6 +118,8 @@ TEST(JumpParameters, TheJumpStateMachineMeasuresDeflectionFromTheVertical) {
   EXPECT_EQ(m.pre_liftoff_fraction, 0.85);
   EXPECT_EQ(m.pre_liftoff_angle_rad, 0.09);
   EXPECT_EQ(m.pre_tof_time_s, 0.5);
+  EXPECT_EQ(m.zero_usea_deflection_rad, 0.03);  // the jump's, not the hopping machine's 0.045
+  EXPECT_NE(hopping.state_machine.zero_usea_deflection_rad, 0.03);
   EXPECT_EQ(m.virtual_leg.height_ref_m, hopping.state_machine.virtual_leg.height_ref_m);
   // Touchdown pose from the vertical whatever the virtual leg: thigh -0.35, shank +0.40.
   const auto model = NominalModel();
