@@ -102,6 +102,14 @@ TEST(JumpParameters, ErrorsNameTheFieldAndItsRange) {
       fraction.find("all_jumps.pre_liftoff_fraction: 1.5 is outside the allowed range [0, 1]"),
       std::string::npos)
       << fraction;
+  // A file from before the jump had its own PRE_TOF threshold: the key is named.
+  bad = good + recovery;
+  bad.replace(bad.find(", zero_usea_deflection_rad: 0.03"), 32, "");
+  const std::string threshold = error_of(bad);
+  EXPECT_NE(threshold.find("all_jumps.zero_usea_deflection_rad: missing (expected a number, "
+                           "allowed range [0.001, 0.5])"),
+            std::string::npos)
+      << threshold;
   // An unknown key.
   const std::string unknown = error_of(good + recovery + "primary_height: 0.7\n");
   EXPECT_NE(unknown.find("primary_height"), std::string::npos) << unknown;

@@ -76,6 +76,10 @@ TEST(JumpTuning, TheFileATuningWritesReadsBackTheSame) {
   EXPECT_EQ(back.recovery.pre_liftoff_time_s, x[13]);
   EXPECT_EQ(back.crouch.thrust_comm_motor_rad, j.crouch.thrust_comm_motor_rad);
   EXPECT_EQ(back.launch_height_m, j.launch_height_m);
+  // The values every jump shares, the jump's own PRE_TOF threshold among them.
+  EXPECT_EQ(back.all_jumps.pre_tof_time_s, j.all_jumps.pre_tof_time_s);
+  EXPECT_EQ(back.all_jumps.zero_usea_deflection_rad, j.all_jumps.zero_usea_deflection_rad);
+  EXPECT_EQ(back.all_jumps.zero_usea_deflection_rad, 0.03);
 }
 
 TEST(JumpTuning, SeveralLaunchesCountTheLowestPrimaryAndTheWorstOfEachConstraint) {
