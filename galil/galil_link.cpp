@@ -222,9 +222,22 @@ RobotStatus GalilLink::SendSegment(const plant::MotorCommand& setpoints, std::st
   const Result<std::string> line = FormatContourSegment(segment.value());
   if (!line.ok()) return Fault("galil: " + line.problem());
   if (auto r = channel_.Command(line.value() + std::string(suffix), timeout_s); !r.ok()) {
-    return Fault(r.problem());
+    return Fault(r.problem() + WatchdogTripNote(timeout_s));
   }
   return Ok();
+}
+
+std::string GalilLink::WatchdogTripNote(double timeout_s) {
+  if (!contour_running_ || !channel_.open()) return "";
+  const Result<std::string> trip =
+      channel_.Query(std::string("MG ") + kWatchdogTripVariable, timeout_s);
+  if (!trip.ok()) return "";
+  const Result<double> tripped = ParseGalilNumber(trip.value());
+  if (!tripped.ok() || tripped.value() != 1.0) return "";
+  return "; the controller's watchdog had turned the motors off: no contour segment reached it "
+         "for " +
+         std::to_string(config_.link.watchdog_samples) +
+         " samples beyond the buffered ones (the host was late)";
 }
 
 RobotStatus GalilLink::Feed(const plant::MotorCommand& setpoints) {

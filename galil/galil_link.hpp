@@ -89,6 +89,9 @@ class GalilLink final : public plant::RobotInterface {
   void CloseSockets();
   plant::RobotStatus StartContour(const plant::MotorCommand& start);
   plant::RobotStatus EndContour();
+  /// After a running contour refused a segment: "; the controller's watchdog ..." when its
+  /// trip flag says the watchdog ended the contour (the host was late), else "".
+  std::string WatchdogTripNote(double timeout_s);
   /// Sends the setpoints as the next segment (its CD line followed by suffix).
   plant::RobotStatus SendSegment(const plant::MotorCommand& setpoints, std::string_view suffix,
                                  double timeout_s);

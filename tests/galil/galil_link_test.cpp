@@ -219,6 +219,12 @@ TEST_F(GalilLinkTest, TheWatchdogTurnsTheMotorsOffWhenTheHostFallsSilent) {
             << " ms after the last record the host took\n";
   EXPECT_LE(trip_samples * sample_s, 10e-3);
   EXPECT_GT(trip_samples * sample_s, 0.0);
+  // The host's next segment is refused (the contour ended), and the link says why.
+  const plant::RobotStatus late = link.Write(holding);
+  EXPECT_FALSE(late.ok);
+  EXPECT_NE(late.message.find("the controller's watchdog had turned the motors off"),
+            std::string::npos)
+      << late.message;
 }
 
 TEST_F(GalilLinkTest, NoControllerIsAFaultNamingTheAddress) {
