@@ -5,6 +5,7 @@
 // middle of a sequence leaves the emulator's motors stopped by its watchdog within 10 ms.
 #include <grpcpp/create_channel.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cmath>
 #include <csignal>
@@ -127,11 +128,13 @@ TEST(GalilBackend, AnEmergencyStopTurnsTheMotorsOffMidSequence) {
 }
 
 /// A 5 s drop through kurmetd on the emulator, interrupted by `interrupt` once it runs:
-/// the emulator's motors must be off, by its watchdog, within 10 ms (emulated time) of the
-/// last sample another handle read before the interruption (kurmetd streams segments until
-/// then, so its last one goes out after that sample). `resume` runs before the drop's call
-/// is awaited; the call is returned.
-SequenceCall InterruptADrop(GalilRig& rig, const std::function<void()>& interrupt,
+/// the emulator's motors must be off, by its watchdog, within 10 ms (emulated time) of
+/// kurmetd having stopped. `interrupt` returns once kurmetd can send nothing more, and says
+/// whether that was at once (the clock read just before it is then the reference: kurmetd
+/// streams segments until then, so its last one goes out after that sample) or only once
+/// it returned (the clock read just after it is the reference). `resume` runs before the
+/// drop's call is awaited; the call is returned.
+SequenceCall InterruptADrop(GalilRig& rig, const std::function<bool()>& interrupt,
                             const std::function<void()>& resume, const char* what) {
   SequenceCall call;
   std::thread runner([&] { call = CallSequence(*rig.robot, DropRequest(5.0)); });
@@ -141,42 +144,62 @@ SequenceCall InterruptADrop(GalilRig& rig, const std::function<void()>& interrup
   EXPECT_TRUE(watcher.Connect("127.0.0.1", rig.emulator->port(), 2.0).ok());
   EXPECT_FALSE(AllMotorsOff(watcher));
   double before = 0;
+  double after = 0;
+  bool at_once = false;
   {
-    // Above galil-emu's 60 and kurmetd's 50: the clock read and the interruption follow each
-    // other within microseconds even beside busy loops, so the measured time starts at about
-    // kurmetd's last segment rather than at this test's own scheduling delay.
+    // Above galil-emu's 60 and kurmetd's 50: the clock reads and the interruption follow
+    // each other within microseconds even beside busy loops, so the measured time starts at
+    // about kurmetd's last segment rather than at this test's own scheduling delay.
     const RealTimeThread quick(70);
     before = Number(watcher, "MG TIME");
-    interrupt();
+    at_once = interrupt();
+    after = Number(watcher, "MG TIME");
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_TRUE(AllMotorsOff(watcher));
   EXPECT_EQ(Number(watcher, "MG kwdtrip"), 1.0);
-  const double stopped_after_s = (Number(watcher, "MG kwdtime") - before) * kSampleS;
-  std::cout << "the emulator's motors were off " << stopped_after_s * 1e3
-            << " ms after the last sample read before " << what << "\n";
-  EXPECT_GT(stopped_after_s, 0.0);
+  const double off = Number(watcher, "MG kwdtime");
+  const double stopped_after_s = (off - (at_once ? before : after)) * kSampleS;
+  std::cout << "the emulator's motors were off " << stopped_after_s * 1e3 << " ms after " << what
+            << " (" << (off - before) * kSampleS * 1e3
+            << " ms after the last sample read before the signal)\n";
+  EXPECT_GT(off, before) << "the motors were off before the interruption";
   EXPECT_LE(stopped_after_s, 10e-3);
   resume();
   runner.join();
   return call;
 }
 
+// SIGKILL ends every thread of kurmetd at once, before kill() returns to this test.
 TEST(GalilBackend, Kill9MidSequenceStopsTheEmulatorsMotorsWithin10Ms) {
   GalilRig rig = StartRig("galil-kill9");
   InterruptADrop(
-      rig, [&] { rig.kurmetd->SignalAndWait(SIGKILL, std::chrono::seconds(5)); }, [] {},
-      "the kill");
+      rig,
+      [&] {
+        rig.kurmetd->SignalAndWait(SIGKILL, std::chrono::seconds(5));
+        return true;
+      },
+      [] {}, "the kill");
 }
 
 // kill -9 closes kurmetd's socket, which the emulator's watchdog also acts on at once. A
 // frozen kurmetd (SIGSTOP: a hung host) keeps it open; the watchdog must then act on the
-// queue running dry, as it would on a real controller.
+// queue running dry, as it would on a real controller. SIGSTOP stops the threads only once
+// one of them has taken the signal, and under load kurmetd's control thread goes on
+// streaming for a few samples after kill() returns: the reference is the clock read once
+// waitpid reports kurmetd stopped.
 TEST(GalilBackend, AFrozenKurmetdStopsTheEmulatorsMotorsWithin10Ms) {
   GalilRig rig = StartRig("galil-sigstop");
   const SequenceCall call = InterruptADrop(
-      rig, [&] { kill(rig.kurmetd->pid(), SIGSTOP); }, [&] { kill(rig.kurmetd->pid(), SIGCONT); },
-      "kurmetd froze");
+      rig,
+      [&] {
+        kill(rig.kurmetd->pid(), SIGSTOP);
+        int status = 0;
+        EXPECT_EQ(waitpid(rig.kurmetd->pid(), &status, WUNTRACED), rig.kurmetd->pid());
+        EXPECT_TRUE(WIFSTOPPED(status));
+        return false;
+      },
+      [&] { kill(rig.kurmetd->pid(), SIGCONT); }, "kurmetd was seen stopped");
   // Thawed, kurmetd finds its link lost: the sequence ends UNAVAILABLE, nothing moves.
   EXPECT_EQ(call.status.error_code(), grpc::StatusCode::UNAVAILABLE) << call.status.error_message();
   EXPECT_EQ(ErrorInfoOf(call.status).reason, "ROBOT_DISCONNECTED");
