@@ -13,6 +13,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,9 +54,30 @@ struct RunResult {
 /// "completed", "stopped", "controller fault", "robot fault".
 const char* RunEndName(RunResult::End end);
 
+/// What the loop carries from one tick to the next. Kept with copies of a simulated robot
+/// and of the controller at the end of a run, it lets the run go on from there, as often as
+/// wanted, as if it had never ended (the training's test hops, each from a copy of one run
+/// to its touchdown: control/hopping/test_hop.hpp).
+struct RunState {
+  HostEstimator estimator;
+  plant::MotorCommand holding;  // the setpoints Prepare held the robot with
+  double t_s = 0;               // robot time of the last observation
+  /// The command the controller gave with its last observation, not sent because it said
+  /// it was done: ContinueRun sends it first.
+  std::optional<plant::MotorCommand> unsent;
+};
+
 /// model: the host's knowledge of the robot (geometry, sensor resolutions) for decoding.
+/// With end_state, the loop's state at the end is kept there (for ContinueRun).
 RunResult RunController(plant::RobotInterface& robot, const plant::PlantModel& model,
                         Controller& controller, const RunHooks& hooks = {},
-                        const RunSettings& settings = {});
+                        const RunSettings& settings = {},
+                        std::optional<RunState>* end_state = nullptr);
+
+/// The loop of RunController from *state on: the unsent command goes out first (a stop
+/// requested first ends the run), then the ticks go on. The robot and the controller are
+/// those the state was left with, or copies of them; the result has this part's events.
+RunResult ContinueRun(plant::RobotInterface& robot, Controller& controller, RunState& state,
+                      const RunHooks& hooks = {}, const RunSettings& settings = {});
 
 }  // namespace kurmet::control

@@ -45,7 +45,9 @@ class ForceCache {
  public:
   /// model must outlive the cache.
   ForceCache(const PlantModel& model, HybridState hybrid);
-  ForceCache(const ForceCache&) = delete;
+  /// Everything, the evaluations cached with their validity: a copy evaluates exactly as
+  /// the original would (PlantSimulator's copy).
+  ForceCache(const ForceCache&) = default;
   ForceCache& operator=(const ForceCache&) = delete;
 
   const HybridState& hybrid() const { return hybrid_; }

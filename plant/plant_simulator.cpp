@@ -48,6 +48,7 @@ PlantSimulator::PlantSimulator(std::shared_ptr<const PlantModel> model,
                                const IntegratorSettings& integrator,
                                const StateVector& initial_state, const HybridState& initial_hybrid)
     : model_(std::move(model)),
+      integrator_settings_(integrator),
       control_period_s_(model_->parameters.integration.control_period_s),
       servo_samples_per_tick_(static_cast<int>(
           std::lround(control_period_s_ / model_->parameters.position_loop.servo_period_s))),
@@ -57,6 +58,22 @@ PlantSimulator::PlantSimulator(std::shared_ptr<const PlantModel> model,
   CommitContactModes(y_, nullptr);
   integrator_ = MakeIntegrator(integrator, *this);
 }
+
+PlantSimulator::PlantSimulator(const PlantSimulator& other)
+    : OdeSystem(other),
+      model_(other.model_),
+      integrator_settings_(other.integrator_settings_),
+      control_period_s_(other.control_period_s_),
+      servo_samples_per_tick_(other.servo_samples_per_tick_),
+      roots_(other.roots_),
+      tick_(other.tick_),
+      t_s_(other.t_s_),
+      y_(other.y_),
+      servo_(other.servo_),
+      cache_(other.cache_),
+      height_masked_(other.height_masked_),
+      roots_fired_(other.roots_fired_),
+      integrator_(MakeIntegrator(integrator_settings_, *this)) {}
 
 PlantSimulator::~PlantSimulator() = default;
 

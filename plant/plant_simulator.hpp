@@ -22,7 +22,10 @@ class PlantSimulator final : private OdeSystem {
   PlantSimulator(std::shared_ptr<const PlantModel> model, const IntegratorSettings& integrator,
                  const StateVector& initial_state, const HybridState& initial_hybrid);
   ~PlantSimulator() override;
-  PlantSimulator(const PlantSimulator&) = delete;
+  /// The simulation at the same tick in the same state, discrete and cached: ticked alike,
+  /// it goes on bit for bit as the original does. Its integrator starts afresh (every
+  /// Advance restarts it from the state), so only its statistics count from zero.
+  PlantSimulator(const PlantSimulator& other);
   PlantSimulator& operator=(const PlantSimulator&) = delete;
 
   /// One host tick: the servo loop tracks motor_setpoints_rad (motor side) and the plant
@@ -71,6 +74,7 @@ class PlantSimulator final : private OdeSystem {
                           Eigen::Matrix<double, 6, 6>& C) override;
 
   std::shared_ptr<const PlantModel> model_;
+  IntegratorSettings integrator_settings_;
   double control_period_s_;
   int servo_samples_per_tick_;
   RootLayout roots_;

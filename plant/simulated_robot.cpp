@@ -22,6 +22,16 @@ SimulatedRobot::SimulatedRobot(std::shared_ptr<const PlantModel> model,
       fault_(true),
       fault_message_("the simulated robot has not been prepared") {}
 
+SimulatedRobot::SimulatedRobot(const SimulatedRobot& other)
+    : RobotInterface(other),
+      model_(other.model_),
+      integrator_(other.integrator_),
+      simulator_(other.simulator_ ? std::make_unique<PlantSimulator>(*other.simulator_) : nullptr),
+      held_(other.held_),
+      holding_(other.holding_),
+      fault_(other.fault_),
+      fault_message_(other.fault_message_) {}
+
 double SimulatedRobot::control_period_s() const {
   return model_->parameters.integration.control_period_s;
 }

@@ -90,6 +90,11 @@ class HoppingStateMachine {
   HopState thigh_state() const { return state_[kThigh]; }
   HopState shank_state() const { return state_[kShank]; }
   int hops_completed() const { return hops_completed_; }
+  /// The hop under way has touched down and neither joint has begun its THRUST: nothing
+  /// so far depended on its thrust, and a SetThrust now still sets it.
+  bool AwaitingThrust() const {
+    return touched_down_ && state_[kThigh] == HopState::kHold && state_[kShank] == HopState::kHold;
+  }
   /// The hop under way, as far as it has come (its flags and peak current so far).
   const HopOutcome& hop_under_way() const { return hop_; }
 

@@ -70,12 +70,13 @@ fuzzy::RuleTraining TrainRule(const std::shared_ptr<const plant::PlantModel>& mo
   double desired_velocity_m_s = premise.velocity_m_s + premise.delta_velocity_m_s;
   OutputSensitivity& j = *sensitivity;
   fuzzy::RuleTraining record;
+  // The test hops differ only in their thrust: the run up to their touchdown is made once.
+  const TestHopsFromOneStart test_hops(model, integrator, parameters,
+                                       {premise.height_m, premise.velocity_m_s, warm_up});
   // One test hop at these outputs; false if it failed (a fall, no TOF).
   const auto hop_at = [&](const fuzzy::FuzzyOutputs& out, double* h, double* v) {
     const fuzzy::ThrustAngles thrust = fuzzy::ToThrustAngles(out);
-    const TestHopResult hop =
-        RunTestHop(model, integrator, parameters, {premise.height_m, premise.velocity_m_s, warm_up},
-                   {thrust.thigh_motor_rad, thrust.shank_motor_rad});
+    const TestHopResult hop = test_hops.Run({thrust.thigh_motor_rad, thrust.shank_motor_rad});
     ++record.iterations;
     if (!hop.outcome) return false;
     if (hop.warm_up) {

@@ -26,6 +26,12 @@ void TestHopController::Start(const plant::MotorCommand& holding, double control
   warm_up_.reset();
 }
 
+void TestHopController::ContinueWith(const HopThrust& thrust) {
+  thrust_ = thrust;
+  machine_.SetThrust(thrust);
+  stop_before_thrust_ = false;
+}
+
 ControlStatus TestHopController::Update(const Observation& o, plant::MotorCommand* command) {
   const int hops = start_.warm_up ? 2 : 1;
   if (o.t_s >= hops * kTestHopMaxDuration_s) {
@@ -41,18 +47,23 @@ ControlStatus TestHopController::Update(const Observation& o, plant::MotorComman
     outcome_ = tick.completed;
     return ControlStatus::Done();
   }
+  if (stop_before_thrust_ && tick.status.state == ControlStatus::State::kRunning &&
+      machine_.hops_completed() == hops - 1 && machine_.AwaitingThrust()) {
+    stopped_before_thrust_ = true;
+    return ControlStatus::Done();
+  }
   return tick.status;
 }
 
-TestHopResult RunTestHop(const std::shared_ptr<const plant::PlantModel>& model,
-                         const plant::IntegratorSettings& integrator,
-                         const HoppingParameters& parameters, const TestHopStart& start,
-                         const HopThrust& thrust) {
-  plant::SimulatedRobot robot(model, integrator);
-  TestHopController controller(parameters, *model, start, thrust);
+namespace {
+
+RunSettings TestHopRunSettings() {
   RunSettings settings;
   settings.hold_s = 0.001;  // a failed test hop needs no safe stop to watch
-  const RunResult run = RunController(robot, *model, controller, {}, settings);
+  return settings;
+}
+
+TestHopResult ResultOf(const RunResult& run, const TestHopController& controller) {
   TestHopResult result;
   result.warm_up = controller.warm_up();
   if (run.end == RunResult::End::kCompleted && controller.outcome()) {
@@ -61,6 +72,51 @@ TestHopResult RunTestHop(const std::shared_ptr<const plant::PlantModel>& model,
     result.failure = std::string(RunEndName(run.end)) + ": " + run.message;
   }
   return result;
+}
+
+}  // namespace
+
+TestHopsFromOneStart::TestHopsFromOneStart(const std::shared_ptr<const plant::PlantModel>& model,
+                                           const plant::IntegratorSettings& integrator,
+                                           const HoppingParameters& parameters,
+                                           const TestHopStart& start)
+    : model_(model),
+      integrator_(integrator),
+      parameters_(parameters),
+      start_(start),
+      robot_(model, integrator),
+      // The thrust is a placeholder until ContinueWith sets each test hop's.
+      controller_(parameters, *model, start, start.warm_up.value_or(HopThrust{})) {
+  controller_.StopBeforeThrust();
+  const RunResult run =
+      RunController(robot_, *model, controller_, {}, TestHopRunSettings(), &state_);
+  if (!controller_.stopped_before_thrust()) ended_ = ResultOf(run, controller_);
+}
+
+TestHopResult TestHopsFromOneStart::Run(const HopThrust& thrust) const {
+  if (ended_) {
+    // A fault before the touchdown fails every test hop alike; a run that went on past it
+    // (a zero hold time: the thrust was used at the touchdown) is made whole for each.
+    if (!ended_->outcome) return *ended_;
+    plant::SimulatedRobot robot(model_, integrator_);
+    TestHopController controller(parameters_, *model_, start_, thrust);
+    return ResultOf(RunController(robot, *model_, controller, {}, TestHopRunSettings()),
+                    controller);
+  }
+  plant::SimulatedRobot robot(robot_);
+  TestHopController controller(controller_);
+  RunState state(*state_);
+  controller.ContinueWith(thrust);
+  return ResultOf(ContinueRun(robot, controller, state, {}, TestHopRunSettings()), controller);
+}
+
+TestHopResult RunTestHop(const std::shared_ptr<const plant::PlantModel>& model,
+                         const plant::IntegratorSettings& integrator,
+                         const HoppingParameters& parameters, const TestHopStart& start,
+                         const HopThrust& thrust) {
+  plant::SimulatedRobot robot(model, integrator);
+  TestHopController controller(parameters, *model, start, thrust);
+  return ResultOf(RunController(robot, *model, controller, {}, TestHopRunSettings()), controller);
 }
 
 }  // namespace kurmet::control

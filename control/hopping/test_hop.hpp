@@ -4,7 +4,10 @@
 // it first makes one hop with that thrust, and the test hop starts from the TOF that hop
 // ends in: the legs still swinging back from lift-off and the links ringing, as in hopping,
 // which a static start never shows (the limitation Sec. 3.5 names). Only a simulated robot
-// can start in motion, so this runs on one (the training's, the tests').
+// can start in motion, so this runs on one (the training's, the tests'). A rule's test hops
+// differ only in their thrust, which nothing uses before the test hop's THRUST: everything
+// up to its touchdown (the warm-up hop, the flight) is the same for all of them, so
+// TestHopsFromOneStart makes it once and starts each test hop from a copy of the run there.
 #pragma once
 
 #include <memory>
@@ -12,7 +15,9 @@
 #include <string>
 
 #include "control/hopping/hopping_state_machine.hpp"
+#include "control/runner.hpp"
 #include "plant/integrator.hpp"
+#include "plant/simulated_robot.hpp"
 
 namespace kurmet::control {
 
@@ -31,6 +36,14 @@ class TestHopController final : public Controller {
   void Start(const plant::MotorCommand& holding, double control_period_s) override;
   ControlStatus Update(const Observation& observation, plant::MotorCommand* command) override;
 
+  /// The run ends (done) at the test hop's touchdown, before anything used its thrust,
+  /// instead of going on; ContinueWith then makes the test hop on a copy of this controller.
+  void StopBeforeThrust() { stop_before_thrust_ = true; }
+  /// The test hop with this thrust, from the touchdown the run ended at (StopBeforeThrust).
+  void ContinueWith(const HopThrust& thrust);
+  /// Whether the run ended there (with a zero hold time the thrust is used at once).
+  bool stopped_before_thrust() const { return stopped_before_thrust_; }
+
   /// The hop, once its ending TOF was reached.
   const std::optional<HopOutcome>& outcome() const { return outcome_; }
   /// The warm-up hop, once made: its TOF is where the test hop starts.
@@ -40,7 +53,9 @@ class TestHopController final : public Controller {
   const HoppingParameters& parameters_;
   HoppingStateMachine machine_;
   const TestHopStart start_;
-  const HopThrust thrust_;
+  HopThrust thrust_;
+  bool stop_before_thrust_ = false;
+  bool stopped_before_thrust_ = false;
   std::optional<HopOutcome> outcome_;
   std::optional<HopOutcome> warm_up_;
 };
@@ -52,6 +67,29 @@ struct TestHopResult {
   std::optional<HopOutcome> outcome;  // empty: the hop failed
   std::optional<HopOutcome> warm_up;  // the warm-up hop, if one was asked for and made
   std::string failure;                // why (a fall, a simulation fault, no TOF in time)
+};
+
+/// Test hops from one start with different thrusts: the run to the test hop's touchdown
+/// (with the warm-up hop, if asked for) is made once, on construction, and each test hop
+/// continues a copy of it (ContinueRun), bit for bit as a run from the start would go.
+class TestHopsFromOneStart {
+ public:
+  TestHopsFromOneStart(const std::shared_ptr<const plant::PlantModel>& model,
+                       const plant::IntegratorSettings& integrator,
+                       const HoppingParameters& parameters, const TestHopStart& start);
+
+  TestHopResult Run(const HopThrust& thrust) const;
+
+ private:
+  std::shared_ptr<const plant::PlantModel> model_;
+  plant::IntegratorSettings integrator_;
+  const HoppingParameters& parameters_;
+  TestHopStart start_;
+  plant::SimulatedRobot robot_;  // at the test hop's touchdown
+  TestHopController controller_;
+  std::optional<RunState> state_;
+  // Set when the run did not stop at the touchdown: a fault before it, or a zero hold time.
+  std::optional<TestHopResult> ended_;
 };
 
 /// Runs one test hop on a fresh simulated robot of this model.

@@ -194,6 +194,72 @@ TEST(TestHop, AWarmUpHopUsesItsOwnThrustAndTheTestHopFollowsItsTof) {
   EXPECT_GT(after.outcome->touchdown_t_s, after.warm_up->tof_t_s);
 }
 
+void ExpectSameHop(const HopOutcome& a, const HopOutcome& b) {
+  EXPECT_EQ(a.index, b.index);
+  EXPECT_EQ(a.tof_t_s, b.tof_t_s);
+  EXPECT_EQ(a.height_m, b.height_m);
+  EXPECT_EQ(a.velocity_m_s, b.velocity_m_s);
+  EXPECT_EQ(a.touchdown_t_s, b.touchdown_t_s);
+  EXPECT_EQ(a.liftoff_t_s, b.liftoff_t_s);
+  EXPECT_EQ(a.thrust.thigh_motor_rad, b.thrust.thigh_motor_rad);
+  EXPECT_EQ(a.thrust.shank_motor_rad, b.thrust.shank_motor_rad);
+  EXPECT_EQ(a.virtual_leg_rad, b.virtual_leg_rad);
+  EXPECT_EQ(a.bottom_height_m, b.bottom_height_m);
+  EXPECT_EQ(a.peak_current_a, b.peak_current_a);
+  EXPECT_EQ(a.current_saturated, b.current_saturated);
+  EXPECT_EQ(a.joint_limit_contact, b.joint_limit_contact);
+}
+
+// The training makes the run up to a rule's test hop's touchdown once (with the warm-up hop
+// in the hopping-start pass) and starts each test hop from a copy of that run: each must be
+// the hop an uninterrupted run from the start makes, to the last bit, whatever test hops
+// were made before it.
+TEST(TestHop, TestHopsFromOneStartAreTheUninterruptedRunsToTheLastBit) {
+  const auto model = NominalModel();
+  const HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
+  const auto integrator = plant::NamedIntegrator("default");
+  const HopThrust warm = ShippedThrust(0.58, 0.2);
+  for (const TestHopStart& start : {TestHopStart{0.58, 0.2, {}}, TestHopStart{0.58, 0.2, warm}}) {
+    const TestHopsFromOneStart test_hops(model, integrator, params, start);
+    for (const HopThrust& test : {HopThrust{warm.thigh_motor_rad + 5, warm.shank_motor_rad - 3},
+                                  HopThrust{warm.thigh_motor_rad - 4, warm.shank_motor_rad + 2},
+                                  HopThrust{warm.thigh_motor_rad + 5, warm.shank_motor_rad - 3}}) {
+      plant::SimulatedRobot robot(model, integrator);
+      TestHopController uninterrupted(params, *model, start, test);
+      RunSettings settings;
+      settings.hold_s = 0.001;
+      const RunResult run = RunController(robot, *model, uninterrupted, {}, settings);
+      ASSERT_EQ(run.end, RunResult::End::kCompleted) << run.message;
+      ASSERT_TRUE(uninterrupted.outcome());
+      const TestHopResult copied = test_hops.Run(test);
+      ASSERT_TRUE(copied.outcome) << copied.failure;
+      ASSERT_EQ(copied.warm_up.has_value(), start.warm_up.has_value());
+      if (start.warm_up) ExpectSameHop(*copied.warm_up, *uninterrupted.warm_up());
+      ExpectSameHop(*copied.outcome, *uninterrupted.outcome());
+      EXPECT_EQ(copied.outcome->thrust.thigh_motor_rad, test.thigh_motor_rad);
+      EXPECT_EQ(copied.outcome->thrust.shank_motor_rad, test.shank_motor_rad);
+    }
+  }
+}
+
+// With a zero hold time the thrust is used at the touchdown itself: there is no point before
+// it to start from, and each test hop is a whole run.
+TEST(TestHop, WithAZeroHoldTimeEachTestHopIsAWholeRun) {
+  const auto model = NominalModel();
+  HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
+  params.state_machine.hold_time_s = {0.0, 0.0};
+  const auto integrator = plant::NamedIntegrator("default");
+  const HopThrust warm = ShippedThrust(0.58, 0.0);
+  const TestHopStart start{0.58, 0.0, {}};
+  const TestHopsFromOneStart test_hops(model, integrator, params, start);
+  for (const HopThrust& test : {warm, HopThrust{warm.thigh_motor_rad + 5, warm.shank_motor_rad}}) {
+    const TestHopResult whole = RunTestHop(model, integrator, params, start, test);
+    const TestHopResult copied = test_hops.Run(test);
+    ASSERT_EQ(whole.outcome.has_value(), copied.outcome.has_value()) << whole.failure;
+    if (whole.outcome) ExpectSameHop(*copied.outcome, *whole.outcome);
+  }
+}
+
 TEST(RulebaseTraining, ARuleTrainedAfterAWarmUpHopAimsFromTheWarmUpTof) {
   const auto model = NominalModel();
   const HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -107,6 +109,14 @@ RunHooks Recording(Recorded& r, std::function<bool()> stop = {}) {
   return hooks;
 }
 
+/// The scripted robot's right foot switch closes at tick 3: the host's touchdown comes after
+/// the 2-tick debounce.
+void ExpectOnlyATouchdownAtTick4(const std::vector<HopEvent>& events) {
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].kind, HopEvent::Kind::kTouchdown);
+  EXPECT_DOUBLE_EQ(events[0].t_s, 4 * kTick_s);
+}
+
 TEST(Runner, RunsTheControllerTickByTickUntilItIsDone) {
   ScriptedRobot robot;
   TickController controller(5, TickController::Then::kDone);
@@ -131,9 +141,61 @@ TEST(Runner, RunsTheControllerTickByTickUntilItIsDone) {
   EXPECT_DOUBLE_EQ(rec.after.back(), 5 * kTick_s);
   EXPECT_DOUBLE_EQ(r.t_s, 5 * kTick_s);
   // The right switch closed at tick 3: the host's touchdown after the 2-tick debounce.
-  ASSERT_EQ(r.events.size(), 1u);
-  EXPECT_EQ(r.events[0].kind, HopEvent::Kind::kTouchdown);
-  EXPECT_DOUBLE_EQ(r.events[0].t_s, 4 * kTick_s);
+  ExpectOnlyATouchdownAtTick4(r.events);
+}
+
+// Commands motor 0 to 10 + tick index every tick; says it is done at pause_at, command given.
+class PausingController final : public Controller {
+ public:
+  plant::StartPose start_pose() const override { return {0.55, -0.1, 0.2}; }
+  void Start(const plant::MotorCommand&, double) override {}
+  ControlStatus Update(const Observation& o, plant::MotorCommand* command) override {
+    const long k = std::lround(o.t_s / kTick_s);
+    command->motor_setpoint_rad[0] = 10.0 + static_cast<double>(k);
+    return k == pause_at || k == 8 ? ControlStatus::Done() : ControlStatus::Running();
+  }
+  long pause_at = 3;
+};
+
+TEST(Runner, ARunEndedDoneGoesOnFromItsStateAsIfItHadNotEnded) {
+  ScriptedRobot robot;
+  PausingController controller;
+  std::optional<RunState> state;
+  const RunResult first = RunController(robot, Model(), controller, {}, {}, &state);
+  ASSERT_EQ(first.end, RunResult::End::kCompleted);
+  ASSERT_TRUE(state && state->unsent);
+  EXPECT_EQ(robot.writes.size(), 3u) << "the commands of ticks 0-2; tick 3's kept unsent";
+  EXPECT_TRUE(first.events.empty()) << "the foot switch closed at tick 3, not yet debounced";
+  controller.pause_at = -1;
+  Recorded rec;
+  const RunResult rest = ContinueRun(robot, controller, *state, Recording(rec));
+  EXPECT_EQ(rest.end, RunResult::End::kCompleted);
+  EXPECT_EQ(robot.prepared.size(), 1u) << "no second Prepare";
+  // Tick 3's command goes out first, then ticks 4-7's; tick 8 ends it.
+  ASSERT_EQ(robot.writes.size(), 8u);
+  for (int k = 0; k < 8; ++k) EXPECT_DOUBLE_EQ(robot.writes[k].motor_setpoint_rad[0], 10.0 + k);
+  ASSERT_EQ(rec.after.size(), 5u);
+  EXPECT_DOUBLE_EQ(rec.after.front(), 4 * kTick_s);
+  EXPECT_DOUBLE_EQ(rest.t_s, 8 * kTick_s);
+  // The estimator's debounce went on counting across the pause: the touchdown at tick 4, as
+  // in an uninterrupted run (the test above).
+  ExpectOnlyATouchdownAtTick4(rest.events);
+}
+
+TEST(Runner, AContinuedRunAskedToStopFirstSendsNothingAndHolds) {
+  ScriptedRobot robot;
+  PausingController controller;
+  std::optional<RunState> state;
+  RunController(robot, Model(), controller, {}, {}, &state);
+  ASSERT_TRUE(state);
+  Recorded rec;
+  RunSettings settings;
+  settings.hold_s = 0.002;
+  const RunResult rest =
+      ContinueRun(robot, controller, *state, Recording(rec, [] { return true; }), settings);
+  EXPECT_EQ(rest.end, RunResult::End::kStopped);
+  EXPECT_EQ(robot.writes.size(), 3u) << "the unsent command stayed unsent";
+  EXPECT_EQ(robot.holds, 2);
 }
 
 TEST(Runner, AStopRequestEndsTheRunWithTheMotorsHolding) {

@@ -28,6 +28,7 @@ set(KURMET_PLANT_FAST_TESTS
   root_locator_test.cpp
   sensors_test.cpp
   servo_test.cpp
+  simulator_copy_test.cpp
   stance_test.cpp
   supply_limit_test.cpp
   usea_test.cpp
