@@ -33,7 +33,8 @@ class Controller {
   /// and the robot's control period.
   virtual void Start(const plant::MotorCommand& holding, double control_period_s) = 0;
   /// One tick, t = 0 first: fills *command with the setpoints for the coming tick. kDone
-  /// ends the run at this tick (no command is sent); kFault ends it with the motors holding.
+  /// ends the run at this tick (the command is not sent; a ContinueRun of the run sends it
+  /// first); kFault ends it with the motors holding.
   virtual ControlStatus Update(const Observation& observation, plant::MotorCommand* command) = 0;
 };
 

@@ -77,6 +77,7 @@ RunResult RunController(plant::RobotInterface& robot, const plant::PlantModel& m
 /// The loop of RunController from *state on: the unsent command goes out first (a stop
 /// requested first ends the run), then the ticks go on. The robot and the controller are
 /// those the state was left with, or copies of them; the result has this part's events.
+/// The estimator is the state's: settings.estimator is not used, settings.hold_s is.
 RunResult ContinueRun(plant::RobotInterface& robot, Controller& controller, RunState& state,
                       const RunHooks& hooks = {}, const RunSettings& settings = {});
 

@@ -22,9 +22,11 @@ class PlantSimulator final : private OdeSystem {
   PlantSimulator(std::shared_ptr<const PlantModel> model, const IntegratorSettings& integrator,
                  const StateVector& initial_state, const HybridState& initial_hybrid);
   ~PlantSimulator() override;
-  /// The simulation at the same tick in the same state, discrete and cached: ticked alike,
-  /// it goes on bit for bit as the original does. Its integrator starts afresh (every
-  /// Advance restarts it from the state), so only its statistics count from zero.
+  /// The simulation at the same tick in the same state, continuous, discrete and cached,
+  /// with a new integrator of the same settings (its statistics count from zero). With a
+  /// fixed-step integrator (IsFixedStep) the copy, ticked alike, goes on bit for bit as the
+  /// original does; an adaptive one starts from its first step size again, so the copy
+  /// goes on only within the integrator's tolerance.
   PlantSimulator(const PlantSimulator& other);
   PlantSimulator& operator=(const PlantSimulator&) = delete;
 

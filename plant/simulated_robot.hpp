@@ -16,8 +16,8 @@ class SimulatedRobot final : public RobotInterface {
   /// A robot not yet prepared: Prepare() starts its simulation (until then Read() reads
   /// zeros and Write() / HoldMotors() fault).
   SimulatedRobot(std::shared_ptr<const PlantModel> model, const IntegratorSettings& integrator);
-  /// The robot at the same tick, its simulation copied (PlantSimulator's copy): written the
-  /// same commands, the copy reads as the original would.
+  /// The robot at the same tick, its simulation copied (PlantSimulator's copy): with a
+  /// fixed-step integrator, written the same commands, the copy reads as the original would.
   SimulatedRobot(const SimulatedRobot& other);
   SimulatedRobot& operator=(const SimulatedRobot&) = delete;
 

@@ -122,8 +122,6 @@ void HoppingStateMachine::Enter(int joint, HopState state, double t_s, const Obs
       // From the measured motor positions, thigh motors positive and shank motors negative
       // (Table 3.1): along each USEA's direction of loading.
       const double thrust = joint == kThigh ? thrust_.thigh_motor_rad : thrust_.shank_motor_rad;
-      // What the hop used: a SetThrust after the touchdown (before THRUST) counts.
-      (joint == kThigh ? hop_.thrust.thigh_motor_rad : hop_.thrust.shank_motor_rad) = thrust;
       for (int a = 0; a < plant::kNumMotors; ++a) {
         if (IsThighMotor(a) != (joint == kThigh)) continue;
         motor_[a] = CubicSpline(t_s, motor_[a].Position(t_s), motor_[a].Rate(t_s),

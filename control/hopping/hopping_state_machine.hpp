@@ -72,7 +72,10 @@ class HoppingStateMachine {
              double start_velocity_m_s);
   /// The thrust of the coming hop; must be set before its THRUST begins (at Start, and at the
   /// tick a hop is reported).
-  void SetThrust(const HopThrust& thrust) { thrust_ = thrust; }
+  void SetThrust(const HopThrust& thrust) {
+    thrust_ = thrust;
+    if (AwaitingThrust()) hop_.thrust = thrust;  // the touchdown recorded the one before
+  }
   /// The state machine's values from the next TOF on: that TOF's PRE_TD and the hop after it
   /// use them (the high jump's recovery after its primary jump). Start goes back to the
   /// constructor's values; set this after it.

@@ -30,6 +30,7 @@ void TestHopController::ContinueWith(const HopThrust& thrust) {
   thrust_ = thrust;
   machine_.SetThrust(thrust);
   stop_before_thrust_ = false;
+  stopped_before_thrust_ = false;
 }
 
 ControlStatus TestHopController::Update(const Observation& o, plant::MotorCommand* command) {
@@ -86,23 +87,16 @@ TestHopsFromOneStart::TestHopsFromOneStart(const std::shared_ptr<const plant::Pl
       start_(start),
       robot_(model, integrator),
       // The thrust is a placeholder until ContinueWith sets each test hop's.
-      controller_(parameters, *model, start, start.warm_up.value_or(HopThrust{})) {
+      controller_(parameters_, *model, start, start.warm_up.value_or(HopThrust{})) {
+  if (!plant::IsFixedStep(integrator_)) return;
   controller_.StopBeforeThrust();
-  const RunResult run =
-      RunController(robot_, *model, controller_, {}, TestHopRunSettings(), &state_);
-  if (!controller_.stopped_before_thrust()) ended_ = ResultOf(run, controller_);
+  std::optional<RunState> state;
+  RunController(robot_, *model, controller_, {}, TestHopRunSettings(), &state);
+  if (controller_.stopped_before_thrust()) state_.emplace(std::move(*state));
 }
 
 TestHopResult TestHopsFromOneStart::Run(const HopThrust& thrust) const {
-  if (ended_) {
-    // A fault before the touchdown fails every test hop alike; a run that went on past it
-    // (a zero hold time: the thrust was used at the touchdown) is made whole for each.
-    if (!ended_->outcome) return *ended_;
-    plant::SimulatedRobot robot(model_, integrator_);
-    TestHopController controller(parameters_, *model_, start_, thrust);
-    return ResultOf(RunController(robot, *model_, controller, {}, TestHopRunSettings()),
-                    controller);
-  }
+  if (!state_) return RunTestHop(model_, integrator_, parameters_, start_, thrust);
   plant::SimulatedRobot robot(robot_);
   TestHopController controller(controller_);
   RunState state(*state_);

@@ -71,25 +71,30 @@ struct TestHopResult {
 
 /// Test hops from one start with different thrusts: the run to the test hop's touchdown
 /// (with the warm-up hop, if asked for) is made once, on construction, and each test hop
-/// continues a copy of it (ContinueRun), bit for bit as a run from the start would go.
+/// continues a copy of it (ContinueRun), bit for bit as a run from the start goes. That
+/// needs a fixed-step integrator (plant::IsFixedStep) and a touchdown before the thrust is
+/// used (a hold time of at least a tick); otherwise, or if the run failed before the
+/// touchdown, each test hop is a whole run (RunTestHop).
 class TestHopsFromOneStart {
  public:
   TestHopsFromOneStart(const std::shared_ptr<const plant::PlantModel>& model,
                        const plant::IntegratorSettings& integrator,
                        const HoppingParameters& parameters, const TestHopStart& start);
+  TestHopsFromOneStart(const TestHopsFromOneStart&) = delete;  // controller_ refers to parameters_
+  TestHopsFromOneStart& operator=(const TestHopsFromOneStart&) = delete;
 
   TestHopResult Run(const HopThrust& thrust) const;
+  /// Whether the test hops continue the shared run (or are whole runs).
+  bool shares_start() const { return state_.has_value(); }
 
  private:
-  std::shared_ptr<const plant::PlantModel> model_;
-  plant::IntegratorSettings integrator_;
-  const HoppingParameters& parameters_;
-  TestHopStart start_;
+  const std::shared_ptr<const plant::PlantModel> model_;
+  const plant::IntegratorSettings integrator_;
+  const HoppingParameters parameters_;
+  const TestHopStart start_;
   plant::SimulatedRobot robot_;  // at the test hop's touchdown
   TestHopController controller_;
-  std::optional<RunState> state_;
-  // Set when the run did not stop at the touchdown: a fault before it, or a zero hold time.
-  std::optional<TestHopResult> ended_;
+  std::optional<RunState> state_;  // set when the run stopped there
 };
 
 /// Runs one test hop on a fresh simulated robot of this model.

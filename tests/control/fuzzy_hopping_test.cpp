@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "control/fuzzy/rulebase_file.hpp"
@@ -207,7 +208,10 @@ void ExpectSameHop(const HopOutcome& a, const HopOutcome& b) {
   EXPECT_EQ(a.bottom_height_m, b.bottom_height_m);
   EXPECT_EQ(a.peak_current_a, b.peak_current_a);
   EXPECT_EQ(a.current_saturated, b.current_saturated);
+  EXPECT_EQ(a.current_folded_back, b.current_folded_back);
+  EXPECT_EQ(a.supply_limited, b.supply_limited);
   EXPECT_EQ(a.joint_limit_contact, b.joint_limit_contact);
+  EXPECT_EQ(a.shank_unsafe_at_liftoff, b.shank_unsafe_at_liftoff);
 }
 
 // The training makes the run up to a rule's test hop's touchdown once (with the warm-up hop
@@ -221,6 +225,7 @@ TEST(TestHop, TestHopsFromOneStartAreTheUninterruptedRunsToTheLastBit) {
   const HopThrust warm = ShippedThrust(0.58, 0.2);
   for (const TestHopStart& start : {TestHopStart{0.58, 0.2, {}}, TestHopStart{0.58, 0.2, warm}}) {
     const TestHopsFromOneStart test_hops(model, integrator, params, start);
+    ASSERT_TRUE(test_hops.shares_start()) << "the test hops should continue the shared run";
     for (const HopThrust& test : {HopThrust{warm.thigh_motor_rad + 5, warm.shank_motor_rad - 3},
                                   HopThrust{warm.thigh_motor_rad - 4, warm.shank_motor_rad + 2},
                                   HopThrust{warm.thigh_motor_rad + 5, warm.shank_motor_rad - 3}}) {
@@ -242,21 +247,28 @@ TEST(TestHop, TestHopsFromOneStartAreTheUninterruptedRunsToTheLastBit) {
   }
 }
 
-// With a zero hold time the thrust is used at the touchdown itself: there is no point before
-// it to start from, and each test hop is a whole run.
-TEST(TestHop, WithAZeroHoldTimeEachTestHopIsAWholeRun) {
+// With a zero hold time the thrust is used at the touchdown itself, and an adaptive
+// integrator keeps its step size from one tick to the next: there is no exact copy to start
+// from, and each test hop is a whole run.
+TEST(TestHop, WithAZeroHoldTimeOrAnAdaptiveIntegratorEachTestHopIsAWholeRun) {
   const auto model = NominalModel();
-  HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
-  params.state_machine.hold_time_s = {0.0, 0.0};
-  const auto integrator = plant::NamedIntegrator("default");
-  const HopThrust warm = ShippedThrust(0.58, 0.0);
+  const HoppingParameters shipped = LoadHoppingParameters(DefaultHoppingConfigPath());
+  HoppingParameters no_hold = shipped;
+  no_hold.state_machine.hold_time_s = {0.0, 0.0};
+  const HopThrust base = ShippedThrust(0.58, 0.0);
   const TestHopStart start{0.58, 0.0, {}};
-  const TestHopsFromOneStart test_hops(model, integrator, params, start);
-  for (const HopThrust& test : {warm, HopThrust{warm.thigh_motor_rad + 5, warm.shank_motor_rad}}) {
-    const TestHopResult whole = RunTestHop(model, integrator, params, start, test);
-    const TestHopResult copied = test_hops.Run(test);
-    ASSERT_EQ(whole.outcome.has_value(), copied.outcome.has_value()) << whole.failure;
-    if (whole.outcome) ExpectSameHop(*copied.outcome, *whole.outcome);
+  for (const auto& [params, integrator_name] :
+       {std::pair{no_hold, "default"}, std::pair{shipped, "erk-bs3-adaptive"}}) {
+    const auto integrator = plant::NamedIntegrator(integrator_name);
+    const TestHopsFromOneStart test_hops(model, integrator, params, start);
+    EXPECT_FALSE(test_hops.shares_start()) << integrator_name;
+    for (const HopThrust& test :
+         {base, HopThrust{base.thigh_motor_rad + 5, base.shank_motor_rad}}) {
+      const TestHopResult whole = RunTestHop(model, integrator, params, start, test);
+      const TestHopResult run = test_hops.Run(test);
+      ASSERT_EQ(whole.outcome.has_value(), run.outcome.has_value()) << whole.failure;
+      if (whole.outcome) ExpectSameHop(*run.outcome, *whole.outcome);
+    }
   }
 }
 

@@ -1,10 +1,12 @@
-// A copied simulation goes on as the original does: the training starts every test hop of
-// a rule from a copy of one warm-up run (control/hopping/test_hop.hpp), and its rulebase is
-// the same as when each test hop made the warm-up again only if a copy misses nothing (the
-// servo's previous error and heat, the contact points' modes and anchors, the force cache).
+// A copied simulation goes on bit for bit as the original does, with every fixed-step
+// integrator: the training continues a copy of one run for each test hop of a rule
+// (control/hopping/test_hop.hpp), which is exact only if a copy misses nothing (the servo's
+// previous error and heat, the contact points' modes and anchors, the force cache).
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
+#include <string>
 
 #include "plant/held_pose.hpp"
 #include "plant/plant_simulator.hpp"
@@ -40,14 +42,17 @@ void ExpectSameSimulation(const PlantSimulator& a, const PlantSimulator& b, long
   }
 }
 
-TEST(SimulatorCopy, ACopyGoesOnBitForBitAsTheOriginal) {
+class SimulatorCopy : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SimulatorCopy, ACopyGoesOnBitForBitAsTheOriginal) {
   const auto model = LoadModel();
+  const IntegratorSettings integrator = NamedIntegrator(GetParam());
+  ASSERT_TRUE(IsFixedStep(integrator));
   const HeldPose pose = MakeHeldPose(*model, StartPose{0.60, -10 * M_PI / 180, 10 * M_PI / 180});
   bool touched_down = false;
   // Copies in the fall, at about the touchdown and in the stance, each run 300 ticks on.
   for (const long copy_at : {100L, 250L, 400L}) {
-    PlantSimulator original(model, NamedIntegrator("default"), pose.state,
-                            InitialHybridState(*model));
+    PlantSimulator original(model, integrator, pose.state, InitialHybridState(*model));
     while (original.tick_count() < copy_at) {
       ASSERT_TRUE(original.Tick(Setpoints(pose, original.tick_count())).ok());
     }
@@ -71,7 +76,19 @@ TEST(SimulatorCopy, ACopyGoesOnBitForBitAsTheOriginal) {
   EXPECT_TRUE(touched_down) << "the run should have reached the ground";
 }
 
-TEST(SimulatorCopy, ACopiedRobotReadsAsTheOriginalAfterTheSameCommands) {
+INSTANTIATE_TEST_SUITE_P(FixedStepIntegrators, SimulatorCopy,
+                         ::testing::Values("erk-rk4-fixed-1ms", "erk-rk4-fixed-0.5ms",
+                                           "erk-zonneveld-fixed-0.25ms", "imex-ark324-fixed-1ms",
+                                           "euler-0.1ms"),
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           std::string name = param_info.param;
+                           for (char& c : name) {
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           }
+                           return name;
+                         });
+
+TEST(SimulatorCopyOfARobot, ReadsAsTheOriginalAfterTheSameCommands) {
   const auto model = LoadModel();
   SimulatedRobot original(model, NamedIntegrator("default"));
   MotorCommand holding;

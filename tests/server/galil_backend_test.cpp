@@ -163,7 +163,8 @@ SequenceCall InterruptADrop(GalilRig& rig, const std::function<bool()>& interrup
   std::cout << "the emulator's motors were off " << stopped_after_s * 1e3 << " ms after " << what
             << " (" << (off - before) * kSampleS * 1e3
             << " ms after the last sample read before the signal)\n";
-  EXPECT_GT(off, before) << "the motors were off before the interruption";
+  // Not before kurmetd stopped: until then it streamed, and the queue never ran dry.
+  EXPECT_GT(stopped_after_s, 0.0);
   EXPECT_LE(stopped_after_s, 10e-3);
   resume();
   runner.join();
