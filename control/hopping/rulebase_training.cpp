@@ -271,6 +271,7 @@ fuzzy::Rulebase TrainRulebase(const std::shared_ptr<const plant::PlantModel>& mo
   int done = 0;  // over every pass
   int test_hops = 0;
   int pass = 1;
+  double pass_start_s = 0;                         // elapsed when this pass started
   const auto on_rule = [&](int, int iterations) {  // under the pass' lock
     ++done;
     test_hops += iterations;
@@ -278,11 +279,14 @@ fuzzy::Rulebase TrainRulebase(const std::shared_ptr<const plant::PlantModel>& mo
     TrainingProgress progress;
     progress.pass = pass;
     progress.passes = passes;
-    progress.rules_done = done - (pass - 1) * rulebase.size();
+    const int pass_done = done - (pass - 1) * rulebase.size();
+    progress.rules_done = pass_done;
     progress.rules_total = rulebase.size();
     progress.test_hops = test_hops;
     progress.elapsed_s = elapsed_s();
-    progress.eta_s = progress.elapsed_s / done * (total - done);
+    // At this pass' pace: a pass does not predict the next (the second's rules take a third
+    // of the first's test hops).
+    progress.eta_s = (progress.elapsed_s - pass_start_s) / pass_done * (total - done);
     options.on_progress(progress);
   };
 
@@ -304,6 +308,7 @@ fuzzy::Rulebase TrainRulebase(const std::shared_ptr<const plant::PlantModel>& mo
     // rulebase's thrust for holding (h_o, v_o); the rules no longer depend on each other.
     const fuzzy::Rulebase first = rulebase;
     pass = 2;
+    pass_start_s = elapsed_s();
     completed = RunTrainingPass(
         model, integrator, parameters, std::vector<int>(plan.parent.size(), -1),
         [&](int rule, const fuzzy::Rulebase&, const std::vector<OutputSensitivity>& sens) {

@@ -38,7 +38,7 @@ struct TrainingProgress {
   int rules_total = 0;
   int test_hops = 0;
   double elapsed_s = 0;
-  double eta_s = 0;  // of every pass, from the mean time per rule so far
+  double eta_s = 0;  // of every pass left, at this pass' mean time per rule so far
 };
 
 /// How the height and velocity of the next TOF answer the outputs (comm, diff), row-major

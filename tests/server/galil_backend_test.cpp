@@ -5,13 +5,17 @@
 // middle of a sequence leaves the emulator's motors stopped by its watchdog within 10 ms.
 #include <grpcpp/create_channel.h>
 #include <gtest/gtest.h>
+#include <sched.h>
+#include <signal.h>
 #include <sys/wait.h>
 
 #include <cmath>
 #include <csignal>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include "galil/command_channel.hpp"
 #include "galil/number_format.hpp"
@@ -128,13 +132,11 @@ TEST(GalilBackend, AnEmergencyStopTurnsTheMotorsOffMidSequence) {
 }
 
 /// A 5 s drop through kurmetd on the emulator, interrupted by `interrupt` once it runs:
-/// the emulator's motors must be off, by its watchdog, within 10 ms (emulated time) of
-/// kurmetd having stopped. `interrupt` returns once kurmetd can send nothing more, and says
-/// whether that was at once (the clock read just before it is then the reference: kurmetd
-/// streams segments until then, so its last one goes out after that sample) or only once
-/// it returned (the clock read just after it is the reference). `resume` runs before the
-/// drop's call is awaited; the call is returned.
-SequenceCall InterruptADrop(GalilRig& rig, const std::function<bool()>& interrupt,
+/// the emulator's motors must be off, by its watchdog, within 10 ms (emulated time) of the
+/// last sample another handle read before the interruption (kurmetd streams segments until
+/// then, so its last one goes out after that sample). `resume` runs before the drop's call
+/// is awaited; the call is returned.
+SequenceCall InterruptADrop(GalilRig& rig, const std::function<void()>& interrupt,
                             const std::function<void()>& resume, const char* what) {
   SequenceCall call;
   std::thread runner([&] { call = CallSequence(*rig.robot, DropRequest(5.0)); });
@@ -144,26 +146,20 @@ SequenceCall InterruptADrop(GalilRig& rig, const std::function<bool()>& interrup
   EXPECT_TRUE(watcher.Connect("127.0.0.1", rig.emulator->port(), 2.0).ok());
   EXPECT_FALSE(AllMotorsOff(watcher));
   double before = 0;
-  double after = 0;
-  bool at_once = false;
   {
-    // Above galil-emu's 60 and kurmetd's 50: the clock reads and the interruption follow
-    // each other within microseconds even beside busy loops, so the measured time starts at
-    // about kurmetd's last segment rather than at this test's own scheduling delay.
+    // Above galil-emu's 60 and kurmetd's 50: the clock read and the interruption follow each
+    // other within microseconds even beside busy loops, so the measured time starts at about
+    // kurmetd's last segment rather than at this test's own scheduling delay.
     const RealTimeThread quick(70);
     before = Number(watcher, "MG TIME");
-    at_once = interrupt();
-    after = Number(watcher, "MG TIME");
+    interrupt();
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_TRUE(AllMotorsOff(watcher));
   EXPECT_EQ(Number(watcher, "MG kwdtrip"), 1.0);
-  const double off = Number(watcher, "MG kwdtime");
-  const double stopped_after_s = (off - (at_once ? before : after)) * kSampleS;
-  std::cout << "the emulator's motors were off " << stopped_after_s * 1e3 << " ms after " << what
-            << " (" << (off - before) * kSampleS * 1e3
-            << " ms after the last sample read before the signal)\n";
-  // Not before kurmetd stopped: until then it streamed, and the queue never ran dry.
+  const double stopped_after_s = (Number(watcher, "MG kwdtime") - before) * kSampleS;
+  std::cout << "the emulator's motors were off " << stopped_after_s * 1e3
+            << " ms after the last sample read before " << what << "\n";
   EXPECT_GT(stopped_after_s, 0.0);
   EXPECT_LE(stopped_after_s, 10e-3);
   resume();
@@ -171,36 +167,53 @@ SequenceCall InterruptADrop(GalilRig& rig, const std::function<bool()>& interrup
   return call;
 }
 
+/// The threads of a process that run at SCHED_FIFO (kurmetd's control thread with a Galil,
+/// which raises itself as it starts: waited for up to 2 s; none without the privilege).
+std::vector<pid_t> RealTimeThreadsOf(pid_t pid) {
+  std::vector<pid_t> threads;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (threads.empty() && std::chrono::steady_clock::now() < deadline) {
+    for (const auto& task :
+         std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task")) {
+      const pid_t tid = static_cast<pid_t>(std::stol(task.path().filename().string()));
+      if (sched_getscheduler(tid) == SCHED_FIFO) threads.push_back(tid);
+    }
+    if (threads.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return threads;
+}
+
 // SIGKILL ends every thread of kurmetd at once, before kill() returns to this test.
 TEST(GalilBackend, Kill9MidSequenceStopsTheEmulatorsMotorsWithin10Ms) {
   GalilRig rig = StartRig("galil-kill9");
   InterruptADrop(
-      rig,
-      [&] {
-        rig.kurmetd->SignalAndWait(SIGKILL, std::chrono::seconds(5));
-        return true;
-      },
-      [] {}, "the kill");
+      rig, [&] { rig.kurmetd->SignalAndWait(SIGKILL, std::chrono::seconds(5)); }, [] {},
+      "the kill");
 }
 
 // kill -9 closes kurmetd's socket, which the emulator's watchdog also acts on at once. A
 // frozen kurmetd (SIGSTOP: a hung host) keeps it open; the watchdog must then act on the
-// queue running dry, as it would on a real controller. SIGSTOP stops the threads only once
-// one of them has taken the signal, and under load kurmetd's control thread goes on
-// streaming for a few samples after kill() returns: the reference is the clock read once
-// waitpid reports kurmetd stopped.
+// queue running dry, as it would on a real controller. SIGSTOP stops a process once one of
+// its threads takes the signal: sent to the process, an ordinary thread may take it only
+// after waiting for a core under load, while the control thread goes on streaming for a
+// few samples. Sent to the control thread (tgkill), it stops the streaming at once.
 TEST(GalilBackend, AFrozenKurmetdStopsTheEmulatorsMotorsWithin10Ms) {
   GalilRig rig = StartRig("galil-sigstop");
+  const pid_t pid = rig.kurmetd->pid();
+  const std::vector<pid_t> real_time = RealTimeThreadsOf(pid);
   const SequenceCall call = InterruptADrop(
       rig,
       [&] {
-        kill(rig.kurmetd->pid(), SIGSTOP);
+        if (real_time.empty()) {
+          kill(pid, SIGSTOP);  // without the privilege for SCHED_FIFO: the process
+        } else {
+          tgkill(pid, real_time.front(), SIGSTOP);
+        }
         int status = 0;
-        EXPECT_EQ(waitpid(rig.kurmetd->pid(), &status, WUNTRACED), rig.kurmetd->pid());
+        EXPECT_EQ(waitpid(pid, &status, WUNTRACED), pid);
         EXPECT_TRUE(WIFSTOPPED(status));
-        return false;
       },
-      [&] { kill(rig.kurmetd->pid(), SIGCONT); }, "kurmetd was seen stopped");
+      [&] { kill(pid, SIGCONT); }, "kurmetd froze");
   // Thawed, kurmetd finds its link lost: the sequence ends UNAVAILABLE, nothing moves.
   EXPECT_EQ(call.status.error_code(), grpc::StatusCode::UNAVAILABLE) << call.status.error_message();
   EXPECT_EQ(ErrorInfoOf(call.status).reason, "ROBOT_DISCONNECTED");
