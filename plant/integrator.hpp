@@ -65,6 +65,7 @@ struct IntegratorSettings {
 /// (docs/PERFORMANCE.md): classic RK4 at a fixed 1 ms step, one step per control tick, with
 /// roots located on ARKODE's cubic Hermite dense output.
 IntegratorSettings NamedIntegrator(const std::string& name);
+std::vector<std::string> IntegratorNames();
 
 /// The fixed-step methods carry nothing from one Advance to the next but their statistics:
 /// each Advance restarts them from the state, and their steps do not depend on earlier ones.
@@ -72,7 +73,6 @@ IntegratorSettings NamedIntegrator(const std::string& name);
 inline bool IsFixedStep(const IntegratorSettings& s) {
   return s.fixed_step_s > 0 && s.method != IntegratorMethod::kCvodeBdf;
 }
-std::vector<std::string> IntegratorNames();
 
 struct AdvanceResult {
   enum class Outcome { kReachedStop, kRoot, kFailed } outcome = Outcome::kReachedStop;

@@ -30,7 +30,6 @@ void TestHopController::ContinueWith(const HopThrust& thrust) {
   thrust_ = thrust;
   machine_.SetThrust(thrust);
   stop_before_thrust_ = false;
-  stopped_before_thrust_ = false;
 }
 
 ControlStatus TestHopController::Update(const Observation& o, plant::MotorCommand* command) {
@@ -50,7 +49,6 @@ ControlStatus TestHopController::Update(const Observation& o, plant::MotorComman
   }
   if (stop_before_thrust_ && tick.status.state == ControlStatus::State::kRunning &&
       machine_.hops_completed() == hops - 1 && machine_.AwaitingThrust()) {
-    stopped_before_thrust_ = true;
     return ControlStatus::Done();
   }
   return tick.status;
@@ -91,8 +89,12 @@ TestHopsFromOneStart::TestHopsFromOneStart(const std::shared_ptr<const plant::Pl
   if (!plant::IsFixedStep(integrator_)) return;
   controller_.StopBeforeThrust();
   std::optional<RunState> state;
-  RunController(robot_, *model, controller_, {}, TestHopRunSettings(), &state);
-  if (controller_.stopped_before_thrust()) state_.emplace(std::move(*state));
+  const RunResult run =
+      RunController(robot_, *model, controller_, {}, TestHopRunSettings(), &state);
+  // Done without an outcome: stopped at the touchdown.
+  if (run.end == RunResult::End::kCompleted && !controller_.outcome()) {
+    state_.emplace(std::move(*state));
+  }
 }
 
 TestHopResult TestHopsFromOneStart::Run(const HopThrust& thrust) const {

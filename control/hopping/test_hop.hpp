@@ -39,10 +39,10 @@ class TestHopController final : public Controller {
   /// The run ends (done) at the test hop's touchdown, before anything used its thrust,
   /// instead of going on; ContinueWith then makes the test hop on a copy of this controller.
   void StopBeforeThrust() { stop_before_thrust_ = true; }
-  /// The test hop with this thrust, from the touchdown the run ended at (StopBeforeThrust).
+  /// The test hop with this thrust, from the touchdown the run ended at (StopBeforeThrust:
+  /// the run completed with no outcome; with a zero hold time the thrust is used at once and
+  /// the run goes on to its outcome).
   void ContinueWith(const HopThrust& thrust);
-  /// Whether the run ended there (with a zero hold time the thrust is used at once).
-  bool stopped_before_thrust() const { return stopped_before_thrust_; }
 
   /// The hop, once its ending TOF was reached.
   const std::optional<HopOutcome>& outcome() const { return outcome_; }
@@ -55,7 +55,6 @@ class TestHopController final : public Controller {
   const TestHopStart start_;
   HopThrust thrust_;
   bool stop_before_thrust_ = false;
-  bool stopped_before_thrust_ = false;
   std::optional<HopOutcome> outcome_;
   std::optional<HopOutcome> warm_up_;
 };

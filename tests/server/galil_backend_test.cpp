@@ -14,8 +14,8 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <thread>
-#include <vector>
 
 #include "galil/command_channel.hpp"
 #include "galil/number_format.hpp"
@@ -167,20 +167,19 @@ SequenceCall InterruptADrop(GalilRig& rig, const std::function<void()>& interrup
   return call;
 }
 
-/// The threads of a process that run at SCHED_FIFO (kurmetd's control thread with a Galil,
+/// A thread of the process that runs at SCHED_FIFO (kurmetd's control thread with a Galil,
 /// which raises itself as it starts: waited for up to 2 s; none without the privilege).
-std::vector<pid_t> RealTimeThreadsOf(pid_t pid) {
-  std::vector<pid_t> threads;
+std::optional<pid_t> RealTimeThreadOf(pid_t pid) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-  while (threads.empty() && std::chrono::steady_clock::now() < deadline) {
+  while (std::chrono::steady_clock::now() < deadline) {
     for (const auto& task :
          std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task")) {
       const pid_t tid = static_cast<pid_t>(std::stol(task.path().filename().string()));
-      if (sched_getscheduler(tid) == SCHED_FIFO) threads.push_back(tid);
+      if (sched_getscheduler(tid) == SCHED_FIFO) return tid;
     }
-    if (threads.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  return threads;
+  return std::nullopt;
 }
 
 // SIGKILL ends every thread of kurmetd at once, before kill() returns to this test.
@@ -200,14 +199,14 @@ TEST(GalilBackend, Kill9MidSequenceStopsTheEmulatorsMotorsWithin10Ms) {
 TEST(GalilBackend, AFrozenKurmetdStopsTheEmulatorsMotorsWithin10Ms) {
   GalilRig rig = StartRig("galil-sigstop");
   const pid_t pid = rig.kurmetd->pid();
-  const std::vector<pid_t> real_time = RealTimeThreadsOf(pid);
+  const std::optional<pid_t> control_thread = RealTimeThreadOf(pid);
   const SequenceCall call = InterruptADrop(
       rig,
       [&] {
-        if (real_time.empty()) {
-          kill(pid, SIGSTOP);  // without the privilege for SCHED_FIFO: the process
+        if (control_thread) {
+          tgkill(pid, *control_thread, SIGSTOP);
         } else {
-          tgkill(pid, real_time.front(), SIGSTOP);
+          kill(pid, SIGSTOP);  // without the privilege for SCHED_FIFO: the process
         }
         int status = 0;
         EXPECT_EQ(waitpid(pid, &status, WUNTRACED), pid);
