@@ -81,6 +81,9 @@ class SundialsBase : public Integrator {
   AdvanceResult Advance(double t, StateVector& y, double t_stop) override {
     FromState(y, y_);
     Restart(t, t_stop);
+    if (settings_.contact_step_s > 0) {
+      SetFixedStep(system_.Grounded() ? settings_.contact_step_s : settings_.fixed_step_s);
+    }
     if (!settings_.locate_roots || g_start_.empty()) {
       realtype t_reached = t;
       const int flag = Evolve(t_stop, t_reached, /*one_step=*/false);
@@ -155,6 +158,12 @@ class SundialsBase : public Integrator {
   virtual int Evolve(double t_stop, realtype& t_reached, bool one_step) = 0;
   /// The dense output of the last step at t, into out.
   virtual int DenseOutput(double t, N_Vector out) = 0;
+  /// The fixed step from here on (settings_.contact_step_s; MakeIntegrator admits it only for
+  /// the methods that override this).
+  virtual void SetFixedStep(double step_s) {
+    (void)step_s;
+    throw std::logic_error(settings_.name + ": no fixed step to set");
+  }
 
   static int Rhs(realtype, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<SundialsBase*>(user);
@@ -233,6 +242,9 @@ class ErkIntegrator final : public SundialsBase {
     return flag;
   }
   int DenseOutput(double t, N_Vector out) override { return ERKStepGetDky(mem_, t, 0, out); }
+  void SetFixedStep(double step_s) override {
+    Check(ERKStepSetFixedStep(mem_, step_s), "ERKStepSetFixedStep");
+  }
 
  private:
   void* mem_ = nullptr;
@@ -292,6 +304,9 @@ class ImexIntegrator final : public SundialsBase {
     return flag;
   }
   int DenseOutput(double t, N_Vector out) override { return ARKStepGetDky(mem_, t, 0, out); }
+  void SetFixedStep(double step_s) override {
+    Check(ARKStepSetFixedStep(mem_, step_s), "ARKStepSetFixedStep");
+  }
 
  private:
   void ImplicitPart(const double* y, double* f) const {
@@ -397,6 +412,10 @@ class CvodeIntegrator final : public SundialsBase {
 }  // namespace
 
 std::unique_ptr<Integrator> MakeIntegrator(const IntegratorSettings& s, OdeSystem& system) {
+  if (s.contact_step_s > 0 && (s.fixed_step_s <= 0 || (s.method != IntegratorMethod::kErk &&
+                                                       s.method != IntegratorMethod::kArkImex))) {
+    throw std::invalid_argument(s.name + ": contact_step_s needs a fixed-step ERK or IMEX method");
+  }
   switch (s.method) {
     case IntegratorMethod::kExplicitEuler:
       return std::make_unique<ExplicitEuler>(s, system);
@@ -414,6 +433,7 @@ std::vector<std::string> IntegratorNames() {
   return {"reference",
           "erk-rk4-fixed-1ms",
           "erk-rk4-fixed-0.5ms",
+          "erk-rk4-1ms-contact-0.5ms",
           "erk-zonneveld-fixed-0.25ms",
           "erk-bs3-adaptive",
           "imex-ark324-fixed-1ms",
@@ -456,7 +476,8 @@ IntegratorSettings NamedIntegrator(const std::string& name) {
     s.method = IntegratorMethod::kExplicitEuler;
     s.fixed_step_s = 1e-4;
     s.locate_roots = false;
-  } else if (name == "default" || name == "erk-rk4-fixed-1ms" || name == "erk-rk4-fixed-0.5ms") {
+  } else if (name == "default" || name == "erk-rk4-fixed-1ms" || name == "erk-rk4-fixed-0.5ms" ||
+             name == "erk-rk4-1ms-contact-0.5ms") {
     s.method = IntegratorMethod::kErk;
     s.classic_rk4 = true;
     // ARKODE's default cubic Hermite dense output: the located roots lie on a cubic through
@@ -464,7 +485,11 @@ IntegratorSettings NamedIntegrator(const std::string& name) {
     // single step since a restart; with it the located states, the number of contact events
     // and the TOF moved with the root tolerance. docs/PERFORMANCE.md.)
     s.fixed_step_s = name == "erk-rk4-fixed-0.5ms" ? 0.5e-3 : 1e-3;
-    if (name == "default") s.name = "erk-rk4-fixed-1ms";
+    // Two steps per tick while a foot is on the ground: there the contact dampers put
+    // eigenvalues near RK4's stability limit at 1 ms, and a 1 ms step doubles to quadruples
+    // the hop-to-hop scatter of the reference integrator's hopping (docs/PERFORMANCE.md).
+    if (name == "default" || name == "erk-rk4-1ms-contact-0.5ms") s.contact_step_s = 0.5e-3;
+    if (name == "default") s.name = "erk-rk4-1ms-contact-0.5ms";
   } else if (name.rfind("erk:", 0) == 0) {
     // Experiments: erk:<ARKODE ERK table id>:<fixed step s, 0 = adaptive>[:lagrange]
     s.method = IntegratorMethod::kErk;

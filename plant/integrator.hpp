@@ -29,6 +29,9 @@ class OdeSystem {
   /// (generalised coordinates), linearised at y.
   virtual void StiffLinearization(const StateVector& y, Eigen::Matrix<double, 6, 6>& M,
                                   Eigen::Matrix<double, 6, 6>& C) = 0;
+  /// Whether a foot point is on the ground (sticking or sliding) in the current discrete
+  /// state: the fixed-step methods with a contact step take it then.
+  virtual bool Grounded() const = 0;
 };
 
 enum class IntegratorMethod {
@@ -42,6 +45,10 @@ struct IntegratorSettings {
   std::string name;
   IntegratorMethod method = IntegratorMethod::kErk;
   double fixed_step_s = 0;  // 0: adaptive with the tolerances below
+  // ERK and IMEX at a fixed step: this step instead while a foot point is on the ground
+  // (0: fixed_step_s throughout). Chosen at every restart from the discrete state, so the
+  // steps still depend on the state alone.
+  double contact_step_s = 0;
   double relative_tolerance = 1e-6;
   double absolute_tolerance = 1e-8;
   int butcher_table = -1;             // ARKODE table id; -1: the method's default
@@ -62,8 +69,9 @@ struct IntegratorSettings {
 
 /// The named configurations: "reference" (tight adaptive DP5, for accuracy checks) and the
 /// ones the benchmark compares; "default" is the production choice, chosen by measurement
-/// (docs/PERFORMANCE.md): classic RK4 at a fixed 1 ms step, one step per control tick, with
-/// roots located on ARKODE's cubic Hermite dense output.
+/// (docs/PERFORMANCE.md): classic RK4 at a fixed step, one step per control tick in flight
+/// and two while a foot is on the ground, with roots located on ARKODE's cubic Hermite dense
+/// output.
 IntegratorSettings NamedIntegrator(const std::string& name);
 std::vector<std::string> IntegratorNames();
 

@@ -233,6 +233,13 @@ SimulationStatus PlantSimulator::Integrate(double t_stop) {
   return SimulationStatus{SimulationStatus::Reason::kReachedEnd, t_s_, {}};
 }
 
+bool PlantSimulator::Grounded() const {
+  for (const ContactPointState& c : cache_.hybrid().contact) {
+    if (c.mode != ContactMode::kAir) return true;
+  }
+  return false;
+}
+
 void PlantSimulator::Derivatives(const StateVector& y, StateVector& ydot) {
   DerivativesFromEvaluation(y, cache_.Accelerations(y, FootPoints::kGrounded), ydot);
   for (int j = 0; j < kNumJoints; ++j) {

@@ -74,6 +74,7 @@ class PlantSimulator final : private OdeSystem {
   void AfterFixedSubstep(const StateVector& y) override;
   void StiffLinearization(const StateVector& y, Eigen::Matrix<double, 6, 6>& M,
                           Eigen::Matrix<double, 6, 6>& C) override;
+  bool Grounded() const override;
 
   std::shared_ptr<const PlantModel> model_;
   IntegratorSettings integrator_settings_;

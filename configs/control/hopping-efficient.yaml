@@ -1,5 +1,5 @@
 # The hopping state machine tuned by a kurmet tuner job for efficiency (pso_gen, 480 evaluations, seed 1):
-# 27.83 motor rad of common thrust at 0.58 m. Train a rulebase for it before hopping on it.
+# 27.79 motor rad of common thrust at 0.58 m. Train a rulebase for it before hopping on it.
 # Fuzzy-controlled hopping (thesis Chapter 3): the hopping state machine of Tables 3.1-3.2,
 # the safety limits, the fuzzy reference's rate limit, on-line adaptation and training.
 # Every key is required; kurmet names a missing, unknown or out-of-range key with its range.
@@ -7,18 +7,18 @@
 state_machine:
   deflection_from_vertical: false       # Sec. 3.2.1: deflection from the virtual leg (Fig. 3.4)
   touchdown_deflection_rad:             # Table 3.2 theta_defl
-    thigh: 0.1620691850188379
-    shank: 0.1620691850188379
-  pre_touchdown_time_s: 0.11628892335422553 # Table 3.2 T_pr_td
+    thigh: 0.16920050179035623
+    shank: 0.16920050179035623
+  pre_touchdown_time_s: 0.07847455486489358 # Table 3.2 T_pr_td
   hold_time_s:                          # Table 3.2 T_hd
-    thigh: 0.08838124851557065
-    shank: 0.08838124851557065
-  thrust_time_s: 0.18805648355411483    # Table 3.2 T_thr
-  pre_liftoff_fraction: 0.7122148327689513 # Table 3.2 p = 85 %
+    thigh: 0.12810565417975125
+    shank: 0.12810565417975125
+  thrust_time_s: 0.08061305442415932    # Table 3.2 T_thr
+  pre_liftoff_fraction: 0.6478418127881026 # Table 3.2 p = 85 %
   pre_liftoff_angle_rad: 0.03           # Table 3.2 theta_pr_lo
   pre_liftoff_shank_factor: 2.0         # choice: Table 3.1's 2 theta_pr_lo (the text says 1)
-  pre_liftoff_time_s: 0.051940320414058085 # Table 3.2 T_pr_lo
-  pre_tof_time_s: 0.4268310175563166    # choice: Table 3.2's T_pr_tof is 0.200 (docs/CONTROL.md §4)
+  pre_liftoff_time_s: 0.04442335021142612 # Table 3.2 T_pr_lo
+  pre_tof_time_s: 0.5149909554490812    # choice: Table 3.2's T_pr_tof is 0.200 (docs/CONTROL.md §4)
   zero_usea_deflection_rad: 0.03        # choice: PRE_LO -> PRE_TOF threshold
   virtual_leg:                          # Table 3.2 theta_vl, read as in docs/CONTROL.md
     angle_scale_rad: 0.12
@@ -37,6 +37,7 @@ reference:                              # Sec. 4.3 rate limit of the fuzzy refer
 adaptation:                             # Eq. 3.7-3.8
   height_gain_rad_m: 300.0             # choice: K1 (docs/CONTROL.md)
   velocity_gain_rad_m_s: 30.0           # choice: K2 (docs/CONTROL.md)
+  normalised: false                     # choice: Eq. 3.7-3.8 as printed (true: NLMS, docs/CONTROL.md §4)
 training:                               # Table 3.4
   height_tolerance_m: 0.001             # delta_h
   velocity_tolerance_m_s: 0.01          # delta_v

@@ -1,34 +1,34 @@
 # Safe from every launch (drop, ground, hopping) on the nominal plant: the lowest primary
-# TOF 0.784 m (ground), drop 0.802 m, hopping 0.800 m (docs/CONTROL.md §5). Made by
+# TOF 0.796 m (drop), ground 0.799 m, hopping 0.818 m (docs/CONTROL.md §5). Made by
 #   kurmetctl --local tune jump --launch drop,ground,hopping --params P --algorithm pso_gen \
 #       --max-evals 2400 --workers 2 --seed 2
 # from P, the drop-and-ground tuning of configs/jump/tuned-nominal.yaml (pso_gen, 6000, seed 2).
-# Jump parameters tuned by a kurmet tuner job (pso_gen, 2400 evaluations, seed 2): primary TOF 0.784143 m, every constraint satisfied.
+# Jump parameters tuned by a kurmet tuner job (pso_gen, 2400 evaluations, seed 2): primary TOF 0.796304 m, every constraint satisfied.
 launch_height_m: 0.55000000000000004
-all_jumps:                              # what Table 5.1 leaves as Table 3.2's (T_pr_tof: 0.5 s, docs/CONTROL.md §4)
-  pre_touchdown_time_s: 0.080           # Table 3.2 T_pr_td
-  pre_liftoff_fraction: 0.85            # Table 3.2 p
-  pre_liftoff_angle_rad: 0.09           # Table 3.2 theta_pr_lo
-  pre_tof_time_s: 0.500                 # the choice of docs/CONTROL.md §4 (Table 3.2: 0.200)
-  zero_usea_deflection_rad: 0.03        # choice: PRE_LO -> PRE_TOF threshold (Table 3.2's machine's)
+all_jumps:
+  pre_touchdown_time_s: 0.080000000000000002
+  pre_liftoff_fraction: 0.84999999999999998
+  pre_liftoff_angle_rad: 0.089999999999999997
+  pre_tof_time_s: 0.5
+  zero_usea_deflection_rad: 0.029999999999999999
 crouch:
-  touchdown_deflection_rad: {thigh: 0.27870882507626876, shank: 0.29738102007666972}
-  hold_time_s: {thigh: 0.16982480131011485, shank: 0.19970145439926348}
-  thrust_time_s: 0.19506203627981086
-  pre_liftoff_time_s: 0.0329536065332642
-  thrust_comm_motor_rad: 92.546837726174786
-  thrust_diff_motor_rad: 25.258678994594483
+  touchdown_deflection_rad: {thigh: 0.41947441840987287, shank: 0.18989049148151504}
+  hold_time_s: {thigh: 0.061309160319900205, shank: 0.19757501618902229}
+  thrust_time_s: 0.22297953673825469
+  pre_liftoff_time_s: 0.045890609628861816
+  thrust_comm_motor_rad: 196.74908138225516
+  thrust_diff_motor_rad: 12.440987504126932
 primary:
-  touchdown_deflection_rad: {thigh: 0.13359864328612009, shank: 0.42725376446877145}
-  hold_time_s: {thigh: 0.11532641732581239, shank: 0.14524540280624285}
-  thrust_time_s: 0.071248268281377258
-  pre_liftoff_time_s: 0.074693860838923126
-  thrust_comm_motor_rad: 154.23105286470064
-  thrust_diff_motor_rad: -11.913823674107858
+  touchdown_deflection_rad: {thigh: 0.058183607059186015, shank: 0.48761594922257312}
+  hold_time_s: {thigh: 0.11185940419237966, shank: 0.12338164777297037}
+  thrust_time_s: 0.081230801781965262
+  pre_liftoff_time_s: 0.10736357181210542
+  thrust_comm_motor_rad: 162.56450064521579
+  thrust_diff_motor_rad: 11.069651882195572
 recovery:
-  touchdown_deflection_rad: {thigh: 0.050000000000000003, shank: 0.10085646771415108}
-  hold_time_s: {thigh: 0.083532310418754571, shank: 0.18334856115240478}
-  thrust_time_s: 0.26311485494726011
-  pre_liftoff_time_s: 0.058284954297371482
-  thrust_comm_motor_rad: 86.957944693370294
-  thrust_diff_motor_rad: 4.6022423681539344
+  touchdown_deflection_rad: {thigh: 0.050078783241965311, shank: 0.069428331839721108}
+  hold_time_s: {thigh: 0.14913404106434458, shank: 0.18695910913303943}
+  thrust_time_s: 0.27180202423037714
+  pre_liftoff_time_s: 0.056436216943337697
+  thrust_comm_motor_rad: 72.152496091778332
+  thrust_diff_motor_rad: 5.9795473965447563

@@ -53,15 +53,18 @@ int Adaptation::adapted_rules() const {
 bool Adaptation::Update(const std::vector<ActiveRule>& active, double height_error_m,
                         double velocity_error_m_s, const AdaptationGains& gains) {
   if (!std::isfinite(height_error_m) || !std::isfinite(velocity_error_m_s)) return false;
+  double sum_of_squares = 0;
   for (const ActiveRule& a : active) {
     (void)Checked(a.flat, size());
     if (!std::isfinite(a.certainty)) return false;
+    sum_of_squares += a.certainty * a.certainty;
   }
+  const double scale = gains.normalised && sum_of_squares > 0 ? 1.0 / sum_of_squares : 1.0;
   for (const ActiveRule& a : active) {
     FuzzyOutputs& u = offsets_[static_cast<std::size_t>(a.flat)];
-    u.thrust_comm_motor_rad += gains.height_gain_rad_m * a.certainty * height_error_m;  // Eq. 3.7
-    u.thrust_diff_motor_rad -=
-        gains.velocity_gain_rad_m_s * a.certainty * velocity_error_m_s;  // Eq. 3.8
+    const double weight = scale * a.certainty;
+    u.thrust_comm_motor_rad += gains.height_gain_rad_m * weight * height_error_m;  // Eq. 3.7
+    u.thrust_diff_motor_rad -= gains.velocity_gain_rad_m_s * weight * velocity_error_m_s;  // 3.8
     ++updates_[static_cast<std::size_t>(a.flat)];
   }
   return true;

@@ -20,9 +20,14 @@ namespace kurmet::control::fuzzy {
 ///                                decreases theta_thr,diff for a positive velocity error)
 /// with e_h = h_d - h and e_v = v_d - v (Eq. 3.5-3.6). Training uses the same form with
 /// w_h = 30 rad/m and w_v = 0.8 rad/(m/s) at certainty 1.
+/// normalised divides both updates by the sum of the active rules' squared certainties, so
+/// that the inferred output itself moves by K1 e_h and -K2 e_v wherever the hop was (the
+/// normalised least-mean-squares step): Eq. 3.7-3.8 as printed move it by K x e x sum(mu^2),
+/// which is 1 at a rule's centre and 1/16 halfway between centres in all four inputs.
 struct AdaptationGains {
   double height_gain_rad_m = 0;      // K1
   double velocity_gain_rad_m_s = 0;  // -K2 of Eq. 3.8, in rad per (m/s)
+  bool normalised = false;
 };
 
 /// Every problem: each gain finite and >= 0.

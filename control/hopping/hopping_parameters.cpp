@@ -64,6 +64,9 @@ void VisitHoppingParameters(HoppingParameters& p, Visitor& v) {
            "Eq. 3.7 K1");
   v.Scalar("adaptation.velocity_gain_rad_m_s", p.adaptation.velocity_gain_rad_m_s,
            Range{0.0, 1000.0}, "Eq. 3.8 K2");
+  v.Flag("adaptation.normalised", p.adaptation.normalised,
+         "choice: updates divided by the active rules' summed squared certainties (true), Eq. "
+         "3.7-3.8 as printed (false)");
 
   auto& t = p.training;
   v.Scalar("training.height_tolerance_m", t.height_tolerance_m, Range{1e-6, 0.1},

@@ -92,6 +92,9 @@ struct ReferenceParameters {
 struct AdaptationParameters {
   double height_gain_rad_m = 300.0;     // K1
   double velocity_gain_rad_m_s = 30.0;  // K2 (the sign is in the update, above)
+  // true: both updates divided by the sum of the active rules' squared certainties, so the
+  // output moves by K x e wherever the hop was (fuzzy::AdaptationGains); false: as printed.
+  bool normalised = false;
 };
 
 /// Training of one rule (Table 3.4).

@@ -26,6 +26,7 @@ Checks:
 import argparse
 import json
 import os
+import re
 import sys
 
 from check_support import require, run_check, run_command, temporary_directory
@@ -112,10 +113,15 @@ def check_plot(args):
 def check_tune(args):
     ctl = os.path.join(args.bin, "kurmetctl")
     tuned = open(os.path.join(args.configs, "jump", "tuned-nominal.yaml")).read()
-    require("thrust_comm_motor_rad: 200\n" in tuned, "the shipped tuned primary comm changed")
+    # The start: the shipped tuned jump with its primary thrust 20 motor rad weaker.
+    primary = tuned.index("\nprimary:")
+    comm = re.compile(r"thrust_comm_motor_rad: ([0-9.]+)\n")
+    m = comm.search(tuned, primary)
+    require(m is not None and float(m.group(1)) > 150, "no primary comm in the tuned file")
     start = os.path.join(args.dir, "start.yaml")
     with open(start, "w") as f:
-        f.write(tuned.replace("thrust_comm_motor_rad: 200\n", "thrust_comm_motor_rad: 180\n", 1))
+        f.write(tuned[:m.start()] + f"thrust_comm_motor_rad: {float(m.group(1)) - 20}\n" +
+                tuned[m.end():])
     out = os.path.join(args.dir, "tuned.yaml")
     job = json.loads(run_command([ctl, "--local", "--json", "tune", "jump", "--params", start,
                                   "--max-evals", "30", "--out", out]).stdout)

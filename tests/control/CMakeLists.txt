@@ -33,9 +33,10 @@ gtest_discover_tests(kurmet_fuzzylite_check
   PROPERTIES LABELS fast TIMEOUT 120
   DISCOVERY_TIMEOUT 60)
 
-# The long check (label "long"): the full rulebase training against the shipped one.
+# The long checks (label "long"): the full rulebase training against the shipped one, and
+# hopping on the default integrator against the reference integrator.
 if(KURMET_BUILD_LONG_TESTS)
-  add_executable(kurmet_control_long_tests long_training_test.cpp)
+  add_executable(kurmet_control_long_tests long_training_test.cpp long_integrator_fidelity_test.cpp)
   target_link_libraries(kurmet_control_long_tests PRIVATE kurmet_test_temporary_directory kurmet_control kurmet_plant
                         kurmet_warnings GTest::gtest_main)
   gtest_discover_tests(kurmet_control_long_tests

@@ -45,6 +45,31 @@ TEST(FuzzyAdaptation, EquationsThreeSevenAndEightByHand) {
   }
 }
 
+// Normalised: certainties 0.3 / 0.7, sum of squares 0.58. By hand, K1 = 20 rad/m,
+// K2 = 2 rad/(m/s), e_h = -0.02, e_v = 0.1: rule A comm += 20 * 0.3 / 0.58 * -0.02 =
+// -0.20689655, diff -= 2 * 0.3 / 0.58 * 0.1 = -0.10344828; rule B -0.48275862 and
+// -0.24137931. The inferred output (certainty-weighted) then moves by 0.3 * A + 0.7 * B =
+// K1 e_h = -0.4 and -K2 e_v = -0.2, where Eq. 3.7-3.8 as printed move it by 0.58 of that.
+TEST(FuzzyAdaptation, NormalisedUpdatesMoveTheOutputByTheGainTimesTheErrorByHand) {
+  Adaptation a{MembershipCentres{}};
+  const int rule_a = 94, rule_b = 103;
+  ASSERT_TRUE(a.Update({{rule_a, 0.3}, {rule_b, 0.7}}, -0.02, 0.1, {20.0, 2.0, true}));
+  EXPECT_NEAR(a.offset(rule_a).thrust_comm_motor_rad, -0.20689655172413793, 1e-15);
+  EXPECT_NEAR(a.offset(rule_a).thrust_diff_motor_rad, -0.10344827586206896, 1e-15);
+  EXPECT_NEAR(a.offset(rule_b).thrust_comm_motor_rad, -0.48275862068965517, 1e-15);
+  EXPECT_NEAR(a.offset(rule_b).thrust_diff_motor_rad, -0.24137931034482757, 1e-15);
+  const auto output_change = [&](auto member) {
+    return 0.3 * (a.offset(rule_a).*member) + 0.7 * (a.offset(rule_b).*member);
+  };
+  EXPECT_NEAR(output_change(&FuzzyOutputs::thrust_comm_motor_rad), -0.4, 1e-15);
+  EXPECT_NEAR(output_change(&FuzzyOutputs::thrust_diff_motor_rad), -0.2, 1e-15);
+  Adaptation printed{MembershipCentres{}};
+  ASSERT_TRUE(printed.Update({{rule_a, 0.3}, {rule_b, 0.7}}, -0.02, 0.1, {20.0, 2.0, false}));
+  EXPECT_NEAR(0.3 * printed.offset(rule_a).thrust_comm_motor_rad +
+                  0.7 * printed.offset(rule_b).thrust_comm_motor_rad,
+              -0.4 * 0.58, 1e-15);
+}
+
 TEST(FuzzyAdaptation, LostMeasurementChangesNothing) {
   Adaptation a{MembershipCentres{}};
   EXPECT_FALSE(a.Update({{94, 1.0}}, NAN, 0.0, {20, 2}));

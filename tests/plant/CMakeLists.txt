@@ -13,6 +13,7 @@ set(KURMET_PLANT_FAST_TESTS
   plant_yaml_edit_test.cpp
   conservation_test.cpp
   contact_reset_test.cpp
+  contact_step_test.cpp
   dc_motor_test.cpp
   drop_convergence_test.cpp
   drop_physics_test.cpp

@@ -77,7 +77,7 @@ TEST_P(SimulatorCopy, ACopyGoesOnBitForBitAsTheOriginal) {
 }
 
 INSTANTIATE_TEST_SUITE_P(FixedStepIntegrators, SimulatorCopy,
-                         ::testing::Values("erk-rk4-fixed-1ms", "erk-rk4-fixed-0.5ms",
+                         ::testing::Values("erk-rk4-fixed-1ms", "erk-rk4-fixed-0.5ms", "default",
                                            "erk-zonneveld-fixed-0.25ms", "imex-ark324-fixed-1ms",
                                            "euler-0.1ms"),
                          [](const ::testing::TestParamInfo<std::string>& param_info) {

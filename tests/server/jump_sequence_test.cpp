@@ -117,11 +117,16 @@ TEST_F(JumpSequence, InvalidSpecsNameTheFieldAndItsRange) {
 }
 
 TEST_F(JumpSequence, AKneeDeepInItsHardStopEndsTheCallAsAControllerFault) {
-  // Dropped from 0.80 m the primary jump's landing drives the knee more than
-  // safety.joint_limit_fault_rad (0.2 rad) into its stop: a controller fault.
+  // Dropped from 0.80 m onto a knee bent further than Table 5.1's (the primary's shank
+  // touchdown deflection 0.45 rad, not 0.40), the primary jump drives the knee more than
+  // safety.joint_limit_fault_rad (0.2 rad) into its stop: a controller fault. (With 0.40 rad
+  // the knee reaches 0.196 rad.)
   v1::RunSequenceRequest request = JumpRequest("drop", true, true);
-  request.mutable_spec()->mutable_jump()->set_params_yaml(
-      ShippedParamsWith("launch_height_m: 0.55", "launch_height_m: 0.80"));
+  std::string params = ShippedParamsWith("launch_height_m: 0.55", "launch_height_m: 0.80");
+  const std::string primary = "touchdown_deflection_rad: {thigh: 0.35, shank: 0.40}";
+  params.replace(params.find(primary, params.find("\nprimary:")), primary.size(),
+                 "touchdown_deflection_rad: {thigh: 0.35, shank: 0.45}");
+  request.mutable_spec()->mutable_jump()->set_params_yaml(params);
   const SequenceCall call = CallSequence(*robot_, request);
   EXPECT_EQ(call.status.error_code(), grpc::StatusCode::INTERNAL) << call.status.error_message();
   EXPECT_EQ(ErrorInfoOf(call.status).reason, "CONTROLLER_FAULT");

@@ -61,9 +61,9 @@ TEST_F(TunerServiceTest, AWatchedJobStreamsItsProgressAndEndsWithTheResultEveryo
   const v1::TuningResult r = ResultOf(last);
   EXPECT_EQ(r.evaluations(), 10);
   EXPECT_EQ(r.best_params_size(), 16);
-  // COBYLA starts at Table 5.1: its baseline is 0.844 m (CONTROL.md §5), and the best is no
+  // COBYLA starts at Table 5.1: its baseline is 0.835 m (CONTROL.md §5), and the best is no
   // lower.
-  EXPECT_NEAR(r.baseline_primary_height_m(), 0.844, 0.005);
+  EXPECT_NEAR(r.baseline_primary_height_m(), 0.835, 0.005);
   EXPECT_GE(r.primary_height_m(), r.baseline_primary_height_m() - 1e-12);
 
   grpc::ClientContext list_context;

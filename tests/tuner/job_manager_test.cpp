@@ -45,8 +45,8 @@ TEST(JobManager, AJobRunsToItsBudgetAndItsResultNamesTheBaseline) {
   EXPECT_EQ(r.at("evaluations"), 12);
   EXPECT_EQ(r.at("stop_reason"), "max evaluations");
   // COBYLA's first evaluation is its start, Table 5.1: the baseline is that evaluation
-  // (0.844 m, CONTROL.md §5), and the best is at least as high.
-  EXPECT_NEAR(r.at("baseline_primary_height_m").get<double>(), 0.844, 0.005);
+  // (0.835 m, CONTROL.md §5), and the best is at least as high.
+  EXPECT_NEAR(r.at("baseline_primary_height_m").get<double>(), 0.835, 0.005);
   EXPECT_EQ(r.at("best_params").size(), 16u);
   EXPECT_EQ(r.at("best_params")[6][0], "primary.thrust_comm_motor_rad");
   EXPECT_FALSE(r.at("baseline_constraints_ok").get<bool>());  // the knee in its stop

@@ -1,0 +1,67 @@
+// Hopping on the default integrator has the statistics of hopping on the reference one
+// (Dormand-Prince 5(4), rtol 1e-10): 30 fuzzy-controlled hops at the two cells of the range
+// where RK4 at 1 ms throughout doubled and quadrupled the hop velocity's scatter
+// (docs/PERFORMANCE.md §1). Each hop's chaos makes the two runs' hops differ one by one, so
+// the means and standard deviations over hops 13-30 are compared. Label "long".
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "control/fuzzy/rulebase_file.hpp"
+#include "control/hopping/fuzzy_hop.hpp"
+#include "control/runner.hpp"
+#include "plant/config_location.hpp"
+#include "plant/plant_config.hpp"
+#include "plant/simulated_robot.hpp"
+
+namespace kurmet::control {
+namespace {
+
+struct VelocityStatistics {
+  double mean_m_s = 0;
+  double sd_m_s = 0;
+};
+
+VelocityStatistics HopVelocities(const std::string& integrator, double height_m,
+                                 double velocity_m_s) {
+  const auto model = std::make_shared<const plant::PlantModel>(
+      plant::LoadPlantModel(plant::DefaultPlantConfigPath()));
+  const HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
+  const fuzzy::Rulebase rulebase =
+      fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
+  FuzzyHopSettings settings;
+  settings.profile.segments = {{30, height_m, velocity_m_s}};
+  FuzzyHopController hop(params, *model, rulebase, fuzzy::Adaptation(rulebase.centres()), settings);
+  plant::SimulatedRobot robot(model, plant::NamedIntegrator(integrator));
+  const RunResult run = RunController(robot, *model, hop);
+  EXPECT_EQ(run.end, RunResult::End::kCompleted) << integrator << ": " << run.message;
+  std::vector<double> v;
+  for (std::size_t i = 12; i < hop.hops().size(); ++i) v.push_back(hop.hops()[i].velocity_m_s);
+  VelocityStatistics s;
+  if (v.size() < 2) return s;
+  for (double x : v) s.mean_m_s += x / static_cast<double>(v.size());
+  for (double x : v) s.sd_m_s += (x - s.mean_m_s) * (x - s.mean_m_s);
+  s.sd_m_s = std::sqrt(s.sd_m_s / static_cast<double>(v.size() - 1));
+  return s;
+}
+
+TEST(IntegratorFidelity, DefaultHopsScatterAsTheReferenceIntegratorsAtTheTopOfTheRange) {
+  // RK4 at 1 ms throughout: sd 1.2 and 6.2 cm/s against the reference's 0.5 and 1.4, and at
+  // -0.4 m/s a mean 1.0 cm/s off, six standard errors of the difference. At +0.5 m/s the
+  // hops scatter too much (a standard error of 0.5 cm/s for the difference) for the means.
+  const std::string fast = "default";
+  for (const double velocity : {-0.4, 0.5}) {
+    const VelocityStatistics reference = HopVelocities("reference", 0.62, velocity);
+    const VelocityStatistics tested = HopVelocities(fast, 0.62, velocity);
+    EXPECT_GT(reference.sd_m_s, 0.001) << "the reference scatters too: the comparison is fair";
+    EXPECT_LT(tested.sd_m_s, 1.5 * reference.sd_m_s) << "at " << velocity << " m/s";
+    if (velocity < 0) {
+      EXPECT_NEAR(tested.mean_m_s, reference.mean_m_s, 0.005) << "at " << velocity << " m/s";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace kurmet::control
