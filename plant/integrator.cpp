@@ -416,6 +416,9 @@ std::unique_ptr<Integrator> MakeIntegrator(const IntegratorSettings& s, OdeSyste
                                                        s.method != IntegratorMethod::kArkImex))) {
     throw std::invalid_argument(s.name + ": contact_step_s needs a fixed-step ERK or IMEX method");
   }
+  if (s.contact_step_s > s.fixed_step_s) {
+    throw std::invalid_argument(s.name + ": contact_step_s must not exceed fixed_step_s");
+  }
   switch (s.method) {
     case IntegratorMethod::kExplicitEuler:
       return std::make_unique<ExplicitEuler>(s, system);

@@ -87,13 +87,20 @@ struct JobRobot {
   plant::IntegratorSettings integrator;
 };
 
+// What the digest records of an integrator: the settings its name resolves to, so that a job
+// recorded under another meaning of "default" does not resume.
+std::string IntegratorKey(const plant::IntegratorSettings& s) {
+  return s.name + " " + plant::YamlNumber(s.fixed_step_s) + " " +
+         plant::YamlNumber(s.contact_step_s);
+}
+
 JobRobot LoadJobRobot(const JobSpec& spec, const JobEnvironment& env, Digest& digest) {
   digest.Add(spec.kind);
   JobRobot r;
   r.model = std::make_shared<const plant::PlantModel>(
       plant::BuildPlantModel(LoadJobPlant(spec, env, digest).parameters));
   r.integrator = plant::NamedIntegrator(env.integrator);
-  digest.Add(env.integrator);
+  digest.Add(IntegratorKey(r.integrator));
   return r;
 }
 
@@ -371,7 +378,7 @@ JobProblem MakeCalibrationProblem(const JobSpec& spec, const JobEnvironment& env
   CalibrationSettings settings;
   settings.plant = plant.parameters;
   settings.integrator = plant::NamedIntegrator(env.integrator);
-  digest.Add(env.integrator);
+  digest.Add(IntegratorKey(settings.integrator));
   settings.drop.torso_height_m = c.torso_height_m;
   settings.drop.thigh_deg = c.thigh_deg;
   settings.drop.shank_deg = c.shank_deg;

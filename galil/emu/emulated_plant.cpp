@@ -9,10 +9,11 @@ namespace kurmet::galil::emu {
 namespace {
 
 /// The plant's production integrator (plant/integrator.cpp "default": classic RK4 at a fixed
-/// step), with one step per servo sample.
+/// step), with one step per servo sample in the air and two while a foot is on the ground.
 plant::IntegratorSettings SampleIntegrator(double sample_s) {
   plant::IntegratorSettings s = plant::NamedIntegrator("default");
   s.fixed_step_s = sample_s;
+  s.contact_step_s = sample_s / 2;
   return s;
 }
 

@@ -5,7 +5,9 @@
 #include "tests/release_only.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <utility>
 #include <vector>
 
@@ -53,6 +55,30 @@ TEST(FuzzyHopping, Table41HopsWithoutAFallAndFollowsTheVelocityStep) {
     for (int i = end - 5; i < end; ++i) mean += hop.hops()[i].velocity_m_s / 5;
     const double desired = end == 15 ? 0.0 : -0.20;
     EXPECT_NEAR(mean, desired, 0.05) << "segment ending at hop " << end;
+  }
+}
+
+// The shipped file turns the normalised adaptation on; the key is required like every other.
+TEST(FuzzyHopping, TheAdaptationsNormalisationIsReadFromTheFileAndRequired) {
+  std::ifstream in(DefaultHoppingConfigPath());
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string yaml = text.str();
+  EXPECT_TRUE(ParseHoppingParameters(yaml, "hopping.yaml").adaptation.normalised);
+  const std::string on = "normalised: true";
+  const std::size_t at = yaml.find(on);
+  ASSERT_NE(at, std::string::npos);
+  std::string off = yaml;
+  off.replace(at, on.size(), "normalised: false");
+  EXPECT_FALSE(ParseHoppingParameters(off, "hopping.yaml").adaptation.normalised);
+  std::string missing = yaml;
+  missing.erase(yaml.rfind('\n', at) + 1, yaml.find('\n', at) - yaml.rfind('\n', at));
+  try {
+    (void)ParseHoppingParameters(missing, "hopping.yaml");
+    ADD_FAILURE() << "a file without adaptation.normalised was accepted";
+  } catch (const plant::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("adaptation.normalised: missing"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -48,9 +48,11 @@ VelocityStatistics HopVelocities(const std::string& integrator, double height_m,
 }
 
 TEST(IntegratorFidelity, DefaultHopsScatterAsTheReferenceIntegratorsAtTheTopOfTheRange) {
-  // RK4 at 1 ms throughout: sd 1.2 and 6.2 cm/s against the reference's 0.5 and 1.4, and at
-  // -0.4 m/s a mean 1.0 cm/s off, six standard errors of the difference. At +0.5 m/s the
-  // hops scatter too much (a standard error of 0.5 cm/s for the difference) for the means.
+  // RK4 at 1 ms throughout, with the rulebase trained on it: sd 1.2 and 6.2 cm/s against the
+  // reference's 0.5 and 1.4, and at -0.4 m/s a mean 1.0 cm/s off, six standard errors of the
+  // difference. With the shipped rulebase it still fails at -0.4 m/s (sd 1.1 against 0.5, the
+  // mean 0.8 cm/s off). At +0.5 m/s the hops scatter too much (a standard error of 0.5 cm/s
+  // for the difference) for the means.
   const std::string fast = "default";
   for (const double velocity : {-0.4, 0.5}) {
     const VelocityStatistics reference = HopVelocities("reference", 0.62, velocity);

@@ -105,6 +105,9 @@ TEST(JumpTuning, SeveralLaunchesCountTheLowestPrimaryAndTheWorstOfEachConstraint
   // CONTROL.md §5, "Each launch": this plant jumps higher than the robot did).
   EXPECT_GT(metric("primary_height_m.drop"), 0.75);
   EXPECT_GT(metric("primary_height_m.ground"), 0.75);
+  // Both launches start the same primary jump from a TOF of 0.55 m (the ground's at
+  // +0.012 m/s): their heights differ by millimetres, not centimetres.
+  EXPECT_NEAR(metric("primary_height_m.drop"), metric("primary_height_m.ground"), 0.01);
   EXPECT_EQ(metric("primary_height_m"),
             std::min(metric("primary_height_m.drop"), metric("primary_height_m.ground")));
   EXPECT_EQ(e.objective, -metric("primary_height_m"));
