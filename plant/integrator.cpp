@@ -81,8 +81,8 @@ class SundialsBase : public Integrator {
   AdvanceResult Advance(double t, StateVector& y, double t_stop) override {
     FromState(y, y_);
     Restart(t, t_stop);
-    if (settings_.contact_step_s > 0) {
-      SetFixedStep(system_.Grounded() ? settings_.contact_step_s : settings_.fixed_step_s);
+    if (settings_.ground_substeps > 1) {
+      SetFixedStep(settings_.fixed_step_s / (system_.Grounded() ? settings_.ground_substeps : 1));
     }
     if (!settings_.locate_roots || g_start_.empty()) {
       realtype t_reached = t;
@@ -158,7 +158,7 @@ class SundialsBase : public Integrator {
   virtual int Evolve(double t_stop, realtype& t_reached, bool one_step) = 0;
   /// The dense output of the last step at t, into out.
   virtual int DenseOutput(double t, N_Vector out) = 0;
-  /// The fixed step from here on (settings_.contact_step_s; MakeIntegrator admits it only for
+  /// The fixed step from here on (settings_.ground_substeps; MakeIntegrator admits it only for
   /// the methods that override this).
   virtual void SetFixedStep(double step_s) {
     (void)step_s;
@@ -412,12 +412,12 @@ class CvodeIntegrator final : public SundialsBase {
 }  // namespace
 
 std::unique_ptr<Integrator> MakeIntegrator(const IntegratorSettings& s, OdeSystem& system) {
-  if (s.contact_step_s > 0 && (s.fixed_step_s <= 0 || (s.method != IntegratorMethod::kErk &&
-                                                       s.method != IntegratorMethod::kArkImex))) {
-    throw std::invalid_argument(s.name + ": contact_step_s needs a fixed-step ERK or IMEX method");
+  if (s.ground_substeps < 1) {
+    throw std::invalid_argument(s.name + ": ground_substeps must be at least 1");
   }
-  if (s.contact_step_s > s.fixed_step_s) {
-    throw std::invalid_argument(s.name + ": contact_step_s must not exceed fixed_step_s");
+  if (s.ground_substeps > 1 && (s.fixed_step_s <= 0 || (s.method != IntegratorMethod::kErk &&
+                                                        s.method != IntegratorMethod::kArkImex))) {
+    throw std::invalid_argument(s.name + ": ground_substeps needs a fixed-step ERK or IMEX method");
   }
   switch (s.method) {
     case IntegratorMethod::kExplicitEuler:
@@ -491,7 +491,7 @@ IntegratorSettings NamedIntegrator(const std::string& name) {
     // Two steps per tick while a foot is on the ground: there the contact dampers put
     // eigenvalues near RK4's stability limit at 1 ms, and a 1 ms step doubles to quadruples
     // the hop-to-hop scatter of the reference integrator's hopping (docs/PERFORMANCE.md).
-    if (name == "default" || name == "erk-rk4-1ms-contact-0.5ms") s.contact_step_s = 0.5e-3;
+    if (name == "default" || name == "erk-rk4-1ms-contact-0.5ms") s.ground_substeps = 2;
     if (name == "default") s.name = "erk-rk4-1ms-contact-0.5ms";
   } else if (name.rfind("erk:", 0) == 0) {
     // Experiments: erk:<ARKODE ERK table id>:<fixed step s, 0 = adaptive>[:lagrange]

@@ -45,10 +45,10 @@ struct IntegratorSettings {
   std::string name;
   IntegratorMethod method = IntegratorMethod::kErk;
   double fixed_step_s = 0;  // 0: adaptive with the tolerances below
-  // ERK and IMEX at a fixed step: this step instead while a foot point is on the ground
-  // (0: fixed_step_s throughout). Chosen at every restart from the discrete state, so the
-  // steps still depend on the state alone.
-  double contact_step_s = 0;
+  // ERK and IMEX at a fixed step: fixed_step_s / ground_substeps while a foot point is on the
+  // ground (1: fixed_step_s throughout). Chosen at every restart from the discrete state, so
+  // the steps still depend on the state alone.
+  int ground_substeps = 1;
   double relative_tolerance = 1e-6;
   double absolute_tolerance = 1e-8;
   int butcher_table = -1;             // ARKODE table id; -1: the method's default

@@ -42,6 +42,8 @@ class PlantSimulator final : private OdeSystem {
   long tick_count() const { return tick_; }
   const StateVector& state() const { return y_; }
   const HybridState& hybrid() const { return cache_.hybrid(); }
+  /// Whether a foot point is on the ground (sticking or sliding): the integrator's contact step.
+  bool Grounded() const override;
   const PlantInput& input() const { return cache_.input(); }
   const PlantModel& model() const { return *model_; }
   const std::array<ServoState, kNumActuators>& servo() const { return servo_; }
@@ -74,7 +76,6 @@ class PlantSimulator final : private OdeSystem {
   void AfterFixedSubstep(const StateVector& y) override;
   void StiffLinearization(const StateVector& y, Eigen::Matrix<double, 6, 6>& M,
                           Eigen::Matrix<double, 6, 6>& C) override;
-  bool Grounded() const override;
 
   std::shared_ptr<const PlantModel> model_;
   IntegratorSettings integrator_settings_;

@@ -90,8 +90,7 @@ struct JobRobot {
 // What the digest records of an integrator: the settings its name resolves to, so that a job
 // recorded under another meaning of "default" does not resume.
 std::string IntegratorKey(const plant::IntegratorSettings& s) {
-  return s.name + " " + plant::YamlNumber(s.fixed_step_s) + " " +
-         plant::YamlNumber(s.contact_step_s);
+  return s.name + " " + plant::YamlNumber(s.fixed_step_s) + " " + std::to_string(s.ground_substeps);
 }
 
 JobRobot LoadJobRobot(const JobSpec& spec, const JobEnvironment& env, Digest& digest) {

@@ -13,7 +13,6 @@ namespace {
 plant::IntegratorSettings SampleIntegrator(double sample_s) {
   plant::IntegratorSettings s = plant::NamedIntegrator("default");
   s.fixed_step_s = sample_s;
-  s.contact_step_s = sample_s / 2;
   return s;
 }
 

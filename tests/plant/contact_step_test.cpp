@@ -14,13 +14,6 @@ namespace {
 
 using test::LoadModel;
 
-bool Grounded(const PlantSimulator& s) {
-  for (const ContactPointState& c : s.hybrid().contact) {
-    if (c.mode != ContactMode::kAir) return true;
-  }
-  return false;
-}
-
 // Steps per tick of a drop from 0.60 m: the ticks without a located root and with the same
 // contact side at both ends.
 void ExpectStepsPerTick(const IntegratorSettings& settings) {
@@ -29,11 +22,11 @@ void ExpectStepsPerTick(const IntegratorSettings& settings) {
   PlantSimulator sim(model, settings, pose.state, InitialHybridState(*model));
   int air_ticks = 0, ground_ticks = 0;
   for (long k = 0; k < 600; ++k) {
-    const bool grounded_before = Grounded(sim);
+    const bool grounded_before = sim.Grounded();
     const IntegratorStats before = sim.integrator_stats();
     ASSERT_TRUE(sim.Tick(pose.motor_setpoints_rad).ok());
     const IntegratorStats after = sim.integrator_stats();
-    if (after.root_returns != before.root_returns || Grounded(sim) != grounded_before) continue;
+    if (after.root_returns != before.root_returns || sim.Grounded() != grounded_before) continue;
     const long steps = after.steps - before.steps;
     if (grounded_before) {
       EXPECT_EQ(steps, 2) << settings.name << ", tick " << k << " on the ground";
@@ -51,13 +44,13 @@ void ExpectStepsPerTick(const IntegratorSettings& settings) {
 TEST(ContactStep, TheDefaultTakesOneStepPerTickInTheAirAndTwoOnTheGround) {
   const IntegratorSettings settings = NamedIntegrator("default");
   EXPECT_EQ(settings.fixed_step_s, 1e-3);
-  EXPECT_EQ(settings.contact_step_s, 0.5e-3);
+  EXPECT_EQ(settings.ground_substeps, 2);
   ExpectStepsPerTick(settings);
 }
 
 TEST(ContactStep, ImexTakesTheContactStepToo) {
   IntegratorSettings settings = NamedIntegrator("imex-ark324-fixed-1ms");
-  settings.contact_step_s = 0.5e-3;
+  settings.ground_substeps = 2;
   ExpectStepsPerTick(settings);
 }
 
@@ -69,10 +62,10 @@ TEST(ContactStep, InTheAirTheDefaultIsRk4AtOneMillisecondToTheLastBit) {
   PlantSimulator one_ms(model, NamedIntegrator("erk-rk4-fixed-1ms"), pose.state,
                         InitialHybridState(*model));
   long k = 0;
-  for (; k < 600 && !Grounded(contact); ++k) {
+  for (; k < 600 && !contact.Grounded(); ++k) {
     ASSERT_TRUE(contact.Tick(pose.motor_setpoints_rad).ok());
     ASSERT_TRUE(one_ms.Tick(pose.motor_setpoints_rad).ok());
-    if (Grounded(contact)) break;
+    if (contact.Grounded()) break;
     for (int i = 0; i < kNumStates; ++i) ASSERT_EQ(contact.state()[i], one_ms.state()[i]) << k;
   }
   ASSERT_LT(k, 600) << "the drop should reach the ground";
@@ -89,14 +82,14 @@ TEST(ContactStep, OnlyErkAndImexAtAFixedStepTakeIt) {
   const HeldPose pose = MakeHeldPose(*model, StartPose{0.60, 0.0, 0.0});
   for (const char* name : {"cvode-bdf", "erk-bs3-adaptive", "euler-0.1ms"}) {
     IntegratorSettings settings = NamedIntegrator(name);
-    settings.contact_step_s = 0.5e-4;
+    settings.ground_substeps = 2;
     EXPECT_THROW(PlantSimulator(model, settings, pose.state, InitialHybridState(*model)),
                  std::invalid_argument)
         << name;
   }
-  IntegratorSettings longer = NamedIntegrator("erk-rk4-fixed-1ms");
-  longer.contact_step_s = 2e-3;
-  EXPECT_THROW(PlantSimulator(model, longer, pose.state, InitialHybridState(*model)),
+  IntegratorSettings none = NamedIntegrator("erk-rk4-fixed-1ms");
+  none.ground_substeps = 0;
+  EXPECT_THROW(PlantSimulator(model, none, pose.state, InitialHybridState(*model)),
                std::invalid_argument);
 }
 

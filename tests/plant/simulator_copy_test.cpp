@@ -69,9 +69,7 @@ TEST_P(SimulatorCopy, ACopyGoesOnBitForBitAsTheOriginal) {
     }
     ExpectSameSimulation(original, copy, copy_at);
     ExpectSameSimulation(reference, copy, copy_at);
-    for (const ContactPointState& c : original.hybrid().contact) {
-      touched_down = touched_down || c.mode != ContactMode::kAir;
-    }
+    touched_down = touched_down || original.Grounded();
   }
   EXPECT_TRUE(touched_down) << "the run should have reached the ground";
 }
