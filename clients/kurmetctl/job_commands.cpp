@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "clients/common/plant_options.hpp"
 #include "clients/common/sequence_output.hpp"
 #include "clients/kurmetctl/client_errors.hpp"
 #include "control/fuzzy/adaptation.hpp"

@@ -38,6 +38,8 @@ adaptation:                             # Eq. 3.7-3.8
   height_gain_rad_m: 300.0             # choice: K1 (docs/CONTROL.md)
   velocity_gain_rad_m_s: 30.0           # choice: K2 (docs/CONTROL.md)
   normalised: false                     # choice: Eq. 3.7-3.8 as printed (true: NLMS, docs/CONTROL.md §4)
+  height_shared_fraction: 0.0           # choice: Eq. 3.7 alone, no share per v_o cell (docs/CONTROL.md §4)
+  velocity_shared_fraction: 0.0         # choice: Eq. 3.8 alone
 training:                               # Table 3.4
   height_tolerance_m: 0.001             # delta_h
   velocity_tolerance_m_s: 0.01          # delta_v

@@ -41,6 +41,8 @@ adaptation:                             # Eq. 3.7-3.8
   height_gain_rad_m: 110.0              # choice: K1 (docs/CONTROL.md §4; Table 3.2's machine: 300)
   velocity_gain_rad_m_s: 12.0           # choice: K2 (docs/CONTROL.md §4; Table 3.2's machine: 30)
   normalised: true                      # choice: the output moves by K x e wherever the hop was (docs/CONTROL.md §4)
+  height_shared_fraction: 0.85          # choice: the share of each comm update that moves every rule of the hop's v_o cells (docs/CONTROL.md §4)
+  velocity_shared_fraction: 0.5         # choice: the same for the diff update
 training:                               # Table 3.4
   height_tolerance_m: 0.001             # delta_h
   velocity_tolerance_m_s: 0.01          # delta_v

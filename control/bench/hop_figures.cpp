@@ -1,11 +1,15 @@
 // kurmet-hop-figures: the figures of fuzzy-controlled hopping (docs/CONTROL.md) on the
 // simulated robot, printed as Markdown: the training of the rulebase, Table 4.2's statistics
 // for Table 4.1 before and after adaptation, Table 4.3 after two adapted runs, the range of
-// heights and velocities held for 30 hops, and adaptation on perturbed plants.
+// heights and velocities held for 30 hops, and adaptation on perturbed plants (one parameter
+// at a time, the worst combination, and seeded random combinations).
 //
 //   kurmet-hop-figures [--section training|table-4-1|table-4-3|range|robustness]... [--threads N]
-//                      [--hopping FILE --rulebase FILE]
+//                      [--hopping FILE --rulebase FILE] [--start-height M]
 //
+// --start-height moves the held start (0.58 m by default) by a fraction of a millimetre to
+// hop another realisation of the same figures: the hops are deterministic, but a change that
+// small moves single cells, so differences between settings are judged over several.
 // The shipped hopping configuration and rulebase by default; --hopping and --rulebase hop
 // another pair (configs/control/hopping-table-3-2.yaml with configs/rulebase/table-3-2.json:
 // Table 3.2's machine). The training section trains for --hopping's state machine.
@@ -16,6 +20,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -38,6 +43,7 @@ using control::HopRecord;
 struct Setup {
   control::HoppingParameters params;
   control::fuzzy::Rulebase rulebase{control::fuzzy::MembershipCentres{}};
+  double start_height_m = control::FuzzyHopSettings{}.start_height_m;
 };
 
 std::shared_ptr<const plant::PlantModel> Model(const std::vector<std::string>& overrides = {}) {
@@ -58,6 +64,7 @@ Run HopProfileOnce(const std::shared_ptr<const plant::PlantModel>& model, const 
   control::FuzzyHopSettings settings;
   settings.profile = profile;
   settings.adapt = adapt;
+  settings.start_height_m = setup.start_height_m;
   FuzzyHopController hop(setup.params, *model, setup.rulebase, adaptation, settings);
   plant::SimulatedRobot robot(model, plant::NamedIntegrator("default"));
   const control::RunResult r = control::RunController(robot, *model, hop);
@@ -205,15 +212,63 @@ void Range(const Setup& setup) {
   }
 }
 
+// Sec. 4.4's bounds on a run's hops.
+constexpr double kSteadyHeightBound_m = 0.01;
+constexpr double kSteadyVelocityBound_m_s = 0.025;
+constexpr double kTransitionVelocityBound_m_s = 0.05;
+
+struct PerturbedPlant {
+  std::string label;
+  std::vector<std::string> overrides;
+};
+
+/// kRandomCombinations plants, each of six parameters at its nominal value or moved up or down
+/// (torso mass, spring stiffness, ground stiffness and friction by 15 %, gear efficiencies and
+/// the motor constant by 10 %), the three chosen alike by std::mt19937 from seed 1, whose
+/// sequence the C++ standard fixes, so the plants are the same on every machine.
+std::vector<PerturbedPlant> RandomCombinations() {
+  constexpr int kRandomCombinations = 16;
+  struct Parameter {
+    const char* name;
+    double fraction;
+    std::vector<std::pair<const char*, double>> nominal;  // key, nominal value
+  };
+  const std::vector<Parameter> parameters = {
+      {"torso", 0.15, {{"torso.mass_kg", 12.1}}},
+      {"springs", 0.15, {{"usea.spring_stiffness_nm_rad", 30.0}}},
+      {"gears",
+       0.10,
+       {{"gearbox.forward_efficiency", 0.72}, {"gearbox.backward_efficiency", 0.55}}},
+      {"ground", 0.15, {{"ground.normal_stiffness_n_m", 17500.0}}},
+      {"friction", 0.15, {{"ground.static_friction", 0.4}, {"ground.kinetic_friction", 0.3}}},
+      {"motor", 0.10, {{"motor.torque_constant_nm_a", 0.0276}}},
+  };
+  std::mt19937 random(1);
+  std::vector<PerturbedPlant> plants;
+  for (int n = 1; n <= kRandomCombinations; ++n) {
+    PerturbedPlant plant{"random " + std::to_string(n) + ":", {}};
+    for (const Parameter& p : parameters) {
+      const int sign = static_cast<int>(random() % 3) - 1;
+      if (sign == 0) continue;
+      char text[96];
+      std::snprintf(text, sizeof text, " %s %+.0f %%", p.name, 100 * sign * p.fraction);
+      plant.label += text;
+      for (const auto& [key, value] : p.nominal) {
+        std::snprintf(text, sizeof text, "%s=%.6g", key, value * (1 + sign * p.fraction));
+        plant.overrides.emplace_back(text);
+      }
+    }
+    if (plant.overrides.empty()) plant.label += " nominal";
+    plants.push_back(plant);
+  }
+  return plants;
+}
+
 void Robustness(const Setup& setup) {
   std::printf(
       "## Adaptation on perturbed plants: Table 4.1, two adapted runs from the shipped "
       "rulebase\n\n");
-  struct Case {
-    const char* label;
-    std::vector<std::string> overrides;
-  };
-  const std::vector<Case> cases = {
+  std::vector<PerturbedPlant> cases = {
       {"nominal", {}},
       {"torso mass +15 %", {"torso.mass_kg=13.915"}},
       {"torso mass -15 %", {"torso.mass_kg=10.285"}},
@@ -236,27 +291,34 @@ void Robustness(const Setup& setup) {
         "gearbox.forward_efficiency=0.648", "gearbox.backward_efficiency=0.495",
         "ground.static_friction=0.34", "ground.kinetic_friction=0.255"}},
   };
+  for (PerturbedPlant& plant : RandomCombinations()) cases.push_back(std::move(plant));
   std::printf(
       "| plant | 1st run completed | 2nd run completed | 2nd: steady max \\|e_h\\| (cm) | 2nd: "
       "steady max \\|e_v\\| (cm/s) | 2nd: transition max \\|e_v\\| (cm/s) "
       "|\n|---|---|---|---|---|---|\n");
   const HopProfile profile = Profile("table-4-1.yaml");
-  for (const Case& c : cases) {
+  int kept = 0;
+  for (const PerturbedPlant& c : cases) {
     const auto model = Model(c.overrides);
     const Run first = HopProfileOnce(model, setup, profile,
                                      control::fuzzy::Adaptation(setup.rulebase.centres()), true);
     const Run second = HopProfileOnce(model, setup, profile, first.adaptation, true);
     const control::HopRunSummary s = control::SummarizeHops(second.hops);
     std::printf(
-        "| %s | %s | %s | %.1f | %.1f | %.1f |\n", c.label,
+        "| %s | %s | %s | %.1f | %.1f | %.1f |\n", c.label.c_str(),
         first.completed ? "yes"
                         : ("**no** (hop " + std::to_string(first.hops.size() + 1) + ")").c_str(),
         second.completed ? "yes"
                          : ("**no** (hop " + std::to_string(second.hops.size() + 1) + ")").c_str(),
         100 * s.steady_max_height_error_m, 100 * s.steady_max_velocity_error_m_s,
         100 * s.transition_max_velocity_error_m_s);
+    kept += first.completed && second.completed &&
+            s.steady_max_height_error_m <= kSteadyHeightBound_m &&
+            s.steady_max_velocity_error_m_s <= kSteadyVelocityBound_m_s &&
+            s.transition_max_velocity_error_m_s <= kTransitionVelocityBound_m_s;
   }
-  std::printf("\n");
+  std::printf("\n%d of %zu plants keep Sec. 4.4's bounds on the second run.\n\n", kept,
+              cases.size());
 }
 
 }  // namespace
@@ -266,6 +328,7 @@ int main(int argc, char** argv) {
   int threads = 2;
   std::filesystem::path hopping_file = control::DefaultHoppingConfigPath();
   std::filesystem::path rulebase_file = plant::FindConfigFile(control::kShippedRulebaseFile);
+  double start_height_m = control::FuzzyHopSettings{}.start_height_m;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--section") == 0 && i + 1 < argc) {
       sections.emplace_back(argv[++i]);
@@ -275,10 +338,12 @@ int main(int argc, char** argv) {
       hopping_file = argv[++i];
     } else if (std::strcmp(argv[i], "--rulebase") == 0 && i + 1 < argc) {
       rulebase_file = argv[++i];
+    } else if (std::strcmp(argv[i], "--start-height") == 0 && i + 1 < argc) {
+      start_height_m = std::atof(argv[++i]);
     } else {
       std::fprintf(stderr,
                    "usage: kurmet-hop-figures [--section NAME]... [--threads N] [--hopping FILE "
-                   "--rulebase FILE]\n");
+                   "--rulebase FILE] [--start-height M]\n");
       return 2;
     }
   }
@@ -286,6 +351,11 @@ int main(int argc, char** argv) {
   Setup setup;
   setup.params = control::LoadHoppingParameters(hopping_file);
   setup.rulebase = control::fuzzy::ReadRulebaseFile(rulebase_file);
+  if (!(start_height_m >= 0.5 && start_height_m <= 0.66)) {
+    std::fprintf(stderr, "--start-height: %g m is not in 0.5..0.66 m\n", start_height_m);
+    return 2;
+  }
+  setup.start_height_m = start_height_m;
   for (const std::string& s : sections) {
     const auto start = std::chrono::steady_clock::now();
     if (s == "training")

@@ -4,6 +4,12 @@
 #include <stdexcept>
 
 namespace kurmet::control::fuzzy {
+namespace {
+
+// v_o, the second input of Table 3.3 (the rule index's second digit).
+constexpr int kVelocityInput = 1;
+
+}  // namespace
 
 std::vector<std::string> CheckGains(const AdaptationGains& g) {
   std::vector<std::string> problems;
@@ -15,6 +21,10 @@ std::vector<std::string> CheckGains(const AdaptationGains& g) {
         "velocity_gain_rad_m_s must be finite and >= 0 (the minus sign of the "
         "training heuristic is built in)");
   }
+  for (auto [name, value] : {std::pair{"height_shared_fraction", g.height_shared_fraction},
+                             std::pair{"velocity_shared_fraction", g.velocity_shared_fraction}}) {
+    if (!(value >= 0 && value <= 1)) problems.push_back(std::string(name) + " must be in [0, 1]");
+  }
   return problems;
 }
 
@@ -22,6 +32,11 @@ Adaptation::Adaptation(const MembershipCentres& centres) : centres_(centres) {
   const Rulebase shape(centres);  // validates
   offsets_.resize(static_cast<std::size_t>(shape.size()));
   updates_.resize(offsets_.size());
+  velocity_cells_ = shape.count(kVelocityInput);
+  velocity_cell_.resize(offsets_.size());
+  for (int flat = 0; flat < shape.size(); ++flat) {
+    velocity_cell_[static_cast<std::size_t>(flat)] = shape.Index(flat).digit[kVelocityInput] - 1;
+  }
 }
 
 namespace {
@@ -59,14 +74,41 @@ bool Adaptation::Update(const std::vector<ActiveRule>& active, double height_err
     if (!std::isfinite(a.certainty)) return false;
     sum_of_squares += a.certainty * a.certainty;
   }
+  const double comm_shared = gains.height_shared_fraction;
+  const double diff_shared = gains.velocity_shared_fraction;
+
+  // The active rules, by their certainties (Eq. 3.7-3.8).
   const double scale = gains.normalised && sum_of_squares > 0 ? 1.0 / sum_of_squares : 1.0;
   for (const ActiveRule& a : active) {
     FuzzyOutputs& u = offsets_[static_cast<std::size_t>(a.flat)];
     const double weight = scale * a.certainty;
-    u.thrust_comm_motor_rad += gains.height_gain_rad_m * weight * height_error_m;  // Eq. 3.7
-    u.thrust_diff_motor_rad -= gains.velocity_gain_rad_m_s * weight * velocity_error_m_s;  // 3.8
-    ++updates_[static_cast<std::size_t>(a.flat)];
+    u.thrust_comm_motor_rad +=
+        gains.height_gain_rad_m * (1 - comm_shared) * weight * height_error_m;
+    u.thrust_diff_motor_rad -=
+        gains.velocity_gain_rad_m_s * (1 - diff_shared) * weight * velocity_error_m_s;
   }
+  std::vector<bool> moved(offsets_.size(), false);
+  for (const ActiveRule& a : active) moved[static_cast<std::size_t>(a.flat)] = true;
+
+  // Every rule of the active v_o cells, by the cell's certainty.
+  std::vector<double> cell(static_cast<std::size_t>(velocity_cells_), 0.0);
+  for (const ActiveRule& a : active) {
+    cell[static_cast<std::size_t>(velocity_cell_[static_cast<std::size_t>(a.flat)])] += a.certainty;
+  }
+  const bool shared = comm_shared > 0 || diff_shared > 0;
+  double cell_squares = 0;
+  for (const double c : cell) cell_squares += c * c;
+  const double cell_scale = gains.normalised && cell_squares > 0 ? 1.0 / cell_squares : 1.0;
+  for (std::size_t flat = 0; flat < offsets_.size(); ++flat) {
+    const double weight = cell_scale * cell[static_cast<std::size_t>(velocity_cell_[flat])];
+    if (!shared || weight == 0) continue;
+    offsets_[flat].thrust_comm_motor_rad +=
+        gains.height_gain_rad_m * comm_shared * weight * height_error_m;
+    offsets_[flat].thrust_diff_motor_rad -=
+        gains.velocity_gain_rad_m_s * diff_shared * weight * velocity_error_m_s;
+    moved[flat] = true;
+  }
+  for (std::size_t flat = 0; flat < offsets_.size(); ++flat) updates_[flat] += moved[flat];
   return true;
 }
 

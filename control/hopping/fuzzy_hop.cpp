@@ -82,9 +82,9 @@ void FuzzyHopPlanner::CompleteHop(const HopOutcome& hop) {
   hops_.push_back(record);
   if (settings_.adapt) {
     // Eq. 3.5-3.8: the rules active at the last TOF, by the errors against the reference.
-    const fuzzy::AdaptationGains gains{parameters_.adaptation.height_gain_rad_m,
-                                       parameters_.adaptation.velocity_gain_rad_m_s,
-                                       parameters_.adaptation.normalised};
+    const AdaptationParameters& a = parameters_.adaptation;
+    const fuzzy::AdaptationGains gains{a.height_gain_rad_m, a.velocity_gain_rad_m_s, a.normalised,
+                                       a.height_shared_fraction, a.velocity_shared_fraction};
     if (adaptation_.Update(next_inference_.active, record.height_error_m, record.velocity_error_m_s,
                            gains)) {
       applied_ = adaptation_.Apply(trained_);

@@ -67,6 +67,14 @@ void VisitHoppingParameters(HoppingParameters& p, Visitor& v) {
   v.Flag("adaptation.normalised", p.adaptation.normalised,
          "choice: updates divided by the active rules' summed squared certainties (true), Eq. "
          "3.7-3.8 as printed (false)");
+  v.Scalar("adaptation.height_shared_fraction", p.adaptation.height_shared_fraction,
+           Range{0.0, 1.0},
+           "choice: the share of each comm update that moves every rule of the hop's v_o cells "
+           "alike (0: Eq. 3.7 alone)");
+  v.Scalar("adaptation.velocity_shared_fraction", p.adaptation.velocity_shared_fraction,
+           Range{0.0, 1.0},
+           "choice: the share of each diff update that moves every rule of the hop's v_o cells "
+           "alike (0: Eq. 3.8 alone)");
 
   auto& t = p.training;
   v.Scalar("training.height_tolerance_m", t.height_tolerance_m, Range{1e-6, 0.1},

@@ -95,6 +95,10 @@ struct AdaptationParameters {
   // true: both updates divided by the sum of the active rules' squared certainties, so the
   // output moves by K x e wherever the hop was (fuzzy::AdaptationGains); false: as printed.
   bool normalised = false;
+  // The share of each update that moves every rule of the hop's v_o cells alike
+  // (fuzzy::AdaptationGains); 0: Eq. 3.7-3.8 alone.
+  double height_shared_fraction = 0;
+  double velocity_shared_fraction = 0;
 };
 
 /// Training of one rule (Table 3.4).

@@ -1,7 +1,9 @@
 // On-line adaptation (Sec. 3.6, Eq. 3.5-3.8) and its file: backup, atomic write, errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <vector>
 
 #include "control/fuzzy/adaptation.hpp"
 #include "control/fuzzy/atomic_file.hpp"
@@ -70,6 +72,71 @@ TEST(FuzzyAdaptation, NormalisedUpdatesMoveTheOutputByTheGainTimesTheErrorByHand
               -0.4 * 0.58, 1e-15);
 }
 
+// Shared parts: four active rules across two v_o cells, 2422 (0.2), 2522 (0.3), 3422 (0.1) and
+// 3522 (0.4). The v_o = 0 cell (second digit 4) has certainty 0.2 + 0.1 = 0.3, the v_o = 0.2
+// cell (digit 5) 0.3 + 0.4 = 0.7; the sums of squares are 0.3^2 + 0.7^2 = 0.58 over the cells
+// and 0.04 + 0.09 + 0.01 + 0.16 = 0.30 over the rules. By hand, K1 = 20 rad/m, K2 = 2
+// rad/(m/s), normalised, 0.75 of the comm update and 0.5 of the diff update shared,
+// e_h = 0.01 m, e_v = -0.05 m/s:
+//   every rule of the v_o = 0 cell:   comm += 20 * 0.75 * 0.3 / 0.58 * 0.01,
+//                                     diff -= 2 * 0.5 * 0.3 / 0.58 * -0.05;
+//   every rule of the v_o = 0.2 cell: the same with 0.7 for 0.3;
+//   each active rule besides:         comm += 20 * 0.25 * mu / 0.30 * 0.01,
+//                                     diff -= 2 * 0.5 * mu / 0.30 * -0.05.
+// The inferred output at the hop moves by 0.75 K1 e_h + 0.25 K1 e_h = 0.2 rad and by
+// -K2 e_v = 0.1 rad, as without sharing; the other five v_o cells do not move.
+TEST(FuzzyAdaptation, SharedPartsMoveEveryRuleOfTheHopsVelocityCellsByHand) {
+  const MembershipCentres centres;
+  const Rulebase shape(centres);
+  const auto flat = [&](const char* index) { return shape.Flat(*ParseRuleIndex(index, centres)); };
+  Adaptation a{centres};
+  const std::vector<ActiveRule> active = {
+      {flat("2422"), 0.2}, {flat("2522"), 0.3}, {flat("3422"), 0.1}, {flat("3522"), 0.4}};
+  AdaptationGains gains{20.0, 2.0, true};
+  gains.height_shared_fraction = 0.75;
+  gains.velocity_shared_fraction = 0.5;
+  ASSERT_TRUE(a.Update(active, 0.01, -0.05, gains));
+
+  const double comm_cell_0 = 20 * 0.75 * 0.3 / 0.58 * 0.01;
+  const double comm_cell_2 = 20 * 0.75 * 0.7 / 0.58 * 0.01;
+  const double diff_cell_0 = -2 * 0.5 * 0.3 / 0.58 * -0.05;
+  const double diff_cell_2 = -2 * 0.5 * 0.7 / 0.58 * -0.05;
+  const auto comm_own = [](double mu) { return 20 * 0.25 * mu / 0.30 * 0.01; };
+  const auto diff_own = [](double mu) { return -2 * 0.5 * mu / 0.30 * -0.05; };
+  const struct {
+    const char* rule;
+    double comm, diff;
+  } expected[] = {
+      {"2422", comm_cell_0 + comm_own(0.2), diff_cell_0 + diff_own(0.2)},
+      {"2522", comm_cell_2 + comm_own(0.3), diff_cell_2 + diff_own(0.3)},
+      {"3422", comm_cell_0 + comm_own(0.1), diff_cell_0 + diff_own(0.1)},
+      {"3522", comm_cell_2 + comm_own(0.4), diff_cell_2 + diff_own(0.4)},
+      {"1411", comm_cell_0, diff_cell_0},  // inactive rules of the two cells
+      {"3433", comm_cell_0, diff_cell_0},
+      {"1513", comm_cell_2, diff_cell_2},
+      {"2531", comm_cell_2, diff_cell_2},
+  };
+  for (const auto& e : expected) {
+    SCOPED_TRACE(e.rule);
+    EXPECT_NEAR(a.offset(flat(e.rule)).thrust_comm_motor_rad, e.comm, kAdaptationTol);
+    EXPECT_NEAR(a.offset(flat(e.rule)).thrust_diff_motor_rad, e.diff, kAdaptationTol);
+    EXPECT_EQ(a.updates(flat(e.rule)), 1);
+  }
+  for (const char* untouched : {"2322", "2622", "1111", "3733"}) {
+    EXPECT_EQ(a.offset(flat(untouched)), FuzzyOutputs{}) << untouched;
+    EXPECT_EQ(a.updates(flat(untouched)), 0) << untouched;
+  }
+  EXPECT_EQ(a.adapted_rules(), 2 * 3 * 3 * 3);  // two v_o cells of 27 rules
+
+  double comm_change = 0, diff_change = 0;
+  for (const ActiveRule& r : active) {
+    comm_change += r.certainty * a.offset(r.flat).thrust_comm_motor_rad;
+    diff_change += r.certainty * a.offset(r.flat).thrust_diff_motor_rad;
+  }
+  EXPECT_NEAR(comm_change, 20 * 0.01, 1e-15);
+  EXPECT_NEAR(diff_change, -2 * -0.05, 1e-15);
+}
+
 TEST(FuzzyAdaptation, LostMeasurementChangesNothing) {
   Adaptation a{MembershipCentres{}};
   EXPECT_FALSE(a.Update({{94, 1.0}}, NAN, 0.0, {20, 2}));
@@ -82,6 +149,16 @@ TEST(FuzzyAdaptation, GainsAreChecked) {
   EXPECT_TRUE(CheckGains({20, 2}).empty());
   EXPECT_EQ(CheckGains({-1, 2}).size(), 1u);
   EXPECT_EQ(CheckGains({1, NAN}).size(), 1u);
+  for (double fraction : {-0.1, 1.5, double(NAN)}) {
+    AdaptationGains g{20, 2, true};
+    g.height_shared_fraction = fraction;
+    ASSERT_EQ(CheckGains(g).size(), 1u) << fraction;
+    EXPECT_TRUE(Has(CheckGains(g)[0], "height_shared_fraction must be in [0, 1]"));
+    g.height_shared_fraction = 0;
+    g.velocity_shared_fraction = fraction;
+    ASSERT_EQ(CheckGains(g).size(), 1u) << fraction;
+    EXPECT_TRUE(Has(CheckGains(g)[0], "velocity_shared_fraction must be in [0, 1]"));
+  }
 }
 
 TEST(FuzzyAdaptation, ApplyAddsTheOffsets) {

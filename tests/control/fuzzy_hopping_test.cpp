@@ -82,6 +82,73 @@ TEST(FuzzyHopping, TheAdaptationsNormalisationIsReadFromTheFileAndRequired) {
   }
 }
 
+// The shared fractions are required, and a value outside [0, 1] is an error naming the key
+// and the range.
+TEST(FuzzyHopping, TheAdaptationsSharedFractionsAreRequiredAndRangeChecked) {
+  std::ifstream in(DefaultHoppingConfigPath());
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string yaml = text.str();
+  const HoppingParameters shipped = ParseHoppingParameters(yaml, "hopping.yaml");
+  EXPECT_EQ(shipped.adaptation.height_shared_fraction, 0.85);
+  EXPECT_EQ(shipped.adaptation.velocity_shared_fraction, 0.5);
+  for (const std::string key : {"height_shared_fraction", "velocity_shared_fraction"}) {
+    SCOPED_TRACE(key);
+    const std::size_t at = yaml.find(key + ":");
+    ASSERT_NE(at, std::string::npos);
+    const std::size_t line_start = yaml.rfind('\n', at) + 1;
+    const std::size_t line_end = yaml.find('\n', at);
+    std::string missing = yaml;
+    missing.erase(line_start, line_end + 1 - line_start);
+    std::string outside = yaml;
+    outside.replace(line_start, line_end - line_start, "  " + key + ": 1.5");
+    for (const auto& [file, message] : {std::pair{missing, "adaptation." + key + ": missing"},
+                                        std::pair{outside, "adaptation." + key}}) {
+      try {
+        (void)ParseHoppingParameters(file, "hopping.yaml");
+        ADD_FAILURE() << "accepted: " << message;
+      } catch (const plant::ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+        if (file == outside) {
+          EXPECT_NE(std::string(e.what()).find("[0, 1]"), std::string::npos) << e.what();
+        }
+      }
+    }
+  }
+}
+
+// The plant of every perturbation that costs thrust at once (torso +15 %, springs -15 %,
+// gears -10 %, friction -15 %): it needs about 80 motor rad of common thrust where the nominal
+// plant needs 59. Moved rule by rule, the adaptation learnt more thrust on the rules the
+// climbing hops used than on the others, and the hops alternated between about 0.55 and
+// 0.59 m (docs/CONTROL.md §4). With the shared parts, the second adapted Table 4.1 run keeps
+// Sec. 4.4's height and transition bounds (1 cm, 5 cm/s).
+TEST(FuzzyHopping, SharedAdaptationKeepsTheCombinedPlantsHeightsWithinSec44sBound) {
+  KURMET_RELEASE_ONLY("FuzzyHopping.Table41HopsWithoutAFallAndFollowsTheVelocityStep");
+  const auto model = std::make_shared<const plant::PlantModel>(plant::LoadPlantModel(
+      plant::DefaultPlantConfigPath(),
+      {"torso.mass_kg=13.915", "usea.spring_stiffness_nm_rad=25.5",
+       "gearbox.forward_efficiency=0.648", "gearbox.backward_efficiency=0.495",
+       "ground.static_friction=0.34", "ground.kinetic_friction=0.255"}));
+  const HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
+  const fuzzy::Rulebase rulebase =
+      fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
+  FuzzyHopSettings settings;
+  settings.profile = LoadHopProfile(plant::FindConfigFile("profiles/table-4-1.yaml"), {});
+  settings.adapt = true;
+  FuzzyHopController first(params, *model, rulebase, fuzzy::Adaptation(rulebase.centres()),
+                           settings);
+  plant::SimulatedRobot robot(model, plant::NamedIntegrator("default"));
+  ASSERT_EQ(RunController(robot, *model, first).end, RunResult::End::kCompleted);
+  FuzzyHopController second(params, *model, rulebase, first.adaptation(), settings);
+  const RunResult run = RunController(robot, *model, second);
+  ASSERT_EQ(run.end, RunResult::End::kCompleted) << run.message;
+  const HopRunSummary s = SummarizeHops(second.hops());
+  EXPECT_EQ(s.hops, 30);
+  EXPECT_LE(s.steady_max_height_error_m, 0.01);
+  EXPECT_LE(s.transition_max_velocity_error_m_s, 0.05);
+}
+
 // Found by fuzzing (fuzz/corpus/fuzz_hop_profile/map-key.yaml): a key that is a mapping was
 // a yaml-cpp exception, not the documented ConfigError.
 TEST(HopProfile, AKeyThatIsNotANameIsAConfigError) {

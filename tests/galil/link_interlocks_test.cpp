@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "plant/config_location.hpp"
 #include "plant/plant_config.hpp"
 
