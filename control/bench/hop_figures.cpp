@@ -16,12 +16,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "control/fuzzy/rulebase_file.hpp"
@@ -224,8 +226,8 @@ struct PerturbedPlant {
 
 /// kRandomCombinations plants, each of six parameters at its nominal value or moved up or down
 /// (torso mass, spring stiffness, ground stiffness and friction by 15 %, gear efficiencies and
-/// the motor constant by 10 %), the three chosen alike by std::mt19937 from seed 1, whose
-/// sequence the C++ standard fixes, so the plants are the same on every machine.
+/// the motor constant by 10 %), each of the three equally likely, drawn by std::mt19937 from
+/// seed 1, whose sequence the C++ standard fixes, so the plants are the same on every machine.
 std::vector<PerturbedPlant> RandomCombinations() {
   constexpr int kRandomCombinations = 16;
   struct Parameter {
@@ -339,7 +341,9 @@ int main(int argc, char** argv) {
     } else if (std::strcmp(argv[i], "--rulebase") == 0 && i + 1 < argc) {
       rulebase_file = argv[++i];
     } else if (std::strcmp(argv[i], "--start-height") == 0 && i + 1 < argc) {
-      start_height_m = std::atof(argv[++i]);
+      char* end = nullptr;
+      start_height_m = std::strtod(argv[++i], &end);
+      if (end == argv[i] || *end != '\0') start_height_m = NAN;
     } else {
       std::fprintf(stderr,
                    "usage: kurmet-hop-figures [--section NAME]... [--threads N] [--hopping FILE "
@@ -351,8 +355,10 @@ int main(int argc, char** argv) {
   Setup setup;
   setup.params = control::LoadHoppingParameters(hopping_file);
   setup.rulebase = control::fuzzy::ReadRulebaseFile(rulebase_file);
-  if (!(start_height_m >= 0.5 && start_height_m <= 0.66)) {
-    std::fprintf(stderr, "--start-height: %g m is not in 0.5..0.66 m\n", start_height_m);
+  const control::ProfileRange range = control::RulebaseRange(setup.rulebase);
+  if (!(start_height_m >= range.min_height_m && start_height_m <= range.max_height_m)) {
+    std::fprintf(stderr, "--start-height: %g m is not in the rulebase's h_o span %g..%g m\n",
+                 start_height_m, range.min_height_m, range.max_height_m);
     return 2;
   }
   setup.start_height_m = start_height_m;

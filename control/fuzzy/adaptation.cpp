@@ -32,10 +32,11 @@ Adaptation::Adaptation(const MembershipCentres& centres) : centres_(centres) {
   const Rulebase shape(centres);  // validates
   offsets_.resize(static_cast<std::size_t>(shape.size()));
   updates_.resize(offsets_.size());
-  velocity_cells_ = shape.count(kVelocityInput);
-  velocity_cell_.resize(offsets_.size());
+  velocity_cell_count_ = shape.count(kVelocityInput);
+  velocity_cell_of_rule_.resize(offsets_.size());
   for (int flat = 0; flat < shape.size(); ++flat) {
-    velocity_cell_[static_cast<std::size_t>(flat)] = shape.Index(flat).digit[kVelocityInput] - 1;
+    velocity_cell_of_rule_[static_cast<std::size_t>(flat)] =
+        shape.Index(flat).digit[kVelocityInput] - 1;
   }
 }
 
@@ -91,22 +92,25 @@ bool Adaptation::Update(const std::vector<ActiveRule>& active, double height_err
   for (const ActiveRule& a : active) moved[static_cast<std::size_t>(a.flat)] = true;
 
   // Every rule of the active v_o cells, by the cell's certainty.
-  std::vector<double> cell(static_cast<std::size_t>(velocity_cells_), 0.0);
-  for (const ActiveRule& a : active) {
-    cell[static_cast<std::size_t>(velocity_cell_[static_cast<std::size_t>(a.flat)])] += a.certainty;
-  }
-  const bool shared = comm_shared > 0 || diff_shared > 0;
-  double cell_squares = 0;
-  for (const double c : cell) cell_squares += c * c;
-  const double cell_scale = gains.normalised && cell_squares > 0 ? 1.0 / cell_squares : 1.0;
-  for (std::size_t flat = 0; flat < offsets_.size(); ++flat) {
-    const double weight = cell_scale * cell[static_cast<std::size_t>(velocity_cell_[flat])];
-    if (!shared || weight == 0) continue;
-    offsets_[flat].thrust_comm_motor_rad +=
-        gains.height_gain_rad_m * comm_shared * weight * height_error_m;
-    offsets_[flat].thrust_diff_motor_rad -=
-        gains.velocity_gain_rad_m_s * diff_shared * weight * velocity_error_m_s;
-    moved[flat] = true;
+  if (comm_shared > 0 || diff_shared > 0) {
+    std::vector<double> cell_certainty(static_cast<std::size_t>(velocity_cell_count_), 0.0);
+    for (const ActiveRule& a : active) {
+      const int cell = velocity_cell_of_rule_[static_cast<std::size_t>(a.flat)];
+      cell_certainty[static_cast<std::size_t>(cell)] += a.certainty;
+    }
+    double cell_squares = 0;
+    for (const double c : cell_certainty) cell_squares += c * c;
+    const double cell_scale = gains.normalised && cell_squares > 0 ? 1.0 / cell_squares : 1.0;
+    for (std::size_t flat = 0; flat < offsets_.size(); ++flat) {
+      const int cell = velocity_cell_of_rule_[flat];
+      const double weight = cell_scale * cell_certainty[static_cast<std::size_t>(cell)];
+      if (weight == 0) continue;
+      offsets_[flat].thrust_comm_motor_rad +=
+          gains.height_gain_rad_m * comm_shared * weight * height_error_m;
+      offsets_[flat].thrust_diff_motor_rad -=
+          gains.velocity_gain_rad_m_s * diff_shared * weight * velocity_error_m_s;
+      moved[flat] = true;
+    }
   }
   for (std::size_t flat = 0; flat < offsets_.size(); ++flat) updates_[flat] += moved[flat];
   return true;

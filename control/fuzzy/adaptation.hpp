@@ -29,12 +29,12 @@ namespace kurmet::control::fuzzy {
 /// the hop's v_o cells alike, whatever its h_o, dh_d and dv_d, by the cell's certainty (the
 /// sum of its active rules' certainties); the rest moves the active rules as above. A plant
 /// that differs from the trained one needs about the same extra thrust at every height and
-/// desired change in the rulebase's range, and the shared part learns that offset without
-/// changing how the thrust varies with h_o, dh_d and dv_d, which the training set; moved
-/// rule by rule, a hop sequence that climbs or alternates teaches the rules of each side a
-/// different offset, and the slope between them can drive the hops into a period-2
-/// oscillation (docs/CONTROL.md §4). 0 is Eq. 3.7-3.8 alone. With normalised, each part is
-/// normalised on its own, so the output still moves by K1 e_h and -K2 e_v at the hop.
+/// desired change in the rulebase's range, and the shared part learns that offset while the
+/// way the thrust varies with h_o, dh_d and dv_d stays as the training left it; moved rule by
+/// rule, a hop sequence that climbs or alternates teaches the rules of each side a different
+/// offset, and the slope between them can drive the hops into a period-2 oscillation
+/// (docs/CONTROL.md §4). 0 is Eq. 3.7-3.8 alone. With normalised, each part is normalised on
+/// its own, so the output still moves by K1 e_h and -K2 e_v at the hop.
 struct AdaptationGains {
   double height_gain_rad_m = 0;      // K1
   double velocity_gain_rad_m_s = 0;  // -K2 of Eq. 3.8, in rad per (m/s)
@@ -62,7 +62,8 @@ class Adaptation {
 
   /// Eq. 3.7-3.8 for the rules active at the previous TOF (Infer's active list there) and the
   /// errors of the hop since (desired at the previous TOF minus actual now), with the gains'
-  /// shared parts spread over those rules' v_o cells. Returns false and
+  /// shared parts spread over those rules' v_o cells (gains as CheckGains accepts them).
+  /// Returns false and
   /// changes nothing if an error or a certainty is not finite (a lost measurement must not
   /// poison the offsets). Throws std::out_of_range for a rule off the grid.
   bool Update(const std::vector<ActiveRule>& active, double height_error_m,
@@ -79,8 +80,8 @@ class Adaptation {
   MembershipCentres centres_;
   std::vector<FuzzyOutputs> offsets_;
   std::vector<int> updates_;
-  std::vector<int> velocity_cell_;  // per flat rule: its v_o position, 0-based
-  int velocity_cells_ = 0;
+  std::vector<int> velocity_cell_of_rule_;  // per flat rule: its v_o position, 0-based
+  int velocity_cell_count_ = 0;
 };
 
 // The adaptation file, versioned JSON:

@@ -26,33 +26,46 @@ namespace {
 
 using testing::NominalModel;
 
-TEST(FuzzyHopping, Table41HopsWithoutAFallAndFollowsTheVelocityStep) {
-  const auto model = NominalModel();
+/// Table 4.1 hopped twice with the shipped configuration and rulebase, adaptation on, the
+/// second run from the first's adaptation (as the thesis measured Table 4.2).
+struct TwoAdaptedRuns {
+  RunResult first, second;
+  std::vector<HopRecord> hops;  // the second run's
+};
+TwoAdaptedRuns HopTable41Twice(const std::shared_ptr<const plant::PlantModel>& model) {
   const HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
   const fuzzy::Rulebase rulebase =
       fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
   FuzzyHopSettings settings;
   settings.profile = LoadHopProfile(plant::FindConfigFile("profiles/table-4-1.yaml"), {});
   settings.adapt = true;
-  // The second adapted run, as the thesis measured Table 4.2.
   FuzzyHopController first(params, *model, rulebase, fuzzy::Adaptation(rulebase.centres()),
                            settings);
   plant::SimulatedRobot robot(model, plant::NamedIntegrator("default"));
-  ASSERT_EQ(RunController(robot, *model, first).end, RunResult::End::kCompleted);
-  FuzzyHopController hop(params, *model, rulebase, first.adaptation(), settings);
-  const RunResult run = RunController(robot, *model, hop);
-  ASSERT_EQ(run.end, RunResult::End::kCompleted) << run.message;
-  ASSERT_EQ(hop.hops().size(), 30u);
+  TwoAdaptedRuns runs;
+  runs.first = RunController(robot, *model, first);
+  FuzzyHopController second(params, *model, rulebase, first.adaptation(), settings);
+  runs.second = RunController(robot, *model, second);
+  runs.hops = second.hops();
+  return runs;
+}
+
+TEST(FuzzyHopping, Table41HopsWithoutAFallAndFollowsTheVelocityStep) {
+  const TwoAdaptedRuns runs = HopTable41Twice(NominalModel());
+  ASSERT_EQ(runs.first.end, RunResult::End::kCompleted) << runs.first.message;
+  ASSERT_EQ(runs.second.end, RunResult::End::kCompleted) << runs.second.message;
+  const std::vector<HopRecord>& hops = runs.hops;
+  ASSERT_EQ(hops.size(), 30u);
   // Table 4.1: 15 hops at 0.58 m / 0 m/s, then 15 at -0.2 m/s. Every hop stays inside the
   // rulebase's range (0.54-0.62 m), and the last five hops of each segment average within
   // 5 cm/s of its velocity (the thesis' transition bound).
-  for (const HopRecord& h : hop.hops()) {
+  for (const HopRecord& h : hops) {
     EXPECT_GT(h.height_m, 0.54) << "hop " << h.index;
     EXPECT_LT(h.height_m, 0.62) << "hop " << h.index;
   }
   for (int end : {15, 30}) {
     double mean = 0;
-    for (int i = end - 5; i < end; ++i) mean += hop.hops()[i].velocity_m_s / 5;
+    for (int i = end - 5; i < end; ++i) mean += hops[i].velocity_m_s / 5;
     const double desired = end == 15 ? 0.0 : -0.20;
     EXPECT_NEAR(mean, desired, 0.05) << "segment ending at hop " << end;
   }
@@ -118,32 +131,22 @@ TEST(FuzzyHopping, TheAdaptationsSharedFractionsAreRequiredAndRangeChecked) {
 }
 
 // The plant of every perturbation that costs thrust at once (torso +15 %, springs -15 %,
-// gears -10 %, friction -15 %): it needs about 80 motor rad of common thrust where the nominal
-// plant needs 59. Moved rule by rule, the adaptation learnt more thrust on the rules the
-// climbing hops used than on the others, and the hops alternated between about 0.55 and
-// 0.59 m (docs/CONTROL.md §4). With the shared parts, the second adapted Table 4.1 run keeps
-// Sec. 4.4's height and transition bounds (1 cm, 5 cm/s).
+// gears -10 %, friction -15 %) needs about 80 motor rad of common thrust where the nominal
+// plant needs 59. Moved rule by rule (the shared fractions at 0), the adaptation learns more
+// thrust on the rules the climbing hops use than on the others, and the second run's hops
+// alternate between about 0.55 and 0.59 m (docs/CONTROL.md §4). With the shared parts that
+// run keeps Sec. 4.4's height and transition bounds (1 cm, 5 cm/s).
 TEST(FuzzyHopping, SharedAdaptationKeepsTheCombinedPlantsHeightsWithinSec44sBound) {
   KURMET_RELEASE_ONLY("FuzzyHopping.Table41HopsWithoutAFallAndFollowsTheVelocityStep");
-  const auto model = std::make_shared<const plant::PlantModel>(plant::LoadPlantModel(
-      plant::DefaultPlantConfigPath(),
-      {"torso.mass_kg=13.915", "usea.spring_stiffness_nm_rad=25.5",
-       "gearbox.forward_efficiency=0.648", "gearbox.backward_efficiency=0.495",
-       "ground.static_friction=0.34", "ground.kinetic_friction=0.255"}));
-  const HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
-  const fuzzy::Rulebase rulebase =
-      fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
-  FuzzyHopSettings settings;
-  settings.profile = LoadHopProfile(plant::FindConfigFile("profiles/table-4-1.yaml"), {});
-  settings.adapt = true;
-  FuzzyHopController first(params, *model, rulebase, fuzzy::Adaptation(rulebase.centres()),
-                           settings);
-  plant::SimulatedRobot robot(model, plant::NamedIntegrator("default"));
-  ASSERT_EQ(RunController(robot, *model, first).end, RunResult::End::kCompleted);
-  FuzzyHopController second(params, *model, rulebase, first.adaptation(), settings);
-  const RunResult run = RunController(robot, *model, second);
-  ASSERT_EQ(run.end, RunResult::End::kCompleted) << run.message;
-  const HopRunSummary s = SummarizeHops(second.hops());
+  const TwoAdaptedRuns runs =
+      HopTable41Twice(std::make_shared<const plant::PlantModel>(plant::LoadPlantModel(
+          plant::DefaultPlantConfigPath(),
+          {"torso.mass_kg=13.915", "usea.spring_stiffness_nm_rad=25.5",
+           "gearbox.forward_efficiency=0.648", "gearbox.backward_efficiency=0.495",
+           "ground.static_friction=0.34", "ground.kinetic_friction=0.255"})));
+  ASSERT_EQ(runs.first.end, RunResult::End::kCompleted) << runs.first.message;
+  ASSERT_EQ(runs.second.end, RunResult::End::kCompleted) << runs.second.message;
+  const HopRunSummary s = SummarizeHops(runs.hops);
   EXPECT_EQ(s.hops, 30);
   EXPECT_LE(s.steady_max_height_error_m, 0.01);
   EXPECT_LE(s.transition_max_velocity_error_m_s, 0.05);
