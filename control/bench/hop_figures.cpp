@@ -32,6 +32,7 @@
 #include "control/hopping/rulebase_training.hpp"
 #include "control/runner.hpp"
 #include "plant/config_location.hpp"
+#include "plant/parameter_access.hpp"
 #include "plant/plant_config.hpp"
 #include "plant/simulated_robot.hpp"
 
@@ -224,27 +225,27 @@ struct PerturbedPlant {
   std::vector<std::string> overrides;
 };
 
-/// kRandomCombinations plants, each of six parameters at its nominal value or moved up or down
-/// (torso mass, spring stiffness, ground stiffness and friction by 15 %, gear efficiencies and
-/// the motor constant by 10 %), each of the three equally likely, drawn by std::mt19937 from
-/// seed 1, whose sequence the C++ standard fixes, so the plants are the same on every machine.
+/// kRandomCombinations plants, each of six parameters at its nominal value (the shipped plant
+/// configuration's) or moved up or down (torso mass, spring stiffness, ground stiffness and
+/// friction by 15 %, gear efficiencies and the motor constant by 10 %), each of the three
+/// equally likely, drawn by std::mt19937 from seed 1, whose sequence the C++ standard fixes, so
+/// the plants are the same on every machine.
 std::vector<PerturbedPlant> RandomCombinations() {
   constexpr int kRandomCombinations = 16;
   struct Parameter {
     const char* name;
     double fraction;
-    std::vector<std::pair<const char*, double>> nominal;  // key, nominal value
+    std::vector<const char*> keys;  // moved together
   };
   const std::vector<Parameter> parameters = {
-      {"torso", 0.15, {{"torso.mass_kg", 12.1}}},
-      {"springs", 0.15, {{"usea.spring_stiffness_nm_rad", 30.0}}},
-      {"gears",
-       0.10,
-       {{"gearbox.forward_efficiency", 0.72}, {"gearbox.backward_efficiency", 0.55}}},
-      {"ground", 0.15, {{"ground.normal_stiffness_n_m", 17500.0}}},
-      {"friction", 0.15, {{"ground.static_friction", 0.4}, {"ground.kinetic_friction", 0.3}}},
-      {"motor", 0.10, {{"motor.torque_constant_nm_a", 0.0276}}},
+      {"torso", 0.15, {"torso.mass_kg"}},
+      {"springs", 0.15, {"usea.spring_stiffness_nm_rad"}},
+      {"gears", 0.10, {"gearbox.forward_efficiency", "gearbox.backward_efficiency"}},
+      {"ground", 0.15, {"ground.normal_stiffness_n_m"}},
+      {"friction", 0.15, {"ground.static_friction", "ground.kinetic_friction"}},
+      {"motor", 0.10, {"motor.torque_constant_nm_a"}},
   };
+  plant::PlantParameters nominal = plant::LoadPlantParameters(plant::DefaultPlantConfigPath());
   std::mt19937 random(1);
   std::vector<PerturbedPlant> plants;
   for (int n = 1; n <= kRandomCombinations; ++n) {
@@ -255,7 +256,8 @@ std::vector<PerturbedPlant> RandomCombinations() {
       char text[96];
       std::snprintf(text, sizeof text, " %s %+.0f %%", p.name, 100 * sign * p.fraction);
       plant.label += text;
-      for (const auto& [key, value] : p.nominal) {
+      for (const char* key : p.keys) {
+        const double value = *plant::FindScalarParameter(nominal, key).value;
         std::snprintf(text, sizeof text, "%s=%.6g", key, value * (1 + sign * p.fraction));
         plant.overrides.emplace_back(text);
       }

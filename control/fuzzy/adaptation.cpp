@@ -77,6 +77,7 @@ bool Adaptation::Update(const std::vector<ActiveRule>& active, double height_err
   }
   const double comm_shared = gains.height_shared_fraction;
   const double diff_shared = gains.velocity_shared_fraction;
+  const bool any_shared = comm_shared > 0 || diff_shared > 0;
 
   // The active rules, by their certainties (Eq. 3.7-3.8).
   const double scale = gains.normalised && sum_of_squares > 0 ? 1.0 / sum_of_squares : 1.0;
@@ -87,32 +88,33 @@ bool Adaptation::Update(const std::vector<ActiveRule>& active, double height_err
         gains.height_gain_rad_m * (1 - comm_shared) * weight * height_error_m;
     u.thrust_diff_motor_rad -=
         gains.velocity_gain_rad_m_s * (1 - diff_shared) * weight * velocity_error_m_s;
+    if (!any_shared) ++updates_[static_cast<std::size_t>(a.flat)];
   }
-  std::vector<bool> moved(offsets_.size(), false);
-  for (const ActiveRule& a : active) moved[static_cast<std::size_t>(a.flat)] = true;
+  if (!any_shared) return true;
 
-  // Every rule of the active v_o cells, by the cell's certainty.
-  if (comm_shared > 0 || diff_shared > 0) {
-    std::vector<double> cell_certainty(static_cast<std::size_t>(velocity_cell_count_), 0.0);
-    for (const ActiveRule& a : active) {
-      const int cell = velocity_cell_of_rule_[static_cast<std::size_t>(a.flat)];
-      cell_certainty[static_cast<std::size_t>(cell)] += a.certainty;
-    }
-    double cell_squares = 0;
-    for (const double c : cell_certainty) cell_squares += c * c;
-    const double cell_scale = gains.normalised && cell_squares > 0 ? 1.0 / cell_squares : 1.0;
-    for (std::size_t flat = 0; flat < offsets_.size(); ++flat) {
-      const int cell = velocity_cell_of_rule_[flat];
-      const double weight = cell_scale * cell_certainty[static_cast<std::size_t>(cell)];
-      if (weight == 0) continue;
-      offsets_[flat].thrust_comm_motor_rad +=
-          gains.height_gain_rad_m * comm_shared * weight * height_error_m;
-      offsets_[flat].thrust_diff_motor_rad -=
-          gains.velocity_gain_rad_m_s * diff_shared * weight * velocity_error_m_s;
-      moved[flat] = true;
-    }
+  // Every rule of the active v_o cells, by the cell's certainty; the active rules are among
+  // them, so each moved rule is counted once here.
+  std::vector<double> cell_certainty(static_cast<std::size_t>(velocity_cell_count_), 0.0);
+  std::vector<bool> cell_active(cell_certainty.size(), false);
+  for (const ActiveRule& a : active) {
+    const auto cell =
+        static_cast<std::size_t>(velocity_cell_of_rule_[static_cast<std::size_t>(a.flat)]);
+    cell_certainty[cell] += a.certainty;
+    cell_active[cell] = true;
   }
-  for (std::size_t flat = 0; flat < offsets_.size(); ++flat) updates_[flat] += moved[flat];
+  double cell_squares = 0;
+  for (const double c : cell_certainty) cell_squares += c * c;
+  const double cell_scale = gains.normalised && cell_squares > 0 ? 1.0 / cell_squares : 1.0;
+  for (std::size_t flat = 0; flat < offsets_.size(); ++flat) {
+    const auto cell = static_cast<std::size_t>(velocity_cell_of_rule_[flat]);
+    if (!cell_active[cell]) continue;
+    const double weight = cell_scale * cell_certainty[cell];
+    offsets_[flat].thrust_comm_motor_rad +=
+        gains.height_gain_rad_m * comm_shared * weight * height_error_m;
+    offsets_[flat].thrust_diff_motor_rad -=
+        gains.velocity_gain_rad_m_s * diff_shared * weight * velocity_error_m_s;
+    ++updates_[flat];
+  }
   return true;
 }
 

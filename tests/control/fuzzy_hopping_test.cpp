@@ -5,12 +5,12 @@
 #include "tests/release_only.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <memory>
-#include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include "control/fuzzy/atomic_file.hpp"
 #include "control/fuzzy/rulebase_file.hpp"
 #include "control/hopping/fuzzy_hop.hpp"
 #include "control/hopping/rulebase_training.hpp"
@@ -18,12 +18,15 @@
 #include "control/runner.hpp"
 #include "plant/config_location.hpp"
 #include "plant/plant_config.hpp"
+#include "plant/plant_yaml_edit.hpp"
 #include "plant/simulated_robot.hpp"
+#include "tests/control/fuzzy_test_support.hpp"
 #include "tests/control/nominal_model.hpp"
 
 namespace kurmet::control {
 namespace {
 
+using fuzzy::testing::Has;
 using testing::NominalModel;
 
 /// Table 4.1 hopped twice with the shipped configuration and rulebase, adaptation on, the
@@ -71,62 +74,55 @@ TEST(FuzzyHopping, Table41HopsWithoutAFallAndFollowsTheVelocityStep) {
   }
 }
 
+/// The shipped hopping file's text without the line that holds key.
+std::string WithoutLineOf(const std::string& yaml, const std::string& key) {
+  const std::size_t at = yaml.find(key + ":");
+  if (at == std::string::npos) {
+    ADD_FAILURE() << key << " is not in the shipped hopping file";
+    return yaml;
+  }
+  const std::size_t line_start = yaml.rfind('\n', at) + 1;
+  std::string text = yaml;
+  text.erase(line_start, yaml.find('\n', at) + 1 - line_start);
+  return text;
+}
+
+/// The ConfigError the text gives, or "" if it loads.
+std::string HoppingConfigError(const std::string& yaml) {
+  try {
+    (void)ParseHoppingParameters(yaml, "hopping.yaml");
+  } catch (const plant::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 // The shipped file turns the normalised adaptation on; the key is required like every other.
 TEST(FuzzyHopping, TheAdaptationsNormalisationIsReadFromTheFileAndRequired) {
-  std::ifstream in(DefaultHoppingConfigPath());
-  std::ostringstream text;
-  text << in.rdbuf();
-  const std::string yaml = text.str();
+  const std::string yaml = fuzzy::ReadWholeFile(DefaultHoppingConfigPath());
   EXPECT_TRUE(ParseHoppingParameters(yaml, "hopping.yaml").adaptation.normalised);
-  const std::string on = "normalised: true";
-  const std::size_t at = yaml.find(on);
-  ASSERT_NE(at, std::string::npos);
-  std::string off = yaml;
-  off.replace(at, on.size(), "normalised: false");
+  const std::string off =
+      plant::EditYamlValues(yaml, "hopping.yaml", {{"adaptation.normalised", "false"}});
   EXPECT_FALSE(ParseHoppingParameters(off, "hopping.yaml").adaptation.normalised);
-  std::string missing = yaml;
-  missing.erase(yaml.rfind('\n', at) + 1, yaml.find('\n', at) - yaml.rfind('\n', at));
-  try {
-    (void)ParseHoppingParameters(missing, "hopping.yaml");
-    ADD_FAILURE() << "a file without adaptation.normalised was accepted";
-  } catch (const plant::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("adaptation.normalised: missing"), std::string::npos)
-        << e.what();
-  }
+  EXPECT_TRUE(
+      Has(HoppingConfigError(WithoutLineOf(yaml, "normalised")), "adaptation.normalised: missing"));
 }
 
 // The shared fractions are required, and a value outside [0, 1] is an error naming the key
 // and the range.
 TEST(FuzzyHopping, TheAdaptationsSharedFractionsAreRequiredAndRangeChecked) {
-  std::ifstream in(DefaultHoppingConfigPath());
-  std::ostringstream text;
-  text << in.rdbuf();
-  const std::string yaml = text.str();
+  const std::string yaml = fuzzy::ReadWholeFile(DefaultHoppingConfigPath());
   const HoppingParameters shipped = ParseHoppingParameters(yaml, "hopping.yaml");
   EXPECT_EQ(shipped.adaptation.height_shared_fraction, 0.85);
   EXPECT_EQ(shipped.adaptation.velocity_shared_fraction, 0.5);
   for (const std::string key : {"height_shared_fraction", "velocity_shared_fraction"}) {
     SCOPED_TRACE(key);
-    const std::size_t at = yaml.find(key + ":");
-    ASSERT_NE(at, std::string::npos);
-    const std::size_t line_start = yaml.rfind('\n', at) + 1;
-    const std::size_t line_end = yaml.find('\n', at);
-    std::string missing = yaml;
-    missing.erase(line_start, line_end + 1 - line_start);
-    std::string outside = yaml;
-    outside.replace(line_start, line_end - line_start, "  " + key + ": 1.5");
-    for (const auto& [file, message] : {std::pair{missing, "adaptation." + key + ": missing"},
-                                        std::pair{outside, "adaptation." + key}}) {
-      try {
-        (void)ParseHoppingParameters(file, "hopping.yaml");
-        ADD_FAILURE() << "accepted: " << message;
-      } catch (const plant::ConfigError& e) {
-        EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
-        if (file == outside) {
-          EXPECT_NE(std::string(e.what()).find("[0, 1]"), std::string::npos) << e.what();
-        }
-      }
-    }
+    const std::string missing = HoppingConfigError(WithoutLineOf(yaml, key));
+    EXPECT_TRUE(Has(missing, "adaptation." + key + ": missing")) << missing;
+    const std::string outside = HoppingConfigError(
+        plant::EditYamlValues(yaml, "hopping.yaml", {{"adaptation." + key, "1.5"}}));
+    EXPECT_TRUE(Has(outside, "adaptation." + key)) << outside;
+    EXPECT_TRUE(Has(outside, "[0, 1]")) << outside;
   }
 }
 
