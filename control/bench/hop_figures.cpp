@@ -78,19 +78,27 @@ HopProfile Profile(const char* name) {
   return control::LoadHopProfile(plant::FindConfigFile(std::string("profiles/") + name), {});
 }
 
+/// Hops that lifted off with a shank motor not yet back on the safe side of the singularity.
+int ShankLateHops(const std::vector<HopRecord>& hops) {
+  int late = 0;
+  for (const HopRecord& hop : hops) late += hop.shank_unsafe_at_liftoff ? 1 : 0;
+  return late;
+}
+
 void PrintSummaryRow(const char* label, const Run& run) {
   const control::HopRunSummary s = control::SummarizeHops(run.hops);
-  std::printf("| %s | %s | %d | %.1f | %.1f | %.1f | %.1f |\n", label,
+  std::printf("| %s | %s | %d | %.1f | %.1f | %.1f | %.1f | %d |\n", label,
               run.completed ? "yes" : ("**no**: " + run.message).c_str(), s.hops,
               100 * s.steady_max_height_error_m, 100 * s.steady_max_velocity_error_m_s,
-              100 * s.transition_max_height_error_m, 100 * s.transition_max_velocity_error_m_s);
+              100 * s.transition_max_height_error_m, 100 * s.transition_max_velocity_error_m_s,
+              ShankLateHops(run.hops));
 }
 
 void SummaryHeader() {
   std::printf(
       "| run | completed | hops | steady max \\|e_h\\| (cm) | steady max \\|e_v\\| (cm/s) | "
-      "transition max \\|e_h\\| (cm) | transition max \\|e_v\\| (cm/s) "
-      "|\n|---|---|---|---|---|---|---|\n");
+      "transition max \\|e_h\\| (cm) | transition max \\|e_v\\| (cm/s) | hops with the shank "
+      "late at lift-off |\n|---|---|---|---|---|---|---|---|\n");
 }
 
 void Training(const Setup& setup, int threads) {
@@ -160,17 +168,26 @@ void Table43(const Setup& setup) {
   std::printf("\n");
 }
 
+// Sec. 4.4's bounds on a run's hops.
+constexpr double kSteadyHeightBound_m = 0.01;
+constexpr double kSteadyVelocityBound_m_s = 0.025;
+constexpr double kTransitionVelocityBound_m_s = 0.05;
+
 /// Steady max |e_h| and |e_v| over the hops after the first 10 (the ramp from 0.58 m, 0 m/s
-/// and the settling), in cm and cm/s; "FALL@n" if it fell at hop n.
+/// and the settling), in cm and cm/s, then " sN" if N of those hops lifted off with a shank
+/// motor not yet back on the safe side of the singularity; "FALL@n" if it fell at hop n.
 std::string RangeCell(const Run& run) {
   if (!run.completed) return "FALL@" + std::to_string(run.hops.size() + 1);
   double eh = 0, ev = 0;
+  int shank_late = 0;
   for (std::size_t i = 10; i < run.hops.size(); ++i) {
     eh = std::max(eh, std::abs(run.hops[i].height_error_m));
     ev = std::max(ev, std::abs(run.hops[i].velocity_error_m_s));
+    if (run.hops[i].shank_unsafe_at_liftoff) ++shank_late;
   }
   char text[64];
   std::snprintf(text, sizeof text, "%.1f / %.1f", 100 * eh, 100 * ev);
+  if (shank_late > 0) return text + (" s" + std::to_string(shank_late));
   return text;
 }
 
@@ -181,6 +198,21 @@ void Range(const Setup& setup) {
   // Each cell hops 30 hops twice with adaptation on, the second run from the first's
   // adaptation (as Table 4.3 is judged after at most two adapted runs).
   std::vector<std::vector<std::string>> cells[2];
+  // The issue's cells, 0.54-0.62 m and -0.5..+0.5 m/s: within the steady bounds with every
+  // lift-off safe, per run.
+  int issue_cells = 0, issue_kept[2] = {0, 0};
+  const auto kept = [](const Run& run) {
+    if (!run.completed) return false;
+    for (std::size_t i = 10; i < run.hops.size(); ++i) {
+      const HopRecord& hop = run.hops[i];
+      if (std::abs(hop.height_error_m) > kSteadyHeightBound_m ||
+          std::abs(hop.velocity_error_m_s) > kSteadyVelocityBound_m_s ||
+          hop.shank_unsafe_at_liftoff) {
+        return false;
+      }
+    }
+    return true;
+  };
   for (double h : heights) {
     cells[0].emplace_back();
     cells[1].emplace_back();
@@ -189,17 +221,24 @@ void Range(const Setup& setup) {
       profile.segments = {{30, h, v}};
       const Run first = HopProfileOnce(model, setup, profile,
                                        control::fuzzy::Adaptation(setup.rulebase.centres()), true);
+      const Run second =
+          first.completed ? HopProfileOnce(model, setup, profile, first.adaptation, true) : Run{};
       cells[0].back().push_back(RangeCell(first));
-      cells[1].back().push_back(
-          first.completed ? RangeCell(HopProfileOnce(model, setup, profile, first.adaptation, true))
-                          : "-");
+      cells[1].back().push_back(first.completed ? RangeCell(second) : "-");
+      if (h >= 0.54 - 1e-9 && h <= 0.62 + 1e-9 && std::abs(v) <= 0.5 + 1e-9) {
+        ++issue_cells;
+        issue_kept[0] += kept(first) ? 1 : 0;
+        issue_kept[1] += first.completed && kept(second) ? 1 : 0;
+      }
     }
   }
   for (int run = 0; run < 2; ++run) {
     std::printf(
         "## Range, %s: 30 hops at each height and velocity (reference ramped from 0.58 m, "
         "0 m/s), adaptation on%s\n\nCell: steady max |e_h| cm / max |e_v| cm/s over the last "
-        "20 hops; FALL if it fell.\n\n| h (m) \\ v (m/s) |",
+        "20 hops; sN: N of those hops lifted off with a shank motor not yet back on the safe side "
+        "of "
+        "the singularity; FALL if it fell.\n\n| h (m) \\ v (m/s) |",
         run == 0 ? "first run" : "second adapted run",
         run == 0 ? " from none" : " from the first run's");
     for (double v : velocities) std::printf(" %.1f |", v);
@@ -211,14 +250,12 @@ void Range(const Setup& setup) {
       for (const std::string& cell : cells[run][i]) std::printf(" %s |", cell.c_str());
       std::printf("\n");
     }
-    std::printf("\n");
+    std::printf(
+        "\n%d of the issue's %d cells (0.54-0.62 m, -0.5..+0.5 m/s) keep the steady bounds with "
+        "every lift-off safe.\n\n",
+        issue_kept[run], issue_cells);
   }
 }
-
-// Sec. 4.4's bounds on a run's hops.
-constexpr double kSteadyHeightBound_m = 0.01;
-constexpr double kSteadyVelocityBound_m_s = 0.025;
-constexpr double kTransitionVelocityBound_m_s = 0.05;
 
 struct PerturbedPlant {
   std::string label;
@@ -298,8 +335,8 @@ void Robustness(const Setup& setup) {
   for (PerturbedPlant& plant : RandomCombinations()) cases.push_back(std::move(plant));
   std::printf(
       "| plant | 1st run completed | 2nd run completed | 2nd: steady max \\|e_h\\| (cm) | 2nd: "
-      "steady max \\|e_v\\| (cm/s) | 2nd: transition max \\|e_v\\| (cm/s) "
-      "|\n|---|---|---|---|---|---|\n");
+      "steady max \\|e_v\\| (cm/s) | 2nd: transition max \\|e_v\\| (cm/s) | hops with the shank "
+      "late at lift-off, both runs |\n|---|---|---|---|---|---|---|\n");
   const HopProfile profile = Profile("table-4-1.yaml");
   int kept = 0;
   for (const PerturbedPlant& c : cases) {
@@ -308,21 +345,23 @@ void Robustness(const Setup& setup) {
                                      control::fuzzy::Adaptation(setup.rulebase.centres()), true);
     const Run second = HopProfileOnce(model, setup, profile, first.adaptation, true);
     const control::HopRunSummary s = control::SummarizeHops(second.hops);
+    const int shank_late = ShankLateHops(first.hops) + ShankLateHops(second.hops);
     std::printf(
-        "| %s | %s | %s | %.1f | %.1f | %.1f |\n", c.label.c_str(),
+        "| %s | %s | %s | %.1f | %.1f | %.1f | %d |\n", c.label.c_str(),
         first.completed ? "yes"
                         : ("**no** (hop " + std::to_string(first.hops.size() + 1) + ")").c_str(),
         second.completed ? "yes"
                          : ("**no** (hop " + std::to_string(second.hops.size() + 1) + ")").c_str(),
         100 * s.steady_max_height_error_m, 100 * s.steady_max_velocity_error_m_s,
-        100 * s.transition_max_velocity_error_m_s);
-    kept += first.completed && second.completed &&
+        100 * s.transition_max_velocity_error_m_s, shank_late);
+    kept += first.completed && second.completed && shank_late == 0 &&
             s.steady_max_height_error_m <= kSteadyHeightBound_m &&
             s.steady_max_velocity_error_m_s <= kSteadyVelocityBound_m_s &&
             s.transition_max_velocity_error_m_s <= kTransitionVelocityBound_m_s;
   }
-  std::printf("\n%d of %zu plants keep Sec. 4.4's bounds on the second run.\n\n", kept,
-              cases.size());
+  std::printf(
+      "\n%d of %zu plants keep Sec. 4.4's bounds on the second run, every lift-off safe.\n\n", kept,
+      cases.size());
 }
 
 }  // namespace

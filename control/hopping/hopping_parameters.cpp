@@ -33,6 +33,10 @@ void VisitHoppingParameters(HoppingParameters& p, Visitor& v) {
            "Table 3.1 (2) or Sec. 3.2.1 (1)");
   v.Scalar("state_machine.pre_liftoff_time_s", m.pre_liftoff_time_s, Range{0.001, 2.0},
            "Table 3.2 T_pr_lo");
+  v.Scalar("state_machine.pre_liftoff_thigh_max_lag_s", m.pre_liftoff_thigh_max_lag_s,
+           kPreLiftoffThighMaxLagRange_s,
+           "choice: the thigh leaves THRUST at the latest this long after the shank (2: the "
+           "p-triggers alone, Sec. 3.2.1)");
   v.Scalar("state_machine.pre_tof_time_s", m.pre_tof_time_s, kPreTofTimeRange_s,
            "Table 3.2 T_pr_tof");
   v.Scalar("state_machine.zero_usea_deflection_rad", m.zero_usea_deflection_rad,

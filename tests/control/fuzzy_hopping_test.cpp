@@ -148,6 +148,34 @@ TEST(FuzzyHopping, SharedAdaptationKeepsTheCombinedPlantsHeightsWithinSec44sBoun
   EXPECT_LE(s.transition_max_velocity_error_m_s, 0.05);
 }
 
+/// Lift-offs with a shank motor at or past the thigh motor (the knee aimed at its singularity),
+/// hopping 12 hops at 0.58 m and +0.5 m/s from the held start without adaptation.
+int LateShankLiftoffsAtAFastForwardHop(const HoppingParameters& params) {
+  const auto model = NominalModel();
+  const fuzzy::Rulebase rulebase =
+      fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
+  FuzzyHopSettings settings;
+  settings.profile.segments = {{12, 0.58, 0.5}};
+  FuzzyHopController hop(params, *model, rulebase, fuzzy::Adaptation(rulebase.centres()), settings);
+  plant::SimulatedRobot robot(model, plant::NamedIntegrator("default"));
+  const RunResult run = RunController(robot, *model, hop);
+  EXPECT_EQ(run.end, RunResult::End::kCompleted) << run.message;
+  EXPECT_EQ(hop.hops().size(), 12u);
+  int late = 0;
+  for (const HopRecord& record : hop.hops()) late += record.shank_unsafe_at_liftoff ? 1 : 0;
+  return late;
+}
+
+TEST(FuzzyHopping, FastForwardHopsLiftOffWithTheShankOnTheSafeSide) {
+  KURMET_RELEASE_ONLY("control.StateMachineTest.TheThighLeavesThrustAtMostTheMaxLagAfterTheShank");
+  HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
+  EXPECT_EQ(LateShankLiftoffsAtAFastForwardHop(params), 0);
+  // The thesis' p-triggers alone leave the thigh thrusting until a few ms before lift-off
+  // here, the knee motors past straight (Sec. 3.2.1 asks them back before lift-off).
+  params.state_machine.pre_liftoff_thigh_max_lag_s = kPreLiftoffThighMaxLagRange_s.max;
+  EXPECT_GE(LateShankLiftoffsAtAFastForwardHop(params), 6);
+}
+
 // Found by fuzzing (fuzz/corpus/fuzz_hop_profile/map-key.yaml): a key that is a mapping was
 // a yaml-cpp exception, not the documented ConfigError.
 TEST(HopProfile, AKeyThatIsNotANameIsAConfigError) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 #include "control/hopping/hopping_parameters.hpp"
@@ -25,15 +26,21 @@ class StateMachineTest : public ::testing::Test {
   StateMachineTest()
       : model_(plant::LoadPlantModel(plant::DefaultPlantConfigPath())),
         params_(LoadHoppingParameters(plant::FindConfigFile(kTable32HoppingConfigFile))),
-        machine_(params_.state_machine, params_.safety, model_) {}
+        machine_(
+            std::make_unique<HoppingStateMachine>(params_.state_machine, params_.safety, model_)) {}
+
+  // The machine with other values of the state machine (the safety limits Table 3.2's file's).
+  void Rebuild(const StateMachineParameters& parameters) {
+    machine_ = std::make_unique<HoppingStateMachine>(parameters, params_.safety, model_);
+  }
 
   void StartAt(double height_m, double velocity_m_s, const ThighShank& pose) {
     plant::MotorCommand hold;
     for (int a = 0; a < plant::kNumMotors; ++a) {
       hold.motor_setpoint_rad[a] = kGear * (a % 2 == 0 ? pose.thigh : pose.shank);
     }
-    machine_.Start(hold, kPeriod, height_m, velocity_m_s);
-    machine_.SetThrust({60.0, 50.0});
+    machine_->Start(hold, kPeriod, height_m, velocity_m_s);
+    machine_->SetThrust({60.0, 50.0});
     obs_ = Observation{};
     obs_.torso.height_m = height_m;
     obs_.sensors.boom_pitch_rad = std::numbers::pi / 2;
@@ -57,7 +64,7 @@ class StateMachineTest : public ::testing::Test {
   HopTick Tick(std::optional<HopEvent::Kind> event = {}) {
     obs_.event.reset();
     if (event) obs_.event = HopEvent{*event, obs_.t_s, obs_.torso.height_m};
-    HopTick tick = machine_.Update(obs_, &command_);
+    HopTick tick = machine_->Update(obs_, &command_);
     obs_.t_s += kPeriod;
     return tick;
   }
@@ -78,18 +85,18 @@ class StateMachineTest : public ::testing::Test {
 
   const plant::PlantModel model_;
   const HoppingParameters params_;
-  HoppingStateMachine machine_;
+  std::unique_ptr<HoppingStateMachine> machine_;
   Observation obs_;
   plant::MotorCommand command_;
 };
 
 TEST_F(StateMachineTest, VirtualLegHeuristicAsDocumented) {
   // theta_vl = v / 0.8 * 0.12 * (1 - (h - 0.58) / 0.08), by hand.
-  EXPECT_NEAR(machine_.VirtualLegAngle(0.58, 0.4), 0.06, 1e-12);
-  EXPECT_NEAR(machine_.VirtualLegAngle(0.62, 0.4), 0.03, 1e-12);
-  EXPECT_NEAR(machine_.VirtualLegAngle(0.58, -0.2), -0.03, 1e-12);
-  EXPECT_NEAR(machine_.VirtualLegAngle(0.40, 5.0), 0.3, 1e-12);  // clamped at max_angle_rad
-  const ThighShank pose = machine_.TouchdownPose(0.06);
+  EXPECT_NEAR(machine_->VirtualLegAngle(0.58, 0.4), 0.06, 1e-12);
+  EXPECT_NEAR(machine_->VirtualLegAngle(0.62, 0.4), 0.03, 1e-12);
+  EXPECT_NEAR(machine_->VirtualLegAngle(0.58, -0.2), -0.03, 1e-12);
+  EXPECT_NEAR(machine_->VirtualLegAngle(0.40, 5.0), 0.3, 1e-12);  // clamped at max_angle_rad
+  const ThighShank pose = machine_->TouchdownPose(0.06);
   EXPECT_NEAR(pose.thigh, 0.06 - 0.26, 1e-12);
   EXPECT_NEAR(pose.shank, 0.06 + 0.26, 1e-12);
 }
@@ -100,13 +107,13 @@ TEST_F(StateMachineTest, DropHoldsUntilTheTorsoFallsThenServoesToTheTouchdownPos
   obs_.torso.vertical_velocity_m_s = 0.0;
   for (int i = 0; i < 20; ++i) {
     ASSERT_EQ(Tick().status.state, ControlStatus::State::kRunning);
-    EXPECT_EQ(machine_.thigh_state(), HopState::kDrop);
+    EXPECT_EQ(machine_->thigh_state(), HopState::kDrop);
     EXPECT_NEAR(command_.motor_setpoint_rad[0], kGear * -0.1, 1e-9);
   }
   obs_.torso.vertical_velocity_m_s = -0.01;
   Tick();
-  EXPECT_EQ(machine_.thigh_state(), HopState::kPreTouchdown);
-  EXPECT_EQ(machine_.shank_state(), HopState::kPreTouchdown);
+  EXPECT_EQ(machine_->thigh_state(), HopState::kPreTouchdown);
+  EXPECT_EQ(machine_->shank_state(), HopState::kPreTouchdown);
   // After T_pr_td = 80 ms every motor is at Table 3.1's touchdown target for theta_vl = 0.06.
   RunFor(0.080);
   EXPECT_NEAR(command_.motor_setpoint_rad[plant::kLeftThigh], kGear * (0.06 - 0.26), 1e-9);
@@ -121,16 +128,16 @@ TEST_F(StateMachineTest, StanceRunsHoldThrustAndPreLiftoffPerJoint) {
   RunFor(0.1);
   obs_.torso.feet_on_ground = true;
   Tick(HopEvent::Kind::kTouchdown);
-  EXPECT_EQ(machine_.thigh_state(), HopState::kHold);
+  EXPECT_EQ(machine_->thigh_state(), HopState::kHold);
   const double held = command_.motor_setpoint_rad[0];
   // HOLD: the legs deflect, the motors do not move for T_hd = 60 ms.
   SetLinks(-0.40, 0.40);
   RunFor(0.058);
-  EXPECT_EQ(machine_.thigh_state(), HopState::kHold);
+  EXPECT_EQ(machine_->thigh_state(), HopState::kHold);
   EXPECT_NEAR(command_.motor_setpoint_rad[0], held, 1e-9);
   RunFor(0.003);
-  ASSERT_EQ(machine_.thigh_state(), HopState::kThrust);
-  ASSERT_EQ(machine_.shank_state(), HopState::kThrust);
+  ASSERT_EQ(machine_->thigh_state(), HopState::kThrust);
+  ASSERT_EQ(machine_->shank_state(), HopState::kThrust);
   // THRUST: from the measured motor positions, thigh +60, shank -50 motor rad in T_thr.
   RunFor(0.150);
   EXPECT_NEAR(command_.motor_setpoint_rad[plant::kLeftThigh], kGear * -0.26 + 60.0, 1e-6);
@@ -139,15 +146,78 @@ TEST_F(StateMachineTest, StanceRunsHoldThrustAndPreLiftoffPerJoint) {
   // below 85 % of it (0.34) first, and only the thigh motors leave THRUST.
   SetLinks(-0.339, 0.36);
   Tick();
-  EXPECT_EQ(machine_.thigh_state(), HopState::kPreLiftoff);
-  EXPECT_EQ(machine_.shank_state(), HopState::kThrust);
+  EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
+  EXPECT_EQ(machine_->shank_state(), HopState::kThrust);
   SetLinks(-0.30, 0.339);
   Tick();
-  EXPECT_EQ(machine_.shank_state(), HopState::kPreLiftoff);
+  EXPECT_EQ(machine_->shank_state(), HopState::kPreLiftoff);
   // PRE_LO: thigh to -theta_pr_lo n_m, shank to 2 theta_pr_lo n_m, in T_pr_lo = 50 ms.
   RunFor(0.050);
   EXPECT_NEAR(command_.motor_setpoint_rad[plant::kRightThigh], -0.09 * kGear, 1e-9);
   EXPECT_NEAR(command_.motor_setpoint_rad[plant::kRightShank], 0.18 * kGear, 1e-9);
+}
+
+TEST_F(StateMachineTest, TheThighLeavesThrustAtMostTheMaxLagAfterTheShank) {
+  StateMachineParameters p = params_.state_machine;
+  p.pre_liftoff_thigh_max_lag_s = 0.020;
+  Rebuild(p);
+  StartAt(0.58, 0.0, {-0.26, 0.26});
+  obs_.torso.vertical_velocity_m_s = -0.5;
+  Tick();
+  obs_.torso.feet_on_ground = true;
+  Tick(HopEvent::Kind::kTouchdown);
+  SetLinks(-0.40, 0.40);
+  RunFor(0.061);
+  ASSERT_EQ(machine_->thigh_state(), HopState::kThrust);
+  SetLinks(-0.40, 0.339);
+  Tick();
+  ASSERT_EQ(machine_->shank_state(), HopState::kPreLiftoff);
+  // The thigh's own trigger (below 0.34 rad) does not come: it thrusts for 19 more ticks.
+  RunFor(0.019);
+  EXPECT_EQ(machine_->thigh_state(), HopState::kThrust);
+  Tick();  // 20 ms after the shank
+  EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
+  // Its PRE_LO trajectory is the p-trigger's: to -theta_pr_lo n_m in T_pr_lo = 50 ms.
+  RunFor(0.050);
+  EXPECT_NEAR(command_.motor_setpoint_rad[plant::kLeftThigh], -0.09 * kGear, 1e-9);
+  EXPECT_NEAR(command_.motor_setpoint_rad[plant::kRightThigh], -0.09 * kGear, 1e-9);
+}
+
+TEST_F(StateMachineTest, WithThePTriggersAloneTheThighThrustsOnAfterTheShank) {
+  // Table 3.2's file: pre_liftoff_thigh_max_lag_s 2 s, the largest.
+  ASSERT_EQ(params_.state_machine.pre_liftoff_thigh_max_lag_s, kPreLiftoffThighMaxLagRange_s.max);
+  StartAt(0.58, 0.0, {-0.26, 0.26});
+  obs_.torso.vertical_velocity_m_s = -0.5;
+  Tick();
+  obs_.torso.feet_on_ground = true;
+  Tick(HopEvent::Kind::kTouchdown);
+  SetLinks(-0.40, 0.40);
+  RunFor(0.061);
+  SetLinks(-0.40, 0.339);
+  Tick();
+  ASSERT_EQ(machine_->shank_state(), HopState::kPreLiftoff);
+  RunFor(0.200);
+  EXPECT_EQ(machine_->thigh_state(), HopState::kThrust);
+}
+
+TEST_F(StateMachineTest, ALiftoffWithTheKneeMotorsAtOrPastStraightIsFlagged) {
+  // The flag compares the shank motor with the thigh motor, link side: a shank motor at or
+  // below the thigh motor aims the knee at or past its singularity stop (Fig. 3.6).
+  for (const double knee_motor_rad : {0.05, 0.0, -0.05}) {
+    StartAt(0.58, 0.0, {-0.26, 0.26});
+    FallAndStance();
+    SetLinks(0.20, 0.20 + 0.30);
+    SetMotors(0.20, 0.20 + knee_motor_rad);
+    Tick(HopEvent::Kind::kLiftoff);
+    SetLinks(-0.09, 0.18);
+    SetMotors(-0.09, 0.18);  // every USEA closed: PRE_TOF at the next tick
+    Tick();
+    ASSERT_EQ(machine_->thigh_state(), HopState::kPreTof);
+    const HopTick tof = Tick(HopEvent::Kind::kTof);
+    ASSERT_TRUE(tof.completed.has_value());
+    EXPECT_EQ(tof.completed->shank_unsafe_at_liftoff, knee_motor_rad <= 0.0)
+        << "knee motor " << knee_motor_rad << " rad";
+  }
 }
 
 TEST_F(StateMachineTest, LiftoffDuringThrustGoesToPreLiftoffAtOnce) {
@@ -157,12 +227,12 @@ TEST_F(StateMachineTest, LiftoffDuringThrustGoesToPreLiftoffAtOnce) {
   obs_.torso.feet_on_ground = true;
   Tick(HopEvent::Kind::kTouchdown);
   RunFor(0.061);
-  ASSERT_EQ(machine_.thigh_state(), HopState::kThrust);
+  ASSERT_EQ(machine_->thigh_state(), HopState::kThrust);
   obs_.torso.feet_on_ground = false;
   SetMotors(0.0, 0.0);  // the USEAs still open: PRE_LO must not end yet
   Tick(HopEvent::Kind::kLiftoff);
-  EXPECT_EQ(machine_.thigh_state(), HopState::kPreLiftoff);
-  EXPECT_EQ(machine_.shank_state(), HopState::kPreLiftoff);
+  EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
+  EXPECT_EQ(machine_->shank_state(), HopState::kPreLiftoff);
 }
 
 TEST_F(StateMachineTest, PreTofWaitsForEveryUseaToCloseThenTofEndsTheHop) {
@@ -173,15 +243,15 @@ TEST_F(StateMachineTest, PreTofWaitsForEveryUseaToCloseThenTofEndsTheHop) {
   const double yaw0 = 0.1;
   obs_.sensors.boom_yaw_rad = yaw0;
   Tick(HopEvent::Kind::kLiftoff);
-  ASSERT_EQ(machine_.thigh_state(), HopState::kPreLiftoff);
+  ASSERT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
   RunFor(0.010);
-  EXPECT_EQ(machine_.thigh_state(), HopState::kPreLiftoff) << "a USEA is still open";
+  EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff) << "a USEA is still open";
   SetMotors(-0.09, 0.18 + 0.01);
   // The flight moves the boom at a constant yaw rate: 0.1 rad/s at a level boom is
   // 0.1 x 2.17 m = 0.217 m/s (Eq. C.2, L + l/2 = 2.08 + 0.09 m).
   const double yaw_rate = 0.1;
   Tick();
-  ASSERT_EQ(machine_.thigh_state(), HopState::kPreTof);
+  ASSERT_EQ(machine_->thigh_state(), HopState::kPreTof);
   // PRE_TOF sends the motors back to the last touchdown pose in T_pr_tof.
   for (int i = 0; i < 100; ++i) {
     obs_.sensors.boom_yaw_rad += yaw_rate * kPeriod;
@@ -195,8 +265,8 @@ TEST_F(StateMachineTest, PreTofWaitsForEveryUseaToCloseThenTofEndsTheHop) {
   EXPECT_NEAR(tof.completed->height_m, 0.6, 1e-12);
   // The mean over the flight from lift-off: 112 ticks, the yaw moving in the last 101.
   EXPECT_NEAR(tof.completed->velocity_m_s, 0.1 * (2.08 + 0.09) * 101.0 / 112.0, 1e-6);
-  EXPECT_EQ(machine_.thigh_state(), HopState::kPreTouchdown);
-  EXPECT_EQ(machine_.hops_completed(), 1);
+  EXPECT_EQ(machine_->thigh_state(), HopState::kPreTouchdown);
+  EXPECT_EQ(machine_->hops_completed(), 1);
 }
 
 TEST_F(StateMachineTest, NextHopParametersTakeOverAtTheTofAndStartRestoresTheFirst) {
@@ -207,20 +277,20 @@ TEST_F(StateMachineTest, NextHopParametersTakeOverAtTheTofAndStartRestoresTheFir
   next.deflection_from_vertical = true;
   next.touchdown_deflection_rad = {0.35, 0.40};
   StartAt(0.58, 0.0, {-0.26, 0.26});
-  machine_.SetNextHopParameters(next);
+  machine_->SetNextHopParameters(next);
   FallAndStance();
   SetLinks(-0.09, 0.18);
   SetMotors(-0.09, 0.18);  // every USEA closed: PRE_TOF at the next tick
   Tick(HopEvent::Kind::kLiftoff);
   Tick();
-  ASSERT_EQ(machine_.thigh_state(), HopState::kPreTof);
+  ASSERT_EQ(machine_->thigh_state(), HopState::kPreTof);
   const double yaw_rate = 0.2 / (2.08 + 0.09);  // 0.2 m/s along the boom's circle
   for (int i = 0; i < 100; ++i) {
     obs_.sensors.boom_yaw_rad += yaw_rate * kPeriod;
     Tick();
   }
   ASSERT_TRUE(Tick(HopEvent::Kind::kTof).completed.has_value());
-  ASSERT_GT(std::abs(machine_.VirtualLegAngle(0.58, 0.2)), 0.01);
+  ASSERT_GT(std::abs(machine_->VirtualLegAngle(0.58, 0.2)), 0.01);
   RunFor(params_.state_machine.pre_touchdown_time_s + 0.002);
   EXPECT_NEAR(command_.motor_setpoint_rad[0], kGear * -0.35, 1e-6);
   EXPECT_NEAR(command_.motor_setpoint_rad[1], kGear * 0.40, 1e-6);
@@ -248,12 +318,12 @@ TEST_F(StateMachineTest, StandingTheFirstTickOnTheGroundIsTheTouchdown) {
   StartAt(0.47, 0.0, {-0.35, 0.40});
   obs_.torso.feet_on_ground = true;
   Tick();
-  EXPECT_EQ(machine_.thigh_state(), HopState::kHold);
+  EXPECT_EQ(machine_->thigh_state(), HopState::kHold);
   RunFor(0.055);
-  EXPECT_EQ(machine_.thigh_state(), HopState::kHold);
+  EXPECT_EQ(machine_->thigh_state(), HopState::kHold);
   RunFor(0.010);  // past T_hd = 60 ms
-  EXPECT_EQ(machine_.thigh_state(), HopState::kThrust);
-  EXPECT_EQ(machine_.shank_state(), HopState::kThrust);
+  EXPECT_EQ(machine_->thigh_state(), HopState::kThrust);
+  EXPECT_EQ(machine_->shank_state(), HopState::kThrust);
 }
 
 TEST_F(StateMachineTest, AJointDeepInItsHardStopIsAFault) {
@@ -279,7 +349,7 @@ TEST_F(StateMachineTest, AJointDeepInItsHardStopIsAFault) {
 
 TEST_F(StateMachineTest, NoSetpointBeyondTheJointLimits) {
   StartAt(0.58, 0.0, {-0.26, 0.26});
-  machine_.SetThrust({1000.0, 0.0});  // far beyond any hop: 7.9 rad at the link
+  machine_->SetThrust({1000.0, 0.0});  // far beyond any hop: 7.9 rad at the link
   obs_.torso.vertical_velocity_m_s = -0.5;
   Tick();
   obs_.torso.feet_on_ground = true;
