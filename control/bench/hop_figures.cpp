@@ -173,21 +173,41 @@ constexpr double kSteadyHeightBound_m = 0.01;
 constexpr double kSteadyVelocityBound_m_s = 0.025;
 constexpr double kTransitionVelocityBound_m_s = 0.05;
 
-/// Steady max |e_h| and |e_v| over the hops after the first 10 (the ramp from 0.58 m, 0 m/s
-/// and the settling), in cm and cm/s, then " sN" if N of those hops lifted off with a shank
-/// motor not yet back on the safe side of the singularity; "FALL@n" if it fell at hop n.
+/// A range cell's hops after the ramp from 0.58 m, 0 m/s and the settling.
+constexpr std::size_t kRangeSettlingHops = 10;
+
+/// The range cell's steady hops: the largest |e_h| and |e_v|, and how many lifted off with a
+/// shank motor not yet back on the safe side of the singularity.
+struct SteadyWindow {
+  double max_height_error_m = 0;
+  double max_velocity_error_m_s = 0;
+  int shank_late = 0;
+  bool Kept() const {
+    return max_height_error_m <= kSteadyHeightBound_m &&
+           max_velocity_error_m_s <= kSteadyVelocityBound_m_s && shank_late == 0;
+  }
+};
+
+SteadyWindow SteadyHops(const Run& run) {
+  SteadyWindow w;
+  for (std::size_t i = kRangeSettlingHops; i < run.hops.size(); ++i) {
+    w.max_height_error_m = std::max(w.max_height_error_m, std::abs(run.hops[i].height_error_m));
+    w.max_velocity_error_m_s =
+        std::max(w.max_velocity_error_m_s, std::abs(run.hops[i].velocity_error_m_s));
+    w.shank_late += run.hops[i].shank_unsafe_at_liftoff ? 1 : 0;
+  }
+  return w;
+}
+
+/// The steady window's max |e_h| and |e_v| in cm and cm/s, then " sN" if N of its hops lifted
+/// off with the shank late; "FALL@n" if the run fell at hop n.
 std::string RangeCell(const Run& run) {
   if (!run.completed) return "FALL@" + std::to_string(run.hops.size() + 1);
-  double eh = 0, ev = 0;
-  int shank_late = 0;
-  for (std::size_t i = 10; i < run.hops.size(); ++i) {
-    eh = std::max(eh, std::abs(run.hops[i].height_error_m));
-    ev = std::max(ev, std::abs(run.hops[i].velocity_error_m_s));
-    if (run.hops[i].shank_unsafe_at_liftoff) ++shank_late;
-  }
+  const SteadyWindow w = SteadyHops(run);
   char text[64];
-  std::snprintf(text, sizeof text, "%.1f / %.1f", 100 * eh, 100 * ev);
-  if (shank_late > 0) return text + (" s" + std::to_string(shank_late));
+  std::snprintf(text, sizeof text, "%.1f / %.1f", 100 * w.max_height_error_m,
+                100 * w.max_velocity_error_m_s);
+  if (w.shank_late > 0) return text + (" s" + std::to_string(w.shank_late));
   return text;
 }
 
@@ -201,18 +221,7 @@ void Range(const Setup& setup) {
   // The issue's cells, 0.54-0.62 m and -0.5..+0.5 m/s: within the steady bounds with every
   // lift-off safe, per run.
   int issue_cells = 0, issue_kept[2] = {0, 0};
-  const auto kept = [](const Run& run) {
-    if (!run.completed) return false;
-    for (std::size_t i = 10; i < run.hops.size(); ++i) {
-      const HopRecord& hop = run.hops[i];
-      if (std::abs(hop.height_error_m) > kSteadyHeightBound_m ||
-          std::abs(hop.velocity_error_m_s) > kSteadyVelocityBound_m_s ||
-          hop.shank_unsafe_at_liftoff) {
-        return false;
-      }
-    }
-    return true;
-  };
+  const auto kept = [](const Run& run) { return run.completed && SteadyHops(run).Kept(); };
   for (double h : heights) {
     cells[0].emplace_back();
     cells[1].emplace_back();
@@ -236,9 +245,8 @@ void Range(const Setup& setup) {
     std::printf(
         "## Range, %s: 30 hops at each height and velocity (reference ramped from 0.58 m, "
         "0 m/s), adaptation on%s\n\nCell: steady max |e_h| cm / max |e_v| cm/s over the last "
-        "20 hops; sN: N of those hops lifted off with a shank motor not yet back on the safe side "
-        "of "
-        "the singularity; FALL if it fell.\n\n| h (m) \\ v (m/s) |",
+        "20 hops; sN: N of those hops lifted off with a shank motor not yet back on the safe "
+        "side of the singularity; FALL if it fell.\n\n| h (m) \\ v (m/s) |",
         run == 0 ? "first run" : "second adapted run",
         run == 0 ? " from none" : " from the first run's");
     for (double v : velocities) std::printf(" %.1f |", v);
@@ -360,8 +368,9 @@ void Robustness(const Setup& setup) {
             s.transition_max_velocity_error_m_s <= kTransitionVelocityBound_m_s;
   }
   std::printf(
-      "\n%d of %zu plants keep Sec. 4.4's bounds on the second run, every lift-off safe.\n\n", kept,
-      cases.size());
+      "\n%d of %zu plants keep Sec. 4.4's bounds on the second run with every lift-off of both "
+      "runs safe.\n\n",
+      kept, cases.size());
 }
 
 }  // namespace

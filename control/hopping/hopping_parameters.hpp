@@ -56,10 +56,11 @@ struct StateMachineParameters {
   // Sec. 3.2.1. Table 3.1's 2 leaves the knee 0.27 rad from the singularity, not 0.18.
   double pre_liftoff_shank_factor = 2.0;
   double pre_liftoff_time_s = 0.050;  // T_pr_lo
-  // The thigh motor leaves THRUST for PRE_LO at the latest this long after the shank motor,
-  // if its own p-trigger has not come first (not in the thesis, whose p-triggers alone can
-  // leave the thigh thrusting until lift-off, the motor-side knee past straight). The
-  // largest value, kPreLiftoffThighMaxLagRange_s.max, leaves the p-triggers alone.
+  // The thigh motor leaves THRUST for PRE_LO at the latest this long after the shank motor
+  // (and after its own THRUST began), if its own p-trigger has not come first (not in the
+  // thesis, whose p-triggers alone can leave the thigh thrusting until lift-off, the knee the
+  // motors aim at past straight). The largest value, kPreLiftoffThighMaxLagRange_s.max,
+  // leaves the p-triggers alone.
   double pre_liftoff_thigh_max_lag_s = kPreLiftoffThighMaxLagRange_s.max;
   double pre_tof_time_s = 0.500;  // T_pr_tof (Table 3.2: 0.200; docs/CONTROL.md §4)
   // PRE_LO ends when every USEA deflection |theta_m / n_m - theta_link| is below this: the

@@ -97,7 +97,7 @@ double HoppingStateMachine::LinkDeflection(int joint, const Observation& o) cons
   return std::abs(link - reference);
 }
 
-double HoppingStateMachine::MotorSideKneeAngle(const Observation& o) const {
+double HoppingStateMachine::KneeAngleAimedByMotors(const Observation& o) const {
   const double n = model_.parameters.gearbox.ratio;
   const auto& m = o.sensors.motor_angle_rad;
   return std::min(m[plant::kLeftShank] / n - m[plant::kLeftThigh] / n,
@@ -268,9 +268,13 @@ HopTick HoppingStateMachine::Update(const Observation& o, plant::MotorCommand* c
   // A thigh motor left at its thrust aims the shank's spring past the singularity: in fast
   // forward hops the shank leaves THRUST first and the thigh's p-trigger comes a few ms
   // before lift-off, too late for the knee to be back on the safe side (Fig. 3.6). So the
-  // thigh leaves at the latest this long after the shank.
-  if (state_[kThigh] == HopState::kThrust && state_[kShank] == HopState::kPreLiftoff &&
-      t - state_start_s_[kShank] >= p.pre_liftoff_thigh_max_lag_s - kTimeEpsilon_s) {
+  // thigh leaves at the latest this long after the shank, and never before it has thrust that
+  // long itself (a thigh held longer than the shank still thrusts). The largest value leaves
+  // the p-triggers alone.
+  if (p.pre_liftoff_thigh_max_lag_s < kPreLiftoffThighMaxLagRange_s.max &&
+      state_[kThigh] == HopState::kThrust && state_[kShank] == HopState::kPreLiftoff &&
+      t - std::max(state_start_s_[kShank], state_start_s_[kThigh]) >=
+          p.pre_liftoff_thigh_max_lag_s - kTimeEpsilon_s) {
     Enter(kThigh, HopState::kPreLiftoff, t, o);
   }
   if (liftoff && (either_in(HopState::kHold) || either_in(HopState::kThrust) ||
@@ -280,7 +284,7 @@ HopTick HoppingStateMachine::Update(const Observation& o, plant::MotorCommand* c
       if (state_[j] != HopState::kPreLiftoff) Enter(j, HopState::kPreLiftoff, t, o);
     }
     hop_.liftoff_t_s = t;
-    hop_.shank_unsafe_at_liftoff = MotorSideKneeAngle(o) <= 0.0;
+    hop_.shank_unsafe_at_liftoff = KneeAngleAimedByMotors(o) <= 0.0;
     in_flight_after_liftoff_ = true;
     flight_velocity_sum_ = 0;
     flight_velocity_ticks_ = 0;

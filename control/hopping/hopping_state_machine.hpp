@@ -111,10 +111,10 @@ class HoppingStateMachine {
   /// A joint beyond a limit by more than safety.joint_limit_fault_rad: the fault's message.
   std::optional<std::string> JointLimitFault(const Observation& o) const;
   double LinkDeflection(int joint, const Observation& o) const;
-  // The knee angle the motors aim the links at, the shank motor's link-side angle less the
-  // thigh motor's, the lesser of the two legs: at or below 0 the shank's spring pulls the
-  // knee into its singularity stop (Fig. 3.6).
-  double MotorSideKneeAngle(const Observation& o) const;
+  // The knee angle the motors aim the links at (link side, rad): the shank motor's angle less
+  // the thigh motor's, each divided by the gear ratio, the lesser of the two legs. At or below
+  // 0 the shank's spring pulls the knee into its singularity stop (Fig. 3.6).
+  double KneeAngleAimedByMotors(const Observation& o) const;
 
   const StateMachineParameters initial_;  // the values a Start begins with
   StateMachineParameters p_;              // of the hop under way

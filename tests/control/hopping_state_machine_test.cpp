@@ -78,6 +78,24 @@ class StateMachineTest : public ::testing::Test {
     RunFor(0.061);
     obs_.torso.feet_on_ground = false;
   }
+  // Starts held at 0.58 m in the touchdown pose, falls, touches down and runs the stance
+  // 61 ms with both links of both legs deflected 0.40 rad from the virtual leg (0 here).
+  void TouchDownDeflected() {
+    StartAt(0.58, 0.0, {-0.26, 0.26});
+    obs_.torso.vertical_velocity_m_s = -0.5;
+    Tick();
+    obs_.torso.feet_on_ground = true;
+    Tick(HopEvent::Kind::kTouchdown);
+    SetLinks(-0.40, 0.40);
+    RunFor(0.061);
+  }
+  // The shank link alone falls below 85 % of its 0.40 rad: the shank motors leave THRUST at
+  // this tick, the thigh link staying deflected.
+  void LetTheShankLeaveThrust() {
+    SetLinks(-0.40, 0.339);
+    Tick();
+    ASSERT_EQ(machine_->shank_state(), HopState::kPreLiftoff);
+  }
   void RunFor(double duration_s) {
     const double end = obs_.t_s + duration_s;
     while (obs_.t_s < end - 1e-9) Tick();
@@ -161,17 +179,9 @@ TEST_F(StateMachineTest, TheThighLeavesThrustAtMostTheMaxLagAfterTheShank) {
   StateMachineParameters p = params_.state_machine;
   p.pre_liftoff_thigh_max_lag_s = 0.020;
   Rebuild(p);
-  StartAt(0.58, 0.0, {-0.26, 0.26});
-  obs_.torso.vertical_velocity_m_s = -0.5;
-  Tick();
-  obs_.torso.feet_on_ground = true;
-  Tick(HopEvent::Kind::kTouchdown);
-  SetLinks(-0.40, 0.40);
-  RunFor(0.061);
+  TouchDownDeflected();
   ASSERT_EQ(machine_->thigh_state(), HopState::kThrust);
-  SetLinks(-0.40, 0.339);
-  Tick();
-  ASSERT_EQ(machine_->shank_state(), HopState::kPreLiftoff);
+  LetTheShankLeaveThrust();
   // The thigh's own trigger (below 0.34 rad) does not come: it thrusts for 19 more ticks.
   RunFor(0.019);
   EXPECT_EQ(machine_->thigh_state(), HopState::kThrust);
@@ -183,31 +193,44 @@ TEST_F(StateMachineTest, TheThighLeavesThrustAtMostTheMaxLagAfterTheShank) {
   EXPECT_NEAR(command_.motor_setpoint_rad[plant::kRightThigh], -0.09 * kGear, 1e-9);
 }
 
-TEST_F(StateMachineTest, WithThePTriggersAloneTheThighThrustsOnAfterTheShank) {
+TEST_F(StateMachineTest, AThighHeldLongerThanTheShankThrustsForTheMaxLagAfterItsHold) {
+  StateMachineParameters p = params_.state_machine;
+  p.pre_liftoff_thigh_max_lag_s = 0.020;
+  p.hold_time_s = {0.100, 0.060};
+  Rebuild(p);
+  TouchDownDeflected();
+  ASSERT_EQ(machine_->shank_state(), HopState::kThrust);
+  const double shank_left_s = obs_.t_s;
+  LetTheShankLeaveThrust();
+  // The thigh holds on to T_hd = 100 ms, well past the shank's 20 ms.
+  while (machine_->thigh_state() == HopState::kHold && obs_.t_s < shank_left_s + 0.1) Tick();
+  ASSERT_EQ(machine_->thigh_state(), HopState::kThrust);
+  EXPECT_GT(obs_.t_s - shank_left_s, 0.030);
+  RunFor(0.019);
+  EXPECT_EQ(machine_->thigh_state(), HopState::kThrust);
+  Tick();  // 20 ms of thrust
+  EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
+}
+
+TEST_F(StateMachineTest, TheLargestLagLeavesThePTriggersAlone) {
   // Table 3.2's file: pre_liftoff_thigh_max_lag_s 2 s, the largest.
   ASSERT_EQ(params_.state_machine.pre_liftoff_thigh_max_lag_s, kPreLiftoffThighMaxLagRange_s.max);
-  StartAt(0.58, 0.0, {-0.26, 0.26});
-  obs_.torso.vertical_velocity_m_s = -0.5;
-  Tick();
-  obs_.torso.feet_on_ground = true;
-  Tick(HopEvent::Kind::kTouchdown);
-  SetLinks(-0.40, 0.40);
-  RunFor(0.061);
-  SetLinks(-0.40, 0.339);
-  Tick();
-  ASSERT_EQ(machine_->shank_state(), HopState::kPreLiftoff);
+  TouchDownDeflected();
+  LetTheShankLeaveThrust();
   RunFor(0.200);
   EXPECT_EQ(machine_->thigh_state(), HopState::kThrust);
 }
 
 TEST_F(StateMachineTest, ALiftoffWithTheKneeMotorsAtOrPastStraightIsFlagged) {
   // The flag compares the shank motor with the thigh motor, link side: a shank motor at or
-  // below the thigh motor aims the knee at or past its singularity stop (Fig. 3.6).
+  // below the thigh motor aims the knee at or past its singularity stop (Fig. 3.6). Either
+  // leg counts: here the right one, the left aimed 0.3 rad from straight.
   for (const double knee_motor_rad : {0.05, 0.0, -0.05}) {
     StartAt(0.58, 0.0, {-0.26, 0.26});
     FallAndStance();
     SetLinks(0.20, 0.20 + 0.30);
-    SetMotors(0.20, 0.20 + knee_motor_rad);
+    SetMotors(0.20, 0.20 + 0.30);
+    obs_.sensors.motor_angle_rad[plant::kRightShank] = kGear * (0.20 + knee_motor_rad);
     Tick(HopEvent::Kind::kLiftoff);
     SetLinks(-0.09, 0.18);
     SetMotors(-0.09, 0.18);  // every USEA closed: PRE_TOF at the next tick
