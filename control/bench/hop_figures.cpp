@@ -237,7 +237,7 @@ void Range(const Setup& setup) {
       if (h >= 0.54 - 1e-9 && h <= 0.62 + 1e-9 && std::abs(v) <= 0.5 + 1e-9) {
         ++issue_cells;
         issue_kept[0] += kept(first) ? 1 : 0;
-        issue_kept[1] += first.completed && kept(second) ? 1 : 0;
+        issue_kept[1] += kept(second) ? 1 : 0;
       }
     }
   }

@@ -148,6 +148,24 @@ TEST(FuzzyHopping, SharedAdaptationKeepsTheCombinedPlantsHeightsWithinSec44sBoun
   EXPECT_LE(s.transition_max_velocity_error_m_s, 0.05);
 }
 
+// The thigh's latest PRE_LO is required like every other key, and a value outside [0, 2] s
+// is an error naming the key and the range.
+TEST(FuzzyHopping, TheThighsMaxLagIsRequiredAndRangeChecked) {
+  const std::string yaml = fuzzy::ReadWholeFile(DefaultHoppingConfigPath());
+  EXPECT_EQ(ParseHoppingParameters(yaml, "hopping.yaml").state_machine.pre_liftoff_thigh_max_lag_s,
+            0.020);
+  const std::string key = "state_machine.pre_liftoff_thigh_max_lag_s";
+  const std::string missing =
+      HoppingConfigError(WithoutLineOf(yaml, "pre_liftoff_thigh_max_lag_s"));
+  EXPECT_TRUE(Has(missing, key + ": missing")) << missing;
+  for (const char* value : {"-0.01", "2.5"}) {
+    const std::string outside =
+        HoppingConfigError(plant::EditYamlValues(yaml, "hopping.yaml", {{key, value}}));
+    EXPECT_TRUE(Has(outside, key)) << outside;
+    EXPECT_TRUE(Has(outside, "[0, 2]")) << outside;
+  }
+}
+
 /// Lift-offs with a shank motor at or past the thigh motor (the knee aimed at its singularity),
 /// hopping 12 hops at 0.58 m and +0.5 m/s from the held start without adaptation.
 int LateShankLiftoffsAtAFastForwardHop(const HoppingParameters& params) {
