@@ -71,6 +71,7 @@ StateMachineParameters JumpStateMachine(const StateMachineParameters& hopping,
   m.hold_time_s = phase.hold_time_s;
   m.thrust_time_s = phase.thrust_time_s;
   m.pre_liftoff_time_s = phase.pre_liftoff_time_s;
+  m.pre_liftoff_knee_straight_by_s = kPreLiftoffKneeStraightByRange_s.max;
   return m;
 }
 

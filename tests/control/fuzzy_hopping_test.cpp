@@ -150,48 +150,66 @@ TEST(FuzzyHopping, SharedAdaptationKeepsTheCombinedPlantsHeightsWithinSec44sBoun
 
 // The thigh's latest PRE_LO is required like every other key, and a value outside [0, 2] s
 // is an error naming the key and the range.
-TEST(FuzzyHopping, TheThighsMaxLagIsRequiredAndRangeChecked) {
+TEST(FuzzyHopping, TheThighsPreLiftoffKeysAreRequiredAndRangeChecked) {
   const std::string yaml = fuzzy::ReadWholeFile(DefaultHoppingConfigPath());
-  EXPECT_EQ(ParseHoppingParameters(yaml, "hopping.yaml").state_machine.pre_liftoff_thigh_max_lag_s,
-            0.020);
-  const std::string key = "state_machine.pre_liftoff_thigh_max_lag_s";
-  const std::string missing =
-      HoppingConfigError(WithoutLineOf(yaml, "pre_liftoff_thigh_max_lag_s"));
-  EXPECT_TRUE(Has(missing, key + ": missing")) << missing;
-  for (const char* value : {"-0.01", "2.5"}) {
-    const std::string outside =
-        HoppingConfigError(plant::EditYamlValues(yaml, "hopping.yaml", {{key, value}}));
-    EXPECT_TRUE(Has(outside, key)) << outside;
-    EXPECT_TRUE(Has(outside, "[0, 2]")) << outside;
+  const StateMachineParameters shipped = ParseHoppingParameters(yaml, "hopping.yaml").state_machine;
+  EXPECT_EQ(shipped.pre_liftoff_thigh_max_lag_s, 0.020);
+  EXPECT_EQ(shipped.pre_liftoff_knee_straight_by_s, 0.045);
+  EXPECT_EQ(shipped.pre_liftoff_motor_rate_rad_s, 11.0);
+  struct Key {
+    const char* name;
+    std::vector<const char*> outside;
+    const char* range;
+  };
+  for (const Key& k : {Key{"pre_liftoff_thigh_max_lag_s", {"-0.01", "2.5"}, "[0, 2]"},
+                       Key{"pre_liftoff_knee_straight_by_s", {"-0.01", "2.5"}, "[0, 2]"},
+                       Key{"pre_liftoff_motor_rate_rad_s", {"0.05", "2000"}, "[0.1, 1000]"}}) {
+    const std::string key = std::string("state_machine.") + k.name;
+    const std::string missing = HoppingConfigError(WithoutLineOf(yaml, k.name));
+    EXPECT_TRUE(Has(missing, key + ": missing")) << missing;
+    for (const char* value : k.outside) {
+      const std::string outside =
+          HoppingConfigError(plant::EditYamlValues(yaml, "hopping.yaml", {{key, value}}));
+      EXPECT_TRUE(Has(outside, key)) << outside;
+      EXPECT_TRUE(Has(outside, k.range)) << outside;
+    }
   }
 }
 
 /// Lift-offs with a shank motor at or past the thigh motor (the knee aimed at its singularity),
-/// hopping 12 hops at 0.58 m and +0.5 m/s from the held start without adaptation.
-int LateShankLiftoffsAtAFastForwardHop(const HoppingParameters& params) {
+/// hopping `hops` hops at this height and velocity from the held start without adaptation.
+int LateShankLiftoffs(const HoppingParameters& params, int hops, double height_m,
+                      double velocity_m_s) {
   const auto model = NominalModel();
   const fuzzy::Rulebase rulebase =
       fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
   FuzzyHopSettings settings;
-  settings.profile.segments = {{12, 0.58, 0.5}};
+  settings.profile.segments = {{hops, height_m, velocity_m_s}};
   FuzzyHopController hop(params, *model, rulebase, fuzzy::Adaptation(rulebase.centres()), settings);
   plant::SimulatedRobot robot(model, plant::NamedIntegrator("default"));
   const RunResult run = RunController(robot, *model, hop);
   EXPECT_EQ(run.end, RunResult::End::kCompleted) << run.message;
-  EXPECT_EQ(hop.hops().size(), 12u);
+  EXPECT_EQ(hop.hops().size(), static_cast<std::size_t>(hops));
   int late = 0;
   for (const HopRecord& record : hop.hops()) late += record.shank_unsafe_at_liftoff ? 1 : 0;
   return late;
 }
 
 TEST(FuzzyHopping, FastForwardHopsLiftOffWithTheShankOnTheSafeSide) {
-  KURMET_RELEASE_ONLY("control.StateMachineTest.TheThighLeavesThrustAtMostTheMaxLagAfterTheShank");
-  HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
-  EXPECT_EQ(LateShankLiftoffsAtAFastForwardHop(params), 0);
-  // The thesis' p-triggers alone leave the thigh thrusting until a few ms before lift-off
-  // here, the knee motors past straight (Sec. 3.2.1 asks them back before lift-off).
-  params.state_machine.pre_liftoff_thigh_max_lag_s = kPreLiftoffThighMaxLagRange_s.max;
-  EXPECT_GE(LateShankLiftoffsAtAFastForwardHop(params), 6);
+  KURMET_RELEASE_ONLY("control.StateMachineTest.AWideKneeGapSendsTheThighSoonerThanTheLag");
+  const HoppingParameters shipped = LoadHoppingParameters(DefaultHoppingConfigPath());
+  EXPECT_EQ(LateShankLiftoffs(shipped, 12, 0.58, 0.5), 0);
+  EXPECT_EQ(LateShankLiftoffs(shipped, 20, 0.62, 0.5), 0);
+  // The thesis' p-triggers alone leave the thigh thrusting until a few ms before lift-off at
+  // 0.58 m, the knee motors past straight (Sec. 3.2.1 asks them back before lift-off).
+  HoppingParameters p_triggers = shipped;
+  p_triggers.state_machine.pre_liftoff_thigh_max_lag_s = kPreLiftoffThighMaxLagRange_s.max;
+  p_triggers.state_machine.pre_liftoff_knee_straight_by_s = kPreLiftoffKneeStraightByRange_s.max;
+  EXPECT_GE(LateShankLiftoffs(p_triggers, 12, 0.58, 0.5), 6);
+  // At 0.62 m the deeper thrust leaves a gap the lag alone does not close in time.
+  HoppingParameters lag_alone = shipped;
+  lag_alone.state_machine.pre_liftoff_knee_straight_by_s = kPreLiftoffKneeStraightByRange_s.max;
+  EXPECT_GE(LateShankLiftoffs(lag_alone, 20, 0.62, 0.5), 2);
 }
 
 // Found by fuzzing (fuzz/corpus/fuzz_hop_profile/map-key.yaml): a key that is a mapping was

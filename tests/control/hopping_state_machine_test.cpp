@@ -221,6 +221,69 @@ TEST_F(StateMachineTest, TheLargestLagLeavesThePTriggersAlone) {
   EXPECT_EQ(machine_->thigh_state(), HopState::kThrust);
 }
 
+TEST_F(StateMachineTest, AWideKneeGapSendsTheThighSoonerThanTheLag) {
+  // Straight by 45 ms after the shank left, each motor closing at 13 rad/s: a gap of 1.04 rad
+  // takes 1.04 / (2 x 13) = 40 ms with both motors moving, so the thigh leaves 5 ms after the
+  // shank (the measured motors here standing still), not the lag's 20 ms.
+  StateMachineParameters p = params_.state_machine;
+  p.pre_liftoff_thigh_max_lag_s = 0.020;
+  p.pre_liftoff_knee_straight_by_s = 0.045;
+  p.pre_liftoff_motor_rate_rad_s = 13.0;
+  Rebuild(p);
+  TouchDownDeflected();
+  SetMotors(0.52, -0.52);
+  LetTheShankLeaveThrust();
+  RunFor(0.004);
+  EXPECT_EQ(machine_->thigh_state(), HopState::kThrust);
+  Tick();
+  EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
+  RunFor(0.050);
+  EXPECT_NEAR(command_.motor_setpoint_rad[plant::kLeftThigh], -0.09 * kGear, 1e-9);
+}
+
+TEST_F(StateMachineTest, ANarrowKneeGapLeavesTheThighToTheLag) {
+  // A gap of 0.52 rad closes in 20 ms: the knee rule would wait 25 ms, the lag comes first.
+  StateMachineParameters p = params_.state_machine;
+  p.pre_liftoff_thigh_max_lag_s = 0.020;
+  p.pre_liftoff_knee_straight_by_s = 0.045;
+  p.pre_liftoff_motor_rate_rad_s = 13.0;
+  Rebuild(p);
+  TouchDownDeflected();
+  SetMotors(0.26, -0.26);
+  LetTheShankLeaveThrust();
+  RunFor(0.019);
+  EXPECT_EQ(machine_->thigh_state(), HopState::kThrust);
+  Tick();
+  EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
+}
+
+TEST_F(StateMachineTest, TheKneeRuleFollowsTheMeasuredGapAndIsOffAtItsLargestValue) {
+  // The gap is measured every tick: the shank motor closing it at 13 rad/s (13 mrad a tick)
+  // from 1.04 rad delays the thigh to tau + (1.04 - 13 tau) / 26 >= 0.045 s, tau = 10 ms.
+  StateMachineParameters p = params_.state_machine;
+  p.pre_liftoff_knee_straight_by_s = 0.045;
+  p.pre_liftoff_motor_rate_rad_s = 13.0;
+  Rebuild(p);
+  TouchDownDeflected();
+  SetMotors(0.52, -0.52);
+  LetTheShankLeaveThrust();
+  for (int k = 1; k <= 10; ++k) {
+    SetMotors(0.52, -0.52 + 0.013 * k);
+    Tick();
+    EXPECT_EQ(machine_->thigh_state(), k < 10 ? HopState::kThrust : HopState::kPreLiftoff)
+        << k << " ms after the shank";
+  }
+  // Table 3.2's file: 2 s, the largest, and the lag's largest too: the p-triggers alone.
+  ASSERT_EQ(params_.state_machine.pre_liftoff_knee_straight_by_s,
+            kPreLiftoffKneeStraightByRange_s.max);
+  Rebuild(params_.state_machine);
+  TouchDownDeflected();
+  SetMotors(0.65, -0.65);
+  LetTheShankLeaveThrust();
+  RunFor(0.200);
+  EXPECT_EQ(machine_->thigh_state(), HopState::kThrust);
+}
+
 TEST_F(StateMachineTest, ALiftoffWithTheKneeMotorsAtOrPastStraightIsFlagged) {
   // The flag compares the shank motor with the thigh motor, link side: a shank motor at or
   // below the thigh motor aims the knee at or past its singularity stop (Fig. 3.6). Either
