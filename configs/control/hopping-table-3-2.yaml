@@ -21,7 +21,7 @@ state_machine:
   pre_liftoff_time_s: 0.050             # Table 3.2 T_pr_lo
   pre_liftoff_thigh_max_lag_s: 2.0      # choice: the largest, never: Sec. 3.2.1's p-triggers alone
   pre_liftoff_knee_straight_by_s: 2.0      # choice: the largest, off
-  pre_liftoff_motor_rate_rad_s: 13.0       # choice: link side, each motor closing the knee gap in PRE_LO (docs/CONTROL.md §4)
+  pre_liftoff_assumed_motor_rate_rad_s: 11.0 # choice: link side, the rate each motor is assumed to close the knee gap at (docs/CONTROL.md §4)
   pre_tof_time_s: 0.500                 # choice: Table 3.2's T_pr_tof is 0.200 (docs/CONTROL.md §4)
   zero_usea_deflection_rad: 0.03        # choice: PRE_LO -> PRE_TOF threshold
   virtual_leg:                          # Table 3.2 theta_vl, read as in docs/CONTROL.md

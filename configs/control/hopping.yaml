@@ -23,7 +23,7 @@ state_machine:
   pre_liftoff_time_s: 0.030             # tuned; Table 3.2 T_pr_lo 0.050
   pre_liftoff_thigh_max_lag_s: 0.020    # choice: the thigh leaves THRUST at most this after the shank (docs/CONTROL.md §4)
   pre_liftoff_knee_straight_by_s: 0.045    # choice: the thigh leaves sooner when the knee the motors aim at could not be straight by this after the shank left (docs/CONTROL.md §4)
-  pre_liftoff_motor_rate_rad_s: 11.0       # choice: link side, each motor closing the knee gap in PRE_LO (docs/CONTROL.md §4)
+  pre_liftoff_assumed_motor_rate_rad_s: 11.0 # choice: link side, the rate each motor is assumed to close the knee gap at (docs/CONTROL.md §4)
   pre_tof_time_s: 0.400                 # choice, not the tuner's 0.105 (docs/CONTROL.md §4); Table 3.2 0.200
   zero_usea_deflection_rad: 0.045       # choice: PRE_LO -> PRE_TOF threshold (docs/CONTROL.md §4)
   virtual_leg:                          # Table 3.2 theta_vl, read as in docs/CONTROL.md

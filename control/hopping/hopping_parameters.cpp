@@ -41,9 +41,10 @@ void VisitHoppingParameters(HoppingParameters& p, Visitor& v) {
            kPreLiftoffKneeStraightByRange_s,
            "choice: the thigh leaves THRUST once the knee the motors aim at could not be straight "
            "this long after the shank left (2: off)");
-  v.Scalar("state_machine.pre_liftoff_motor_rate_rad_s", m.pre_liftoff_motor_rate_rad_s,
-           kPreLiftoffMotorRateRange_rad_s,
-           "choice: the link-side rate each motor closes the knee's gap at in PRE_LO");
+  v.Scalar("state_machine.pre_liftoff_assumed_motor_rate_rad_s",
+           m.pre_liftoff_assumed_motor_rate_rad_s, kPreLiftoffAssumedMotorRateRange_rad_s,
+           "choice: the link-side rate each motor is assumed to close the knee's gap at in "
+           "PRE_LO (not commanded)");
   v.Scalar("state_machine.pre_tof_time_s", m.pre_tof_time_s, kPreTofTimeRange_s,
            "Table 3.2 T_pr_tof");
   v.Scalar("state_machine.zero_usea_deflection_rad", m.zero_usea_deflection_rad,

@@ -22,7 +22,7 @@ inline constexpr plant::Range kPreLiftoffFractionRange{0.0, 1.0};
 inline constexpr plant::Range kPreLiftoffAngleRange_rad{0.0, 1.0};
 inline constexpr plant::Range kPreLiftoffThighMaxLagRange_s{0.0, 2.0};
 inline constexpr plant::Range kPreLiftoffKneeStraightByRange_s{0.0, 2.0};
-inline constexpr plant::Range kPreLiftoffMotorRateRange_rad_s{0.1, 1000.0};
+inline constexpr plant::Range kPreLiftoffAssumedMotorRateRange_rad_s{0.1, 1000.0};
 inline constexpr plant::Range kPreTofTimeRange_s{0.001, 5.0};
 inline constexpr plant::Range kZeroUseaDeflectionRange_rad{0.001, 0.5};
 
@@ -64,13 +64,15 @@ struct StateMachineParameters {
   // motors aim at past straight). The largest value, kPreLiftoffThighMaxLagRange_s.max,
   // leaves the p-triggers alone.
   double pre_liftoff_thigh_max_lag_s = kPreLiftoffThighMaxLagRange_s.max;
-  // The thigh also leaves THRUST, sooner than that lag, once the knee the motors aim at
-  // (measured, link side) could no longer be back at straight this long after the shank left
-  // THRUST, each motor closing the gap at pre_liftoff_motor_rate_rad_s (link side): a deep
-  // thrust leaves a wider gap to close. The largest value, kPreLiftoffKneeStraightByRange_s.max,
-  // turns this off.
+  // The thigh also leaves THRUST, if that comes before the lag, once the knee the motors aim
+  // at (measured, link side) could no longer be back at straight this long after the shank
+  // left THRUST (or after the thigh's own THRUST began, if later): a deep thrust leaves a wider
+  // gap to close. The largest value, kPreLiftoffKneeStraightByRange_s.max, turns this off.
   double pre_liftoff_knee_straight_by_s = kPreLiftoffKneeStraightByRange_s.max;
-  double pre_liftoff_motor_rate_rad_s = 13.0;
+  // The rate each motor is taken to close that gap at (link side), an assumption of the rule,
+  // not a commanded rate: the motors slew at 13-14 rad/s when voltage-limited and take a few ms
+  // to reach it (docs/CONTROL.md §4).
+  double pre_liftoff_assumed_motor_rate_rad_s = 11.0;
   double pre_tof_time_s = 0.500;  // T_pr_tof (Table 3.2: 0.200; docs/CONTROL.md §4)
   // PRE_LO ends when every USEA deflection |theta_m / n_m - theta_link| is below this: the
   // potentiometers resolve 0.005 rad; the link settles on its motor within a few of those.

@@ -278,16 +278,17 @@ HopTick HoppingStateMachine::Update(const Observation& o, plant::MotorCommand* c
     Enter(kThigh, HopState::kPreLiftoff, t, o);
   }
   // A deep thrust leaves the knee the motors aim at (measured, link side) further past
-  // straight than the two motors close within the lag: the thigh leaves sooner, as soon as
-  // both, each closing the gap at pre_liftoff_motor_rate_rad_s, could no longer have the knee
-  // straight pre_liftoff_knee_straight_by_s after the shank left. The largest value turns
-  // this off.
+  // straight than the two motors close within the lag: the thigh also leaves, whichever comes
+  // first, once both, each taken to close the gap at pre_liftoff_assumed_motor_rate_rad_s,
+  // could no longer have the knee straight pre_liftoff_knee_straight_by_s after the shank left
+  // (timed, as the lag, from the thigh's own THRUST if that began later). The largest value
+  // turns this off.
   if (p.pre_liftoff_knee_straight_by_s < kPreLiftoffKneeStraightByRange_s.max &&
       state_[kThigh] == HopState::kThrust && state_[kShank] == HopState::kPreLiftoff) {
     const double gap_rad = -KneeAngleAimedByMotors(o);
-    if (gap_rad > 0 &&
-        t - state_start_s_[kShank] + gap_rad / (2 * p.pre_liftoff_motor_rate_rad_s) >=
-            p.pre_liftoff_knee_straight_by_s - kTimeEpsilon_s) {
+    const double since_s = t - std::max(state_start_s_[kShank], state_start_s_[kThigh]);
+    if (gap_rad > 0 && since_s + gap_rad / (2 * p.pre_liftoff_assumed_motor_rate_rad_s) >=
+                           p.pre_liftoff_knee_straight_by_s - kTimeEpsilon_s) {
       Enter(kThigh, HopState::kPreLiftoff, t, o);
     }
   }

@@ -71,9 +71,10 @@ StateMachineParameters JumpStateMachine(const StateMachineParameters& hopping,
   m.hold_time_s = phase.hold_time_s;
   m.thrust_time_s = phase.thrust_time_s;
   m.pre_liftoff_time_s = phase.pre_liftoff_time_s;
-  // Off in the jump's own phases: their thrusts are Table 5.1's, far deeper than hopping's,
-  // and the tuner keeps their shank safe at lift-off as a constraint; the hopping rule would
-  // end the long-hold variations' thrust early where the lag alone lifts off safe.
+  // Hopping's rule for a deep thrust is off in the jump's own phases: their thrusts are Table
+  // 5.1's, far deeper than hopping's, so it would end the thigh's thrust early in jumps the lag
+  // alone lifts off safe (docs/CONTROL.md §4), and the tuner keeps the jump's shank safe at
+  // lift-off as a constraint of its own.
   m.pre_liftoff_knee_straight_by_s = kPreLiftoffKneeStraightByRange_s.max;
   return m;
 }

@@ -49,8 +49,9 @@ struct JumpParameters {
 };
 
 /// The hopping state machine's values with a jump's in place: deflection from the vertical,
-/// the phase's deflections and times, the values shared by all jumps; everything else (the
-/// shank factor, the virtual leg) as in hopping.
+/// the phase's deflections and times, the values shared by all jumps, hopping's rule for a
+/// deep thrust off; everything else (the shank factor, the thigh's lag, the virtual leg) as in
+/// hopping.
 StateMachineParameters JumpStateMachine(const StateMachineParameters& hopping,
                                         const AllJumpsParameters& all_jumps,
                                         const JumpPhaseParameters& phase);

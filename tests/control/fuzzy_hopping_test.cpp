@@ -148,22 +148,24 @@ TEST(FuzzyHopping, SharedAdaptationKeepsTheCombinedPlantsHeightsWithinSec44sBoun
   EXPECT_LE(s.transition_max_velocity_error_m_s, 0.05);
 }
 
-// The thigh's latest PRE_LO is required like every other key, and a value outside [0, 2] s
-// is an error naming the key and the range.
+// The keys of the thigh's PRE_LO (its latest after the shank, and after a deep thrust) are
+// required like every other key, and a value outside its range is an error naming the key and
+// the range.
 TEST(FuzzyHopping, TheThighsPreLiftoffKeysAreRequiredAndRangeChecked) {
   const std::string yaml = fuzzy::ReadWholeFile(DefaultHoppingConfigPath());
   const StateMachineParameters shipped = ParseHoppingParameters(yaml, "hopping.yaml").state_machine;
   EXPECT_EQ(shipped.pre_liftoff_thigh_max_lag_s, 0.020);
   EXPECT_EQ(shipped.pre_liftoff_knee_straight_by_s, 0.045);
-  EXPECT_EQ(shipped.pre_liftoff_motor_rate_rad_s, 11.0);
+  EXPECT_EQ(shipped.pre_liftoff_assumed_motor_rate_rad_s, 11.0);
   struct Key {
     const char* name;
     std::vector<const char*> outside;
     const char* range;
   };
-  for (const Key& k : {Key{"pre_liftoff_thigh_max_lag_s", {"-0.01", "2.5"}, "[0, 2]"},
-                       Key{"pre_liftoff_knee_straight_by_s", {"-0.01", "2.5"}, "[0, 2]"},
-                       Key{"pre_liftoff_motor_rate_rad_s", {"0.05", "2000"}, "[0.1, 1000]"}}) {
+  for (const Key& k :
+       {Key{"pre_liftoff_thigh_max_lag_s", {"-0.01", "2.5"}, "[0, 2]"},
+        Key{"pre_liftoff_knee_straight_by_s", {"-0.01", "2.5"}, "[0, 2]"},
+        Key{"pre_liftoff_assumed_motor_rate_rad_s", {"0.05", "2000"}, "[0.1, 1000]"}}) {
     const std::string key = std::string("state_machine.") + k.name;
     const std::string missing = HoppingConfigError(WithoutLineOf(yaml, k.name));
     EXPECT_TRUE(Has(missing, key + ": missing")) << missing;

@@ -129,6 +129,11 @@ TEST(JumpParameters, TheJumpStateMachineMeasuresDeflectionFromTheVertical) {
   EXPECT_EQ(m.zero_usea_deflection_rad, 0.03);  // the jump's, not the hopping machine's 0.045
   EXPECT_NE(hopping.state_machine.zero_usea_deflection_rad, 0.03);
   EXPECT_EQ(m.virtual_leg.height_ref_m, hopping.state_machine.virtual_leg.height_ref_m);
+  // Hopping's lag, but not its rule for a deep thrust.
+  EXPECT_EQ(m.pre_liftoff_thigh_max_lag_s, hopping.state_machine.pre_liftoff_thigh_max_lag_s);
+  EXPECT_LT(hopping.state_machine.pre_liftoff_knee_straight_by_s,
+            kPreLiftoffKneeStraightByRange_s.max);
+  EXPECT_EQ(m.pre_liftoff_knee_straight_by_s, kPreLiftoffKneeStraightByRange_s.max);
   // Touchdown pose from the vertical whatever the virtual leg: thigh -0.35, shank +0.40.
   const auto model = NominalModel();
   const HoppingStateMachine machine(m, hopping.safety, *model);

@@ -228,7 +228,7 @@ TEST_F(StateMachineTest, AWideKneeGapSendsTheThighSoonerThanTheLag) {
   StateMachineParameters p = params_.state_machine;
   p.pre_liftoff_thigh_max_lag_s = 0.020;
   p.pre_liftoff_knee_straight_by_s = 0.045;
-  p.pre_liftoff_motor_rate_rad_s = 13.0;
+  p.pre_liftoff_assumed_motor_rate_rad_s = 13.0;
   Rebuild(p);
   TouchDownDeflected();
   SetMotors(0.52, -0.52);
@@ -246,7 +246,7 @@ TEST_F(StateMachineTest, ANarrowKneeGapLeavesTheThighToTheLag) {
   StateMachineParameters p = params_.state_machine;
   p.pre_liftoff_thigh_max_lag_s = 0.020;
   p.pre_liftoff_knee_straight_by_s = 0.045;
-  p.pre_liftoff_motor_rate_rad_s = 13.0;
+  p.pre_liftoff_assumed_motor_rate_rad_s = 13.0;
   Rebuild(p);
   TouchDownDeflected();
   SetMotors(0.26, -0.26);
@@ -257,12 +257,43 @@ TEST_F(StateMachineTest, ANarrowKneeGapLeavesTheThighToTheLag) {
   EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
 }
 
+TEST_F(StateMachineTest, AGapTooWideToCloseSendsTheThighWithTheShank) {
+  // 1.30 rad at 13 rad/s each: 50 ms, beyond the 45 ms at once.
+  StateMachineParameters p = params_.state_machine;
+  p.pre_liftoff_knee_straight_by_s = 0.045;
+  p.pre_liftoff_assumed_motor_rate_rad_s = 13.0;
+  Rebuild(p);
+  TouchDownDeflected();
+  SetMotors(0.65, -0.65);
+  LetTheShankLeaveThrust();
+  EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
+}
+
+TEST_F(StateMachineTest, TheKneeRuleTimesAThighHeldLongerFromItsOwnThrust) {
+  // The thigh holds 100 ms, the shank 60 ms: timed from the shank, the 1.04 rad gap would send
+  // the thigh the tick its THRUST began; timed from that THRUST it thrusts 5 ms.
+  StateMachineParameters p = params_.state_machine;
+  p.hold_time_s = {0.100, 0.060};
+  p.pre_liftoff_knee_straight_by_s = 0.045;
+  p.pre_liftoff_assumed_motor_rate_rad_s = 13.0;
+  Rebuild(p);
+  TouchDownDeflected();
+  SetMotors(0.52, -0.52);
+  LetTheShankLeaveThrust();
+  while (machine_->thigh_state() == HopState::kHold && obs_.t_s < 1.0) Tick();
+  ASSERT_EQ(machine_->thigh_state(), HopState::kThrust);
+  RunFor(0.004);
+  EXPECT_EQ(machine_->thigh_state(), HopState::kThrust);
+  Tick();
+  EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
+}
+
 TEST_F(StateMachineTest, TheKneeRuleFollowsTheMeasuredGapAndIsOffAtItsLargestValue) {
   // The gap is measured every tick: the shank motor closing it at 13 rad/s (13 mrad a tick)
   // from 1.04 rad delays the thigh to tau + (1.04 - 13 tau) / 26 >= 0.045 s, tau = 10 ms.
   StateMachineParameters p = params_.state_machine;
   p.pre_liftoff_knee_straight_by_s = 0.045;
-  p.pre_liftoff_motor_rate_rad_s = 13.0;
+  p.pre_liftoff_assumed_motor_rate_rad_s = 13.0;
   Rebuild(p);
   TouchDownDeflected();
   SetMotors(0.52, -0.52);
