@@ -96,6 +96,31 @@ class StateMachineTest : public ::testing::Test {
     Tick();
     ASSERT_EQ(machine_->shank_state(), HopState::kPreLiftoff);
   }
+  // The rule for a deep thrust on (straight by 45 ms, each motor closing at 13 rad/s), the lag
+  // `lag_s`: touches down, measures the knee motors `gap_rad` past straight and lets the shank
+  // leave THRUST.
+  void LetTheShankLeaveWithAKneeGap(double gap_rad,
+                                    double lag_s = kPreLiftoffThighMaxLagRange_s.max,
+                                    const ThighShank& hold_s = {0.060, 0.060}) {
+    StateMachineParameters p = params_.state_machine;
+    p.hold_time_s = hold_s;
+    p.pre_liftoff_thigh_max_lag_s = lag_s;
+    p.pre_liftoff_knee_straight_by_s = 0.045;
+    p.pre_liftoff_assumed_motor_rate_rad_s = 13.0;
+    Rebuild(p);
+    TouchDownDeflected();
+    SetMotors(gap_rad / 2, -gap_rad / 2);
+    LetTheShankLeaveThrust();
+  }
+  // The thigh thrusts for `ticks` - 1 more ticks and leaves THRUST at the next.
+  void ExpectTheThighToLeaveAtTick(int ticks) {
+    for (int k = 1; k < ticks; ++k) {
+      Tick();
+      ASSERT_EQ(machine_->thigh_state(), HopState::kThrust) << "tick " << k;
+    }
+    Tick();
+    EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
+  }
   void RunFor(double duration_s) {
     const double end = obs_.t_s + duration_s;
     while (obs_.t_s < end - 1e-9) Tick();
@@ -225,79 +250,37 @@ TEST_F(StateMachineTest, AWideKneeGapSendsTheThighSoonerThanTheLag) {
   // Straight by 45 ms after the shank left, each motor closing at 13 rad/s: a gap of 1.04 rad
   // takes 1.04 / (2 x 13) = 40 ms with both motors moving, so the thigh leaves 5 ms after the
   // shank (the measured motors here standing still), not the lag's 20 ms.
-  StateMachineParameters p = params_.state_machine;
-  p.pre_liftoff_thigh_max_lag_s = 0.020;
-  p.pre_liftoff_knee_straight_by_s = 0.045;
-  p.pre_liftoff_assumed_motor_rate_rad_s = 13.0;
-  Rebuild(p);
-  TouchDownDeflected();
-  SetMotors(0.52, -0.52);
-  LetTheShankLeaveThrust();
-  RunFor(0.004);
-  EXPECT_EQ(machine_->thigh_state(), HopState::kThrust);
-  Tick();
-  EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
+  LetTheShankLeaveWithAKneeGap(1.04, 0.020);
+  ExpectTheThighToLeaveAtTick(5);
   RunFor(0.050);
   EXPECT_NEAR(command_.motor_setpoint_rad[plant::kLeftThigh], -0.09 * kGear, 1e-9);
 }
 
 TEST_F(StateMachineTest, ANarrowKneeGapLeavesTheThighToTheLag) {
   // A gap of 0.52 rad closes in 20 ms: the knee rule would wait 25 ms, the lag comes first.
-  StateMachineParameters p = params_.state_machine;
-  p.pre_liftoff_thigh_max_lag_s = 0.020;
-  p.pre_liftoff_knee_straight_by_s = 0.045;
-  p.pre_liftoff_assumed_motor_rate_rad_s = 13.0;
-  Rebuild(p);
-  TouchDownDeflected();
-  SetMotors(0.26, -0.26);
-  LetTheShankLeaveThrust();
-  RunFor(0.019);
-  EXPECT_EQ(machine_->thigh_state(), HopState::kThrust);
-  Tick();
-  EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
+  LetTheShankLeaveWithAKneeGap(0.52, 0.020);
+  ExpectTheThighToLeaveAtTick(20);
 }
 
 TEST_F(StateMachineTest, AGapTooWideToCloseSendsTheThighWithTheShank) {
   // 1.30 rad at 13 rad/s each: 50 ms, beyond the 45 ms at once.
-  StateMachineParameters p = params_.state_machine;
-  p.pre_liftoff_knee_straight_by_s = 0.045;
-  p.pre_liftoff_assumed_motor_rate_rad_s = 13.0;
-  Rebuild(p);
-  TouchDownDeflected();
-  SetMotors(0.65, -0.65);
-  LetTheShankLeaveThrust();
+  LetTheShankLeaveWithAKneeGap(1.30);
   EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
 }
 
 TEST_F(StateMachineTest, TheKneeRuleTimesAThighHeldLongerFromItsOwnThrust) {
   // The thigh holds 100 ms, the shank 60 ms: timed from the shank, the 1.04 rad gap would send
   // the thigh the tick its THRUST began; timed from that THRUST it thrusts 5 ms.
-  StateMachineParameters p = params_.state_machine;
-  p.hold_time_s = {0.100, 0.060};
-  p.pre_liftoff_knee_straight_by_s = 0.045;
-  p.pre_liftoff_assumed_motor_rate_rad_s = 13.0;
-  Rebuild(p);
-  TouchDownDeflected();
-  SetMotors(0.52, -0.52);
-  LetTheShankLeaveThrust();
+  LetTheShankLeaveWithAKneeGap(1.04, kPreLiftoffThighMaxLagRange_s.max, {0.100, 0.060});
   while (machine_->thigh_state() == HopState::kHold && obs_.t_s < 1.0) Tick();
   ASSERT_EQ(machine_->thigh_state(), HopState::kThrust);
-  RunFor(0.004);
-  EXPECT_EQ(machine_->thigh_state(), HopState::kThrust);
-  Tick();
-  EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
+  ExpectTheThighToLeaveAtTick(5);
 }
 
 TEST_F(StateMachineTest, TheKneeRuleFollowsTheMeasuredGapAndIsOffAtItsLargestValue) {
   // The gap is measured every tick: the shank motor closing it at 13 rad/s (13 mrad a tick)
   // from 1.04 rad delays the thigh to tau + (1.04 - 13 tau) / 26 >= 0.045 s, tau = 10 ms.
-  StateMachineParameters p = params_.state_machine;
-  p.pre_liftoff_knee_straight_by_s = 0.045;
-  p.pre_liftoff_assumed_motor_rate_rad_s = 13.0;
-  Rebuild(p);
-  TouchDownDeflected();
-  SetMotors(0.52, -0.52);
-  LetTheShankLeaveThrust();
+  LetTheShankLeaveWithAKneeGap(1.04);
   for (int k = 1; k <= 10; ++k) {
     SetMotors(0.52, -0.52 + 0.013 * k);
     Tick();
