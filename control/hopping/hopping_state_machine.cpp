@@ -268,29 +268,24 @@ HopTick HoppingStateMachine::Update(const Observation& o, plant::MotorCommand* c
   // A thigh motor left at its thrust aims the shank's spring past the singularity: in fast
   // forward hops the shank leaves THRUST first and the thigh's p-trigger comes a few ms
   // before lift-off, too late for the knee to be back on the safe side (Fig. 3.6). So the
-  // thigh leaves at the latest this long after the shank, and never before it has thrust that
-  // long itself (a thigh held longer than the shank still thrusts). The largest value leaves
-  // the p-triggers alone.
-  if (p.pre_liftoff_thigh_max_lag_s < kPreLiftoffThighMaxLagRange_s.max &&
-      state_[kThigh] == HopState::kThrust && state_[kShank] == HopState::kPreLiftoff &&
-      t - std::max(state_start_s_[kShank], state_start_s_[kThigh]) >=
-          p.pre_liftoff_thigh_max_lag_s - kTimeEpsilon_s) {
-    Enter(kThigh, HopState::kPreLiftoff, t, o);
-  }
-  // A deep thrust leaves the knee the motors aim at (measured, link side) further past
-  // straight than the two motors close within the lag: the thigh also leaves, whichever comes
-  // first, once both, each taken to close the gap at pre_liftoff_assumed_motor_rate_rad_s,
-  // could no longer have the knee straight pre_liftoff_knee_straight_by_s after the shank left
-  // (timed, as the lag, from the thigh's own THRUST if that began later). The largest value
-  // turns this off.
-  if (p.pre_liftoff_knee_straight_by_s < kPreLiftoffKneeStraightByRange_s.max &&
-      state_[kThigh] == HopState::kThrust && state_[kShank] == HopState::kPreLiftoff) {
-    const double gap_rad = -KneeAngleAimedByMotors(o);
+  // thigh leaves, whichever comes first:
+  // - at the latest pre_liftoff_thigh_max_lag_s after the shank;
+  // - after a deep thrust, which leaves the knee the motors aim at (measured, link side)
+  //   further past straight than the two motors close within the lag, once both, each taken
+  //   to close the gap at pre_liftoff_assumed_motor_rate_rad_s, could no longer have the knee
+  //   straight pre_liftoff_knee_straight_by_s after the shank left.
+  // Both are timed from the thigh's own THRUST if that began later (a thigh held longer than
+  // the shank still thrusts); the largest value of either turns it off.
+  if (state_[kThigh] == HopState::kThrust && state_[kShank] == HopState::kPreLiftoff) {
     const double since_s = t - std::max(state_start_s_[kShank], state_start_s_[kThigh]);
-    if (gap_rad > 0 && since_s + gap_rad / (2 * p.pre_liftoff_assumed_motor_rate_rad_s) >=
-                           p.pre_liftoff_knee_straight_by_s - kTimeEpsilon_s) {
-      Enter(kThigh, HopState::kPreLiftoff, t, o);
-    }
+    const bool lag_over = p.pre_liftoff_thigh_max_lag_s < kPreLiftoffThighMaxLagRange_s.max &&
+                          since_s >= p.pre_liftoff_thigh_max_lag_s - kTimeEpsilon_s;
+    const double gap_rad = -KneeAngleAimedByMotors(o);
+    const bool gap_too_wide =
+        p.pre_liftoff_knee_straight_by_s < kPreLiftoffKneeStraightByRange_s.max && gap_rad > 0 &&
+        since_s + gap_rad / (2 * p.pre_liftoff_assumed_motor_rate_rad_s) >=
+            p.pre_liftoff_knee_straight_by_s - kTimeEpsilon_s;
+    if (lag_over || gap_too_wide) Enter(kThigh, HopState::kPreLiftoff, t, o);
   }
   if (liftoff && (either_in(HopState::kHold) || either_in(HopState::kThrust) ||
                   either_in(HopState::kPreLiftoff))) {

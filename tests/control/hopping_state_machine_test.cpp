@@ -207,11 +207,8 @@ TEST_F(StateMachineTest, TheThighLeavesThrustAtMostTheMaxLagAfterTheShank) {
   TouchDownDeflected();
   ASSERT_EQ(machine_->thigh_state(), HopState::kThrust);
   LetTheShankLeaveThrust();
-  // The thigh's own trigger (below 0.34 rad) does not come: it thrusts for 19 more ticks.
-  RunFor(0.019);
-  EXPECT_EQ(machine_->thigh_state(), HopState::kThrust);
-  Tick();  // 20 ms after the shank
-  EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
+  // The thigh's own trigger (below 0.34 rad) does not come: it leaves 20 ms after the shank.
+  ExpectTheThighToLeaveAtTick(20);
   // Its PRE_LO trajectory is the p-trigger's: to -theta_pr_lo n_m in T_pr_lo = 50 ms.
   RunFor(0.050);
   EXPECT_NEAR(command_.motor_setpoint_rad[plant::kLeftThigh], -0.09 * kGear, 1e-9);
@@ -231,10 +228,7 @@ TEST_F(StateMachineTest, AThighHeldLongerThanTheShankThrustsForTheMaxLagAfterIts
   while (machine_->thigh_state() == HopState::kHold && obs_.t_s < shank_left_s + 0.1) Tick();
   ASSERT_EQ(machine_->thigh_state(), HopState::kThrust);
   EXPECT_GT(obs_.t_s - shank_left_s, 0.030);
-  RunFor(0.019);
-  EXPECT_EQ(machine_->thigh_state(), HopState::kThrust);
-  Tick();  // 20 ms of thrust
-  EXPECT_EQ(machine_->thigh_state(), HopState::kPreLiftoff);
+  ExpectTheThighToLeaveAtTick(20);  // 20 ms of thrust
 }
 
 TEST_F(StateMachineTest, TheLargestLagLeavesThePTriggersAlone) {
