@@ -3,7 +3,9 @@
 #include <nlopt.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
+#include <limits>
 
 #include "tuner/run_book.hpp"
 
@@ -30,9 +32,21 @@ const std::vector<Algorithm>& Table() {
   return table;
 }
 
+// NLopt's local algorithms rescale x by the initial step and back, which can move the start by
+// an ulp; the hop and jump evaluations answer such a change. A point within rounding of the
+// start is the start, so the first evaluation is the start's own and the best is never worse.
+std::vector<double> SnappedToStart(std::vector<double> x, const std::vector<double>& start) {
+  constexpr double kRounding = 4 * std::numeric_limits<double>::epsilon();
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (std::abs(x[i] - start[i]) > kRounding * std::abs(start[i])) return x;
+  }
+  return start;
+}
+
 struct Run {
   const Algorithm& algorithm;
   RunBook book;
+  std::vector<double> start;
   // NLopt asks for the objective and then each constraint at the same x: one evaluation.
   std::vector<double> last_x;
   bool has_last = false;
@@ -59,7 +73,8 @@ struct Run {
     }
   }
 
-  const Evaluation& At(const std::vector<double>& x) {
+  const Evaluation& At(const std::vector<double>& asked) {
+    const std::vector<double> x = SnappedToStart(asked, start);
     if (has_last && x == last_x) return book.result().history.back().evaluation;
     EvaluationRecord r = book.Begin(x);
     if (!r.replayed) {
@@ -97,7 +112,7 @@ OptimiseResult OptimiseNlopt(const Problem& problem, const OptimiserSettings& se
   const std::vector<double> lo = problem.lower(), hi = problem.upper();
   std::vector<double> x = problem.start();
   const std::size_t n = x.size();
-  Run run{found, RunBook(problem, settings, hooks), {}, false, nullptr, {}, nullptr};
+  Run run{found, RunBook(problem, settings, hooks), x, {}, false, nullptr, {}, nullptr};
   nlopt::opt opt(found.id, static_cast<unsigned>(n));
   run.opt = &opt;
   // The global algorithms' own generator (NLopt's Mersenne twister) takes 32 bits: those of

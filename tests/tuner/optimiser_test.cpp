@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "tests/tuner/hand_solved.hpp"
 
@@ -23,6 +24,41 @@ TEST(Optimiser, CobylaFindsTheConstrainedMinimumByHand) {
   EXPECT_NEAR(r.best.x[1], 0.5, 1e-3);
   EXPECT_NEAR(r.best.evaluation.objective, 0.5, 1e-3);
   EXPECT_LE(r.evaluations, 400);
+}
+
+// The hop tuning's first two knobs: theta_defl in 0.05-0.45 rad from the shipped 0.267, and
+// T_pr_td in 0.03-0.15 s from 0.118. NLopt's COBYLA and BOBYQA rescale x by the initial steps
+// and back, and 0.118 came back as 0.11800000000000001 at their first point. Evaluated there,
+// a hop sweep is another sweep.
+class TwoKnobs final : public Problem {
+ public:
+  std::vector<std::string> parameter_names() const override { return {"defl", "t"}; }
+  std::vector<double> lower() const override { return {0.05, 0.03}; }
+  std::vector<double> upper() const override { return {0.45, 0.15}; }
+  std::vector<double> start() const override { return {0.267, 0.118}; }
+  std::vector<std::string> constraint_names() const override { return {"t - 0.14"}; }
+  Evaluation Evaluate(const std::vector<double>& v, std::uint64_t) const override {
+    Evaluation e;
+    e.ok = true;
+    e.objective = (v[0] - 0.2) * (v[0] - 0.2) + (v[1] - 0.1) * (v[1] - 0.1);
+    e.constraints = {v[1] - 0.14};
+    return e;
+  }
+};
+
+// So the first evaluation is the start, bit for bit, and a search never reports a best worse
+// than where it started.
+TEST(Optimiser, ALocalSearchsFirstEvaluationIsItsStartBitForBit) {
+  for (const char* algorithm : {"cobyla", "bobyqa", "neldermead"}) {
+    SCOPED_TRACE(algorithm);
+    OptimiserSettings s;
+    s.algorithm = algorithm;
+    s.max_evaluations = 5;
+    const OptimiseResult r = Optimise(TwoKnobs{}, s);
+    ASSERT_FALSE(r.history.empty());
+    EXPECT_EQ(r.history[0].x, TwoKnobs{}.start());
+    EXPECT_LE(r.best.evaluation.objective, r.history[0].evaluation.objective);
+  }
 }
 
 TEST(Optimiser, PenalisedAlgorithmsComeCloseAndNeverPickAFailedEvaluation) {
