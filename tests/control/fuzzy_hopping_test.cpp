@@ -203,15 +203,44 @@ TEST(FuzzyHopping, FastForwardHopsLiftOffWithTheShankOnTheSafeSide) {
   EXPECT_EQ(LateShankLiftoffs(shipped, 12, 0.58, 0.5), 0);
   EXPECT_EQ(LateShankLiftoffs(shipped, 20, 0.62, 0.5), 0);
   // The thesis' p-triggers alone leave the thigh thrusting until a few ms before lift-off at
-  // 0.58 m, the knee motors past straight (Sec. 3.2.1 asks them back before lift-off).
+  // 0.58 m, the knee motors past straight (Sec. 3.2.1 asks them back before lift-off). The
+  // deep-thrust rule's own cases are the state machine's, tick by tick: on this machine the
+  // thrusts deep enough to need it come only from an adaptation climbing above the range.
   HoppingParameters p_triggers = shipped;
   p_triggers.state_machine.pre_liftoff_thigh_max_lag_s = kPreLiftoffThighMaxLagRange_s.max;
   p_triggers.state_machine.pre_liftoff_knee_straight_by_s = kPreLiftoffKneeStraightByRange_s.max;
   EXPECT_GE(LateShankLiftoffs(p_triggers, 12, 0.58, 0.5), 6);
-  // At 0.62 m the deeper thrust leaves a gap the lag alone does not close in time.
-  HoppingParameters lag_alone = shipped;
-  lag_alone.state_machine.pre_liftoff_knee_straight_by_s = kPreLiftoffKneeStraightByRange_s.max;
-  EXPECT_GE(LateShankLiftoffs(lag_alone, 20, 0.62, 0.5), 2);
+}
+
+// The range's fast high corner, hopped as the range figure hops each cell: 30 hops at 0.62 m,
+// +0.5 m/s, the reference ramped from the held start, twice with adaptation on, the second run
+// from the first's. Its last 20 hops keep Sec. 4.4's steady bounds (1 cm, 2.5 cm/s) with every
+// lift-off safe. With Table 3.2's height factor in theta_vl read as 0.08 m the hops there
+// alternated at nearly the same thrust, a high hop placing the next touchdown steeper
+// (docs/CONTROL.md §4, "The touchdown angle's height factor").
+TEST(FuzzyHopping, TheRangesFastHighCornerKeepsSec44sSteadyBoundsOnTheSecondRun) {
+  KURMET_RELEASE_ONLY("FuzzyHopping.Table41HopsWithoutAFallAndFollowsTheVelocityStep");
+  const auto model = NominalModel();
+  const HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
+  const fuzzy::Rulebase rulebase =
+      fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
+  FuzzyHopSettings settings;
+  settings.profile.segments = {{30, 0.62, 0.5}};
+  settings.adapt = true;
+  plant::SimulatedRobot robot(model, plant::NamedIntegrator("default"));
+  FuzzyHopController first(params, *model, rulebase, fuzzy::Adaptation(rulebase.centres()),
+                           settings);
+  ASSERT_EQ(RunController(robot, *model, first).end, RunResult::End::kCompleted);
+  FuzzyHopController second(params, *model, rulebase, first.adaptation(), settings);
+  const RunResult run = RunController(robot, *model, second);
+  ASSERT_EQ(run.end, RunResult::End::kCompleted) << run.message;
+  ASSERT_EQ(second.hops().size(), 30u);
+  for (std::size_t k = 10; k < 30; ++k) {
+    const HopRecord& h = second.hops()[k];
+    EXPECT_LE(std::abs(h.height_error_m), 0.01) << "hop " << h.index;
+    EXPECT_LE(std::abs(h.velocity_error_m_s), 0.025) << "hop " << h.index;
+    EXPECT_FALSE(h.shank_unsafe_at_liftoff) << "hop " << h.index;
+  }
 }
 
 // Found by fuzzing (fuzz/corpus/fuzz_hop_profile/map-key.yaml): a key that is a mapping was

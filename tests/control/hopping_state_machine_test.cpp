@@ -144,6 +144,14 @@ TEST_F(StateMachineTest, VirtualLegHeuristicAsDocumented) {
   EXPECT_NEAR(pose.shank, 0.06 + 0.26, 1e-12);
 }
 
+TEST_F(StateMachineTest, TheShippedMachinesVirtualLegAngleHasAGentlerHeightFactor) {
+  // configs/control/hopping.yaml: theta_vl = v / 0.8 * 0.12 * (1 - (h - 0.58) / 0.6), by hand.
+  Rebuild(LoadHoppingParameters(DefaultHoppingConfigPath()).state_machine);
+  EXPECT_NEAR(machine_->VirtualLegAngle(0.58, 0.4), 0.06, 1e-12);
+  EXPECT_NEAR(machine_->VirtualLegAngle(0.62, 0.4), 0.06 * (1 - 0.04 / 0.6), 1e-12);  // 0.056
+  EXPECT_NEAR(machine_->VirtualLegAngle(0.54, -0.5), -0.075 * (1 + 0.04 / 0.6), 1e-12);
+}
+
 TEST_F(StateMachineTest, DropHoldsUntilTheTorsoFallsThenServoesToTheTouchdownPose) {
   const ThighShank start{-0.1, 0.1};
   StartAt(0.58, 0.4, start);

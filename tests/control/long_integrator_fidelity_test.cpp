@@ -1,8 +1,8 @@
 // Hopping on the default integrator has the statistics of hopping on the reference one
-// (Dormand-Prince 5(4), rtol 1e-10): 30 fuzzy-controlled hops at the two cells of the range
-// where RK4 at 1 ms throughout doubled and quadrupled the hop velocity's scatter
-// (docs/PERFORMANCE.md §1). Each hop's chaos makes the two runs' hops differ one by one, so
-// the means and standard deviations over hops 13-30 are compared. Label "long".
+// (Dormand-Prince 5(4), rtol 1e-10): 30 fuzzy-controlled hops at the cell of the range where
+// RK4 at 1 ms throughout doubled the hop velocity's scatter (docs/PERFORMANCE.md §1). Each
+// hop's chaos makes the two runs' hops differ one by one, so the means and standard deviations
+// over hops 13-30 are compared. Label "long".
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -48,21 +48,16 @@ VelocityStatistics HopVelocities(const std::string& integrator, double height_m,
 }
 
 TEST(IntegratorFidelity, DefaultHopsScatterAsTheReferenceIntegratorsAtTheTopOfTheRange) {
-  // RK4 at 1 ms throughout, with the rulebase trained on it: sd 1.2 and 6.2 cm/s against the
-  // reference's 0.5 and 1.4, and at -0.4 m/s a mean 1.0 cm/s off, six standard errors of the
-  // difference. With the shipped rulebase it still fails at -0.4 m/s (sd 1.1 against 0.5, the
-  // mean 0.8 cm/s off). At +0.5 m/s the hops scatter too much (a standard error of 0.5 cm/s
-  // for the difference) for the means.
-  const std::string fast = "default";
-  for (const double velocity : {-0.4, 0.5}) {
-    const VelocityStatistics reference = HopVelocities("reference", 0.62, velocity);
-    const VelocityStatistics tested = HopVelocities(fast, 0.62, velocity);
-    EXPECT_GT(reference.sd_m_s, 0.001) << "the reference scatters too: the comparison is fair";
-    EXPECT_LT(tested.sd_m_s, 1.5 * reference.sd_m_s) << "at " << velocity << " m/s";
-    if (velocity < 0) {
-      EXPECT_NEAR(tested.mean_m_s, reference.mean_m_s, 0.005) << "at " << velocity << " m/s";
-    }
-  }
+  // At 0.62 m, -0.4 m/s, with the shipped rulebase: the reference's sd 0.55 cm/s, the default's
+  // 0.52; RK4 at 1 ms throughout 0.91, its mean 0.79 cm/s off, and it fails both checks. At
+  // +0.5 m/s, where it once quadrupled the scatter, the shipped machine's hops no longer
+  // alternate and all three scatter below one velocity count (0.4-0.8 cm/s, a count about
+  // 0.9 cm/s), so that cell no longer tells the integrators apart.
+  const VelocityStatistics reference = HopVelocities("reference", 0.62, -0.4);
+  const VelocityStatistics tested = HopVelocities("default", 0.62, -0.4);
+  EXPECT_GT(reference.sd_m_s, 0.001) << "the reference scatters too: the comparison is fair";
+  EXPECT_LT(tested.sd_m_s, 1.5 * reference.sd_m_s);
+  EXPECT_NEAR(tested.mean_m_s, reference.mean_m_s, 0.005);
 }
 
 }  // namespace
