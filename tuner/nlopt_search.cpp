@@ -32,13 +32,14 @@ const std::vector<Algorithm>& Table() {
   return table;
 }
 
-// NLopt's local algorithms rescale x by the initial step and back, which can move the start by
-// an ulp; the hop and jump evaluations answer such a change. A point within rounding of the
-// start is the start, so the first evaluation is the start's own and the best is never worse.
+// COBYLA and BOBYQA rescale x by the initial steps and back, which can move the start by an
+// ulp, and the hop and jump evaluations answer such a change. For the local algorithms a point
+// within rounding of the start is the start, so their first evaluation is the start's own and
+// their best is never worse than it.
 std::vector<double> SnappedToStart(std::vector<double> x, const std::vector<double>& start) {
   constexpr double kRounding = 4 * std::numeric_limits<double>::epsilon();
   for (std::size_t i = 0; i < x.size(); ++i) {
-    if (std::abs(x[i] - start[i]) > kRounding * std::abs(start[i])) return x;
+    if (!(std::abs(x[i] - start[i]) <= kRounding * std::abs(start[i]))) return x;  // NaN too
   }
   return start;
 }
@@ -74,7 +75,7 @@ struct Run {
   }
 
   const Evaluation& At(const std::vector<double>& asked) {
-    const std::vector<double> x = SnappedToStart(asked, start);
+    const std::vector<double> x = algorithm.local ? SnappedToStart(asked, start) : asked;
     if (has_last && x == last_x) return book.result().history.back().evaluation;
     EvaluationRecord r = book.Begin(x);
     if (!r.replayed) {

@@ -30,7 +30,7 @@ state_machine:
     angle_scale_rad: 0.12
     velocity_scale_m_s: 0.8
     height_ref_m: 0.58
-    height_scale_m: 0.6                 # choice, not the reading's 0.08: the fast high hops alternate less (docs/CONTROL.md §4)
+    height_scale_m: 0.6                 # choice, not the reading's 0.08, with which the fast hops at 0.62 m alternate (docs/CONTROL.md §4)
     max_angle_rad: 0.3                  # choice: clamp
 safety:
   fall_torso_height_m: 0.20             # choice: a torso below this is a fall

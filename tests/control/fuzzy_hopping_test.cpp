@@ -179,15 +179,19 @@ TEST(FuzzyHopping, TheThighsPreLiftoffKeysAreRequiredAndRangeChecked) {
 }
 
 /// Lift-offs with a shank motor at or past the thigh motor (the knee aimed at its singularity),
-/// hopping `hops` hops at this height and velocity from the held start without adaptation.
+/// hopping `hops` hops at this height and velocity from the held start without adaptation; every
+/// rule's common thrust raised by `extra_comm_motor_rad`, as an adaptation that has climbed
+/// would raise it.
 int LateShankLiftoffs(const HoppingParameters& params, int hops, double height_m,
-                      double velocity_m_s) {
+                      double velocity_m_s, double extra_comm_motor_rad = 0) {
   const auto model = NominalModel();
   const fuzzy::Rulebase rulebase =
       fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
+  fuzzy::Adaptation raised(rulebase.centres());
+  for (int flat = 0; flat < raised.size(); ++flat) raised.Set(flat, {extra_comm_motor_rad, 0}, 1);
   FuzzyHopSettings settings;
   settings.profile.segments = {{hops, height_m, velocity_m_s}};
-  FuzzyHopController hop(params, *model, rulebase, fuzzy::Adaptation(rulebase.centres()), settings);
+  FuzzyHopController hop(params, *model, rulebase, raised, settings);
   plant::SimulatedRobot robot(model, plant::NamedIntegrator("default"));
   const RunResult run = RunController(robot, *model, hop);
   EXPECT_EQ(run.end, RunResult::End::kCompleted) << run.message;
@@ -203,21 +207,26 @@ TEST(FuzzyHopping, FastForwardHopsLiftOffWithTheShankOnTheSafeSide) {
   EXPECT_EQ(LateShankLiftoffs(shipped, 12, 0.58, 0.5), 0);
   EXPECT_EQ(LateShankLiftoffs(shipped, 20, 0.62, 0.5), 0);
   // The thesis' p-triggers alone leave the thigh thrusting until a few ms before lift-off at
-  // 0.58 m, the knee motors past straight (Sec. 3.2.1 asks them back before lift-off). The
-  // deep-thrust rule's own cases are the state machine's, tick by tick: on this machine the
-  // thrusts deep enough to need it come only from an adaptation climbing above the range.
+  // 0.58 m, the knee motors past straight (Sec. 3.2.1 asks them back before lift-off).
   HoppingParameters p_triggers = shipped;
   p_triggers.state_machine.pre_liftoff_thigh_max_lag_s = kPreLiftoffThighMaxLagRange_s.max;
   p_triggers.state_machine.pre_liftoff_knee_straight_by_s = kPreLiftoffKneeStraightByRange_s.max;
   EXPECT_GE(LateShankLiftoffs(p_triggers, 12, 0.58, 0.5), 6);
+  // A deep thrust, 28 motor rad more common thrust at every rule: the lag alone leaves the knee
+  // motors too far past straight to close before lift-off (18 of 20 measured), the rule for a
+  // deep thrust sends the thigh sooner (none; 25-32 rad give the same, 35 rad too much for it).
+  HoppingParameters lag_alone = shipped;
+  lag_alone.state_machine.pre_liftoff_knee_straight_by_s = kPreLiftoffKneeStraightByRange_s.max;
+  EXPECT_EQ(LateShankLiftoffs(shipped, 20, 0.58, 0.5, 28.0), 0);
+  EXPECT_GE(LateShankLiftoffs(lag_alone, 20, 0.58, 0.5, 28.0), 10);
 }
 
 // The range's fast high corner, hopped as the range figure hops each cell: 30 hops at 0.62 m,
 // +0.5 m/s, the reference ramped from the held start, twice with adaptation on, the second run
 // from the first's. Its last 20 hops keep Sec. 4.4's steady bounds (1 cm, 2.5 cm/s) with every
-// lift-off safe. With Table 3.2's height factor in theta_vl read as 0.08 m the hops there
-// alternated at nearly the same thrust, a high hop placing the next touchdown steeper
-// (docs/CONTROL.md §4, "The touchdown angle's height factor").
+// lift-off safe: the gentle height factor in theta_vl keeps a high hop from placing the next
+// touchdown so much steeper that the hops alternate at nearly the same thrust (docs/CONTROL.md
+// §4, "The touchdown angle's height factor").
 TEST(FuzzyHopping, TheRangesFastHighCornerKeepsSec44sSteadyBoundsOnTheSecondRun) {
   KURMET_RELEASE_ONLY("FuzzyHopping.Table41HopsWithoutAFallAndFollowsTheVelocityStep");
   const auto model = NominalModel();

@@ -1,8 +1,8 @@
 // Hopping on the default integrator has the statistics of hopping on the reference one
 // (Dormand-Prince 5(4), rtol 1e-10): 30 fuzzy-controlled hops at the cell of the range where
-// RK4 at 1 ms throughout doubled the hop velocity's scatter (docs/PERFORMANCE.md §1). Each
-// hop's chaos makes the two runs' hops differ one by one, so the means and standard deviations
-// over hops 13-30 are compared. Label "long".
+// RK4 at 1 ms throughout scatters the hop velocity most beyond the reference
+// (docs/PERFORMANCE.md §1). Each hop's chaos makes the two runs' hops differ one by one, so the
+// means and standard deviations over hops 13-30 are compared. Label "long".
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -50,9 +50,8 @@ VelocityStatistics HopVelocities(const std::string& integrator, double height_m,
 TEST(IntegratorFidelity, DefaultHopsScatterAsTheReferenceIntegratorsAtTheTopOfTheRange) {
   // At 0.62 m, -0.4 m/s, with the shipped rulebase: the reference's sd 0.55 cm/s, the default's
   // 0.52; RK4 at 1 ms throughout 0.91, its mean 0.79 cm/s off, and it fails both checks. At
-  // +0.5 m/s, where it once quadrupled the scatter, the shipped machine's hops no longer
-  // alternate and all three scatter below one velocity count (0.4-0.8 cm/s, a count about
-  // 0.9 cm/s), so that cell no longer tells the integrators apart.
+  // +0.5 m/s all three scatter below one velocity count (0.4-0.8 cm/s, a count about
+  // 0.9 cm/s), so that cell does not tell the integrators apart.
   const VelocityStatistics reference = HopVelocities("reference", 0.62, -0.4);
   const VelocityStatistics tested = HopVelocities("default", 0.62, -0.4);
   EXPECT_GT(reference.sd_m_s, 0.001) << "the reference scatters too: the comparison is fair";
