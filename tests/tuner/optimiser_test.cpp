@@ -14,10 +14,15 @@ namespace {
 
 using testing::HandSolved;
 
-TEST(Optimiser, CobylaFindsTheConstrainedMinimumByHand) {
+OptimiserSettings Settings(const char* algorithm, int max_evaluations) {
   OptimiserSettings s;
-  s.algorithm = "cobyla";
-  s.max_evaluations = 400;
+  s.algorithm = algorithm;
+  s.max_evaluations = max_evaluations;
+  return s;
+}
+
+TEST(Optimiser, CobylaFindsTheConstrainedMinimumByHand) {
+  const OptimiserSettings s = Settings("cobyla", 400);
   const OptimiseResult r = Optimise(HandSolved{}, s);
   ASSERT_TRUE(r.feasible);
   EXPECT_NEAR(r.best.x[0], 1.5, 1e-3);
@@ -50,9 +55,7 @@ class TwoKnobs final : public Problem {
 TEST(Optimiser, ALocalSearchsFirstEvaluationIsItsStartBitForBit) {
   for (const char* algorithm : {"cobyla", "bobyqa"}) {
     SCOPED_TRACE(algorithm);
-    OptimiserSettings s;
-    s.algorithm = algorithm;
-    s.max_evaluations = 5;
+    const OptimiserSettings s = Settings(algorithm, 5);
     const OptimiseResult r = Optimise(TwoKnobs{}, s);
     ASSERT_FALSE(r.history.empty());
     EXPECT_EQ(r.history[0].x, TwoKnobs{}.start());
@@ -62,9 +65,7 @@ TEST(Optimiser, ALocalSearchsFirstEvaluationIsItsStartBitForBit) {
 TEST(Optimiser, PenalisedAlgorithmsComeCloseAndNeverPickAFailedEvaluation) {
   for (const char* algorithm : {"bobyqa", "neldermead"}) {
     SCOPED_TRACE(algorithm);
-    OptimiserSettings s;
-    s.algorithm = algorithm;
-    s.max_evaluations = 800;
+    const OptimiserSettings s = Settings(algorithm, 800);
     // From (2.4, -0.5), 0.1 from the failing region: the first steps (0.6) reach into it.
     const OptimiseResult r = Optimise(HandSolved({2.4, -0.5}), s);
     int failed = 0;
