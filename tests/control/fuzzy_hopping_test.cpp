@@ -29,18 +29,20 @@ namespace {
 using fuzzy::testing::Has;
 using testing::NominalModel;
 
-/// Table 4.1 hopped twice with the shipped configuration and rulebase, adaptation on, the
-/// second run from the first's adaptation (as the thesis measured Table 4.2).
+/// A profile hopped twice with the shipped configuration and rulebase, adaptation on, the
+/// second run from the first's adaptation (as the thesis measured Table 4.2, and as the range
+/// figure hops each cell).
 struct TwoAdaptedRuns {
   RunResult first, second;
   std::vector<HopRecord> hops;  // the second run's
 };
-TwoAdaptedRuns HopTable41Twice(const std::shared_ptr<const plant::PlantModel>& model) {
+TwoAdaptedRuns HopTwiceAdapted(const std::shared_ptr<const plant::PlantModel>& model,
+                               HopProfile profile) {
   const HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
   const fuzzy::Rulebase rulebase =
       fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
   FuzzyHopSettings settings;
-  settings.profile = LoadHopProfile(plant::FindConfigFile("profiles/table-4-1.yaml"), {});
+  settings.profile = std::move(profile);
   settings.adapt = true;
   FuzzyHopController first(params, *model, rulebase, fuzzy::Adaptation(rulebase.centres()),
                            settings);
@@ -51,6 +53,10 @@ TwoAdaptedRuns HopTable41Twice(const std::shared_ptr<const plant::PlantModel>& m
   runs.second = RunController(robot, *model, second);
   runs.hops = second.hops();
   return runs;
+}
+TwoAdaptedRuns HopTable41Twice(const std::shared_ptr<const plant::PlantModel>& model) {
+  return HopTwiceAdapted(model,
+                         LoadHopProfile(plant::FindConfigFile("profiles/table-4-1.yaml"), {}));
 }
 
 TEST(FuzzyHopping, Table41HopsWithoutAFallAndFollowsTheVelocityStep) {
@@ -229,23 +235,14 @@ TEST(FuzzyHopping, FastForwardHopsLiftOffWithTheShankOnTheSafeSide) {
 // §4, "The touchdown angle's height factor").
 TEST(FuzzyHopping, TheRangesFastHighCornerKeepsSec44sSteadyBoundsOnTheSecondRun) {
   KURMET_RELEASE_ONLY("FuzzyHopping.Table41HopsWithoutAFallAndFollowsTheVelocityStep");
-  const auto model = NominalModel();
-  const HoppingParameters params = LoadHoppingParameters(DefaultHoppingConfigPath());
-  const fuzzy::Rulebase rulebase =
-      fuzzy::ReadRulebaseFile(plant::FindConfigFile("rulebase/nominal.json"));
-  FuzzyHopSettings settings;
-  settings.profile.segments = {{30, 0.62, 0.5}};
-  settings.adapt = true;
-  plant::SimulatedRobot robot(model, plant::NamedIntegrator("default"));
-  FuzzyHopController first(params, *model, rulebase, fuzzy::Adaptation(rulebase.centres()),
-                           settings);
-  ASSERT_EQ(RunController(robot, *model, first).end, RunResult::End::kCompleted);
-  FuzzyHopController second(params, *model, rulebase, first.adaptation(), settings);
-  const RunResult run = RunController(robot, *model, second);
-  ASSERT_EQ(run.end, RunResult::End::kCompleted) << run.message;
-  ASSERT_EQ(second.hops().size(), 30u);
+  HopProfile corner;
+  corner.segments = {{30, 0.62, 0.5}};
+  const TwoAdaptedRuns runs = HopTwiceAdapted(NominalModel(), corner);
+  ASSERT_EQ(runs.first.end, RunResult::End::kCompleted) << runs.first.message;
+  ASSERT_EQ(runs.second.end, RunResult::End::kCompleted) << runs.second.message;
+  ASSERT_EQ(runs.hops.size(), 30u);
   for (std::size_t k = 10; k < 30; ++k) {
-    const HopRecord& h = second.hops()[k];
+    const HopRecord& h = runs.hops[k];
     EXPECT_LE(std::abs(h.height_error_m), 0.01) << "hop " << h.index;
     EXPECT_LE(std::abs(h.velocity_error_m_s), 0.025) << "hop " << h.index;
     EXPECT_FALSE(h.shank_unsafe_at_liftoff) << "hop " << h.index;
