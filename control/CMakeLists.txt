@@ -18,6 +18,7 @@ add_library(kurmet_control
   hopping/fuzzy_hop.cpp
   hopping/hop_profile.cpp
   hopping/hopping_parameters.cpp
+  hopping/flight_velocity.cpp
   hopping/hopping_state_machine.cpp
   hopping/motor_current_monitor.cpp
   hopping/rulebase_training.cpp

@@ -24,6 +24,7 @@ state_machine:
   pre_liftoff_assumed_motor_rate_rad_s: 11.0 # choice: link side, the rate each motor is assumed to close the knee gap at (docs/CONTROL.md §4)
   pre_tof_time_s: 0.500                 # choice: Table 3.2's T_pr_tof is 0.200 (docs/CONTROL.md §4)
   zero_usea_deflection_rad: 0.03        # choice: PRE_LO -> PRE_TOF threshold
+  hop_velocity_least_squares: false     # Sec. 3.1: the displacement over the flight's time
   virtual_leg:                          # Table 3.2 theta_vl, read as in docs/CONTROL.md
     angle_scale_rad: 0.12
     velocity_scale_m_s: 0.8

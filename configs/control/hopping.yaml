@@ -26,6 +26,7 @@ state_machine:
   pre_liftoff_assumed_motor_rate_rad_s: 11.0 # choice: link side, the rate each motor is assumed to close the knee gap at (docs/CONTROL.md §4)
   pre_tof_time_s: 0.400                 # choice, not the tuner's 0.105 (docs/CONTROL.md §4); Table 3.2 0.200
   zero_usea_deflection_rad: 0.045       # choice: PRE_LO -> PRE_TOF threshold (docs/CONTROL.md §4)
+  hop_velocity_least_squares: true      # choice: the least-squares slope of the flight, not Sec. 3.1's endpoints (docs/CONTROL.md §4)
   virtual_leg:                          # Table 3.2 theta_vl, read as in docs/CONTROL.md
     angle_scale_rad: 0.12
     velocity_scale_m_s: 0.8
@@ -42,7 +43,7 @@ reference:                              # Sec. 4.3 rate limit of the fuzzy refer
   max_velocity_step_m_s: 0.15           # Sec. 4.3
 adaptation:                             # Eq. 3.7-3.8
   height_gain_rad_m: 110.0              # choice: K1 (docs/CONTROL.md §4; Table 3.2's machine: 300)
-  velocity_gain_rad_m_s: 12.0           # choice: K2 (docs/CONTROL.md §4; Table 3.2's machine: 30)
+  velocity_gain_rad_m_s: 15.0           # choice: K2 (docs/CONTROL.md §4; Table 3.2's machine: 30)
   normalised: true                      # choice: the output moves by K x e wherever the hop was (docs/CONTROL.md §4)
   height_shared_fraction: 0.85          # choice: the share of each comm update that moves every rule of the hop's v_o cells (docs/CONTROL.md §4)
   velocity_shared_fraction: 0.5         # choice: the same for the diff update

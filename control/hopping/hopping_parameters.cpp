@@ -49,6 +49,9 @@ void VisitHoppingParameters(HoppingParameters& p, Visitor& v) {
            "Table 3.2 T_pr_tof");
   v.Scalar("state_machine.zero_usea_deflection_rad", m.zero_usea_deflection_rad,
            kZeroUseaDeflectionRange_rad, "choice");
+  v.Flag("state_machine.hop_velocity_least_squares", m.hop_velocity_least_squares,
+         "choice: the hop velocity as the least-squares slope of the flight's positions (true) "
+         "or their displacement over the flight's time (false, Sec. 3.1)");
   auto& vl = m.virtual_leg;
   v.Scalar("state_machine.virtual_leg.angle_scale_rad", vl.angle_scale_rad, Range{-1.0, 1.0},
            "Table 3.2");

@@ -77,6 +77,11 @@ struct StateMachineParameters {
   // PRE_LO ends when every USEA deflection |theta_m / n_m - theta_link| is below this: the
   // potentiometers resolve 0.005 rad; the link settles on its motor within a few of those.
   double zero_usea_deflection_rad = 0.03;
+  // The hop's velocity, lift-off to TOF: false, the displacement over the time (Sec. 3.1's
+  // mean), whose resolution is one yaw count over the flight (about 0.9 cm/s); true, the
+  // least-squares slope of every tick's position over time, the same mean for a flight at
+  // constant horizontal velocity, with the count's quantisation averaged over the readings.
+  bool hop_velocity_least_squares = false;
   VirtualLegHeuristic virtual_leg;
 };
 

@@ -224,13 +224,14 @@ HopTick HoppingStateMachine::Update(const Observation& o, plant::MotorCommand* c
   const auto either_in = [&](HopState s) { return state_[kThigh] == s || state_[kShank] == s; };
   const auto both_in = [&](HopState s) { return state_[kThigh] == s && state_[kShank] == s; };
 
-  // The mean horizontal velocity of the flight: the yaw encoder differenced tick by tick.
+  // The horizontal velocity of the flight from lift-off: the yaw encoder differenced tick by
+  // tick, each difference a horizontal displacement (Eq. C.2).
   const double yaw = o.sensors.boom_yaw_rad;
   if (in_flight_after_liftoff_ && has_previous_) {
     const double elevation = o.sensors.boom_pitch_rad - std::numbers::pi / 2;
-    flight_velocity_sum_ +=
-        plant::TorsoHorizontalVelocity(model_, elevation, (yaw - previous_yaw_rad_) / period_s_);
-    ++flight_velocity_ticks_;
+    flight_velocity_.Add(
+        plant::TorsoHorizontalVelocity(model_, elevation, (yaw - previous_yaw_rad_) / period_s_),
+        period_s_);
   }
   previous_yaw_rad_ = yaw;
 
@@ -296,8 +297,7 @@ HopTick HoppingStateMachine::Update(const Observation& o, plant::MotorCommand* c
     hop_.liftoff_t_s = t;
     hop_.shank_unsafe_at_liftoff = KneeAngleAimedByMotors(o) <= 0.0;
     in_flight_after_liftoff_ = true;
-    flight_velocity_sum_ = 0;
-    flight_velocity_ticks_ = 0;
+    flight_velocity_.Start();
   }
   if (both_in(HopState::kPreLiftoff) && in_flight_after_liftoff_ && !o.torso.feet_on_ground) {
     bool all_zero = true;
@@ -314,8 +314,8 @@ HopTick HoppingStateMachine::Update(const Observation& o, plant::MotorCommand* c
   if (tof && in_flight_after_liftoff_) {
     hop_.tof_t_s = o.event->t_s;
     hop_.height_m = o.event->torso_height_m;
-    hop_.velocity_m_s =
-        flight_velocity_ticks_ > 0 ? flight_velocity_sum_ / flight_velocity_ticks_ : 0.0;
+    hop_.velocity_m_s = p.hop_velocity_least_squares ? flight_velocity_.LeastSquaresSlope()
+                                                     : flight_velocity_.EndpointMean();
     tick.completed = hop_;
     ++hops_completed_;
     if (next_parameters_) {

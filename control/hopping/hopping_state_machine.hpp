@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "control/hopping/flight_velocity.hpp"
 #include "control/controller.hpp"
 #include "control/cubic_spline.hpp"
 #include "control/hopping/hopping_parameters.hpp"
@@ -135,8 +136,7 @@ class HoppingStateMachine {
   int hops_completed_ = 0;
   bool touched_down_ = false;  // since Start
   bool in_flight_after_liftoff_ = false;
-  double flight_velocity_sum_ = 0;
-  int flight_velocity_ticks_ = 0;
+  FlightVelocity flight_velocity_;  // from the lift-off under way
   bool has_previous_ = false;
   double previous_yaw_rad_ = 0;
   MotorCurrentMonitor currents_;
