@@ -12,9 +12,9 @@
 #include <optional>
 #include <string>
 
-#include "control/hopping/flight_velocity.hpp"
 #include "control/controller.hpp"
 #include "control/cubic_spline.hpp"
+#include "control/hopping/flight_velocity.hpp"
 #include "control/hopping/hopping_parameters.hpp"
 #include "control/hopping/motor_current_monitor.hpp"
 #include "plant/plant_model.hpp"

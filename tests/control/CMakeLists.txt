@@ -2,7 +2,8 @@
 # the runner, the scripted hop, the hopping state machine, fuzzy hopping, the fuzzy module).
 # Every test here is fast but the long check at the end.
 add_executable(kurmet_control_tests cubic_spline_test.cpp hop_events_test.cpp host_estimator_test.cpp
-               fuzzy_hopping_test.cpp hopping_state_machine_test.cpp motor_current_monitor_test.cpp
+               flight_velocity_test.cpp fuzzy_hopping_test.cpp hopping_state_machine_test.cpp
+               motor_current_monitor_test.cpp
                runner_test.cpp
                scripted_hop_test.cpp high_jump_test.cpp)
 target_link_libraries(kurmet_control_tests PRIVATE kurmet_test_temporary_directory kurmet_control kurmet_plant kurmet_warnings

@@ -114,6 +114,22 @@ TEST(FuzzyHopping, TheAdaptationsNormalisationIsReadFromTheFileAndRequired) {
       Has(HoppingConfigError(WithoutLineOf(yaml, "normalised")), "adaptation.normalised: missing"));
 }
 
+// The shipped file takes the hop velocity as the flight's least-squares slope and Table 3.2's
+// as Sec. 3.1's displacement over the time; the key is required and must be true or false.
+TEST(FuzzyHopping, TheHopVelocitysEstimatorIsReadFromTheFileAndRequired) {
+  const std::string yaml = fuzzy::ReadWholeFile(DefaultHoppingConfigPath());
+  EXPECT_TRUE(
+      ParseHoppingParameters(yaml, "hopping.yaml").state_machine.hop_velocity_least_squares);
+  EXPECT_FALSE(LoadHoppingParameters(plant::FindConfigFile(kTable32HoppingConfigFile))
+                   .state_machine.hop_velocity_least_squares);
+  const std::string key = "state_machine.hop_velocity_least_squares";
+  EXPECT_TRUE(Has(HoppingConfigError(WithoutLineOf(yaml, "hop_velocity_least_squares")),
+                  key + ": missing"));
+  const std::string bad =
+      HoppingConfigError(plant::EditYamlValues(yaml, "hopping.yaml", {{key, "2"}}));
+  EXPECT_TRUE(Has(bad, key + ": expected true or false")) << bad;
+}
+
 // The shared fractions are required, and a value outside [0, 1] is an error naming the key
 // and the range.
 TEST(FuzzyHopping, TheAdaptationsSharedFractionsAreRequiredAndRangeChecked) {

@@ -371,6 +371,29 @@ TEST_F(StateMachineTest, PreTofWaitsForEveryUseaToCloseThenTofEndsTheHop) {
   EXPECT_EQ(machine_->hops_completed(), 1);
 }
 
+TEST_F(StateMachineTest, WithLeastSquaresTheHopVelocityIsTheSlopeOfTheFlightsPositions) {
+  StateMachineParameters p = params_.state_machine;
+  p.hop_velocity_least_squares = true;
+  Rebuild(p);
+  StartAt(0.58, 0.0, {-0.26, 0.26});
+  FallAndStance();
+  Tick(HopEvent::Kind::kLiftoff);
+  // The flight of the test above: still for 11 ticks, then 0.1 rad/s of yaw (0.217 m/s at a
+  // level boom) for 101, the last the TOF. The least-squares line through the 113 positions
+  // (Python's statistics.linear_regression on t_k = k ms, x_k = 0.217 m/s x max(0, k - 11)
+  // ms) has the slope 0.2107263623660922 m/s; the displacement over the time is
+  // 0.217 x 101 / 112 = 0.1957 m/s.
+  for (int i = 0; i < 11; ++i) Tick();
+  for (int i = 0; i < 100; ++i) {
+    obs_.sensors.boom_yaw_rad += 0.1 * kPeriod;
+    Tick();
+  }
+  obs_.sensors.boom_yaw_rad += 0.1 * kPeriod;
+  const HopTick tof = Tick(HopEvent::Kind::kTof);
+  ASSERT_TRUE(tof.completed.has_value());
+  EXPECT_NEAR(tof.completed->velocity_m_s, 0.2107263623660922, 1e-9);
+}
+
 TEST_F(StateMachineTest, NextHopParametersTakeOverAtTheTofAndStartRestoresTheFirst) {
   // The high jump's switch from its primary to its recovery values: from the next TOF on,
   // touchdown deflections from the vertical (thigh -0.35, shank +0.40 rad) whatever the
