@@ -42,7 +42,7 @@ reference:                              # Sec. 4.3 rate limit of the fuzzy refer
   max_height_step_m: 0.02               # choice: the thesis' "15 cm" is beyond dh_d's +-2 cm
   max_velocity_step_m_s: 0.15           # Sec. 4.3
 adaptation:                             # Eq. 3.7-3.8
-  height_gain_rad_m: 60.0              # choice: K1 (docs/CONTROL.md §4; Table 3.2's machine: 300)
+  height_gain_rad_m: 60.0               # choice: K1 (docs/CONTROL.md §4; Table 3.2's machine: 300)
   velocity_gain_rad_m_s: 15.0           # choice: K2 (docs/CONTROL.md §4; Table 3.2's machine: 30)
   normalised: true                      # choice: the output moves by K x e wherever the hop was (docs/CONTROL.md §4)
   height_shared_fraction: 0.85          # choice: the share of each comm update that moves every rule of the hop's v_o cells (docs/CONTROL.md §4)

@@ -229,7 +229,7 @@ HopTick HoppingStateMachine::Update(const Observation& o, plant::MotorCommand* c
   const double yaw = o.sensors.boom_yaw_rad;
   if (in_flight_after_liftoff_ && has_previous_) {
     const double elevation = o.sensors.boom_pitch_rad - std::numbers::pi / 2;
-    flight_velocity_.Add(
+    flight_velocity_.AddTick(
         plant::TorsoHorizontalVelocity(model_, elevation, (yaw - previous_yaw_rad_) / period_s_),
         period_s_);
   }

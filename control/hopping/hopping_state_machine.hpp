@@ -136,7 +136,7 @@ class HoppingStateMachine {
   int hops_completed_ = 0;
   bool touched_down_ = false;  // since Start
   bool in_flight_after_liftoff_ = false;
-  FlightVelocity flight_velocity_;  // from the lift-off under way
+  FlightVelocity flight_velocity_;  // the flight under way, from its lift-off
   bool has_previous_ = false;
   double previous_yaw_rad_ = 0;
   MotorCurrentMonitor currents_;

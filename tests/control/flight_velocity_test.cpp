@@ -11,16 +11,16 @@
 namespace kurmet::control {
 namespace {
 
-constexpr double kPeriod = 0.001;
+constexpr double kFlightTick_s = 0.001;
 
 // Feeds positions x(k ms), k = 0..ticks, as the state machine does: lift-off, then each
 // tick's displacement over the period.
 template <class Position>
-FlightVelocity Fly(int ticks, Position x) {
+FlightVelocity FlyFromLiftoff(int ticks, Position x) {
   FlightVelocity f;
   f.Start();
   for (int k = 1; k <= ticks; ++k)
-    f.Add((x(k * kPeriod) - x((k - 1) * kPeriod)) / kPeriod, kPeriod);
+    f.AddTick((x(k * kFlightTick_s) - x((k - 1) * kFlightTick_s)) / kFlightTick_s, kFlightTick_s);
   return f;
 }
 
@@ -29,7 +29,7 @@ TEST(FlightVelocity, AConstantlyDeceleratingFlightGivesItsMeanVelocityBothWays) 
   // least-squares slope of a parabola is its chord's (t^2 = u^2 + u T + T^2 / 4 with u = t - T/2
   // symmetric, so cov(t, t^2) = T var(t)): both estimators must give the mean.
   const double v0 = 0.45, a = -0.8, T = 0.150;
-  const FlightVelocity f = Fly(150, [&](double t) { return v0 * t + 0.5 * a * t * t; });
+  const FlightVelocity f = FlyFromLiftoff(150, [&](double t) { return v0 * t + 0.5 * a * t * t; });
   EXPECT_NEAR(f.EndpointMean(), v0 + a * T / 2, 1e-12);
   EXPECT_NEAR(f.LeastSquaresSlope(), v0 + a * T / 2, 1e-12);
 }
@@ -49,8 +49,8 @@ TEST(FlightVelocity, OnQuantisedReadingsTheSlopeResolvesFarBelowOneCountOverTheF
     const double v = (i % 2 ? -1 : 1) * (0.2 + 0.4 * (i / 2) / 40.0);
     for (int j = 0; j < 20; ++j) {
       const double phase = (j + 0.5) / 20;
-      const FlightVelocity f =
-          Fly(150, [&](double t) { return count_m * std::floor(v * t / count_m + phase); });
+      const FlightVelocity f = FlyFromLiftoff(
+          150, [&](double t) { return count_m * std::floor(v * t / count_m + phase); });
       const double endpoint = f.EndpointMean() - v, slope = f.LeastSquaresSlope() - v;
       endpoint_sq += endpoint * endpoint;
       slope_sq += slope * slope;
@@ -65,12 +65,12 @@ TEST(FlightVelocity, OnQuantisedReadingsTheSlopeResolvesFarBelowOneCountOverTheF
   EXPECT_LT(slope_worst / resolution_m_s, 0.5) << "worst, in counts over the flight";
 }
 
-TEST(FlightVelocity, AFlightTooShortForALineFallsBackOnTheEndpoints) {
+TEST(FlightVelocity, NoTickIsAtRestAndOneTickIsThatTicksVelocityBothWays) {
   FlightVelocity f;
   f.Start();
   EXPECT_EQ(f.EndpointMean(), 0.0);
   EXPECT_EQ(f.LeastSquaresSlope(), 0.0);
-  f.Add(0.3, kPeriod);
+  f.AddTick(0.3, kFlightTick_s);
   EXPECT_DOUBLE_EQ(f.EndpointMean(), 0.3);
   EXPECT_DOUBLE_EQ(f.LeastSquaresSlope(), 0.3);
 }

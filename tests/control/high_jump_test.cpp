@@ -134,6 +134,9 @@ TEST(JumpParameters, TheJumpStateMachineMeasuresDeflectionFromTheVertical) {
   EXPECT_LT(hopping.state_machine.pre_liftoff_knee_straight_by_s,
             kPreLiftoffKneeStraightByRange_s.max);
   EXPECT_EQ(m.pre_liftoff_knee_straight_by_s, kPreLiftoffKneeStraightByRange_s.max);
+  // Hopping's hop velocity estimator (the shipped file's least-squares slope).
+  EXPECT_TRUE(hopping.state_machine.hop_velocity_least_squares);
+  EXPECT_EQ(m.hop_velocity_least_squares, hopping.state_machine.hop_velocity_least_squares);
   // Touchdown pose from the vertical whatever the virtual leg: thigh -0.35, shank +0.40.
   const auto model = NominalModel();
   const HoppingStateMachine machine(m, hopping.safety, *model);
